@@ -1,0 +1,9 @@
+add_library(btit_dynamics
+  LtiSystem.cpp
+  Models.cpp
+  Steering.cpp)
+target_link_libraries(btit_dynamics PUBLIC btit_common Eigen3::Eigen)
+
+# The Ceres verifier of steering optima is a separate library: only tests and tools link Ceres.
+add_library(btit_steering_verifier CeresVerifier.cpp)
+target_link_libraries(btit_steering_verifier PUBLIC btit_dynamics PRIVATE Ceres::ceres)

@@ -1,0 +1,119 @@
+// Optimal fixed-final-state, free-final-time steering for nilpotent LTI systems
+// (Webb and van den Berg, "Kinodynamic RRT*", ICRA 2013), exact and allocation-free.
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+#include <vector>
+
+#include "dynamics/LtiSystem.h"
+
+namespace btit::dynamics {
+
+/// Optimal arrival time and cost of one steering problem.
+struct SteerResult {
+  double tau = 0.0;   ///< Optimal duration tau* (s); 0 when x0 == x1.
+  double cost = 0.0;  ///< tau* + integral of u^T R u over the optimal trajectory.
+};
+
+class Steering;
+
+/// The optimal trajectory of one steering problem, as polynomials in normalised time t / tau.
+class Trajectory {
+ public:
+  /// Duration tau* (s).
+  double duration() const { return tau_; }
+  /// Cost of the whole trajectory.
+  double cost() const { return cost_; }
+  /// Writes x(t) into out (n values); t is clamped to [0, tau].
+  void state(double t, double* out) const;
+  /// Writes u(t) into out (m values); t is clamped to [0, tau].
+  void control(double t, double* out) const;
+  /// Convenience wrappers returning Eigen vectors.
+  Eigen::VectorXd state(double t) const;
+  Eigen::VectorXd control(double t) const;
+
+ private:
+  friend class Steering;
+  double tau_ = 0.0;
+  double cost_ = 0.0;
+  int n_ = 0;
+  int m_ = 0;
+  int stateDegree_ = 0;    // highest power of sigma in x
+  int controlDegree_ = 0;  // highest power of sigma in u
+  std::vector<double> stateCoefficients_;    // n x (stateDegree_ + 1), row-major per coordinate
+  std::vector<double> controlCoefficients_;  // m x (controlDegree_ + 1)
+};
+
+/// The steering function of one system. Built once per system (it derives the cost polynomial
+/// from A, B, R); afterwards every query is allocation-free and thread-safe.
+///
+/// Method: for a graded (chain-of-integrators) system, the Gramian is G(tau)_ij =
+/// tau^(w_i + w_j - 1) G(1)_ij with integer weights w. With s = 1/tau the cost is
+/// cost(s) = P(s) / s for a polynomial P of degree 2 w_max whose coefficients are quadratic
+/// forms in (x0, x1); cost'(s) = 0 is a polynomial equation of degree 2 w_max (4 for the
+/// double integrator, 8 for the quadrotor). All its positive real roots are isolated by
+/// recursive derivative bracketing and the one with the smallest cost is returned: the global
+/// minimiser, not the first stationary point.
+class Steering {
+ public:
+  /// Validates the system and precomputes the cost polynomial. Throws InputError when the
+  /// system is invalid or not graded (see README: steering requirements).
+  explicit Steering(LtiSystem system);
+
+  /// The system this steering function solves.
+  const LtiSystem& system() const { return system_; }
+
+  /// Optimal arrival time and cost from x0 to x1 (n values each).
+  SteerResult solve(const double* x0, const double* x1) const;
+  /// Optimal cost only; same value as solve().cost.
+  double cost(const double* x0, const double* x1) const { return solve(x0, x1).cost; }
+  /// Cost of the optimal trajectory with a prescribed duration tau > 0.
+  double costAt(const double* x0, const double* x1, double tau) const;
+  /// Optimal trajectory from x0 to x1.
+  Trajectory trajectory(const double* x0, const double* x1) const;
+  /// Optimal trajectory with a known result of solve(x0, x1) (avoids solving twice).
+  Trajectory trajectory(const double* x0, const double* x1, const SteerResult& result) const;
+
+  /// Eigen conveniences; they check the vector lengths and finiteness and throw InputError.
+  SteerResult solve(const Eigen::VectorXd& x0, const Eigen::VectorXd& x1) const;
+  Trajectory trajectory(const Eigen::VectorXd& x0, const Eigen::VectorXd& x1) const;
+
+  /// Integer weight (chain depth) of each state coordinate: 1 for directly actuated ones.
+  const std::vector<int>& weights() const { return weights_; }
+  /// Degree of the stationarity polynomial in s = 1/tau.
+  int stationarityDegree() const { return 2 * maxWeight_; }
+
+ private:
+  static constexpr int kMaxCoeffs = 24;  // enough for weights up to 11
+  static constexpr int kMaxStates = 32;
+  using Poly = std::array<double, kMaxCoeffs>;
+  using DriftTable = double[kMaxStates][kMaxCoeffs];
+
+  void checkState(const Eigen::VectorXd& x, const char* which) const;
+  // Free drift from x0 as polynomials in tau: xbar_i(tau) = sum_k drift[i][k] tau^k.
+  void freeDrift(const double* x0, DriftTable& drift) const;
+  // Coefficients of P(s) = 1 + u(s)^T M u(s) for the pair (x0, x1); returns its degree.
+  int costPolynomial(const double* x0, const double* x1, Poly& p) const;
+
+  LtiSystem system_;
+  int n_ = 0;
+  int m_ = 0;
+  int maxWeight_ = 0;
+  std::vector<int> weights_;
+  // Sparse drift chain: x_i' += A_ij x_j, with w_i = w_j + 1.
+  struct Entry {
+    int i;
+    int j;
+    double value;
+  };
+  std::vector<Entry> driftEntries_;    // nonzeros of A, ordered by increasing w_i
+  std::vector<Entry> gramianInverse_;  // nonzeros of M = G(1)^-1 with i <= j (off-diagonals doubled)
+  std::vector<Entry> inputEntries_;    // nonzeros of B, ordered like driftEntries_
+  std::vector<int> order_;             // coordinates by increasing weight
+  Eigen::MatrixXd gramianInverseDense_;
+  Eigen::MatrixXd Rinv_;
+  bool hasOffset_ = false;
+};
+
+}  // namespace btit::dynamics

@@ -1,0 +1,310 @@
+#include "environments/CollisionChecker.h"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace btit::environments {
+
+namespace {
+
+/// One box prepared for the fast test: its frame, half sides, and its world AABB grown by the
+/// robot radius (a cheap reject before the exact test).
+struct FastBox {
+  std::array<double, 3> center{};
+  /// axes[k] is the box's k-th axis in world coordinates (column k of the rotation).
+  std::array<std::array<double, 3>, 3> axes{};
+  std::array<double, 3> half{};
+  std::array<double, 3> lo{};
+  std::array<double, 3> hi{};
+};
+
+/// Exact sphere-versus-oriented-box test: squared distance from the centre to the box, in the
+/// box frame, compared with r^2; equality (touching) collides, as in FCL's sphereBoxIntersect.
+template <int D>
+bool sphereTouchesBox(const FastBox& box, const double* p, double radiusSquared) {
+  for (int i = 0; i < D; ++i) {
+    if (p[i] < box.lo[i] || p[i] > box.hi[i]) {
+      return false;
+    }
+  }
+  std::array<double, D> offset{};
+  for (int i = 0; i < D; ++i) {
+    offset[i] = p[i] - box.center[i];
+  }
+  double squaredDistance = 0.0;
+  for (int k = 0; k < D; ++k) {
+    double local = 0.0;
+    for (int i = 0; i < D; ++i) {
+      local += box.axes[k][i] * offset[i];
+    }
+    const double excess = std::abs(local) - box.half[k];
+    if (excess > 0.0) {
+      squaredDistance += excess * excess;
+    }
+  }
+  return squaredDistance <= radiusSquared;
+}
+
+/// Stops FCL's broad phase at the first narrow-phase contact.
+struct FclQuery {
+  fcl::CollisionRequestd request;
+  bool hit = false;
+};
+
+bool stopAtFirstContact(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+  auto* query = static_cast<FclQuery*>(data);
+  fcl::CollisionResultd result;
+  if (fcl::collide(a, b, query->request, result) > 0) {
+    query->hit = true;
+  }
+  return query->hit;
+}
+
+}  // namespace
+
+struct CollisionChecker::Impl {
+  World world;
+  CollisionBackend backend = CollisionBackend::Fast;
+  int dimension = 2;
+  double radius = 0.0;
+  /// Bounds shrunk by the radius: the sphere is inside when its centre is inside these.
+  std::array<double, 3> centreLower{};
+  std::array<double, 3> centreUpper{};
+  std::atomic<std::uint64_t> checks{0};
+
+  std::vector<FastBox> fastBoxes;
+  /// Uniform grid over the bounds; cell c lists the boxes whose grown AABB meets it, in
+  /// cellBoxes[cellStart[c] .. cellStart[c + 1]).
+  std::array<double, 3> gridLower{};
+  std::array<double, 3> inverseCell{};
+  std::array<int, 3> cells{1, 1, 1};
+  std::vector<std::uint32_t> cellStart;
+  std::vector<std::uint32_t> cellBoxes;
+
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> fclObjects;
+  fcl::DynamicAABBTreeCollisionManagerd fclManager;
+
+  Impl(World w, CollisionBackend b);
+  void buildFast();
+  void buildGrid();
+  void buildFcl();
+  template <int D>
+  bool fastTouches(const double* p) const;
+  bool fclTouches(const double* p) const;
+};
+
+CollisionChecker::Impl::Impl(World w, CollisionBackend b)
+    : world(std::move(w)), backend(b), dimension(world.dimension), radius(world.robotRadius) {
+  if (dimension != 2 && dimension != 3) {
+    throw std::invalid_argument("CollisionChecker: dimension must be 2 or 3");
+  }
+  if (world.lower.size() != dimension || world.upper.size() != dimension) {
+    throw std::invalid_argument("CollisionChecker: bounds must have dimension entries");
+  }
+  if (!(radius >= 0.0)) {
+    throw std::invalid_argument("CollisionChecker: robot radius must be non-negative");
+  }
+  for (const Box& box : world.boxes) {
+    // The 2D fast path works in the plane; a box tilted out of it would disagree with FCL.
+    if (dimension == 2 && (box.center.z() != 0.0 || std::abs(box.rotation(2, 2) - 1.0) > 1e-12)) {
+      throw std::invalid_argument(
+          "CollisionChecker: 2D boxes must lie in z = 0 and rotate about z only");
+    }
+  }
+  for (int i = 0; i < dimension; ++i) {
+    centreLower[i] = world.lower[i] + radius;
+    centreUpper[i] = world.upper[i] - radius;
+  }
+  if (backend == CollisionBackend::Fast) {
+    buildFast();
+  } else {
+    buildFcl();
+  }
+}
+
+void CollisionChecker::Impl::buildFast() {
+  fastBoxes.reserve(world.boxes.size());
+  for (const Box& box : world.boxes) {
+    FastBox fast;
+    const Eigen::Vector3d half = box.size / 2.0;
+    const Eigen::Vector3d reach = box.rotation.cwiseAbs() * half;
+    for (int i = 0; i < 3; ++i) {
+      fast.center[i] = box.center[i];
+      fast.half[i] = half[i];
+      for (int k = 0; k < 3; ++k) {
+        fast.axes[k][i] = box.rotation(i, k);
+      }
+      // The margin keeps rounding in the reject test from ever hiding a true contact.
+      const double margin = 1e-9 * (1.0 + std::abs(box.center[i]) + reach[i] + radius);
+      fast.lo[i] = box.center[i] - reach[i] - radius - margin;
+      fast.hi[i] = box.center[i] + reach[i] + radius + margin;
+    }
+    fastBoxes.push_back(fast);
+  }
+  buildGrid();
+}
+
+void CollisionChecker::Impl::buildGrid() {
+  // About 4096 cells: for tens to hundreds of boxes a cell holds zero to a few of them, and
+  // the grid stays small enough to sit in cache.
+  constexpr double kTargetCells = 4096.0;
+  double volume = 1.0;
+  for (int i = 0; i < dimension; ++i) {
+    volume *= world.upper[i] - world.lower[i];
+  }
+  const double side = std::pow(volume / kTargetCells, 1.0 / dimension);
+  std::size_t total = 1;
+  for (int i = 0; i < dimension; ++i) {
+    const double extent = world.upper[i] - world.lower[i];
+    cells[i] = std::clamp(static_cast<int>(std::ceil(extent / side)), 1, 1024);
+    gridLower[i] = world.lower[i];
+    inverseCell[i] = cells[i] / extent;
+    total *= static_cast<std::size_t>(cells[i]);
+  }
+
+  const auto cellRange = [&](const FastBox& box, int axis) {
+    const double lo = std::floor((box.lo[axis] - gridLower[axis]) * inverseCell[axis]);
+    const double hi = std::floor((box.hi[axis] - gridLower[axis]) * inverseCell[axis]);
+    return std::pair<int, int>{static_cast<int>(std::clamp(lo, 0.0, cells[axis] - 1.0)),
+                               static_cast<int>(std::clamp(hi, 0.0, cells[axis] - 1.0))};
+  };
+  std::vector<std::vector<std::uint32_t>> lists(total);
+  for (std::uint32_t b = 0; b < fastBoxes.size(); ++b) {
+    const FastBox& box = fastBoxes[b];
+    bool outside = false;
+    std::array<std::pair<int, int>, 3> range{};
+    for (int i = 0; i < 3; ++i) {
+      range[i] = {0, 0};
+    }
+    for (int i = 0; i < dimension; ++i) {
+      if (box.hi[i] < world.lower[i] || box.lo[i] > world.upper[i]) {
+        outside = true;
+      }
+      range[i] = cellRange(box, i);
+    }
+    // Boxes that no in-bounds centre can reach are still found by the out-of-grid scan.
+    if (outside) {
+      continue;
+    }
+    for (int z = range[2].first; z <= range[2].second; ++z) {
+      for (int y = range[1].first; y <= range[1].second; ++y) {
+        for (int x = range[0].first; x <= range[0].second; ++x) {
+          lists[(static_cast<std::size_t>(z) * cells[1] + y) * cells[0] + x].push_back(b);
+        }
+      }
+    }
+  }
+  cellStart.reserve(total + 1);
+  cellStart.push_back(0);
+  for (const auto& list : lists) {
+    cellBoxes.insert(cellBoxes.end(), list.begin(), list.end());
+    cellStart.push_back(static_cast<std::uint32_t>(cellBoxes.size()));
+  }
+}
+
+void CollisionChecker::Impl::buildFcl() {
+  std::vector<fcl::CollisionObjectd*> raw;
+  for (const Box& box : world.boxes) {
+    auto geometry = std::make_shared<fcl::Boxd>(box.size);
+    fcl::Transform3d pose = fcl::Transform3d::Identity();
+    pose.linear() = box.rotation;
+    pose.translation() = box.center;
+    fclObjects.push_back(std::make_unique<fcl::CollisionObjectd>(geometry, pose));
+    raw.push_back(fclObjects.back().get());
+  }
+  fclManager.registerObjects(raw);
+  fclManager.setup();
+}
+
+template <int D>
+bool CollisionChecker::Impl::fastTouches(const double* p) const {
+  const double radiusSquared = radius * radius;
+  std::size_t cell = 0;
+  for (int i = D - 1; i >= 0; --i) {
+    const double c = std::floor((p[i] - gridLower[i]) * inverseCell[i]);
+    if (!(c >= 0.0 && c < cells[i])) {
+      return std::any_of(fastBoxes.begin(), fastBoxes.end(), [&](const FastBox& box) {
+        return sphereTouchesBox<D>(box, p, radiusSquared);
+      });
+    }
+    cell = cell * cells[i] + static_cast<std::size_t>(c);
+  }
+  for (std::uint32_t k = cellStart[cell]; k < cellStart[cell + 1]; ++k) {
+    if (sphereTouchesBox<D>(fastBoxes[cellBoxes[k]], p, radiusSquared)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool CollisionChecker::Impl::fclTouches(const double* p) const {
+  // The robot object lives on this call's stack, so concurrent queries share nothing mutable:
+  // CollisionObject's constructor writes into its geometry (computeLocalAABB), and the
+  // non-owning aliasing shared_ptr avoids an allocation per query.
+  fcl::Sphered sphere(radius);
+  const std::shared_ptr<fcl::CollisionGeometryd> geometry(std::shared_ptr<void>(), &sphere);
+  fcl::Transform3d pose = fcl::Transform3d::Identity();
+  pose.translation() = Eigen::Vector3d(p[0], p[1], dimension == 3 ? p[2] : 0.0);
+  fcl::CollisionObjectd robot(geometry, pose);
+  FclQuery query;
+  fclManager.collide(&robot, &query, stopAtFirstContact);
+  return query.hit;
+}
+
+CollisionChecker::CollisionChecker(World world)
+    : CollisionChecker(std::move(world), CollisionBackend::Fast) {}
+
+CollisionChecker::CollisionChecker(World world, CollisionBackend backend)
+    : impl_(std::make_unique<Impl>(std::move(world), backend)) {}
+
+CollisionChecker::~CollisionChecker() = default;
+CollisionChecker::CollisionChecker(CollisionChecker&& other) noexcept = default;
+CollisionChecker& CollisionChecker::operator=(CollisionChecker&& other) noexcept = default;
+
+const World& CollisionChecker::world() const {
+  return impl_->world;
+}
+
+int CollisionChecker::dimension() const {
+  return impl_->dimension;
+}
+
+CollisionBackend CollisionChecker::backend() const {
+  return impl_->backend;
+}
+
+bool CollisionChecker::inBounds(const double* position) const {
+  for (int i = 0; i < impl_->dimension; ++i) {
+    if (!(position[i] >= impl_->centreLower[i] && position[i] <= impl_->centreUpper[i])) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CollisionChecker::touchesObstacle(const double* position) const {
+  if (impl_->backend == CollisionBackend::Fcl) {
+    return impl_->fclTouches(position);
+  }
+  return impl_->dimension == 2 ? impl_->fastTouches<2>(position) : impl_->fastTouches<3>(position);
+}
+
+bool CollisionChecker::isValid(const double* position) const {
+  impl_->checks.fetch_add(1, std::memory_order_relaxed);
+  return inBounds(position) && !touchesObstacle(position);
+}
+
+std::uint64_t CollisionChecker::checks() const {
+  return impl_->checks.load(std::memory_order_relaxed);
+}
+
+}  // namespace btit::environments

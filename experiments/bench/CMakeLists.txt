@@ -1,0 +1,7 @@
+add_executable(bench_steering bench_steering.cpp)
+target_link_libraries(bench_steering PRIVATE btit_dynamics benchmark::benchmark)
+set_target_properties(bench_steering PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_executable(bench_collision bench_collision.cpp)
+target_link_libraries(bench_collision PRIVATE btit_environments benchmark::benchmark)
+set_target_properties(bench_collision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,82 @@
+// `btit steer`: inspect one optimal steering edge.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "common/Error.h"
+#include "dynamics/Steering.h"
+#include "experiments/cli/Commands.h"
+#include "experiments/cli/Parse.h"
+
+namespace btit::cli {
+
+namespace {
+
+void printVector(std::ostream& out, const double* v, int n) {
+  out << "[";
+  for (int i = 0; i < n; ++i) out << (i ? ", " : "") << formatDouble(v[i]);
+  out << "]";
+}
+
+}  // namespace
+
+int runSteer(const Args& args) {
+  std::string systemName;
+  std::string from;
+  std::string to;
+  std::optional<double> at;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& flag = args[k];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << "usage: btit steer --system NAME --from X0 --to X1 [--at T]\n"
+                   "  prints {\"tau\": tau*, \"cost\": c*} of the optimal fixed-final-state,\n"
+                   "  free-final-time trajectory; --at T adds \"t\", \"state\" and \"control\".\n"
+                   "  X0, X1: comma-separated states.\n";
+      return 0;
+    }
+    if (flag == "--system") {
+      systemName = requireValue(args, k, flag);
+    } else if (flag == "--from") {
+      from = requireValue(args, k, flag);
+    } else if (flag == "--to") {
+      to = requireValue(args, k, flag);
+    } else if (flag == "--at") {
+      at = parseDouble(requireValue(args, k, flag), flag);
+    } else {
+      throw InputError("unknown option '" + flag + "' (see btit steer --help)");
+    }
+  }
+  if (systemName.empty()) throw InputError("--system: required (e.g. double_integrator_2d)");
+  if (from.empty()) throw InputError("--from: required (comma-separated start state)");
+  if (to.empty()) throw InputError("--to: required (comma-separated end state)");
+
+  const dynamics::Steering steering(dynamics::makeSystem(systemName));
+  const Eigen::VectorXd x0 = parseVector(from, "--from", steering.system().stateDimension());
+  const Eigen::VectorXd x1 = parseVector(to, "--to", steering.system().stateDimension());
+  const dynamics::SteerResult result = steering.solve(x0, x1);
+
+  std::ostringstream out;
+  out << "{\"tau\": " << formatDouble(result.tau) << ", \"cost\": " << formatDouble(result.cost);
+  if (at) {
+    if (!(*at >= 0.0 && *at <= result.tau)) {
+      throw InputError("--at: must be in [0, tau] = [0, " + formatDouble(result.tau) + "], got " +
+                       formatDouble(*at));
+    }
+    const dynamics::Trajectory trajectory = steering.trajectory(x0.data(), x1.data(), result);
+    Eigen::VectorXd state(steering.system().stateDimension());
+    Eigen::VectorXd control(steering.system().inputDimension());
+    trajectory.state(*at, state.data());
+    trajectory.control(*at, control.data());
+    out << ", \"t\": " << formatDouble(*at) << ", \"state\": ";
+    printVector(out, state.data(), static_cast<int>(state.size()));
+    out << ", \"control\": ";
+    printVector(out, control.data(), static_cast<int>(control.size()));
+  }
+  out << "}\n";
+  std::cout << out.str();
+  return 0;
+}
+
+}  // namespace btit::cli

@@ -1,0 +1,61 @@
+// btit: the command-line front end. `btit help` lists the subcommands.
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "common/Error.h"
+#include "experiments/cli/Commands.h"
+
+namespace {
+
+struct Command {
+  std::function<int(const btit::cli::Args&)> run;
+  const char* summary;
+};
+
+const std::map<std::string, Command>& commands() {
+  static const std::map<std::string, Command> table = {
+      {"steer",
+       {btit::cli::runSteer,
+        "steer --system NAME --from X0 --to X1 [--at T]   optimal steering as JSON"}},
+  };
+  return table;
+}
+
+void printUsage(std::ostream& out) {
+  out << "usage: btit COMMAND [ARGS]\n\ncommands:\n";
+  for (const auto& [name, command] : commands()) out << "  " << command.summary << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    printUsage(std::cerr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "help" || name == "--help" || name == "-h") {
+    printUsage(std::cout);
+    return 0;
+  }
+  const auto found = commands().find(name);
+  if (found == commands().end()) {
+    std::cerr << "btit: unknown command '" << name << "'\n";
+    printUsage(std::cerr);
+    return 2;
+  }
+  btit::cli::Args args(argv + 2, argv + argc);
+  try {
+    return found->second.run(args);
+  } catch (const btit::InputError& error) {
+    std::cerr << "btit " << name << ": error: " << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "btit " << name << ": internal error: " << error.what() << "\n";
+    return 3;
+  }
+}
