@@ -31,6 +31,13 @@ inline void hornerWithDerivative(const double* a, int degree, double x, double& 
   }
 }
 
+// j! / (j - k)!: the factor of the k-th derivative of sigma^j at sigma = 1.
+inline double fallingFactorial(int j, int k) {
+  double f = 1.0;
+  for (int i = 0; i < k; ++i) f *= (j - i);
+  return f;
+}
+
 inline double horner(const double* a, int degree, double x) {
   double value = a[degree];
   for (int k = degree - 1; k >= 0; --k) value = value * x + a[k];
@@ -38,16 +45,17 @@ inline double horner(const double* a, int degree, double x) {
 }
 
 // The root of a polynomial that is monotone on [lo, hi] and changes sign there. Newton steps
-// are taken while they stay inside the bracket and at least halve the step before last (as in
-// rtsafe); otherwise the bracket is bisected, geometrically when it spans orders of magnitude,
-// because brackets from Cauchy's bound can be many decades wide and far-off Newton steps on a
-// degree-K polynomial only shrink x by a factor (K - 1) / K.
-double bracketedRoot(const double* a, int degree, double lo, double hi, double fLo) {
+// are taken while they stay inside the bracket; when they leave it, or have shrunk by less
+// than half for three steps in a row (far from a root of a degree-K polynomial, Newton only
+// shrinks x by about (K - 1) / K), the bracket is bisected instead, geometrically when it
+// spans orders of magnitude, since brackets from Cauchy's bound can be many decades wide.
+double bracketedRoot(const double* a, int degree, double lo, double hi, double fLo,
+                     double start = std::numeric_limits<double>::quiet_NaN()) {
   const bool increasing = fLo < 0.0;
   const auto split = [&] { return lo > 0.0 && hi > 8.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi); };
-  double x = split();
-  double stepBeforeLast = hi - lo;
-  double lastStep = stepBeforeLast;
+  double x = start >= lo && start <= hi ? start : split();
+  double lastStep = std::numeric_limits<double>::infinity();
+  int slowSteps = 0;
   for (int iteration = 0; iteration < 400; ++iteration) {
     double f = 0.0;
     double df = 0.0;
@@ -59,11 +67,17 @@ double bracketedRoot(const double* a, int degree, double lo, double hi, double f
       hi = x;
     }
     double next = df != 0.0 ? x - f / df : x;
-    const bool inside = next > lo && next < hi;
-    if (!inside || std::abs(next - x) > 0.5 * stepBeforeLast) next = split();
-    stepBeforeLast = lastStep;
+    const double step = std::abs(next - x);
+    slowSteps = step > 0.5 * lastStep ? slowSteps + 1 : 0;
+    if (!(next > lo && next < hi) || slowSteps >= 3) {
+      next = split();
+      slowSteps = 0;
+    }
     lastStep = std::abs(next - x);
-    if (lastStep <= 2.0 * std::numeric_limits<double>::epsilon() * std::abs(next) ||
+    // A Newton step of relative size 1e-13 leaves an error of order 1e-26; a bisection step
+    // that small means the bracket is that small. Waiting for exact ulp-level steps instead
+    // lets rounding noise in f keep the iteration going.
+    if (lastStep <= 1e-13 * std::abs(next) ||
         hi - lo <= 2.0 * std::numeric_limits<double>::epsilon() * hi) {
       return next;
     }
@@ -242,15 +256,24 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
     }
     if (members.empty()) continue;
     const int k = static_cast<int>(members.size());
+    // Equilibrate before inverting: the gains (g, l / I, 1 / m) make G(1) badly scaled, while
+    // D^-1 G(1) D^-1 with D = diag(sqrt(G_ii)) is close to a Hilbert matrix (condition ~1e4 for
+    // a chain of four), which keeps trajectory endpoints exact to ~1e-12.
+    Eigen::VectorXd scale(k);
+    for (int a = 0; a < k; ++a) scale(a) = std::sqrt(gramian(members[a], members[a]));
     Eigen::MatrixXd block(k, k);
     for (int a = 0; a < k; ++a) {
-      for (int b = 0; b < k; ++b) block(a, b) = gramian(members[a], members[b]);
+      for (int b = 0; b < k; ++b) {
+        block(a, b) = gramian(members[a], members[b]) / (scale(a) * scale(b));
+      }
     }
     Eigen::LLT<Eigen::MatrixXd> llt(block);
     if (llt.info() != Eigen::Success) notGraded("the unit-time Gramian is not positive definite");
     const Eigen::MatrixXd blockInverse = llt.solve(Eigen::MatrixXd::Identity(k, k));
     for (int a = 0; a < k; ++a) {
-      for (int b = 0; b < k; ++b) inverse(members[a], members[b]) = blockInverse(a, b);
+      for (int b = 0; b < k; ++b) {
+        inverse(members[a], members[b]) = blockInverse(a, b) / (scale(a) * scale(b));
+      }
     }
   }
   gramianInverseDense_ = inverse;
@@ -277,6 +300,75 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
     }
   }
   hasOffset_ = system_.c.cwiseAbs().maxCoeff() > 0.0;
+  quarticFastPath_ = maxWeight_ == 2 && !hasOffset_;
+  detectChains();
+}
+
+void Steering::detectChains() {
+  // Every coordinate must lie on a simple chain top -> ... -> bottom, each integrating exactly
+  // one coordinate of the next lower weight, the bottom driven by exactly one input that
+  // drives nothing else, and R^-1 must not couple the inputs of different chains. Then each
+  // chain is an independent minimum-effort problem whose solution is a Hermite interpolant.
+  const auto& A = system_.A;
+  const auto& B = system_.B;
+  std::vector<Chain> chains;
+  std::vector<int> inputUsers(m_, 0);
+  for (int l = 0; l < m_; ++l) {
+    for (int i = 0; i < n_; ++i) inputUsers[l] += B(i, l) != 0.0 ? 1 : 0;
+  }
+  std::vector<bool> covered(n_, false);
+  for (int bottom = 0; bottom < n_; ++bottom) {
+    if (weights_[bottom] != 1) continue;
+    int input = -1;
+    for (int l = 0; l < m_; ++l) {
+      if (B(bottom, l) != 0.0) {
+        if (input >= 0 || inputUsers[l] != 1) return;
+        input = l;
+      }
+    }
+    Chain chain;
+    chain.input = input;
+    std::vector<int> upward = {bottom};
+    std::vector<double> upwardGains = {B(bottom, input)};
+    int current = bottom;
+    while (true) {
+      int above = -1;
+      for (int i = 0; i < n_; ++i) {
+        if (A(i, current) == 0.0) continue;
+        if (above >= 0) return;  // two coordinates integrate `current`: not a simple chain
+        above = i;
+      }
+      if (above < 0) break;
+      for (int j = 0; j < n_; ++j) {
+        if (j != current && A(above, j) != 0.0) return;  // `above` integrates two coordinates
+      }
+      upwardGains.push_back(A(above, current));
+      upward.push_back(above);
+      current = above;
+    }
+    for (int i : upward) covered[i] = true;
+    chain.coordinates.assign(upward.rbegin(), upward.rend());  // top first
+    chain.gains.assign(upwardGains.rbegin(), upwardGains.rend());
+    chains.push_back(std::move(chain));
+  }
+  for (int i = 0; i < n_; ++i) {
+    if (!covered[i]) return;
+  }
+  for (const Chain& a : chains) {
+    for (const Chain& b : chains) {
+      if (&a != &b && Rinv_(a.input, b.input) != 0.0) return;
+    }
+  }
+  // z(sigma) = sum h_j sigma^j; at sigma = 1 the k-th derivative is sum_j h_j j! / (j - k)!.
+  hermiteSolvers_.resize(maxWeight_ + 1);
+  for (int w = 1; w <= maxWeight_; ++w) {
+    Eigen::MatrixXd conditions(w, w);
+    for (int k = 0; k < w; ++k) {
+      for (int j = 0; j < w; ++j) conditions(k, j) = fallingFactorial(w + j, k);
+    }
+    hermiteSolvers_[w] = Eigen::FullPivLU<Eigen::MatrixXd>(conditions);
+  }
+  chains_ = std::move(chains);
 }
 
 void Steering::freeDrift(const double* x0, DriftTable& drift) const {
@@ -333,7 +425,63 @@ SteerResult Steering::solve(const double* x0, const double* x1) const {
   if (equal) return {0.0, 0.0};
 
   Poly p;
-  int degree = costPolynomial(x0, x1, p);
+  const int degree = costPolynomial(x0, x1, p);
+  if (quarticFastPath_ && p[4] > 0.0) return minimiseQuartic(p[2], p[3], p[4]);
+  return minimiseByRootIsolation(p, degree);
+}
+
+SteerResult Steering::solveByRootIsolation(const double* x0, const double* x1) const {
+  bool equal = true;
+  for (int i = 0; i < n_; ++i) equal = equal && x0[i] == x1[i];
+  if (equal) return {0.0, 0.0};
+  Poly p;
+  const int degree = costPolynomial(x0, x1, p);
+  return minimiseByRootIsolation(p, degree);
+}
+
+SteerResult Steering::minimiseQuartic(double p2, double p3, double p4) {
+  // In tau, cost(tau) = tau + p2 / tau + p3 / tau^2 + p4 / tau^3 and
+  // cost'(tau) tau^4 = T(tau) = tau^4 - a tau^2 - b tau - c with a = p2 >= 0, b = 2 p3,
+  // c = 3 p4 > 0, so T(0) < 0. T'' = 12 tau^2 - 2a: T is concave below ti = sqrt(a / 6) and
+  // convex above. If b >= 0, T' <= 0 on [0, ti] and increases after: one positive root. If
+  // b < 0, T' > 0 at 0 and T may have a local maximum ta < ti and a local minimum tb > ti;
+  // when T(ta) > 0 > T(tb) there are three roots r1 < ta < r2 < tb < r3, and the cost has
+  // local minima at r1 and r3. Every root is then alone in a bracket found in closed form.
+  const double a = p2;
+  const double b = 2.0 * p3;
+  const double c = 3.0 * p4;
+  const double T[5] = {-c, -b, -a, 0.0, 1.0};
+  const double dT[4] = {-b, -2.0 * a, 0.0, 4.0};
+  const auto cost = [&](double t) { return t + ((p4 / t + p3) / t + p2) / t; };
+  // Every positive root r has r^4 = a r^2 + b r + c <= 3 max(a r^2, |b| r, c), hence:
+  const double hi =
+      std::max({std::sqrt(3.0 * a), std::cbrt(3.0 * std::abs(b)), std::sqrt(std::sqrt(3.0 * c))});
+  if (b < 0.0) {
+    const double ti = std::sqrt(a / 6.0);
+    const double slopeAtTi = horner(dT, 3, ti);
+    if (slopeAtTi < 0.0) {
+      const double ta = bracketedRoot(dT, 3, 0.0, ti, -b);
+      const double peak = horner(T, 4, ta);
+      if (peak > 0.0) {
+        const double r1 = bracketedRoot(T, 4, 0.0, ta, -c);
+        SteerResult best{r1, cost(r1)};
+        const double tb = bracketedRoot(dT, 3, ti, hi, slopeAtTi);
+        const double trough = horner(T, 4, tb);
+        if (trough < 0.0) {
+          const double r3 = bracketedRoot(T, 4, tb, hi, trough, hi);
+          const double c3 = cost(r3);
+          if (c3 < best.cost) best = {r3, c3};
+        }
+        return best;
+      }
+    }
+  }
+  // Newton from the bound's side: on the convex part it descends monotonically onto the root.
+  const double r = bracketedRoot(T, 4, 0.0, hi, -c, hi);
+  return {r, cost(r)};
+}
+
+SteerResult Steering::minimiseByRootIsolation(Poly& p, int degree) const {
   // cost(s) = P(s) / s; cost'(s) = 0  <=>  q(s) = sum_k (k - 1) p_k s^k = 0.
   while (degree > 1 && p[degree] <= 0.0) --degree;
   if (degree < 2) {
@@ -402,6 +550,11 @@ Trajectory Steering::trajectory(const double* x0, const double* x1,
     return traj;
   }
 
+  if (!chains_.empty()) {
+    hermiteTrajectory(x0, x1, traj);
+    return traj;
+  }
+
   // Costate at the end: y = G(tau)^-1 d(tau) = tau S M u(s) with S = diag(s^w), s = 1 / tau.
   const double s = 1.0 / tau;
   const int width = maxWeight_ + 1;
@@ -453,6 +606,75 @@ Trajectory Steering::trajectory(const double* x0, const double* x1,
     for (int j = 0; j + 1 < sStride; ++j) X[i * sStride + j + 1] = tau * rate[j] / (j + 1);
   }
   return traj;
+}
+
+void Steering::hermiteTrajectory(const double* x0, const double* x1, Trajectory& traj) const {
+  // Each chain's top coordinate z is a polynomial of degree 2w - 1 in sigma = t / tau (the
+  // optimal control has degree w - 1), so it is the Hermite interpolant of its w derivatives
+  // at both ends: d^k z / dt^k = (a_0 ... a_(k-1)) x_k + (a_0 ... a_(k-2)) c_(k-1). The other
+  // chain coordinates and the control follow by differentiation. Unlike integrating the
+  // control along the chain (where the quadrotor's gains g l / I amplify rounding by ~1e7),
+  // this matches both endpoint states to rounding.
+  const double tau = traj.tau_;
+  const double* c = system_.c.data();
+  const int sStride = traj.stateDegree_ + 1;
+  const int uStride = traj.controlDegree_ + 1;
+  for (const Chain& chain : chains_) {
+    const int w = static_cast<int>(chain.coordinates.size());
+    // Derivatives of z in sigma at both ends: tau^k d^k z / dt^k.
+    double start[kMaxCoeffs];
+    double end[kMaxCoeffs];
+    double product = 1.0;      // a_0 ... a_(k-1)
+    double shorter = 1.0;      // a_0 ... a_(k-2)
+    double tauPower = 1.0;
+    for (int k = 0; k < w; ++k) {
+      const int i = chain.coordinates[k];
+      const double offset = k > 0 ? shorter * c[chain.coordinates[k - 1]] : 0.0;
+      start[k] = tauPower * (product * x0[i] + offset);
+      end[k] = tauPower * (product * x1[i] + offset);
+      shorter = product;
+      product *= chain.gains[k];
+      tauPower *= tau;
+    }
+    // z(sigma) = sum_j h_j sigma^j: h_k = start_k / k! for k < w; the rest from the end.
+    double h[kMaxCoeffs];
+    double factorialK = 1.0;
+    for (int k = 0; k < w; ++k) {
+      if (k > 0) factorialK *= k;
+      h[k] = start[k] / factorialK;
+    }
+    Eigen::VectorXd rhs(w);
+    for (int k = 0; k < w; ++k) {
+      double known = 0.0;
+      for (int j = k; j < w; ++j) known += h[j] * fallingFactorial(j, k);
+      rhs(k) = end[k] - known;
+    }
+    const Eigen::VectorXd high = hermiteSolvers_[w].solve(rhs);
+    for (int j = 0; j < w; ++j) h[w + j] = high(j);
+
+    // x_k(sigma) = (tau^-k d^k z / dsigma^k - (a_0 ... a_(k-2)) c_(k-1)) / (a_0 ... a_(k-1)),
+    // with x_w the input.
+    double poly[kMaxCoeffs];
+    for (int j = 0; j < 2 * w && j < kMaxCoeffs; ++j) poly[j] = h[j];
+    int degree = 2 * w - 1;
+    product = 1.0;
+    shorter = 1.0;
+    double tauInverse = 1.0;
+    for (int k = 0; k <= w; ++k) {
+      const bool isInput = k == w;
+      double* target = isInput ? &traj.controlCoefficients_[chain.input * uStride]
+                               : &traj.stateCoefficients_[chain.coordinates[k] * sStride];
+      const int capacity = isInput ? uStride : sStride;
+      for (int j = 0; j <= degree && j < capacity; ++j) target[j] = poly[j] * tauInverse / product;
+      if (k > 0) target[0] -= shorter * c[chain.coordinates[k - 1]] / product;
+      // Differentiate once more for the next coordinate.
+      for (int j = 0; j < degree; ++j) poly[j] = poly[j + 1] * (j + 1);
+      --degree;
+      shorter = product;
+      if (k < w) product *= chain.gains[k];
+      tauInverse /= tau;
+    }
+  }
 }
 
 void Steering::checkState(const Eigen::VectorXd& x, const char* which) const {

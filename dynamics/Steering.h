@@ -68,6 +68,10 @@ class Steering {
   SteerResult solve(const double* x0, const double* x1) const;
   /// Optimal cost only; same value as solve().cost.
   double cost(const double* x0, const double* x1) const { return solve(x0, x1).cost; }
+  /// The same optimum by the generic method only (recursive root isolation), bypassing the
+  /// specialised quartic solver used for double-integrator-like systems; for tests and
+  /// benchmarks.
+  SteerResult solveByRootIsolation(const double* x0, const double* x1) const;
   /// Cost of the optimal trajectory with a prescribed duration tau > 0.
   double costAt(const double* x0, const double* x1, double tau) const;
   /// Optimal trajectory from x0 to x1.
@@ -95,6 +99,10 @@ class Steering {
   void freeDrift(const double* x0, DriftTable& drift) const;
   // Coefficients of P(s) = 1 + u(s)^T M u(s) for the pair (x0, x1); returns its degree.
   int costPolynomial(const double* x0, const double* x1, Poly& p) const;
+  // The global minimiser of P(s) / s over s > 0 from the positive roots of its derivative.
+  SteerResult minimiseByRootIsolation(Poly& p, int degree) const;
+  // The same for weight-2 systems without offset: cost = tau + p2/tau + p3/tau^2 + p4/tau^3.
+  static SteerResult minimiseQuartic(double p2, double p3, double p4);
 
   LtiSystem system_;
   int n_ = 0;
@@ -114,6 +122,20 @@ class Steering {
   Eigen::MatrixXd gramianInverseDense_;
   Eigen::MatrixXd Rinv_;
   bool hasOffset_ = false;
+  bool quarticFastPath_ = false;  // weight-2 chains without offset (the double integrators)
+
+  // A simple chain of integrators driven by one input: coordinates from the top (highest
+  // weight) down, gains[k] the factor of coordinate k + 1 in coordinate k's derivative (the
+  // input's for the bottom one).
+  struct Chain {
+    std::vector<int> coordinates;
+    std::vector<double> gains;
+    int input = 0;
+  };
+  void detectChains();
+  void hermiteTrajectory(const double* x0, const double* x1, Trajectory& traj) const;
+  std::vector<Chain> chains_;  // empty unless the whole system decomposes into chains
+  std::vector<Eigen::FullPivLU<Eigen::MatrixXd>> hermiteSolvers_;  // by chain length
 };
 
 }  // namespace btit::dynamics

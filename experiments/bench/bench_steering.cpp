@@ -48,6 +48,20 @@ void BM_SteerCostAndTau(benchmark::State& state, const char* name) {
   state.SetItemsProcessed(state.iterations());
 }
 
+void BM_SteerByRootIsolation(benchmark::State& state, const char* name) {
+  // The generic method alone, for comparison with the specialised quartic solver.
+  const Steering steering(btit::dynamics::makeSystem(name));
+  const Pairs pairs = makePairs(steering.system(), 4096);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto result =
+        steering.solveByRootIsolation(&pairs.from[k * pairs.n], &pairs.to[k * pairs.n]);
+    benchmark::DoNotOptimize(result);
+    k = (k + 1) % pairs.count;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 void BM_TrajectoryState(benchmark::State& state, const char* name) {
   // One trajectory state at a known tau*: builds the trajectory polynomials and evaluates x(t).
   const Steering steering(btit::dynamics::makeSystem(name));
@@ -89,6 +103,7 @@ void BM_TrajectoryStateEvaluation(benchmark::State& state, const char* name) {
 BENCHMARK_CAPTURE(BM_SteerCostAndTau, double_integrator_2d, "double_integrator_2d");
 BENCHMARK_CAPTURE(BM_SteerCostAndTau, double_integrator_3d, "double_integrator_3d");
 BENCHMARK_CAPTURE(BM_SteerCostAndTau, linearized_quadrotor, "linearized_quadrotor");
+BENCHMARK_CAPTURE(BM_SteerByRootIsolation, double_integrator_2d, "double_integrator_2d");
 BENCHMARK_CAPTURE(BM_TrajectoryState, double_integrator_2d, "double_integrator_2d");
 BENCHMARK_CAPTURE(BM_TrajectoryState, linearized_quadrotor, "linearized_quadrotor");
 BENCHMARK_CAPTURE(BM_TrajectoryStateEvaluation, double_integrator_2d, "double_integrator_2d");

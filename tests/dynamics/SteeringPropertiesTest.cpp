@@ -2,6 +2,7 @@
 // bounds, for every built-in model.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 #include "SteeringTestUtil.h"
@@ -22,14 +23,18 @@ class SteeringProperties : public ::testing::TestWithParam<std::string> {
 
 TEST_P(SteeringProperties, TrajectoryStartsAtX0AndEndsAtX1) {
   std::mt19937_64 rng(11);
-  for (int trial = 0; trial < 500; ++trial) {
+  double worst = 0.0;
+  for (int trial = 0; trial < 5000; ++trial) {
     const Eigen::VectorXd x0 = randomState(system(), rng);
     const Eigen::VectorXd x1 = randomState(system(), rng);
     const Trajectory trajectory = steering.trajectory(x0, x1);
     EXPECT_LE((trajectory.state(0.0) - x0).cwiseAbs().maxCoeff(), 1e-9);
-    EXPECT_LE((trajectory.state(trajectory.duration()) - x1).cwiseAbs().maxCoeff(), 1e-9)
-        << "x0 " << x0.transpose() << " x1 " << x1.transpose();
+    const double error = (trajectory.state(trajectory.duration()) - x1).cwiseAbs().maxCoeff();
+    EXPECT_LE(error, 1e-9) << "x0 " << x0.transpose() << " x1 " << x1.transpose();
+    worst = std::max(worst, error);
   }
+  RecordProperty("worst_endpoint_error", std::to_string(worst));
+  std::printf("worst endpoint error %.3g\n", worst);
 }
 
 TEST_P(SteeringProperties, StateObeysDynamicsUnderControl) {
@@ -156,6 +161,34 @@ TEST(SteeringOffset, OffsetSystemMatchesTextbookAndEndsAtX1) {
     }
     const Trajectory trajectory = steering.trajectory(x0.data(), x1.data(), result);
     EXPECT_LE((trajectory.state(result.tau) - x1).cwiseAbs().maxCoeff(), 1e-9);
+    const double t = 0.4 * result.tau;
+    const double h = 1e-5;
+    const Eigen::VectorXd derivative = (trajectory.state(t + h) - trajectory.state(t - h)) / (2 * h);
+    const Eigen::VectorXd model = s.A * trajectory.state(t) + s.B * trajectory.control(t) + s.c;
+    EXPECT_LE((derivative - model).cwiseAbs().maxCoeff(), 1e-5 * (1 + model.cwiseAbs().maxCoeff()));
+  }
+}
+
+}  // namespace
+}  // namespace btit::dynamics
+
+namespace btit::dynamics {
+namespace {
+
+TEST(SteeringQuarticPath, DoubleIntegratorSolverAgreesWithRootIsolation) {
+  // The specialised quartic solver and the generic root isolation are two methods for the
+  // same optimum; they must agree on random pairs, including ones with two local minima.
+  for (const char* name : {"double_integrator_2d", "double_integrator_3d"}) {
+    const Steering steering(makeSystem(name));
+    std::mt19937_64 rng(18);
+    for (int trial = 0; trial < 20000; ++trial) {
+      const Eigen::VectorXd x0 = btit::testing::randomState(steering.system(), rng);
+      const Eigen::VectorXd x1 = btit::testing::randomState(steering.system(), rng);
+      const SteerResult fast = steering.solve(x0, x1);
+      const SteerResult generic = steering.solveByRootIsolation(x0.data(), x1.data());
+      ASSERT_NEAR(fast.cost, generic.cost, 1e-12 * generic.cost) << name << " pair " << trial;
+      ASSERT_NEAR(fast.tau, generic.tau, 1e-7 * generic.tau) << name << " pair " << trial;
+    }
   }
 }
 
