@@ -1,0 +1,130 @@
+// The bidirectional heuristic search of BTIT* (paper, Alg. 1 l. 7-13 and Alg. 2) over one
+// SearchGraph, with a pluggable termination policy (component C2) and the on-the-fly
+// heuristic update (component C1).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <queue>
+#include <string>
+#include <vector>
+
+#include "algorithms/btitstar/SearchGraph.h"
+#include "algorithms/btitstar/SearchState.h"
+#include "algorithms/btitstar/TerminationPolicy.h"
+
+namespace btit::btitstar {
+
+/// Settings of one search; plain struct with defaults (the paper's where it has one).
+struct SearchOptions {
+  /// Termination policy by name (see terminationPolicyNames()); the paper's by default.
+  std::string termination = "first-intersection-then-meet";
+  /// Component C1: key max(f, 2g) when on, f when off; ties by smaller g either way.
+  bool heuristicUpdate = true;
+  /// Initial incumbent cost C0: the search only looks for paths cheaper than it (the planner
+  /// passes its incumbent so a later batch only looks for improvements).
+  double initialIncumbent = kInfinity;
+  /// Skip successors whose key reaches C (MEET_SPEC Sec. 1 "Pruning"), unless the policy
+  /// forbids it (mm).
+  bool prune = true;
+  /// Checked before every expansion; returning true ends the search (the planner's
+  /// termination condition). Empty: never abort.
+  std::function<bool()> abort;
+  /// Called at every improving meeting with its cost and path (start .. goal); each is a
+  /// valid path, since edges are validated before g is set.
+  std::function<void(double, const std::vector<VertexId>&)> onImprovement;
+  /// Record every expansion in SearchResult::expanded (for tests and analysis).
+  bool recordExpansions = false;
+};
+
+/// One expansion: the side, the vertex and its g when it was expanded.
+struct ExpansionRecord {
+  Direction side = Direction::Forward;  ///< The search that expanded the vertex.
+  VertexId vertex = kNoVertex;          ///< The expanded vertex.
+  double costToCome = 0.0;              ///< g_side(vertex) at expansion.
+};
+
+/// Outcome and counters of one search.
+struct SearchResult {
+  /// Cost of the best path found, cheaper than the initial incumbent; infinity when the
+  /// search found none (no path, or none cheaper than C0).
+  double cost = kInfinity;
+  /// That path as vertex ids from start to goal without repeated vertices; empty if none.
+  std::vector<VertexId> path;
+  /// Expansions per direction, indexed by index(d).
+  std::array<std::size_t, 2> expansions{0, 0};
+  /// Edge evaluations: number of SearchGraph::isValid calls.
+  std::size_t edgesEvaluated = 0;
+  /// Number of times the policy was asked whether to stop (before and after expansions).
+  std::size_t terminationChecks = 0;
+  /// Number of improving meetings (improvement callbacks).
+  std::size_t improvements = 0;
+  /// Why the search ended.
+  StopReason stopReason = StopReason::QueuesEmpty;
+  /// True when the abort predicate ended the search.
+  bool aborted = false;
+  /// Every expansion in order, when SearchOptions::recordExpansions is set.
+  std::vector<ExpansionRecord> expanded;
+  /// Total expansions over both directions.
+  std::size_t totalExpansions() const { return expansions[0] + expansions[1]; }
+};
+
+/// The one search loop of BTIT*, written once and parameterised by Direction.
+///
+/// Loop (MEET_SPEC Sec. 2, Alg. 1 l. 7-13): take the tops of both queues (lazy deletion skips
+/// closed and stale entries); stop when both are empty; pick the side with the smaller top key,
+/// on a tie the top with the smaller g, then Forward (MEET_SPEC Sec. 1); ask the policy; expand.
+/// Expansion (Alg. 2): close x; for each arc (x, y, c) with y open on D and g_D(x) + c < g_D(y):
+/// prune if C < inf and key(y) >= C unless y is an improving meeting; validate the edge
+/// (Alg. 2 l. 9); set g and parent (l. 11-13); if g_Dbar(y) < inf test the meeting
+/// g_F(y) + g_B(y) < C (l. 14-17); queue y. No reopening: heuristics are consistent.
+class BidirectionalSearch {
+ public:
+  /// A search over graph with the given options; builds the named policy (InputError for an
+  /// unknown name). The graph must outlive the search object.
+  BidirectionalSearch(SearchGraph& graph, const SearchOptions& options);
+  /// A search with a policy object supplied by the caller (options.termination is ignored).
+  BidirectionalSearch(SearchGraph& graph, SearchOptions options,
+                      std::unique_ptr<TerminationPolicy> policy);
+  /// Runs one search from scratch and returns its result; may be called again (for example
+  /// after the graph grew), each run starting from empty trees and the initial incumbent.
+  SearchResult run();
+  /// The policy in use.
+  const TerminationPolicy& policy() const { return *policy_; }
+  /// The options in use.
+  const SearchOptions& options() const { return options_; }
+
+ private:
+  struct QueueEntry {
+    double key;
+    double g;
+    double h;
+    std::uint64_t order;  // insertion order: leftover ties are FIFO (MEET_SPEC Sec. 6)
+    VertexId vertex;
+  };
+  struct LaterEntry {
+    bool operator()(const QueueEntry& a, const QueueEntry& b) const;
+  };
+  using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, LaterEntry>;
+
+  void queue(Direction d, VertexId v);
+  const QueueEntry* top(Direction d);
+  bool expand(Direction d, SearchResult& result);
+  void recordMeeting(VertexId y, SearchResult& result);
+
+  SearchGraph& graph_;
+  SearchOptions options_;
+  std::unique_ptr<TerminationPolicy> policy_;
+  std::unique_ptr<SearchState> state_;
+  std::array<Queue, 2> queues_;
+  std::uint64_t nextOrder_ = 0;
+  bool prune_ = true;
+  bool recordPruned_ = false;
+  std::vector<Arc> arcs_;
+  static constexpr std::size_t kNotOnPath = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> positionInPath_;  // index in the forward half, while joining a path
+};
+
+}  // namespace btit::btitstar

@@ -1,0 +1,16 @@
+# BTIT* search core (no OMPL): the bidirectional search, its graph interface and its
+# termination policies, provable against an oracle on explicit graphs.
+add_library(btit_search
+  ExplicitGraph.cpp
+  SearchState.cpp
+  TerminationPolicy.cpp
+  MeetTermination.cpp
+  MmTermination.cpp
+  BidirectionalSearch.cpp)
+target_link_libraries(btit_search PUBLIC btit_common)
+
+# Theorem 1 of the paper, measured on random kinodynamic RGGs.
+add_executable(btit_theorem1 tools/theorem1.cpp)
+target_link_libraries(btit_theorem1 PRIVATE btit_search btit_dynamics btit_environments)
+set_target_properties(btit_theorem1 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_compile_definitions(btit_theorem1 PRIVATE BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

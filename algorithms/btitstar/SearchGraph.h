@@ -1,0 +1,59 @@
+// The graph a BTIT* search runs on: directed arcs with costs, validity and heuristics.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "algorithms/btitstar/Direction.h"
+
+namespace btit::btitstar {
+
+/// Vertex identifier: vertices are numbered 0 .. vertexCount() - 1.
+using VertexId = std::uint32_t;
+
+/// "No vertex": the parent of a root, the top of an empty queue.
+inline constexpr VertexId kNoVertex = std::numeric_limits<VertexId>::max();
+
+/// Positive infinity, the cost of "no path" and the g of an ungenerated vertex.
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// One arc as seen from the vertex being expanded: the vertex at its other end and the cost of
+/// the directed edge it stands for (Forward: c(v, target); Backward: c(target, v)).
+struct Arc {
+  VertexId target = kNoVertex;  ///< The neighbour reached by the arc.
+  double cost = 0.0;            ///< Directed edge cost, > 0.
+};
+
+/// The implicit graph of one BTIT* search (the RGG of the current batch in the planner, an
+/// explicit graph in tests). The search is the only caller; it never stores an Arc beyond one
+/// expansion, so neighbours may be generated on demand.
+///
+/// Contract: costs are positive; heuristics are admissible and consistent over the arcs the
+/// graph yields (Forward: h(v) <= c(v, y) + h(y) and h(goal) = 0; Backward: h(y) <= c(v, y) + h(v)
+/// and h(start) = 0). The sound termination policies rely on it (MEET_SPEC Sec. 1).
+class SearchGraph {
+ public:
+  /// Virtual destructor: graphs are used through this interface.
+  virtual ~SearchGraph() = default;
+
+  /// Root of the search in direction d: the start (Forward) or the goal (Backward).
+  virtual VertexId root(Direction d) const = 0;
+  /// Number of vertices; ids are 0 .. vertexCount() - 1.
+  virtual std::size_t vertexCount() const = 0;
+  /// Static admissible, consistent estimate: Forward of d(v, goal), Backward of d(start, v).
+  virtual double heuristic(Direction d, VertexId v) const = 0;
+  /// Replaces out by the arcs out of v in direction d: Forward yields (y, c(v, y)), Backward
+  /// yields (y, c(y, v)). Their order is the order successors are generated in.
+  virtual void neighbours(Direction d, VertexId v, std::vector<Arc>& out) = 0;
+  /// Validity (collision check) of the directed edge an arc stands for: Forward v -> y,
+  /// Backward y -> v. Called only when the arc would improve g (non-lazy BTIT*, Alg. 2 l. 9);
+  /// may be expensive, so an implementation should cache it per directed edge.
+  virtual bool isValid(Direction d, VertexId v, VertexId y) = 0;
+  /// A lower bound on every arc cost, MM's epsilon (Holte et al. 2016) and MEET's TC2 epsilon;
+  /// 0 when unknown, which is always correct (in a continuous RGG the shortest edge tends to 0).
+  virtual double minimumArcCost() const { return 0.0; }
+};
+
+}  // namespace btit::btitstar

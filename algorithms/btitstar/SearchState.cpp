@@ -1,0 +1,30 @@
+#include "algorithms/btitstar/SearchState.h"
+
+#include <algorithm>
+
+namespace btit::btitstar {
+
+SearchState::SearchState(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent)
+    : roots_{graph.root(Direction::Forward), graph.root(Direction::Backward)},
+      heuristicUpdate_(heuristicUpdate),
+      incumbentCost_(initialIncumbent),
+      minimumArcCost_(graph.minimumArcCost()) {
+  const std::size_t n = graph.vertexCount();
+  for (Direction d : kDirections) {
+    const std::size_t i = index(d);
+    g_[i].assign(n, kInfinity);
+    parent_[i].assign(n, kNoVertex);
+    closed_[i].assign(n, 0);
+    h_[i].resize(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      h_[i][v] = graph.heuristic(d, static_cast<VertexId>(v));
+    }
+  }
+}
+
+double SearchState::keyFor(Direction d, VertexId v, double g) const {
+  const double h = heuristic(d, v);
+  return heuristicUpdate_ ? g + std::max(h, g) : g + h;
+}
+
+}  // namespace btit::btitstar

@@ -1,0 +1,64 @@
+// The state of one BTIT* search that termination policies may read: g, parents, closed sets,
+// static heuristics, keys and the incumbent.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "algorithms/btitstar/SearchGraph.h"
+
+namespace btit::btitstar {
+
+/// Per-direction search data and the incumbent of one run of BidirectionalSearch. The search
+/// writes it; policies get it read-only.
+class SearchState {
+ public:
+  /// Sizes the tables for graph and copies its static heuristics (read once per search).
+  SearchState(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent);
+
+  /// Number of vertices.
+  std::size_t vertexCount() const { return g_[0].size(); }
+  /// Root of direction d (start or goal).
+  VertexId root(Direction d) const { return roots_[index(d)]; }
+  /// g_D(v): best cost found from root_D (infinity when v is not generated on d).
+  double costToCome(Direction d, VertexId v) const { return g_[index(d)][v]; }
+  /// Static h_D(v) from the graph (MEET_SPEC Sec. 1).
+  double heuristic(Direction d, VertexId v) const { return h_[index(d)][v]; }
+  /// Parent of v in the tree of direction d (kNoVertex for the root or an ungenerated vertex).
+  VertexId parent(Direction d, VertexId v) const { return parent_[index(d)][v]; }
+  /// True once v has been expanded on d (closed sets are per direction, MEET_SPEC Sec. 1).
+  bool isClosed(Direction d, VertexId v) const { return closed_[index(d)][v] != 0; }
+  /// True when g_D(v) > h_D(v): v is pivotal on d (MEET_SPEC Sec. 1, strict).
+  bool isPivotal(Direction d, VertexId v) const { return costToCome(d, v) > heuristic(d, v); }
+  /// Plain f = g + h of v on d.
+  double plainF(Direction d, VertexId v) const { return costToCome(d, v) + heuristic(d, v); }
+  /// Queue key of v on d with its current g (see keyFor).
+  double key(Direction d, VertexId v) const { return keyFor(d, v, costToCome(d, v)); }
+  /// Queue key of v on d if its g were g: with the heuristic update (component C1, h <- max(h,
+  /// g), Alg. 2 l. 20) k = g + max(h, g) = max(f, 2g), MM's pr; without it k = f = g + h.
+  double keyFor(Direction d, VertexId v, double g) const;
+  /// Whether keys use the on-the-fly heuristic update (component C1).
+  bool heuristicUpdate() const { return heuristicUpdate_; }
+  /// Cost C of the incumbent: the initial incumbent C0, or the best meeting found since.
+  double incumbentCost() const { return incumbentCost_; }
+  /// The meeting vertex of the incumbent found by this search (kNoVertex while C = C0).
+  VertexId incumbentVertex() const { return incumbentVertex_; }
+  /// The graph's lower bound on arc costs (epsilon of MM and of MEET's TC2).
+  double minimumArcCost() const { return minimumArcCost_; }
+
+ private:
+  friend class BidirectionalSearch;
+
+  std::array<VertexId, 2> roots_;
+  std::array<std::vector<double>, 2> g_;
+  std::array<std::vector<double>, 2> h_;
+  std::array<std::vector<VertexId>, 2> parent_;
+  std::array<std::vector<char>, 2> closed_;
+  bool heuristicUpdate_ = true;
+  double incumbentCost_ = kInfinity;
+  VertexId incumbentVertex_ = kNoVertex;
+  double minimumArcCost_ = 0.0;
+};
+
+}  // namespace btit::btitstar

@@ -1,0 +1,539 @@
+// btit_theorem1: measures Theorem 1 of the BTIT* paper ("when the termination condition is
+// triggered, BTIT* returns the least-cost solution in G_q") on random kinodynamic RGGs: each
+// termination policy against a Dijkstra oracle on the same graph.
+//
+// Instance: the problem's start and goal (environments/worlds/wall_gap_*.problem.json) plus
+// collision-free states drawn uniformly (60-150 for the double integrator, 150-300 for the
+// quadrotor; positions in the world's bounds, the other coordinates in the system's, or their
+// central share --spread); arcs both ways between each state and its k nearest states
+// (Euclidean over the full state vector), costed by the exact directed steering cost c*(x, y);
+// heuristics h_F(v) = c*(v, goal), h_B(v) = c*(start, v), consistent by the triangle inequality; an
+// arc is invalid when one of 20 states along its trajectory collides or leaves the state bounds.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <queue>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "algorithms/btitstar/BidirectionalSearch.h"
+#include "algorithms/btitstar/MeetTermination.h"
+#include "common/Error.h"
+#include "dynamics/LtiSystem.h"
+#include "dynamics/Steering.h"
+#include "environments/CollisionChecker.h"
+#include "environments/World.h"
+
+namespace {
+
+using btit::describeInput;
+using btit::InputError;
+using namespace btit::btitstar;
+
+constexpr int kCheckedStatesPerEdge = 20;
+
+struct Settings {
+  int instances = 1000;
+  std::vector<std::string> systems{"double_integrator_2d", "linearized_quadrotor"};
+  std::string worlds = BTIT_SOURCE_DIR "/environments/worlds";
+  std::uint64_t seed = 1;
+  // Instance parameters; 0 takes the system's default (Setup).
+  int minStates = 0;
+  int maxStates = 0;
+  double degree = 0.0;  // k of the k-nearest connection
+  double spread = 0.0;  // share of the non-position bounds that samples are drawn from
+  bool heuristicUpdate = true;
+  bool ablation = false;
+};
+
+// Start, goal and world of one system: those of environments/worlds/wall_gap_{di,lq}.problem.json.
+// The per-system instance parameters are the defaults of --min-states, --max-states, --degree
+// and --spread: in 10D, 60-150 uniform states almost never connect start and goal (trajectories
+// between random attitudes leave the velocity and attitude bounds), hence more states drawn
+// from the central fifth of the non-position bounds.
+struct Setup {
+  std::string world;
+  std::vector<double> start;
+  std::vector<double> goal;
+  int minStates;
+  int maxStates;
+  double degree;
+  double spread;
+};
+
+Setup setupFor(const std::string& system) {
+  if (system == "double_integrator_2d") {
+    return {"wall_gap_2d.json", {2, 2, 0, 0}, {8, 8, 0, 0}, 60, 150, 12.0, 1.0};
+  }
+  if (system == "linearized_quadrotor") {
+    return {"wall_gap_3d.json",
+            {2, 3, 3, 0, 0, 0, 0, 0, 0, 0},
+            {8, 7, 7, 0, 0, 0, 0, 0, 0, 0},
+            150,
+            300,
+            15.0,
+            0.2};
+  }
+  throw InputError(describeInput("--system", "",
+                                 "unknown system \"" + system +
+                                     "\"; allowed: double_integrator_2d, "
+                                     "linearized_quadrotor"));
+}
+
+// Decides whether the steering trajectory of an arc stays collision-free and within bounds.
+class EdgeChecker {
+ public:
+  EdgeChecker(const btit::dynamics::Steering& steering,
+              const btit::environments::CollisionChecker& checker, std::vector<double> lower,
+              std::vector<double> upper)
+      : steering_(steering),
+        checker_(checker),
+        lower_(std::move(lower)),
+        upper_(std::move(upper)) {}
+
+  bool stateValid(const double* x) const {
+    for (std::size_t i = 0; i < lower_.size(); ++i) {
+      if (!(x[i] >= lower_[i] && x[i] <= upper_[i])) {
+        return false;
+      }
+    }
+    return checker_.isValid(x);  // the position: the first dimension() coordinates
+  }
+
+  bool edgeValid(const double* x0, const double* x1, const btit::dynamics::SteerResult& r) const {
+    const btit::dynamics::Trajectory trajectory = steering_.trajectory(x0, x1, r);
+    std::vector<double> x(lower_.size());
+    for (int i = 1; i <= kCheckedStatesPerEdge; ++i) {
+      trajectory.state(r.tau * i / kCheckedStatesPerEdge, x.data());
+      if (!stateValid(x.data())) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  const btit::dynamics::Steering& steering_;
+  const btit::environments::CollisionChecker& checker_;
+  std::vector<double> lower_, upper_;
+};
+
+struct ArcData {
+  VertexId from, to;
+  double cost;
+  btit::dynamics::SteerResult steer;
+};
+
+// One random RGG; vertex 0 is the start, 1 the goal, then the samples in drawing order.
+struct Instance {
+  int dimension = 0;
+  std::vector<double> states;  // row-major, dimension values per vertex
+  std::vector<ArcData> arcs;
+  std::vector<signed char> validity;  // per arc: -1 unknown, 0 invalid, 1 valid
+  std::vector<double> heuristic[2];
+  const double* state(VertexId v) const { return &states[static_cast<std::size_t>(v) * dimension]; }
+};
+
+// The RGG over the first `limit` vertices of an instance (a "batch"), validity cached per
+// directed arc in the instance so every search and the oracle share one collision check.
+class RggGraph : public SearchGraph {
+ public:
+  RggGraph(Instance& instance, const EdgeChecker& checker, std::size_t limit)
+      : instance_(instance), checker_(checker), out_(limit), in_(limit) {
+    for (std::size_t a = 0; a < instance.arcs.size(); ++a) {
+      const ArcData& arc = instance.arcs[a];
+      if (arc.from >= limit || arc.to >= limit) {
+        continue;
+      }
+      out_[arc.from].push_back(a);
+      in_[arc.to].push_back(a);
+      minimumCost_ = std::min(minimumCost_, arc.cost);
+    }
+  }
+  VertexId root(Direction d) const override { return d == Direction::Forward ? 0 : 1; }
+  std::size_t vertexCount() const override { return out_.size(); }
+  double heuristic(Direction d, VertexId v) const override {
+    return instance_.heuristic[index(d)][v];
+  }
+  void neighbours(Direction d, VertexId v, std::vector<Arc>& out) override {
+    out.clear();
+    const bool forward = d == Direction::Forward;
+    for (std::size_t a : forward ? out_[v] : in_[v]) {
+      const ArcData& arc = instance_.arcs[a];
+      out.push_back({forward ? arc.to : arc.from, arc.cost});
+    }
+  }
+  bool isValid(Direction d, VertexId v, VertexId y) override {
+    const VertexId from = d == Direction::Forward ? v : y;
+    const VertexId to = d == Direction::Forward ? y : v;
+    for (std::size_t a : out_[from]) {
+      const ArcData& arc = instance_.arcs[a];
+      if (arc.to != to) {
+        continue;
+      }
+      signed char& known = instance_.validity[a];
+      if (known < 0) {
+        known = checker_.edgeValid(instance_.state(from), instance_.state(to), arc.steer) ? 1 : 0;
+      }
+      return known == 1;
+    }
+    return false;
+  }
+  double minimumArcCost() const override {
+    return std::isfinite(minimumCost_) ? minimumCost_ : 0.0;
+  }
+
+ private:
+  Instance& instance_;
+  const EdgeChecker& checker_;
+  std::vector<std::vector<std::size_t>> out_, in_;
+  double minimumCost_ = kInfinity;
+};
+
+// The oracle: textbook Dijkstra over the valid forward arcs, independent of the search.
+double dijkstra(SearchGraph& graph) {
+  std::vector<double> dist(graph.vertexCount(), kInfinity);
+  using Item = std::pair<double, VertexId>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const VertexId start = graph.root(Direction::Forward);
+  const VertexId goal = graph.root(Direction::Backward);
+  dist[start] = 0.0;
+  open.push({0.0, start});
+  std::vector<Arc> arcs;
+  while (!open.empty()) {
+    auto [d, v] = open.top();
+    open.pop();
+    if (d > dist[v]) {
+      continue;
+    }
+    if (v == goal) {
+      break;
+    }
+    graph.neighbours(Direction::Forward, v, arcs);
+    for (const Arc& a : arcs) {
+      if (d + a.cost < dist[a.target] && graph.isValid(Direction::Forward, v, a.target)) {
+        dist[a.target] = d + a.cost;
+        open.push({dist[a.target], a.target});
+      }
+    }
+  }
+  return dist[goal];
+}
+
+Instance makeInstance(const btit::dynamics::Steering& steering, const EdgeChecker& checker,
+                      const std::vector<double>& lower, const std::vector<double>& upper,
+                      int positions, const Setup& setup, const Settings& settings,
+                      std::mt19937_64& rng) {
+  Instance inst;
+  const int dim = static_cast<int>(lower.size());
+  inst.dimension = dim;
+  const int samples =
+      std::uniform_int_distribution<int>(settings.minStates, settings.maxStates)(rng);
+  inst.states.insert(inst.states.end(), setup.start.begin(), setup.start.end());
+  inst.states.insert(inst.states.end(), setup.goal.begin(), setup.goal.end());
+  std::vector<double> x(dim);
+  for (int s = 0; s < samples;) {
+    for (int i = 0; i < dim; ++i) {
+      // Positions span the world; the other coordinates the central `spread` share of their
+      // bounds (the edge check still uses the full bounds).
+      const double s = i < positions ? 1.0 : settings.spread;
+      const double mid = 0.5 * (lower[i] + upper[i]);
+      const double half = 0.5 * s * (upper[i] - lower[i]);
+      x[i] = std::uniform_real_distribution<double>(mid - half, mid + half)(rng);
+    }
+    if (!checker.stateValid(x.data())) {
+      continue;  // samples lie in X_free
+    }
+    inst.states.insert(inst.states.end(), x.begin(), x.end());
+    ++s;
+  }
+  const int n = samples + 2;
+  // k-nearest neighbours over the full state vector, symmetrised (u, v joined both ways when
+  // either is among the other's k nearest): unlike an r-disc, it keeps the degree near k in 10D,
+  // where the boundary of the sampling box swallows most of a ball.
+  const int k = static_cast<int>(settings.degree);
+  std::vector<std::vector<char>> joined(n, std::vector<char>(n, 0));
+  std::vector<std::pair<double, int>> byDistance;
+  for (int u = 0; u < n; ++u) {
+    byDistance.clear();
+    for (int v = 0; v < n; ++v) {
+      if (v == u) {
+        continue;
+      }
+      double d2 = 0.0;
+      for (int i = 0; i < dim; ++i) {
+        const double diff = inst.state(u)[i] - inst.state(v)[i];
+        d2 += diff * diff;
+      }
+      byDistance.emplace_back(d2, v);
+    }
+    const int take = std::min<int>(k, static_cast<int>(byDistance.size()));
+    std::partial_sort(byDistance.begin(), byDistance.begin() + take, byDistance.end());
+    for (int j = 0; j < take; ++j) {
+      joined[u][byDistance[j].second] = 1;
+      joined[byDistance[j].second][u] = 1;
+    }
+  }
+  for (int u = 0; u < n; ++u) {
+    for (int v = 0; v < n; ++v) {
+      if (!joined[u][v]) {
+        continue;
+      }
+      const btit::dynamics::SteerResult r = steering.solve(inst.state(u), inst.state(v));
+      if (!(r.cost > 0.0) || !std::isfinite(r.cost)) {
+        continue;
+      }
+      inst.arcs.push_back({static_cast<VertexId>(u), static_cast<VertexId>(v), r.cost, r});
+    }
+  }
+  inst.validity.assign(inst.arcs.size(), -1);
+  for (auto& h : inst.heuristic) {
+    h.resize(n);
+  }
+  for (int v = 0; v < n; ++v) {
+    inst.heuristic[0][v] = v == 1 ? 0.0 : steering.cost(inst.state(v), inst.state(1));
+    inst.heuristic[1][v] = v == 0 ? 0.0 : steering.cost(inst.state(0), inst.state(v));
+  }
+  return inst;
+}
+
+// Median at 0-based index ceil(0.5 (n - 1)) of the sorted values (DESIGN.md, PDT convention).
+double median(std::vector<double> values) {
+  if (values.empty()) {
+    return std::nan("");
+  }
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(std::ceil(0.5 * (values.size() - 1)))];
+}
+
+struct Tally {
+  int solved = 0;
+  int above = 0;
+  std::vector<double> gaps, expansions, checks;
+  std::map<std::string, int> reasons;
+};
+
+bool sameCost(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
+}
+
+void runSystem(const std::string& system, Settings settings) {
+  const auto started = std::chrono::steady_clock::now();
+  const Setup setup = setupFor(system);
+  if (settings.minStates == 0) {
+    settings.minStates = setup.minStates;
+  }
+  if (settings.maxStates == 0) {
+    settings.maxStates = setup.maxStates;
+  }
+  if (settings.degree == 0.0) {
+    settings.degree = setup.degree;
+  }
+  if (settings.spread == 0.0) {
+    settings.spread = setup.spread;
+  }
+  if (settings.maxStates < settings.minStates) {
+    throw InputError(describeInput("--max-states", "", "must be >= --min-states"));
+  }
+  btit::dynamics::LtiSystem model = btit::dynamics::makeSystem(system);
+  btit::environments::World world =
+      btit::environments::loadWorld(settings.worlds + "/" + setup.world);
+  btit::environments::CollisionChecker collision(world);
+  btit::dynamics::Steering steering(model);
+  std::vector<double> lower(model.lower.data(), model.lower.data() + model.lower.size());
+  std::vector<double> upper(model.upper.data(), model.upper.data() + model.upper.size());
+  for (int i = 0; i < world.dimension; ++i) {  // sampling bounds match the world
+    lower[i] = world.lower[i];
+    upper[i] = world.upper[i];
+  }
+  EdgeChecker checker(steering, collision, lower, upper);
+  // Rows: every registered policy; with --ablation also TC1a plus one of MEET's conditions,
+  // the spec's "fuzz" view (MEET_SPEC Sec. 3) on these graphs.
+  std::vector<std::string> policies = terminationPolicyNames();
+  std::map<std::string, MeetConditions> ablations;
+  if (settings.ablation) {
+    const char* labels[] = {"TC1a+TC1b", "TC1a+TC2", "TC1a+TC3",
+                            "TC1a+TC4",  "TC1a+TC5", "TC1a+TC6"};
+    for (int c = 0; c < 6; ++c) {
+      MeetConditions only{c == 0, c == 1, c == 2, c == 3, c == 4, c == 5};
+      ablations[labels[c]] = only;
+      policies.emplace_back(labels[c]);
+    }
+  }
+  auto makePolicy = [&](const std::string& label) -> std::unique_ptr<TerminationPolicy> {
+    auto it = ablations.find(label);
+    if (it == ablations.end()) {
+      return makeTerminationPolicy(label);
+    }
+    return std::make_unique<MeetTermination>(label, it->second);
+  };
+  // Two scenarios: one search (C0 = inf); two batches, the first over half of the samples,
+  // whose cost is the second search's initial incumbent (how the planner calls the search).
+  std::map<std::string, Tally> single, batched;
+  int solvable = 0;
+  std::mt19937_64 rng(settings.seed ^ std::hash<std::string>{}(system));
+  for (int k = 0; k < settings.instances; ++k) {
+    Instance inst =
+        makeInstance(steering, checker, lower, upper, world.dimension, setup, settings, rng);
+    const std::size_t n = inst.heuristic[0].size();
+    RggGraph full(inst, checker, n);
+    RggGraph half(inst, checker, 2 + (n - 2) / 2);
+    const double optimum = dijkstra(full);
+    if (!std::isfinite(optimum)) {
+      continue;
+    }
+    ++solvable;
+    for (const std::string& policy : policies) {
+      SearchOptions options;
+      options.heuristicUpdate = settings.heuristicUpdate;
+      const SearchResult one = BidirectionalSearch(full, options, makePolicy(policy)).run();
+      const SearchResult first = BidirectionalSearch(half, options, makePolicy(policy)).run();
+      options.initialIncumbent = first.cost;
+      const SearchResult second = BidirectionalSearch(full, options, makePolicy(policy)).run();
+      const double twoBatchCost = std::min(first.cost, second.cost);
+      auto record = [&](Tally& t, double cost, double expansions, double checks, StopReason why) {
+        t.reasons[toString(why)] += 1;
+        if (!std::isfinite(cost)) {
+          return;
+        }
+        ++t.solved;
+        if (!sameCost(cost, optimum) && cost > optimum) {
+          ++t.above;
+          t.gaps.push_back(cost / optimum - 1.0);
+        }
+        t.expansions.push_back(expansions);
+        t.checks.push_back(checks);
+      };
+      record(single[policy], one.cost, static_cast<double>(one.totalExpansions()),
+             static_cast<double>(one.edgesEvaluated), one.stopReason);
+      record(batched[policy], twoBatchCost,
+             static_cast<double>(first.totalExpansions() + second.totalExpansions()),
+             static_cast<double>(first.edgesEvaluated + second.edgesEvaluated), second.stopReason);
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::printf(
+      "\n### %s (%s): %d instances of %d-%d states, k = %.0f, spread %.2f; %d solvable "
+      "by the oracle; %.1f s\n",
+      system.c_str(), setup.world.c_str(), settings.instances, settings.minStates,
+      settings.maxStates, settings.degree, settings.spread, solvable, seconds);
+  for (int scenario = 0; scenario < 2; ++scenario) {
+    std::printf("\n%s\n\n",
+                scenario == 0
+                    ? "One search, C0 = inf:"
+                    : "Two batches (first over half the samples; its cost is the second's C0):");
+    std::printf(
+        "| policy | solved | %% above optimum | median gap | worst gap | median expansions | "
+        "median isValid calls | stop reasons |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    for (const std::string& policy : policies) {
+      Tally& t = (scenario == 0 ? single : batched)[policy];
+      std::string reasons;
+      for (const auto& [why, count] : t.reasons) {
+        reasons += (reasons.empty() ? "" : ", ") + why + " " + std::to_string(count);
+      }
+      auto percent = [](double fraction) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.2f%%", 100.0 * fraction);
+        return std::string(text);
+      };
+      const std::string medianGap = t.gaps.empty() ? "-" : percent(median(t.gaps));
+      const std::string worstGap =
+          t.gaps.empty() ? "-" : percent(*std::max_element(t.gaps.begin(), t.gaps.end()));
+      std::printf("| %s | %d/%d | %.1f | %s | %s | %.0f | %.0f | %s |\n", policy.c_str(), t.solved,
+                  solvable, solvable ? 100.0 * t.above / solvable : 0.0, medianGap.c_str(),
+                  worstGap.c_str(), median(t.expansions), median(t.checks), reasons.c_str());
+    }
+  }
+  std::fflush(stdout);
+}
+
+int parseInt(const std::string& option, const std::string& value) {
+  try {
+    std::size_t used = 0;
+    const int v = std::stoi(value, &used);
+    if (used == value.size() && v > 0) {
+      return v;
+    }
+  } catch (const std::exception&) {
+  }
+  throw InputError(describeInput(option, "", "expected a positive integer, got \"" + value + "\""));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    Settings settings;
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) {
+          throw InputError(describeInput(arg, "", "missing value"));
+        }
+        return argv[++i];
+      };
+      if (arg == "--instances") {
+        settings.instances = parseInt(arg, value());
+      } else if (arg == "--system") {
+        const std::string system = value();
+        setupFor(system);
+        settings.systems = {system};
+      } else if (arg == "--seed") {
+        settings.seed = static_cast<std::uint64_t>(parseInt(arg, value()));
+      } else if (arg == "--min-states") {
+        settings.minStates = parseInt(arg, value());
+      } else if (arg == "--max-states") {
+        settings.maxStates = parseInt(arg, value());
+      } else if (arg == "--degree") {
+        settings.degree = parseInt(arg, value());
+      } else if (arg == "--spread") {
+        const std::string text = value();
+        try {
+          settings.spread = std::stod(text);
+        } catch (const std::exception&) {
+          settings.spread = -1.0;
+        }
+        if (!(settings.spread > 0.0 && settings.spread <= 1.0)) {
+          throw InputError(
+              describeInput(arg, "", "expected a number in (0, 1], got \"" + text + "\""));
+        }
+      } else if (arg == "--heuristic-update") {
+        const std::string text = value();
+        if (text != "on" && text != "off") {
+          throw InputError(describeInput(arg, "", "expected on or off, got \"" + text + "\""));
+        }
+        settings.heuristicUpdate = text == "on";
+      } else if (arg == "--ablation") {
+        settings.ablation = true;
+      } else if (arg == "--worlds") {
+        settings.worlds = value();
+      } else if (arg == "--help" || arg == "-h") {
+        std::cout << "usage: btit_theorem1 [--instances N (1000)] [--system double_integrator_2d|"
+                     "linearized_quadrotor (both)] [--seed S (1)] [--min-states N] [--max-states N]"
+                     " [--degree K] [--spread S] [--heuristic-update on|off] [--ablation] "
+                     "[--worlds DIR]\n";
+        return 0;
+      } else {
+        throw InputError(describeInput(arg, "", "unknown option"));
+      }
+    }
+    std::printf(
+        "btit_theorem1: %d instances per system, seed %llu, %d checked states per edge, "
+        "heuristic update %s\n",
+        settings.instances, static_cast<unsigned long long>(settings.seed), kCheckedStatesPerEdge,
+        settings.heuristicUpdate ? "on" : "off");
+    for (const std::string& system : settings.systems) {
+      runSystem(system, settings);
+    }
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << "btit_theorem1: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,434 @@
+#include "algorithms/planners/BTITstar.h"
+
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/GeometricEquations.h>
+
+#include <algorithm>
+#include <boost/math/constants/constants.hpp>
+#include <cmath>
+#include <limits>
+
+#include "algorithms/btitstar/BidirectionalSearch.h"
+#include "algorithms/btitstar/TerminationPolicy.h"
+#include "common/Error.h"
+
+namespace btit::planners {
+
+namespace ob = ompl::base;
+using btitstar::Arc;
+using btitstar::Direction;
+using btitstar::VertexId;
+
+namespace {
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+struct PairHash {
+  std::size_t operator()(const std::pair<const ob::State*, const ob::State*>& key) const {
+    const auto a = reinterpret_cast<std::uintptr_t>(key.first);
+    const auto b = reinterpret_cast<std::uintptr_t>(key.second);
+    return std::hash<std::uintptr_t>()(a * 0x9E3779B97F4A7C15ULL ^ b);
+  }
+};
+
+}  // namespace
+
+// The random geometric graph of the current batch, seen by the search. Edge costs and
+// validity are cached per directed edge (keyed by the two states, which live until pruning);
+// neighbour sets are cached per vertex for the batch.
+class BTITstar::Graph : public btitstar::SearchGraph {
+ public:
+  explicit Graph(BTITstar& planner) : planner_(planner) {}
+
+  VertexId root(Direction d) const override { return d == Direction::Forward ? 0 : 1; }
+  std::size_t vertexCount() const override { return planner_.vertices_.size(); }
+  double heuristic(Direction d, VertexId v) const override {
+    const Vertex& vertex = planner_.vertices_[v];
+    return d == Direction::Forward ? vertex.costToGoal : vertex.costFromStart;
+  }
+
+  void neighbours(Direction d, VertexId v, std::vector<Arc>& out) override {
+    out.clear();
+    const std::vector<VertexId>& near = near_[v].computed ? near_[v].ids : computeNear(v);
+    for (VertexId y : near) {
+      const bool forward = d == Direction::Forward;
+      out.push_back({y, cost(forward ? v : y, forward ? y : v)});
+    }
+  }
+
+  bool isValid(Direction d, VertexId v, VertexId y) override {
+    const bool forward = d == Direction::Forward;
+    const ob::State* from = planner_.vertices_[forward ? v : y].state;
+    const ob::State* to = planner_.vertices_[forward ? y : v].state;
+    const auto key = std::make_pair(from, to);
+    const auto found = validity_.find(key);
+    if (found != validity_.end()) return found->second;
+    ++planner_.collisionChecks_;
+    const bool valid = planner_.si_->checkMotion(from, to);
+    validity_.emplace(key, valid);
+    return valid;
+  }
+
+  // A new batch: neighbour sets change with n and the radius.
+  void startBatch(double radius, unsigned int k) {
+    radius_ = radius;
+    k_ = k;
+    near_.assign(planner_.vertices_.size(), {});
+  }
+
+  // Drops cached edges that touch a state about to be freed.
+  void forget(std::vector<const ob::State*> removed) {
+    std::sort(removed.begin(), removed.end());
+    const auto gone = [&](const ob::State* s) {
+      return std::binary_search(removed.begin(), removed.end(), s);
+    };
+    for (auto it = costs_.begin(); it != costs_.end();) {
+      it = gone(it->first.first) || gone(it->first.second) ? costs_.erase(it) : std::next(it);
+    }
+    for (auto it = validity_.begin(); it != validity_.end();) {
+      it = gone(it->first.first) || gone(it->first.second) ? validity_.erase(it) : std::next(it);
+    }
+  }
+
+  void clear() {
+    costs_.clear();
+    validity_.clear();
+    near_.clear();
+  }
+
+ private:
+  struct Near {
+    bool computed = false;
+    std::vector<VertexId> ids;
+  };
+
+  double cost(VertexId from, VertexId to) {
+    const ob::State* a = planner_.vertices_[from].state;
+    const ob::State* b = planner_.vertices_[to].state;
+    const auto key = std::make_pair(a, b);
+    const auto found = costs_.find(key);
+    if (found != costs_.end()) return found->second;
+    ++planner_.steeringEvaluations_;
+    const double value = planner_.opt_->motionCost(a, b).value();
+    costs_.emplace(key, value);
+    return value;
+  }
+
+  const std::vector<VertexId>& computeNear(VertexId v) {
+    std::vector<VertexId> found;
+    if (planner_.useKNearest_) {
+      planner_.nearest_->nearestK(v, k_ + 1, found);
+    } else {
+      planner_.nearest_->nearestR(v, radius_, found);
+    }
+    Near& entry = near_[v];
+    entry.computed = true;
+    entry.ids.clear();
+    for (VertexId y : found) {
+      if (y != v) entry.ids.push_back(y);
+    }
+    return entry.ids;
+  }
+
+  BTITstar& planner_;
+  double radius_ = 0.0;
+  unsigned int k_ = 0;
+  std::vector<Near> near_;
+  std::unordered_map<std::pair<const ob::State*, const ob::State*>, double, PairHash> costs_;
+  std::unordered_map<std::pair<const ob::State*, const ob::State*>, bool, PairHash> validity_;
+};
+
+BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
+    : ob::Planner(si, "BTITstar"),
+      bestCost_(std::numeric_limits<double>::infinity()),
+      prunedAt_(std::numeric_limits<double>::infinity()) {
+  specs_.optimizingPaths = true;
+  specs_.directed = true;
+  specs_.approximateSolutions = false;
+  specs_.canReportIntermediateSolutions = true;
+
+  declareParam<std::string>("termination", this, &BTITstar::setTermination,
+                            &BTITstar::getTermination);
+  declareParam<std::string>("heuristic_update", this, &BTITstar::setHeuristicUpdate,
+                            &BTITstar::getHeuristicUpdate);
+  declareParam<std::string>("sampling", this, &BTITstar::setSampling, &BTITstar::getSampling);
+  declareParam<std::string>("connection", this, &BTITstar::setConnection,
+                            &BTITstar::getConnection);
+  declareParam<unsigned int>("samples_per_batch", this, &BTITstar::setSamplesPerBatch,
+                             &BTITstar::getSamplesPerBatch, "1:1:1000000");
+  declareParam<double>("rewire_factor", this, &BTITstar::setRewireFactor,
+                       &BTITstar::getRewireFactor, "1.0:0.01:3.0");
+  declareParam<bool>("prune", this, &BTITstar::setPruning, &BTITstar::getPruning, "0,1");
+  declareParam<unsigned int>("max_batches", this, &BTITstar::setMaxBatches,
+                             &BTITstar::getMaxBatches, "0:1:1000000");
+
+  const auto count = [](const std::uint64_t& value) {
+    return [&value] { return std::to_string(value); };
+  };
+  addPlannerProgressProperty("best cost DOUBLE", [this] { return std::to_string(bestCost_); });
+  addPlannerProgressProperty("iterations INTEGER", count(iterations_));
+  addPlannerProgressProperty("batches INTEGER", count(batches_));
+  addPlannerProgressProperty("samples INTEGER", count(samples_));
+  addPlannerProgressProperty("vertex expansions INTEGER", count(expansions_));
+  addPlannerProgressProperty("edges evaluated INTEGER", count(edgesEvaluated_));
+  addPlannerProgressProperty("collision checks INTEGER", count(collisionChecks_));
+  addPlannerProgressProperty("steering evaluations INTEGER", count(steeringEvaluations_));
+  addPlannerProgressProperty("termination checks INTEGER", count(terminationChecks_));
+}
+
+BTITstar::~BTITstar() { clear(); }
+
+void BTITstar::setTermination(const std::string& name) {
+  const auto names = btitstar::terminationPolicyNames();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    throw InputError("btitstar: termination: unknown policy '" + name + "' (allowed: " +
+                     joined(names) + ")");
+  }
+  termination_ = name;
+}
+
+void BTITstar::setHeuristicUpdate(const std::string& value) {
+  if (value != "on" && value != "off") {
+    throw InputError("btitstar: heuristic_update: must be 'on' or 'off', got '" + value + "'");
+  }
+  heuristicUpdate_ = value == "on";
+}
+
+void BTITstar::setSampling(const std::string& value) {
+  if (value != "informed" && value != "uniform") {
+    throw InputError("btitstar: sampling: must be 'informed' or 'uniform', got '" + value + "'");
+  }
+  informedSampling_ = value == "informed";
+}
+
+void BTITstar::setConnection(const std::string& value) {
+  if (value != "r-disc" && value != "k-nearest") {
+    throw InputError("btitstar: connection: must be 'r-disc' or 'k-nearest', got '" + value +
+                     "'");
+  }
+  useKNearest_ = value == "k-nearest";
+}
+
+void BTITstar::setSamplesPerBatch(unsigned int samples) {
+  if (samples == 0) throw InputError("btitstar: samples_per_batch: must be >= 1, got 0");
+  samplesPerBatch_ = samples;
+}
+
+void BTITstar::setRewireFactor(double factor) {
+  if (!(factor >= 1.0) || !std::isfinite(factor)) {
+    throw InputError("btitstar: rewire_factor: must be a finite number >= 1, got " +
+                     std::to_string(factor));
+  }
+  rewireFactor_ = factor;
+}
+
+void BTITstar::setup() {
+  ob::Planner::setup();
+  if (!pdef_) return;
+  if (!pdef_->hasOptimizationObjective()) {
+    OMPL_ERROR("%s: the problem has no optimisation objective", getName().c_str());
+    setup_ = false;
+    return;
+  }
+  opt_ = pdef_->getOptimizationObjective();
+  if (pdef_->getStartStateCount() != 1 || !pdef_->getGoal()->hasType(ob::GOAL_STATE)) {
+    OMPL_ERROR("%s: needs exactly one start state and a GoalState goal", getName().c_str());
+    setup_ = false;
+    return;
+  }
+  nearest_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<VertexId>>();
+  nearest_->setDistanceFunction([this](const VertexId& a, const VertexId& b) {
+    return si_->distance(vertices_[a].state, vertices_[b].state);
+  });
+  if (informedSampling_) {
+    informedSampler_ = opt_->allocInformedStateSampler(pdef_, 100u);
+  }
+  uniformSampler_ = si_->allocStateSampler();
+  graph_ = std::make_unique<Graph>(*this);
+}
+
+void BTITstar::clear() {
+  ob::Planner::clear();
+  for (Vertex& v : vertices_) si_->freeState(v.state);
+  vertices_.clear();
+  bestPath_.clear();
+  if (nearest_) nearest_->clear();
+  if (graph_) graph_->clear();
+  bestCost_ = prunedAt_ = std::numeric_limits<double>::infinity();
+  iterations_ = batches_ = samples_ = expansions_ = edgesEvaluated_ = collisionChecks_ = 0;
+  steeringEvaluations_ = terminationChecks_ = 0;
+}
+
+ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  if (!setup_) return ob::PlannerStatus::ABORT;
+  startTime_ = ompl::time::now();
+  if (vertices_.empty()) {
+    const ob::State* start = pdef_->getStartState(0);
+    const ob::State* goal = pdef_->getGoal()->as<ob::GoalState>()->getState();
+    for (const ob::State* s : {start, goal}) {
+      Vertex v;
+      v.state = si_->cloneState(s);
+      vertices_.push_back(v);
+    }
+    for (Vertex& v : vertices_) {
+      v.costToGoal = opt_->motionCostHeuristic(v.state, vertices_[1].state).value();
+      v.costFromStart = opt_->motionCostHeuristic(vertices_[0].state, v.state).value();
+    }
+    nearest_->add(0u);
+    nearest_->add(1u);
+  }
+
+  while (!ptc() && (maxBatches_ == 0 || batches_ < maxBatches_)) {
+    if (prune_ && bestCost_ < prunedAt_) prune();
+    addBatch(ptc);
+    if (ptc()) break;
+    ++batches_;
+    lastRadius_ = neighbourhoodRadius();
+    lastK_ = neighbourhoodK();
+    graph_->startBatch(lastRadius_, lastK_);
+
+    btitstar::SearchOptions options;
+    options.termination = termination_;
+    options.heuristicUpdate = heuristicUpdate_;
+    options.initialIncumbent = bestCost_;
+    options.abort = [&ptc] { return ptc(); };
+    options.onImprovement = [this](double cost, const std::vector<VertexId>& path) {
+      recordImprovement(cost, path);
+    };
+    btitstar::BidirectionalSearch search(*graph_, options);
+    const btitstar::SearchResult result = search.run();
+    iterations_ += result.totalExpansions();
+    expansions_ += result.totalExpansions();
+    edgesEvaluated_ += result.edgesEvaluated;
+    terminationChecks_ += result.terminationChecks;
+  }
+  return std::isfinite(bestCost_) ? ob::PlannerStatus::EXACT_SOLUTION
+                                  : ob::PlannerStatus::TIMEOUT;
+}
+
+void BTITstar::recordImprovement(double cost, const std::vector<VertexId>& path) {
+  if (!(cost < bestCost_)) return;
+  bestCost_ = cost;
+  // The states of the path are copied: pruning may free graph states later.
+  for (ob::State* s : bestPath_) si_->freeState(s);
+  bestPath_.clear();
+  auto geometric = std::make_shared<ompl::geometric::PathGeometric>(si_);
+  std::vector<const ob::State*> states;
+  for (VertexId v : path) {
+    bestPath_.push_back(si_->cloneState(vertices_[v].state));
+    geometric->append(vertices_[v].state);
+    states.push_back(bestPath_.back());
+  }
+  ob::PlannerSolution solution(geometric);
+  solution.setPlannerName(getName());
+  solution.setOptimized(opt_, ob::Cost(cost), opt_->isSatisfied(ob::Cost(cost)));
+  pdef_->addSolutionPath(solution);
+  if (const auto& callback = pdef_->getIntermediateSolutionCallback()) {
+    callback(this, states, ob::Cost(cost));
+  }
+}
+
+void BTITstar::addBatch(const ob::PlannerTerminationCondition& ptc) {
+  // Alg. 1 l. 5: m informed samples; each draw is bounded (the sampler gives up), so a batch
+  // ends after at most 10 m draws even when the informed set is nearly empty.
+  const ob::Cost maxCost(bestCost_);
+  ob::State* state = si_->allocState();
+  unsigned int added = 0;
+  for (unsigned int attempt = 0; attempt < 10 * samplesPerBatch_ && added < samplesPerBatch_;
+       ++attempt) {
+    if ((attempt & 15u) == 0 && ptc()) break;
+    bool drawn = true;
+    if (informedSampling_ && informedSampler_) {
+      drawn = informedSampler_->sampleUniform(state, maxCost);
+    } else {
+      uniformSampler_->sampleUniform(state);
+    }
+    if (!drawn || !si_->isValid(state)) continue;
+    Vertex v;
+    v.state = si_->cloneState(state);
+    v.costToGoal = opt_->motionCostHeuristic(v.state, vertices_[1].state).value();
+    v.costFromStart = opt_->motionCostHeuristic(vertices_[0].state, v.state).value();
+    if (informedSampling_ && !(v.costFromStart + v.costToGoal < bestCost_)) {
+      si_->freeState(v.state);
+      continue;
+    }
+    vertices_.push_back(v);
+    nearest_->add(static_cast<VertexId>(vertices_.size() - 1));
+    ++added;
+    ++samples_;
+  }
+  si_->freeState(state);
+}
+
+void BTITstar::prune() {
+  // Alg. 1 Prune: samples whose admissible start-x-goal cost reaches the incumbent cannot
+  // improve it. Ids are renumbered; cached edges keyed by surviving states stay valid.
+  std::vector<Vertex> kept;
+  std::vector<ob::State*> removed;
+  kept.reserve(vertices_.size());
+  for (std::size_t i = 0; i < vertices_.size(); ++i) {
+    const Vertex& v = vertices_[i];
+    if (i < 2 || v.costFromStart + v.costToGoal < bestCost_) {
+      kept.push_back(v);
+    } else {
+      removed.push_back(v.state);
+    }
+  }
+  graph_->forget(std::vector<const ob::State*>(removed.begin(), removed.end()));
+  for (ob::State* s : removed) si_->freeState(s);
+  vertices_ = std::move(kept);
+  nearest_->clear();
+  std::vector<VertexId> ids(vertices_.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<VertexId>(i);
+  nearest_->add(ids);
+  prunedAt_ = bestCost_;
+}
+
+double BTITstar::neighbourhoodRadius() const {
+  // r = eta [2 (1 + 1/d) (lambda / zeta_d) (log n / n)]^(1/d) (PRM*-style, BTIT_REFERENCE.md),
+  // lambda the measure of the informed set when there is an incumbent.
+  const double d = static_cast<double>(si_->getStateDimension());
+  const double n = static_cast<double>(vertices_.size());
+  double measure = si_->getSpaceMeasure();
+  if (informedSampling_ && informedSampler_ && std::isfinite(bestCost_)) {
+    measure = std::min(measure, informedSampler_->getInformedMeasure(ob::Cost(bestCost_)));
+  }
+  const double unitBall = ompl::unitNBallMeasure(si_->getStateDimension());
+  return rewireFactor_ *
+         std::pow(2.0 * (1.0 + 1.0 / d) * (measure / unitBall) * (std::log(n) / n), 1.0 / d);
+}
+
+unsigned int BTITstar::neighbourhoodK() const {
+  // k = ceil(eta (e + e / d) log n).
+  const double d = static_cast<double>(si_->getStateDimension());
+  const double e = boost::math::constants::e<double>();
+  const double n = static_cast<double>(vertices_.size());
+  return static_cast<unsigned int>(std::ceil(rewireFactor_ * (e + e / d) * std::log(n)));
+}
+
+void BTITstar::getPlannerData(ob::PlannerData& data) const {
+  ob::Planner::getPlannerData(data);
+  for (std::size_t i = 0; i < vertices_.size(); ++i) {
+    if (i == 0) {
+      data.addStartVertex(ob::PlannerDataVertex(vertices_[i].state));
+    } else if (i == 1) {
+      data.addGoalVertex(ob::PlannerDataVertex(vertices_[i].state));
+    } else {
+      data.addVertex(ob::PlannerDataVertex(vertices_[i].state));
+    }
+  }
+  for (std::size_t i = 0; i + 1 < bestPath_.size(); ++i) {
+    data.addEdge(ob::PlannerDataVertex(bestPath_[i]), ob::PlannerDataVertex(bestPath_[i + 1]));
+  }
+}
+
+}  // namespace btit::planners

@@ -1,0 +1,146 @@
+// The search's contracts: policy registry, improvement callback, abort, degenerate inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "DijkstraOracle.h"
+#include "RandomInstances.h"
+#include "algorithms/btitstar/BidirectionalSearch.h"
+#include "common/Error.h"
+
+namespace btit::btitstar::testing {
+namespace {
+
+TEST(Contract, OppositeSwapsDirections) {
+  EXPECT_EQ(opposite(Direction::Forward), Direction::Backward);
+  EXPECT_EQ(opposite(Direction::Backward), Direction::Forward);
+  EXPECT_NE(index(Direction::Forward), index(Direction::Backward));
+}
+
+TEST(Contract, UnknownPolicyNameIsAnInputErrorNamingItAndTheAllowedNames) {
+  try {
+    makeTerminationPolicy("meet-fast");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("meet-fast"), std::string::npos) << message;
+    for (const std::string& name : terminationPolicyNames()) {
+      EXPECT_NE(message.find(name), std::string::npos) << message;
+    }
+  }
+  ExplicitGraph graph(2, 0, 1);
+  SearchOptions options;
+  options.termination = "bogus";
+  EXPECT_THROW(BidirectionalSearch(graph, options), InputError);
+}
+
+TEST(Contract, EveryRegisteredNameBuildsAPolicyOfThatName) {
+  for (const std::string& name : terminationPolicyNames()) {
+    EXPECT_EQ(makeTerminationPolicy(name)->name(), name);
+  }
+}
+
+TEST(Contract, ExplicitGraphRejectsBadArcs) {
+  ExplicitGraph graph(3, 0, 2);
+  EXPECT_THROW(graph.addArc(0, 3, 1.0), InputError);
+  EXPECT_THROW(graph.addArc(1, 1, 1.0), InputError);
+  EXPECT_THROW(graph.addArc(0, 1, 0.0), InputError);
+  EXPECT_THROW(graph.addArc(0, 1, -1.0), InputError);
+  graph.addArc(0, 1, 1.0);
+  EXPECT_THROW(graph.addArc(0, 1, 2.0), InputError);
+  EXPECT_THROW(ExplicitGraph(2, 0, 5), InputError);
+}
+
+TEST(Contract, ImprovementCallbackReportsStrictlyDecreasingValidPaths) {
+  std::size_t callbacks = 0;
+  for (std::uint32_t seed = 0; seed < 300; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    for (const std::string& policy : terminationPolicyNames()) {
+      double last = kInfinity;
+      SearchOptions options;
+      options.termination = policy;
+      options.onImprovement = [&](double cost, const std::vector<VertexId>& path) {
+        ++callbacks;
+        std::string why;
+        const double pathCost = checkedPathCost(instance.graph, path, &why);
+        ASSERT_GE(pathCost, 0.0) << why;
+        EXPECT_NEAR(pathCost, cost, 1e-9 * std::max(1.0, cost));
+        EXPECT_LT(cost, last);
+        last = cost;
+      };
+      const SearchResult result = BidirectionalSearch(instance.graph, options).run();
+      EXPECT_EQ(result.cost, last) << instance.description << ", " << policy;
+    }
+  }
+  EXPECT_GT(callbacks, 300u);
+}
+
+TEST(Contract, FirstIntersectionStopsAtTheFirstImprovingMeeting) {
+  for (std::uint32_t seed = 0; seed < 300; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    if (std::isinf(optimalCost(instance.graph))) {
+      continue;
+    }
+    for (const char* policy : {"first-intersection", "first-intersection-then-meet"}) {
+      SearchOptions options;
+      options.termination = policy;
+      const SearchResult result = BidirectionalSearch(instance.graph, options).run();
+      EXPECT_EQ(result.improvements, 1u) << instance.description;
+      EXPECT_EQ(result.stopReason, StopReason::FirstIntersection) << instance.description;
+    }
+  }
+}
+
+TEST(Contract, AbortPredicateEndsTheSearchBeforeTheNextExpansion) {
+  RandomInstance instance = makeRandomInstance(7);
+  std::size_t calls = 0;
+  SearchOptions options;
+  options.termination = "exhaustive";
+  options.abort = [&] { return ++calls > 1; };
+  const SearchResult result = BidirectionalSearch(instance.graph, options).run();
+  EXPECT_TRUE(result.aborted);
+  EXPECT_EQ(result.stopReason, StopReason::Aborted);
+  EXPECT_EQ(result.totalExpansions(), 1u);
+}
+
+TEST(Contract, StartEqualToGoalIsTheZeroCostSingleVertexPath) {
+  ExplicitGraph graph(3, 1, 1);
+  graph.addArc(1, 2, 1.0);
+  for (const std::string& policy : terminationPolicyNames()) {
+    SearchOptions options;
+    options.termination = policy;
+    const SearchResult result = BidirectionalSearch(graph, options).run();
+    EXPECT_EQ(result.cost, 0.0) << policy;
+    EXPECT_EQ(result.path, std::vector<VertexId>{1}) << policy;
+  }
+}
+
+TEST(Contract, InvalidEdgesAreNeverOnTheReturnedPath) {
+  ExplicitGraph graph(3, 0, 2);
+  graph.addArc(0, 2, 1.0, false);
+  graph.addArc(0, 1, 1.0);
+  graph.addArc(1, 2, 1.0);
+  for (const std::string& policy : terminationPolicyNames()) {
+    SearchOptions options;
+    options.termination = policy;
+    const SearchResult result = BidirectionalSearch(graph, options).run();
+    EXPECT_EQ(result.cost, 2.0) << policy;
+    EXPECT_EQ(result.path, (std::vector<VertexId>{0, 1, 2})) << policy;
+  }
+}
+
+TEST(Contract, SearchCanBeRunAgainWithTheSameResult) {
+  RandomInstance instance = makeRandomInstance(11);
+  SearchOptions options;
+  options.termination = "meet-safe";
+  BidirectionalSearch search(instance.graph, options);
+  const SearchResult first = search.run();
+  const SearchResult second = search.run();
+  EXPECT_EQ(first.cost, second.cost);
+  EXPECT_EQ(first.path, second.path);
+  EXPECT_EQ(first.expansions, second.expansions);
+}
+
+}  // namespace
+}  // namespace btit::btitstar::testing
