@@ -8,6 +8,7 @@ add_subdirectory(dynamics)
 add_subdirectory(environments)
 add_subdirectory(algorithms)
 add_subdirectory(btitstar)
+add_subdirectory(planners)
 add_subdirectory(experiments)
 
 # The Python analysis tools (render.py, worldcheck.py) with Debian's interpreter and packages.

@@ -62,6 +62,14 @@ class BTITstar::Graph : public btitstar::SearchGraph {
       const bool forward = d == Direction::Forward;
       out.push_back({y, cost(forward ? v : y, forward ? y : v)});
     }
+    // Most promising successor first (smallest c + h): the search checks the edges it would
+    // improve in generation order, so a direct edge to the other root (h = 0, and by the
+    // triangle inequality no detour is cheaper) is validated first instead of after every
+    // other neighbour, which matters for first-intersection stops and in 10D, where the
+    // r-disc neighbourhood holds most samples.
+    std::sort(out.begin(), out.end(), [&](const Arc& a, const Arc& b) {
+      return a.cost + heuristic(d, a.target) < b.cost + heuristic(d, b.target);
+    });
   }
 
   bool isValid(Direction d, VertexId v, VertexId y) override {
@@ -263,6 +271,7 @@ void BTITstar::clear() {
   if (nearest_) nearest_->clear();
   if (graph_) graph_->clear();
   bestCost_ = prunedAt_ = std::numeric_limits<double>::infinity();
+  rootsSearched_ = false;
   iterations_ = batches_ = samples_ = expansions_ = edgesEvaluated_ = collisionChecks_ = 0;
   steeringEvaluations_ = terminationChecks_ = 0;
 }
@@ -287,32 +296,43 @@ ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
     nearest_->add(1u);
   }
 
+  // Before the first batch, search the complete graph of the two roots: a valid direct
+  // start-goal edge is found at once (BIT* finds it in its first iteration too), whatever the
+  // radius of the first batch would be.
+  if (!rootsSearched_) {
+    rootsSearched_ = true;
+    search(ptc, /*complete=*/true);
+  }
   while (!ptc() && (maxBatches_ == 0 || batches_ < maxBatches_)) {
     if (prune_ && bestCost_ < prunedAt_) prune();
     addBatch(ptc);
     if (ptc()) break;
     ++batches_;
-    lastRadius_ = neighbourhoodRadius();
-    lastK_ = neighbourhoodK();
-    graph_->startBatch(lastRadius_, lastK_);
-
-    btitstar::SearchOptions options;
-    options.termination = termination_;
-    options.heuristicUpdate = heuristicUpdate_;
-    options.initialIncumbent = bestCost_;
-    options.abort = [&ptc] { return ptc(); };
-    options.onImprovement = [this](double cost, const std::vector<VertexId>& path) {
-      recordImprovement(cost, path);
-    };
-    btitstar::BidirectionalSearch search(*graph_, options);
-    const btitstar::SearchResult result = search.run();
-    iterations_ += result.totalExpansions();
-    expansions_ += result.totalExpansions();
-    edgesEvaluated_ += result.edgesEvaluated;
-    terminationChecks_ += result.terminationChecks;
+    search(ptc, /*complete=*/false);
   }
   return std::isfinite(bestCost_) ? ob::PlannerStatus::EXACT_SOLUTION
                                   : ob::PlannerStatus::TIMEOUT;
+}
+
+void BTITstar::search(const ob::PlannerTerminationCondition& ptc, bool complete) {
+  // Alg. 1 l. 7-13 on the current graph, from the incumbent: only cheaper paths are reported.
+  lastRadius_ = complete ? std::numeric_limits<double>::infinity() : neighbourhoodRadius();
+  lastK_ = complete ? static_cast<unsigned int>(vertices_.size()) : neighbourhoodK();
+  graph_->startBatch(lastRadius_, lastK_);
+  btitstar::SearchOptions options;
+  options.termination = termination_;
+  options.heuristicUpdate = heuristicUpdate_;
+  options.initialIncumbent = bestCost_;
+  options.abort = [&ptc] { return ptc(); };
+  options.onImprovement = [this](double cost, const std::vector<VertexId>& path) {
+    recordImprovement(cost, path);
+  };
+  btitstar::BidirectionalSearch search(*graph_, options);
+  const btitstar::SearchResult result = search.run();
+  iterations_ += result.totalExpansions();
+  expansions_ += result.totalExpansions();
+  edgesEvaluated_ += result.edgesEvaluated;
+  terminationChecks_ += result.terminationChecks;
 }
 
 void BTITstar::recordImprovement(double cost, const std::vector<VertexId>& path) {
@@ -394,8 +414,11 @@ void BTITstar::prune() {
 }
 
 double BTITstar::neighbourhoodRadius() const {
-  // r = eta [2 (1 + 1/d) (lambda / zeta_d) (log n / n)]^(1/d) (PRM*-style, BTIT_REFERENCE.md),
-  // lambda the measure of the informed set when there is an incumbent.
+  // PRM*'s radius (Karaman and Frazzoli 2011), as OMPL's BIT* uses it:
+  // r = eta 2 [(1 + 1/d) (lambda / zeta_d) (log n / n)]^(1/d), lambda the measure of the
+  // informed set once there is an incumbent. The authors' code puts the factor 2 inside the
+  // root (BTIT_REFERENCE.md), a radius 2^(1 - 1/d) times smaller (1.68x in 4D) than the one
+  // that guarantees asymptotic optimality, and than BIT*'s in the same comparison.
   const double d = static_cast<double>(si_->getStateDimension());
   const double n = static_cast<double>(vertices_.size());
   double measure = si_->getSpaceMeasure();
@@ -403,8 +426,8 @@ double BTITstar::neighbourhoodRadius() const {
     measure = std::min(measure, informedSampler_->getInformedMeasure(ob::Cost(bestCost_)));
   }
   const double unitBall = ompl::unitNBallMeasure(si_->getStateDimension());
-  return rewireFactor_ *
-         std::pow(2.0 * (1.0 + 1.0 / d) * (measure / unitBall) * (std::log(n) / n), 1.0 / d);
+  return rewireFactor_ * 2.0 *
+         std::pow((1.0 + 1.0 / d) * (measure / unitBall) * (std::log(n) / n), 1.0 / d);
 }
 
 unsigned int BTITstar::neighbourhoodK() const {

@@ -90,6 +90,8 @@ class BTITstar : public ompl::base::Planner {
   };
 
   void addBatch(const ompl::base::PlannerTerminationCondition& ptc);
+  // One search over the current graph; complete: every pair of vertices is an edge.
+  void search(const ompl::base::PlannerTerminationCondition& ptc, bool complete);
   void prune();
   double neighbourhoodRadius() const;
   unsigned int neighbourhoodK() const;
@@ -104,6 +106,7 @@ class BTITstar : public ompl::base::Planner {
   double rewireFactor_ = 1.001;
   bool prune_ = true;
   unsigned int maxBatches_ = 0;
+  bool rootsSearched_ = false;
   double lastRadius_ = 0.0;
   unsigned int lastK_ = 0;
 

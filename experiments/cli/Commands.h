@@ -13,4 +13,7 @@ using Args = std::vector<std::string>;
 /// `btit steer --system NAME --from X0 --to X1 [--at T]`: one steering problem as JSON.
 int runSteer(const Args& args);
 
+/// `btit plan PROBLEM.json --planner NAME [...]`: plan, print costs, write a solution file.
+int runPlan(const Args& args);
+
 }  // namespace btit::cli

@@ -18,6 +18,9 @@ struct Command {
 
 const std::map<std::string, Command>& commands() {
   static const std::map<std::string, Command> table = {
+      {"plan",
+       {btit::cli::runPlan,
+        "plan PROBLEM.json --planner NAME [--time S] [--seed N] [--out FILE]   plan (see plan --help)"}},
       {"steer",
        {btit::cli::runSteer,
         "steer --system NAME --from X0 --to X1 [--at T]   optimal steering as JSON"}},

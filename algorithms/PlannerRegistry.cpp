@@ -1,0 +1,141 @@
+#include "algorithms/PlannerRegistry.h"
+#include "algorithms/planners/BTITstar.h"
+
+#include <ompl/geometric/planners/informedtrees/ABITstar.h>
+#include <ompl/geometric/planners/informedtrees/AITstar.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/util/Console.h>
+
+#include <memory>
+
+#include "common/Error.h"
+
+namespace btit::algorithms {
+
+namespace {
+
+// OMPL 1.5.2 warns from constructors and from deprecated getters (BIT*'s "this option no longer
+// has any effect"), and setParam logs what makePlanner reports as an InputError anyway.
+class QuietOmpl {
+ public:
+  QuietOmpl() : previous_(ompl::msg::getLogLevel()) { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); }
+  ~QuietOmpl() { ompl::msg::setLogLevel(previous_); }
+  QuietOmpl(const QuietOmpl&) = delete;
+  QuietOmpl& operator=(const QuietOmpl&) = delete;
+
+ private:
+  ompl::msg::LogLevel previous_;
+};
+
+template <typename Planner, typename... Extra>
+std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&)> factory(
+    Extra... extra) {
+  return [extra...](const ompl::base::SpaceInformationPtr& si) -> ompl::base::PlannerPtr {
+    return std::make_shared<Planner>(si, extra...);
+  };
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& name : names) {
+    text += (text.empty() ? "" : ", ") + name;
+  }
+  return text;
+}
+
+}  // namespace
+
+const std::vector<PlannerEntry>& plannerEntries() {
+  using kinodynamic::HeuristicMode;
+  // The paper's experiments use r-disc neighbourhoods for every planner.
+  const std::map<std::string, std::string> kRdisc = {{"use_k_nearest", "0"}};
+  // AIT* alone tracks approximate solutions by default; btit reports exact ones only.
+  const std::map<std::string, std::string> kRdiscExactOnly = {{"use_k_nearest", "0"},
+                                                              {"find_approximate_solutions", "0"}};
+  // Adding a planner is one line here.
+  static const std::vector<PlannerEntry> entries = {
+      // BIT* and ABIT* default to k-nearest in 1.5.2 and rename themselves when toggled; built
+      // under their k-nearest names, they take their plain names once r-disc is set.
+      {"bitstar", "OMPL's Batch Informed Trees (BIT*)", HeuristicMode::Steering,
+       factory<ompl::geometric::BITstar>(std::string("kBITstar")), kRdisc},
+      {"abitstar", "OMPL's Advanced BIT* (ABIT*)", HeuristicMode::Steering,
+       factory<ompl::geometric::ABITstar>(std::string("kABITstar")), kRdisc},
+      {"aitstar", "OMPL's Adaptively Informed Trees (AIT*)", HeuristicMode::SymmetricPositionBound,
+       factory<ompl::geometric::AITstar>(), kRdiscExactOnly},
+      {"btitstar", "btit's Bidirectional Tight Informed Trees (BTIT*)", HeuristicMode::Steering,
+       factory<planners::BTITstar>(), {}},
+  };
+  return entries;
+}
+
+const PlannerEntry& findPlanner(const std::string& name) {
+  for (const auto& entry : plannerEntries()) {
+    if (entry.name == name) {
+      return entry;
+    }
+  }
+  throw InputError(describeInput(
+      "--planner", "", "unknown planner '" + name + "' (known: " + joined(plannerNames()) + ")"));
+}
+
+std::vector<std::string> plannerNames() {
+  std::vector<std::string> names;
+  for (const auto& entry : plannerEntries()) {
+    names.push_back(entry.name);
+  }
+  return names;
+}
+
+ompl::base::PlannerPtr makePlanner(const std::string& name,
+                                   const ompl::base::SpaceInformationPtr& si,
+                                   const std::map<std::string, std::string>& params) {
+  const QuietOmpl quiet;
+  const auto& entry = findPlanner(name);
+  auto planner = entry.create(si);
+  auto& declared = planner->params();
+  for (const auto& [key, value] : entry.defaults) {
+    declared.setParam(key, value);
+  }
+  for (const auto& [key, value] : params) {
+    const bool known = declared.hasParam(key);
+    if (known && declared.setParam(key, value)) {
+      continue;
+    }
+    std::vector<std::string> allowed;
+    declared.getParamNames(allowed);
+    std::string complaint = "planner '" + name + "' ";
+    if (known) {
+      complaint += "refused value '";
+      complaint += value;
+      complaint += "' for parameter '";
+      complaint += key;
+      complaint += "'";
+      const auto& range = declared.getParam(key)->getRangeSuggestion();
+      if (!range.empty()) {
+        complaint += " (suggested range " + range + ")";
+      }
+      complaint += "; its parameters: ";
+    } else {
+      complaint += "has no parameter '" + key + "' (allowed: ";
+    }
+    complaint += joined(allowed);
+    if (!known) {
+      complaint += ")";
+    }
+    std::string option = "--set ";
+    option += key;
+    option += "=";
+    option += value;
+    throw InputError(describeInput(option, "", complaint));
+  }
+  return planner;
+}
+
+std::map<std::string, std::string> plannerParameters(const ompl::base::Planner& planner) {
+  const QuietOmpl quiet;
+  std::map<std::string, std::string> values;
+  planner.params().getParams(values);
+  return values;
+}
+
+}  // namespace btit::algorithms

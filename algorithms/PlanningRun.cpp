@@ -1,0 +1,102 @@
+#include "algorithms/PlanningRun.h"
+
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+namespace btit::algorithms {
+
+RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::PlannerPtr& planner,
+                      const ompl::base::PlannerTerminationCondition& limit) {
+  using Clock = std::chrono::steady_clock;
+  const auto& pdef = setup.problemDefinition();
+  RunOutcome outcome;
+  const auto steeringBefore = setup.model()->steeringCalls();
+  const auto solvesBefore = setup.model()->steeringSolves();
+  const auto motionsBefore = setup.motionValidator()->motionChecks();
+  const auto statesBefore = setup.motionValidator()->stateChecks();
+  const auto collisionsBefore = setup.collisionChecker()->checks();
+
+  // A setup may be run more than once; solutions of an earlier run must not count in this one.
+  pdef->clearSolutionPaths();
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  Clock::time_point started = Clock::now();
+  const auto elapsed = [&started] {
+    return std::chrono::duration<double>(Clock::now() - started).count();
+  };
+  const auto record = [&outcome, &elapsed](double cost) {
+    if (!std::isfinite(cost)) {
+      return;
+    }
+    if (!outcome.improvements.empty() && !(cost < outcome.improvements.back().cost)) {
+      return;
+    }
+    outcome.improvements.push_back({elapsed(), cost});
+  };
+  pdef->setIntermediateSolutionCallback(
+      [&record](const ompl::base::Planner*, const std::vector<const ompl::base::State*>&,
+                const ompl::base::Cost cost) { record(cost.value()); });
+
+  // The property is text with six significant digits: a change in it only says that the
+  // planner has improved, and the exact cost is then read from the problem definition, to
+  // which every planner adds its solutions.
+  const auto& properties = planner->getPlannerProgressProperties();
+  const auto bestCost = properties.find("best cost DOUBLE");
+  std::string lastSeen;
+  const auto poll = [&] {
+    if (bestCost == properties.end()) {
+      return;
+    }
+    std::string seen = bestCost->second();
+    if (seen == lastSeen) {
+      return;
+    }
+    lastSeen = std::move(seen);
+    if (!pdef->hasExactSolution()) {
+      return;
+    }
+    for (const auto& solution : pdef->getSolutions()) {
+      if (solution.approximate_) {
+        continue;
+      }
+      record(solution.opt_ ? solution.cost_.value()
+                           : solution.path_->cost(pdef->getOptimizationObjective()).value());
+    }
+  };
+  const ompl::base::PlannerTerminationCondition condition([&] {
+    poll();
+    return limit();
+  });
+  setup.objective()->setSamplingStop([&limit] { return limit(); });
+
+  started = Clock::now();
+  const auto status = planner->solve(condition);
+  outcome.planningTime = elapsed();
+  poll();
+
+  setup.objective()->setSamplingStop({});
+  pdef->setIntermediateSolutionCallback({});
+
+  outcome.solved = status == ompl::base::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
+  if (outcome.solved) {
+    const auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+    const int n = setup.model()->stateDimension();
+    for (const auto* state : path->getStates()) {
+      const double* x = state->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+      outcome.waypoints.emplace_back(Eigen::Map<const Eigen::VectorXd>(x, n));
+    }
+  }
+  outcome.steeringCalls = setup.model()->steeringCalls() - steeringBefore;
+  outcome.steeringSolves = setup.model()->steeringSolves() - solvesBefore;
+  outcome.motionChecks = setup.motionValidator()->motionChecks() - motionsBefore;
+  outcome.stateChecks = setup.motionValidator()->stateChecks() - statesBefore;
+  outcome.collisionChecks = setup.collisionChecker()->checks() - collisionsBefore;
+  return outcome;
+}
+
+}  // namespace btit::algorithms

@@ -1,0 +1,59 @@
+// The problem and its steering function, shared by every part of the OMPL adapter so that all
+// of them count steering evaluations in one place and share one cache of directed edges.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "algorithms/Problem.h"
+#include "dynamics/Steering.h"
+
+namespace btit::algorithms::kinodynamic {
+
+/// A Problem with its Steering built once, and a cache of solved directed edges.
+///
+/// Planners ask for the same directed edge many times: BIT* evaluates c*(x0, x1) as the edge
+/// heuristic, again as the edge cost and again in the motion validator, and c*(start, x) in
+/// every sort key. The cache is direct-mapped and keyed by the values of both states (not their
+/// addresses, which OMPL reuses), so a hit is always exact. It is not synchronised: a model
+/// serves one planner thread at a time (the counters alone may be read from other threads).
+class SteeringModel {
+ public:
+  /// Builds the steering function of problem.system (with its resolved bounds) and a cache of
+  /// cacheSize entries (rounded up to a power of two; 0 disables caching).
+  explicit SteeringModel(Problem problem, std::size_t cacheSize = std::size_t{1} << 16);
+
+  /// The problem this model was built from.
+  const Problem& problem() const { return problem_; }
+  /// The underlying steering function (uncounted, uncached: for tests and solution writers).
+  const dynamics::Steering& steering() const { return steering_; }
+  /// Number of state coordinates.
+  int stateDimension() const { return problem_.system.stateDimension(); }
+  /// Number of position coordinates (the first ones of a state).
+  int positionDimension() const { return problem_.system.positionDimension; }
+
+  /// Optimal steering from x0 to x1, from the cache when this edge was solved recently.
+  dynamics::SteerResult solve(const double* x0, const double* x1) const;
+  /// Optimal trajectory for a known steering result (not counted: no root finding).
+  dynamics::Trajectory trajectory(const double* x0, const double* x1,
+                                  const dynamics::SteerResult& result) const {
+    return steering_.trajectory(x0, x1, result);
+  }
+  /// Steering requests so far (cache hits included); relaxed, readable from any thread.
+  std::uint64_t steeringCalls() const { return calls_.load(std::memory_order_relaxed); }
+  /// Steering problems actually solved so far (cache misses).
+  std::uint64_t steeringSolves() const { return solves_.load(std::memory_order_relaxed); }
+
+ private:
+  Problem problem_;
+  dynamics::Steering steering_;
+  std::size_t mask_ = 0;              // cache slots - 1; no cache when filled_ is empty
+  mutable std::vector<double> keys_;  // per slot: x0 then x1 (2 n values)
+  mutable std::vector<dynamics::SteerResult> results_;
+  mutable std::vector<std::uint8_t> filled_;
+  mutable std::atomic<std::uint64_t> calls_{0};
+  mutable std::atomic<std::uint64_t> solves_{0};
+};
+
+}  // namespace btit::algorithms::kinodynamic

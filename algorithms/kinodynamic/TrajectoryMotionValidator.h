@@ -1,0 +1,58 @@
+// Motion validation along the optimal steering trajectory, not the straight line.
+#pragma once
+
+#include <ompl/base/MotionValidator.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "algorithms/kinodynamic/StateValidity.h"
+#include "algorithms/kinodynamic/SteeringModel.h"
+
+namespace btit::algorithms::kinodynamic {
+
+/// An edge x0 -> x1 is valid when the states x(t_i), t_i = i / N * tau*, i = 1..N, of its
+/// optimal trajectory are all valid (collision-free and, if enabled, inside the full state
+/// bounds). N = statesPerEdge (200 in the paper) regardless of the edge's length. The states
+/// are visited in bisection order (N, N/2, N/4, 3N/4, ...) so that a collision is usually found
+/// after a few checks.
+class TrajectoryMotionValidator : public ompl::base::MotionValidator {
+ public:
+  /// A validator checking statesPerEdge states per edge with validity.
+  TrajectoryMotionValidator(const ompl::base::SpaceInformationPtr& si,
+                            std::shared_ptr<const SteeringModel> model,
+                            std::shared_ptr<const KinodynamicValidityChecker> validity,
+                            int statesPerEdge);
+
+  /// True when the optimal trajectory from s1 to s2 is valid at all N checked states.
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  /// Checks the states in time order; on failure lastValid holds the last valid checked state
+  /// (when lastValid.first is not null) and its time fraction of tau* in lastValid.second.
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& lastValid) const override;
+
+  /// States checked per edge (N).
+  int statesPerEdge() const { return statesPerEdge_; }
+  /// The order in which the indices 1..N are checked.
+  const std::vector<int>& checkOrder() const { return order_; }
+  /// Motions checked so far (both overloads).
+  std::uint64_t motionChecks() const { return motionChecks_.load(std::memory_order_relaxed); }
+  /// Single states checked so far by this validator.
+  std::uint64_t stateChecks() const { return stateChecks_.load(std::memory_order_relaxed); }
+
+ private:
+  std::shared_ptr<const SteeringModel> model_;
+  std::shared_ptr<const KinodynamicValidityChecker> validity_;
+  int statesPerEdge_;
+  std::vector<int> order_;
+  mutable std::atomic<std::uint64_t> motionChecks_{0};
+  mutable std::atomic<std::uint64_t> stateChecks_{0};
+};
+
+/// Indices 1..n in bisection order: n first, then the midpoints of ever finer halvings of
+/// [0, n] in breadth-first order; every index appears exactly once.
+std::vector<int> bisectionOrder(int n);
+
+}  // namespace btit::algorithms::kinodynamic

@@ -1,0 +1,235 @@
+// `btit plan`: run one planner on one problem descriptor and write the solution file.
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "algorithms/PlannerRegistry.h"
+#include "algorithms/PlanningRun.h"
+#include "algorithms/Problem.h"
+#include "algorithms/kinodynamic/KinodynamicSetup.h"
+#include "common/Error.h"
+#include "experiments/cli/Commands.h"
+#include "experiments/cli/Parse.h"
+#include "experiments/cli/SolutionWriter.h"
+
+namespace btit::cli {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: btit plan PROBLEM.json --planner NAME [--time SECONDS] [--seed N] [--out FILE]\n"
+    "                 [--set NAME=VALUE ...] [--states-per-edge N] [--no-state-bounds]\n"
+    "                 [--no-steering-cache] [--verbose]\n"
+    "       btit plan --planner NAME --list-params\n"
+    "       btit plan --list-planners\n"
+    "  Runs one planner on a problem descriptor for at most --time seconds (default 2) and\n"
+    "  prints the first and final solution cost and time. --out writes the solution file\n"
+    "  (DESIGN.md) with the seed and every planner parameter. --set sets a planner parameter\n"
+    "  by its OMPL name (see --list-params). --states-per-edge: collision-check states per edge\n"
+    "  (default 200). --no-state-bounds checks positions only. --no-steering-cache solves every\n"
+    "  steering request afresh (for measurements). Exit status: 0 solved,\n"
+    "  1 no solution within the time limit, 2 bad input.\n";
+
+struct PlanOptions {
+  std::string problemPath;
+  std::string planner;
+  double timeLimit = 2.0;
+  std::optional<std::uint32_t> seed;
+  std::string out;
+  std::map<std::string, std::string> params;
+  int statesPerEdge = 200;
+  bool checkStateBounds = true;
+  bool listParams = false;
+  bool verbose = false;
+  bool steeringCache = true;
+};
+
+PlanOptions parseOptions(const Args& args) {
+  PlanOptions options;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& flag = args[k];
+    if (flag == "--planner") {
+      options.planner = requireValue(args, k, flag);
+    } else if (flag == "--time") {
+      options.timeLimit = parseDouble(requireValue(args, k, flag), flag);
+      if (!(options.timeLimit > 0.0)) {
+        throw InputError(describeInput(flag, "", "must be positive, got " + args[k]));
+      }
+    } else if (flag == "--seed") {
+      options.seed = static_cast<std::uint32_t>(
+          parseInteger(requireValue(args, k, flag), flag, 0, 4294967295L));
+    } else if (flag == "--out") {
+      options.out = requireValue(args, k, flag);
+    } else if (flag == "--set") {
+      const std::string& assignment = requireValue(args, k, flag);
+      const auto equals = assignment.find('=');
+      if (equals == std::string::npos || equals == 0) {
+        throw InputError(describeInput(flag, "", "expects NAME=VALUE, got '" + assignment + "'"));
+      }
+      options.params[assignment.substr(0, equals)] = assignment.substr(equals + 1);
+    } else if (flag == "--states-per-edge") {
+      options.statesPerEdge =
+          static_cast<int>(parseInteger(requireValue(args, k, flag), flag, 1, 1000000));
+    } else if (flag == "--no-state-bounds") {
+      options.checkStateBounds = false;
+    } else if (flag == "--list-params") {
+      options.listParams = true;
+
+    } else if (flag == "--no-steering-cache") {
+      options.steeringCache = false;
+    } else if (flag == "--verbose") {
+      options.verbose = true;
+    } else if (!flag.empty() && flag[0] == '-') {
+      throw InputError("unknown option '" + flag + "' (see btit plan --help)");
+    } else if (options.problemPath.empty()) {
+      options.problemPath = flag;
+    } else {
+      throw InputError("unexpected argument '" + flag + "': one problem file only");
+    }
+  }
+  if (options.planner.empty()) {
+    std::string names;
+    for (const auto& name : algorithms::plannerNames()) {
+      names += (names.empty() ? "" : ", ") + name;
+    }
+    throw InputError("--planner: required (one of " + names + ")");
+  }
+  if (!options.listParams && options.problemPath.empty()) {
+    throw InputError("PROBLEM.json: required (see btit plan --help)");
+  }
+  return options;
+}
+
+int listParams(const std::string& planner) {
+  // Declared parameters do not depend on the problem: any space will do.
+  auto space = std::make_shared<ompl::base::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 1.0);
+  auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+  const auto instance = algorithms::makePlanner(planner, si, {});
+  const auto values = algorithms::plannerParameters(*instance);
+  std::cout << "parameters of " << planner << " (name = default  [range suggestion]):\n";
+  for (const auto& [name, param] : instance->params().getParams()) {
+    std::cout << "  " << name << " = " << values.at(name);
+    if (!param->getRangeSuggestion().empty()) {
+      std::cout << "  [" << param->getRangeSuggestion() << "]";
+    }
+    std::cout << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int runPlan(const Args& args) {
+  for (const auto& arg : args) {
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (arg == "--list-planners") {
+      for (const auto& name : algorithms::plannerNames()) std::cout << name << "\n";
+      return 0;
+    }
+  }
+  const PlanOptions options = parseOptions(args);
+  if (!options.verbose) {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  }
+  const auto& entry = algorithms::findPlanner(options.planner);
+  if (options.listParams) {
+    return listParams(options.planner);
+  }
+
+  // The seed must be set before OMPL creates any random number generator.
+  if (options.seed) {
+    ompl::RNG::setSeed(*options.seed);
+  }
+  const std::uint32_t seed = static_cast<std::uint32_t>(ompl::RNG::getSeed());
+
+  const algorithms::Problem problem = algorithms::loadProblem(options.problemPath);
+  algorithms::kinodynamic::AdapterOptions adapter;
+  adapter.statesPerEdge = options.statesPerEdge;
+  adapter.checkStateBounds = options.checkStateBounds;
+  adapter.heuristic = entry.heuristic;
+  if (!options.steeringCache) {
+    adapter.steeringCacheSize = 0;
+  }
+  algorithms::kinodynamic::KinodynamicSetup setup(problem, adapter);
+  const auto planner =
+      algorithms::makePlanner(options.planner, setup.spaceInformation(), options.params);
+
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(options.timeLimit));
+  const ompl::base::PlannerTerminationCondition limit(
+      [deadline] { return Clock::now() >= deadline; });
+  const algorithms::RunOutcome outcome = algorithms::runPlanner(setup, planner, limit);
+
+  std::cout << std::setprecision(6);
+  std::cout << options.planner << " on " << options.problemPath << " (seed " << seed << ", limit "
+            << options.timeLimit << " s): planned for " << outcome.planningTime << " s\n";
+  const double rate =
+      outcome.planningTime > 0.0 ? outcome.steeringCalls / outcome.planningTime : 0.0;
+  std::cout << "steering calls: " << outcome.steeringCalls << " (" << std::setprecision(3) << rate
+            << " per second; " << outcome.steeringSolves
+            << " solved, the rest cached), motions checked: " << outcome.motionChecks
+            << ", states checked: " << outcome.stateChecks << std::setprecision(6) << "\n";
+  if (!outcome.solved) {
+    std::cout << "no solution found\n";
+    return 1;
+  }
+  if (!outcome.improvements.empty()) {
+    const auto& first = outcome.improvements.front();
+    const auto& last = outcome.improvements.back();
+    std::cout << "first solution: cost " << first.cost << " at " << first.time << " s\n";
+    std::cout << "final solution: cost " << last.cost << " at " << last.time << " s ("
+              << outcome.improvements.size() << " improvements)\n";
+  }
+
+  nlohmann::json solution =
+      solutionToJson(setup.model()->steering(), outcome.waypoints, options.statesPerEdge);
+  std::cout << "re-steered solution: cost " << solution["cost"].get<double>() << ", duration "
+            << solution["duration"].get<double>() << " s, " << outcome.waypoints.size() - 1
+            << " segments\n";
+  if (!options.out.empty()) {
+    solution["planner"] = options.planner;
+    solution["problem"] = options.problemPath;
+    solution["seed"] = seed;
+    solution["time_limit"] = options.timeLimit;
+    solution["planning_time"] = outcome.planningTime;
+    solution["parameters"] = algorithms::plannerParameters(*planner);
+    solution["adapter"] = {{"states_per_edge", adapter.statesPerEdge},
+                           {"check_state_bounds", adapter.checkStateBounds},
+                           {"heuristic", algorithms::kinodynamic::toString(adapter.heuristic)},
+                           {"sampler_attempts_per_call", adapter.sampler.attemptsPerCall},
+                           {"steering_cache_size", adapter.steeringCacheSize}};
+    nlohmann::json improvements = nlohmann::json::array();
+    for (const auto& event : outcome.improvements) {
+      improvements.push_back({{"t", event.time}, {"cost", event.cost}});
+    }
+    solution["improvements"] = improvements;
+    solution["counters"] = {{"steering_calls", outcome.steeringCalls},
+                            {"steering_solves", outcome.steeringSolves},
+                            {"motion_checks", outcome.motionChecks},
+                            {"state_checks", outcome.stateChecks},
+                            {"collision_checks", outcome.collisionChecks}};
+    std::ofstream file(options.out);
+    if (!file) {
+      throw InputError(describeInput(options.out, "", "cannot write the solution file"));
+    }
+    file << solution.dump(1) << "\n";
+    std::cout << "wrote " << options.out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace btit::cli

@@ -1,0 +1,21 @@
+// The solution file of `btit plan` (DESIGN.md, "Solution file"): waypoints, re-steered
+// segments and a dense trajectory.
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "dynamics/Steering.h"
+
+namespace btit::cli {
+
+/// The contract's keys for a solution through waypoints: "system", "cost", "duration",
+/// "waypoints", "segments" [{duration, cost}] and "trajectory" [{t, x}]. Every segment is
+/// re-steered with steering (costs are not taken from the planner) and sampled at
+/// statesPerSegment + 1 states including both ends (the join appears once). The caller adds
+/// "planner" and any extra keys.
+nlohmann::json solutionToJson(const dynamics::Steering& steering,
+                              const std::vector<Eigen::VectorXd>& waypoints, int statesPerSegment);
+
+}  // namespace btit::cli

@@ -1,0 +1,182 @@
+// The problem descriptor loader: defaults, and an InputError naming file, field and value for
+// every kind of bad input.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include "algorithms/Problem.h"
+#include "common/Error.h"
+#include "tests/algorithms/TestSupport.h"
+
+namespace btit::algorithms {
+namespace {
+
+using testing::dataPath;
+
+nlohmann::json goodDescriptor() {
+  std::ifstream in(dataPath("good.problem.json"));
+  return nlohmann::json::parse(in);
+}
+
+// Parses a modified good descriptor and returns the error message ("" when it parsed).
+std::string errorOf(const nlohmann::json& descriptor) {
+  try {
+    parseProblem(descriptor, "case.json", dataPath(""));
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(ProblemLoader, GoodFileResolvesBoundsFromWorldAndSystem) {
+  const Problem problem = loadProblem(dataPath("good.problem.json"));
+  EXPECT_EQ(problem.system.name, "double_integrator_2d");
+  EXPECT_EQ(problem.world.name, "small_world_2d");
+  EXPECT_DOUBLE_EQ(problem.system.upper(0), 10.0);  // position from the world
+  EXPECT_DOUBLE_EQ(problem.system.upper(1), 10.0);
+  EXPECT_DOUBLE_EQ(problem.system.upper(2), 2.0);  // velocity from the system
+  EXPECT_DOUBLE_EQ(problem.system.lower(3), -2.0);
+  EXPECT_EQ(problem.start, Eigen::Vector4d(1, 1, 0, 0));
+  EXPECT_EQ(problem.goal, Eigen::Vector4d(9, 9, 0, 0));
+}
+
+TEST(ProblemLoader, InlineWorldAndExplicitStateBounds) {
+  const Problem problem = loadProblem(dataPath("inline.problem.json"));
+  EXPECT_EQ(problem.world.name, "inline");
+  EXPECT_DOUBLE_EQ(problem.system.upper(0), 6.0);
+  EXPECT_DOUBLE_EQ(problem.system.upper(2), 1.0);
+  EXPECT_DOUBLE_EQ(problem.world.robotRadius, 0.1);
+}
+
+TEST(ProblemLoader, RepositoryProblemsLoad) {
+  for (const char* name :
+       {"lab_dir", "lab_lq", "wall_gap_di", "wall_gap_lq", "empty_di", "empty_lq"}) {
+    EXPECT_NO_THROW(
+        loadProblem(testing::sourcePath("environments/worlds/") + name + ".problem.json"))
+        << name;
+  }
+}
+
+TEST(ProblemLoader, MalformedJsonNamesTheFile) {
+  try {
+    loadProblem(dataPath("malformed.problem.json"));
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("malformed.problem.json"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("malformed JSON"), std::string::npos);
+  }
+}
+
+TEST(ProblemLoader, MissingProblemFileIsAnInputError) {
+  EXPECT_THROW(loadProblem(dataPath("absent.problem.json")), InputError);
+}
+
+TEST(ProblemLoader, MissingWorldFileNamesTheField) {
+  try {
+    loadProblem(dataPath("missing_world.problem.json"));
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("missing_world.problem.json: world"), std::string::npos) << message;
+    EXPECT_NE(message.find("no_such_world.json"), std::string::npos) << message;
+  }
+}
+
+struct BadCase {
+  const char* name;
+  std::function<void(nlohmann::json&)> edit;
+  const char* expected;  // substrings that the message must contain, separated by '|'
+};
+
+void PrintTo(const BadCase& c, std::ostream* out) {
+  *out << c.name;
+}
+
+class ProblemLoaderBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(ProblemLoaderBadInput, ErrorNamesFieldAndValue) {
+  nlohmann::json descriptor = goodDescriptor();
+  GetParam().edit(descriptor);
+  const std::string message = errorOf(descriptor);
+  ASSERT_FALSE(message.empty()) << "accepted";
+  EXPECT_EQ(message.rfind("case.json", 0), 0u) << message;
+  std::string expected = GetParam().expected;
+  std::size_t begin = 0;
+  while (begin <= expected.size()) {
+    const auto end = std::min(expected.find('|', begin), expected.size());
+    EXPECT_NE(message.find(expected.substr(begin, end - begin)), std::string::npos)
+        << "'" << expected.substr(begin, end - begin) << "' missing from: " << message;
+    begin = end + 1;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ProblemLoaderBadInput,
+    ::testing::Values(
+        BadCase{"MissingSystem", [](nlohmann::json& j) { j.erase("system"); }, "system|missing"},
+        BadCase{"MissingGoal", [](nlohmann::json& j) { j.erase("goal"); }, "goal|missing"},
+        BadCase{"UnknownKey", [](nlohmann::json& j) { j["colour"] = "red"; }, "colour|unknown key"},
+        BadCase{"UnknownSystem", [](nlohmann::json& j) { j["system"] = "unicycle"; },
+                "system|unicycle"},
+        BadCase{"SystemNotString", [](nlohmann::json& j) { j["system"] = 3; }, "system|3"},
+        BadCase{"WorldWrongType", [](nlohmann::json& j) { j["world"] = 7; }, "world|7"},
+        BadCase{"StartTooShort",
+                [](nlohmann::json& j) {
+                  j["start"] = {1.0, 1.0};
+                },
+                "start|4 entries|2"},
+        BadCase{"StartNotNumber", [](nlohmann::json& j) { j["start"][1] = "x"; }, "start[1]|\"x\""},
+        BadCase{"GoalNotArray", [](nlohmann::json& j) { j["goal"] = 5; }, "goal|5"},
+        BadCase{"StartOutsideVelocityBounds", [](nlohmann::json& j) { j["start"][2] = 3.5; },
+                "start[2]|vx|3.5"},
+        BadCase{"GoalOutsideWorld", [](nlohmann::json& j) { j["goal"][0] = 11.0; },
+                "goal[0]|px|11"},
+        BadCase{"StartInCollision",
+                [](nlohmann::json& j) {
+                  j["start"] = {5.0, 5.0, 0.0, 0.0};
+                },
+                "start|collision|[5, 5, 0, 0]"},
+        BadCase{"GoalGrazesBorder",
+                [](nlohmann::json& j) {
+                  j["goal"] = {9.9, 9.0, 0.0, 0.0};
+                },
+                "goal|collision"},
+        BadCase{"NonFiniteStart",
+                [](nlohmann::json& j) { j["start"][0] = std::numeric_limits<double>::infinity(); },
+                "start[0]"},
+        BadCase{"WorldDimensionMismatch",
+                [](nlohmann::json& j) {
+                  j["system"] = "double_integrator_3d";
+                  j["start"] = {1, 1, 1, 0, 0, 0};
+                  j["goal"] = {9, 9, 1, 0, 0, 0};
+                },
+                "world|dimension 2|3 position"},
+        BadCase{"StateBoundsWrongLength",
+                [](nlohmann::json& j) {
+                  j["state_bounds"] = {{"lower", {0, 0, -1}}, {"upper", {10, 10, 1, 1}}};
+                },
+                "state_bounds.lower|4 entries"},
+        BadCase{"StateBoundsUnknownKey",
+                [](nlohmann::json& j) {
+                  j["state_bounds"] = {
+                      {"lower", {0, 0, -1, -1}}, {"upper", {10, 10, 1, 1}}, {"mid", 1}};
+                },
+                "state_bounds.mid|unknown key"},
+        BadCase{"StateBoundsInverted",
+                [](nlohmann::json& j) {
+                  j["state_bounds"] = {{"lower", {0, 0, 1, -1}}, {"upper", {10, 10, -1, 1}}};
+                },
+                "state_bounds|vx"},
+        BadCase{"StartOutsideExplicitBounds",
+                [](nlohmann::json& j) {
+                  j["state_bounds"] = {{"lower", {0, 0, -1, -1}}, {"upper", {10, 10, 1, 1}}};
+                  j["start"][3] = -1.5;
+                },
+                "start[3]|vy|-1.5"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace btit::algorithms

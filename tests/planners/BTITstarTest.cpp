@@ -1,0 +1,312 @@
+// BTIT* through OMPL on the kinodynamic adapter: on a fixed sample set it matches Dijkstra on
+// the same graph; within a batch budget it solves the wall-gap problem with every component
+// setting, and its solutions pass an independent re-check; bad parameters are refused.
+#include <gtest/gtest.h>
+
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <queue>
+#include <set>
+
+#include "algorithms/PlanningRun.h"
+#include "algorithms/Problem.h"
+#include "algorithms/btitstar/TerminationPolicy.h"
+#include "algorithms/kinodynamic/KinodynamicSetup.h"
+#include "algorithms/planners/BTITstar.h"
+#include "common/Error.h"
+#include "tests/algorithms/TestSupport.h"
+
+namespace btit::planners {
+namespace {
+
+namespace ob = ompl::base;
+using algorithms::kinodynamic::AdapterOptions;
+using algorithms::kinodynamic::KinodynamicSetup;
+
+const char* const kWallGapDi = "environments/worlds/wall_gap_di.problem.json";
+// Start and goal on the same side of the wall, the direct edge blocked: needs a real search.
+const char* const kDetourDi = "tests/algorithms/data/wall_gap_di_detour.problem.json";
+const char* const kLabDir = "environments/worlds/lab_dir.problem.json";
+// The goal inside a closed room: no path exists on any graph.
+const char* const kWalledGoal = "tests/planners/data/walled_goal.problem.json";
+
+std::shared_ptr<BTITstar> makeBtit(const KinodynamicSetup& setup,
+                                   const std::map<std::string, std::string>& params) {
+  auto planner = std::make_shared<BTITstar>(setup.spaceInformation());
+  for (const auto& [name, value] : params) {
+    EXPECT_TRUE(planner->params().setParam(name, value)) << name << "=" << value;
+  }
+  planner->setProblemDefinition(setup.problemDefinition());
+  planner->setup();
+  return planner;
+}
+
+// Dijkstra from source to target on the planner's graph: r-disc neighbours (the last batch's
+// radius) by the space's distance, plus the direct start-goal edge that BTIT* searches before
+// its first batch; an arc v -> y is priced and checked by the callbacks.
+struct ShortestPath {
+  double cost = std::numeric_limits<double>::infinity();
+  std::vector<std::size_t> parent;  // towards the source
+};
+
+ShortestPath dijkstra(const BTITstar& planner, const ob::SpaceInformationPtr& si,
+                      std::size_t source, std::size_t target,
+                      const std::function<double(std::size_t, std::size_t)>& price,
+                      const std::function<bool(std::size_t, std::size_t)>& valid) {
+  const std::size_t n = planner.vertexCount();
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  std::vector<bool> closed(n, false);
+  ShortestPath result;
+  result.parent.assign(n, n);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  g[source] = 0.0;
+  open.push({0.0, source});
+  while (!open.empty()) {
+    const auto [cost, v] = open.top();
+    open.pop();
+    if (closed[v]) continue;
+    closed[v] = true;
+    if (v == target) {
+      result.cost = cost;
+      return result;
+    }
+    for (std::size_t y = 0; y < n; ++y) {
+      const bool roots = (v == 0 && y == 1) || (v == 1 && y == 0);
+      if (y == v || closed[y] ||
+          (!roots &&
+           si->distance(planner.vertexState(v), planner.vertexState(y)) > planner.lastRadius())) {
+        continue;
+      }
+      const double edge = price(v, y);
+      if (!(cost + edge < g[y]) || !valid(v, y)) continue;
+      g[y] = cost + edge;
+      result.parent[y] = v;
+      open.push({g[y], y});
+    }
+  }
+  return result;
+}
+
+// The directed optimum from start (0) to goal (1): steering costs and the motion validator.
+double dijkstraOnPlannerGraph(const BTITstar& planner, const ob::SpaceInformationPtr& si,
+                              const ob::OptimizationObjectivePtr& objective) {
+  const auto state = [&](std::size_t i) { return planner.vertexState(i); };
+  return dijkstra(
+             planner, si, 0, 1,
+             [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
+             [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
+      .cost;
+}
+
+struct OracleCase {
+  std::string problem;
+  unsigned int samples;
+  std::uint32_t seed;
+  bool solvable;  // whether this sample set connects start and goal (Dijkstra's verdict)
+};
+
+class BTITstarOracle : public ::testing::TestWithParam<OracleCase> {};
+
+TEST_P(BTITstarOracle, SoundPoliciesEqualDijkstraAndTheOthersAreNeverCheaper) {
+  const OracleCase& param = GetParam();
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(param.problem));
+  int solvedInstances = 0;
+  for (const std::string& policy : btitstar::terminationPolicyNames()) {
+    for (const char* update : {"on", "off"}) {
+      AdapterOptions options;
+      options.sampler.seed = param.seed;
+      KinodynamicSetup setup(problem, options);
+      const auto planner = makeBtit(setup, {{"termination", policy},
+                                            {"heuristic_update", update},
+                                            {"samples_per_batch", std::to_string(param.samples)},
+                                            {"max_batches", "1"}});
+      planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+      const double oracle =
+          dijkstraOnPlannerGraph(*planner, setup.spaceInformation(), setup.objective());
+      const double cost = planner->bestCost();
+      SCOPED_TRACE(policy + " heuristic_update=" + update);
+      if (policy == "exhaustive" || policy == "mm" || policy == "meet-safe") {
+        if (std::isfinite(oracle)) {
+          EXPECT_NEAR(cost, oracle, 1e-9 * oracle);
+        } else {
+          EXPECT_FALSE(std::isfinite(cost));
+        }
+      } else {
+        EXPECT_GE(cost, oracle * (1 - 1e-9));
+      }
+      if (std::isfinite(oracle)) ++solvedInstances;
+      if (policy == "exhaustive" && std::string(update) == "on") {
+        const double direct =
+            setup.objective()->motionCost(planner->vertexState(0), planner->vertexState(1)).value();
+        std::printf("%s seed %u: %zu vertices, r = %.3f, oracle %.6f (direct edge %.6f)\n",
+                    param.problem.c_str(), param.seed, planner->vertexCount(),
+                    planner->lastRadius(), oracle, direct);
+      }
+    }
+  }
+  // Guards against a vacuous test: the instance is the one it claims to be.
+  EXPECT_EQ(solvedInstances > 0, param.solvable);
+}
+
+INSTANTIATE_TEST_SUITE_P(WallGap, BTITstarOracle,
+                         ::testing::Values(OracleCase{kWallGapDi, 150, 1, true},
+                                           OracleCase{kWalledGoal, 300, 1, false},
+                                           OracleCase{kDetourDi, 300, 2, true},
+                                           OracleCase{kDetourDi, 500, 3, true},
+                                           OracleCase{kLabDir, 1500, 1, true}));
+
+class BTITstarBudget : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BTITstarBudget, SolvesTheDetourWithinTwentyBatchesAndPassesRecheck) {
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kDetourDi));
+  for (const char* update : {"on", "off"}) {
+    AdapterOptions options;
+    options.sampler.seed = 7;
+    KinodynamicSetup setup(problem, options);
+    const auto planner = makeBtit(setup, {{"termination", GetParam()},
+                                          {"heuristic_update", update},
+                                          {"max_batches", "20"}});
+    const algorithms::RunOutcome outcome =
+        algorithms::runPlanner(setup, planner, ob::PlannerTerminationCondition([] { return false; }));
+    SCOPED_TRACE(GetParam() + " heuristic_update=" + update);
+    ASSERT_TRUE(outcome.solved);
+    const auto check = algorithms::testing::recheckSolution(problem, outcome.waypoints, 1000);
+    EXPECT_TRUE(check.ok) << check.failure;
+    EXPECT_NEAR(check.cost, planner->bestCost(), 1e-6 * check.cost);
+    // Anytime: the reported incumbent never increases.
+    for (std::size_t i = 1; i < outcome.improvements.size(); ++i) {
+      EXPECT_LT(outcome.improvements[i].cost, outcome.improvements[i - 1].cost);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryPolicy, BTITstarBudget,
+                         ::testing::ValuesIn(btitstar::terminationPolicyNames()),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& c : name) {
+                             if (c == '-') c = '_';
+                           }
+                           return name;
+                         });
+
+TEST(BTITstarAnytime, IncumbentNeverIncreasesAndEveryNewInformedSampleCanImproveIt) {
+  // Twenty batches on the DI lab, one at a time: after each, the incumbent is no higher than
+  // before, and every sample the next batch adds has h_S + h_G < the incumbent it was drawn
+  // against (C3: informed sampling, the exact set).
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kLabDir));
+  AdapterOptions options;
+  options.sampler.seed = 3;
+  KinodynamicSetup setup(problem, options);
+  const auto planner = makeBtit(setup, {{"samples_per_batch", "200"}});
+  const auto& objective = setup.objective();
+  const ob::State* start = setup.problemDefinition()->getStartState(0);
+  double previous = std::numeric_limits<double>::infinity();
+  std::set<const ob::State*> known;
+  int improvedBatches = 0;
+  for (unsigned int batch = 1; batch <= 20; ++batch) {
+    planner->setMaxBatches(batch);
+    planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+    const double incumbent = planner->bestCost();
+    EXPECT_LE(incumbent, previous) << "batch " << batch;
+    const ob::State* goalState = planner->vertexState(1);
+    for (std::size_t i = 2; i < planner->vertexCount(); ++i) {
+      const ob::State* s = planner->vertexState(i);
+      if (known.count(s) != 0) continue;
+      const double through = objective->motionCostHeuristic(start, s).value() +
+                             objective->motionCostHeuristic(s, goalState).value();
+      EXPECT_LT(through, previous) << "batch " << batch << " added a sample that cannot improve";
+      known.insert(s);
+    }
+    if (incumbent < previous) ++improvedBatches;
+    previous = incumbent;
+  }
+  EXPECT_TRUE(std::isfinite(previous));
+  EXPECT_GE(improvedBatches, 2);
+}
+
+TEST(BTITstarAsymmetry, DirectedEdgesGiveTheTrueOptimumWhereSymmetricCostsMislead) {
+  // On a fixed DI lab graph, a search that prices a reversed arc y -> v with c*(v, y) (treating
+  // edges as symmetric, as a backward search without directed costs would) finds a path whose
+  // claimed cost is not its true cost; BTIT* (exhaustive) returns the directed optimum.
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kLabDir));
+  AdapterOptions options;
+  options.sampler.seed = 1;
+  KinodynamicSetup setup(problem, options);
+  const auto planner = makeBtit(setup, {{"termination", "exhaustive"},
+                                        {"samples_per_batch", "1500"},
+                                        {"max_batches", "1"}});
+  planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+  const auto si = setup.spaceInformation();
+  const auto& objective = setup.objective();
+  const double directed = dijkstraOnPlannerGraph(*planner, si, objective);
+  ASSERT_TRUE(std::isfinite(directed));
+  EXPECT_NEAR(planner->bestCost(), directed, 1e-9 * directed);
+
+  // Symmetric mistake: Dijkstra from the goal over reversed arcs y -> v priced as c*(v, y).
+  const auto state = [&](std::size_t i) { return planner->vertexState(i); };
+  const ShortestPath mistaken = dijkstra(
+      *planner, si, 1, 0,
+      [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
+      [&](std::size_t v, std::size_t y) { return si->checkMotion(state(y), state(v)); });
+  ASSERT_TRUE(std::isfinite(mistaken.cost));
+  double trueCost = 0.0;
+  for (std::size_t v = 0; v != 1; v = mistaken.parent[v]) {
+    trueCost += objective->motionCost(state(v), state(mistaken.parent[v])).value();
+  }
+  std::printf("directed optimum %.6f; symmetric search claims %.6f for a path that costs %.6f\n",
+              directed, mistaken.cost, trueCost);
+  EXPECT_GT(std::abs(trueCost - mistaken.cost), 1e-3 * directed)
+      << "the symmetric claim is not wrong here";
+  EXPECT_GE(trueCost, directed * (1 - 1e-9));
+}
+
+TEST(BTITstarParameters, BadValuesNameTheParameterAndTheAllowedValues) {
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kWallGapDi));
+  KinodynamicSetup setup(problem, AdapterOptions{});
+  BTITstar planner(setup.spaceInformation());
+  const auto expectRefused = [&](const std::string& name, const std::string& value,
+                                 const std::string& fragment) {
+    try {
+      planner.params().setParam(name, value);
+      FAIL() << name << "=" << value << " was accepted";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+    }
+  };
+  expectRefused("termination", "meat", "allowed: ");
+  expectRefused("heuristic_update", "maybe", "heuristic_update: must be 'on' or 'off'");
+  expectRefused("sampling", "sobol", "sampling: must be 'informed' or 'uniform'");
+  expectRefused("connection", "k-nn", "connection: must be 'r-disc' or 'k-nearest'");
+  expectRefused("samples_per_batch", "0", "samples_per_batch: must be >= 1");
+  expectRefused("rewire_factor", "0.5", "rewire_factor: must be a finite number >= 1");
+}
+
+TEST(BTITstarParameters, ComponentsAreParametersWithThePaperDefaults) {
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kWallGapDi));
+  KinodynamicSetup setup(problem, AdapterOptions{});
+  BTITstar planner(setup.spaceInformation());
+  std::map<std::string, std::string> values;
+  planner.params().getParams(values);
+  EXPECT_EQ(values.at("termination"), "first-intersection-then-meet");
+  EXPECT_EQ(values.at("heuristic_update"), "on");
+  EXPECT_EQ(values.at("sampling"), "informed");
+  EXPECT_EQ(values.at("connection"), "r-disc");
+  EXPECT_EQ(values.at("samples_per_batch"), "100");
+  EXPECT_EQ(values.at("prune"), "1");
+  const auto& progress = planner.getPlannerProgressProperties();
+  for (const char* property :
+       {"best cost DOUBLE", "iterations INTEGER", "batches INTEGER", "samples INTEGER",
+        "vertex expansions INTEGER", "edges evaluated INTEGER", "collision checks INTEGER",
+        "steering evaluations INTEGER", "termination checks INTEGER"}) {
+    EXPECT_NE(progress.find(property), progress.end()) << property;
+  }
+}
+
+}  // namespace
+}  // namespace btit::planners
