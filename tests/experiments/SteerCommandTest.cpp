@@ -49,6 +49,8 @@ struct BadInput {
   const char* fragment;
 };
 
+void PrintTo(const BadInput& input, std::ostream* out) { *out << "btit " << input.args; }
+
 class SteerCommandBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(SteerCommandBadInput, ExitsTwoNamingTheProblem) {

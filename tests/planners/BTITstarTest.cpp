@@ -31,6 +31,7 @@ const char* const kWallGapDi = "environments/worlds/wall_gap_di.problem.json";
 // Start and goal on the same side of the wall, the direct edge blocked: needs a real search.
 const char* const kDetourDi = "tests/algorithms/data/wall_gap_di_detour.problem.json";
 const char* const kLabDir = "environments/worlds/lab_dir.problem.json";
+const char* const kWallGapLq = "environments/worlds/wall_gap_lq.problem.json";
 // The goal inside a closed room: no path exists on any graph.
 const char* const kWalledGoal = "tests/planners/data/walled_goal.problem.json";
 
@@ -110,6 +111,10 @@ struct OracleCase {
   bool solvable;  // whether this sample set connects start and goal (Dijkstra's verdict)
 };
 
+void PrintTo(const OracleCase& c, std::ostream* out) {
+  *out << c.problem << " with " << c.samples << " samples, seed " << c.seed;
+}
+
 class BTITstarOracle : public ::testing::TestWithParam<OracleCase> {};
 
 TEST_P(BTITstarOracle, SoundPoliciesEqualDijkstraAndTheOthersAreNeverCheaper) {
@@ -158,7 +163,10 @@ INSTANTIATE_TEST_SUITE_P(WallGap, BTITstarOracle,
                                            OracleCase{kWalledGoal, 300, 1, false},
                                            OracleCase{kDetourDi, 300, 2, true},
                                            OracleCase{kDetourDi, 500, 3, true},
-                                           OracleCase{kLabDir, 1500, 1, true}));
+                                           OracleCase{kLabDir, 1500, 1, true},
+                                           // 10D: one batch of 800 does not connect the
+                                           // wall's two sides; every policy must agree.
+                                           OracleCase{kWallGapLq, 800, 1, false}));
 
 class BTITstarBudget : public ::testing::TestWithParam<std::string> {};
 
