@@ -10,6 +10,7 @@ add_subdirectory(algorithms)
 add_subdirectory(btitstar)
 add_subdirectory(planners)
 add_subdirectory(experiments)
+add_subdirectory(runner)
 
 # The Python analysis tools (render.py, worldcheck.py) with Debian's interpreter and packages.
 add_test(NAME analysis.python

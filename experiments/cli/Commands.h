@@ -16,4 +16,16 @@ int runSteer(const Args& args);
 /// `btit plan PROBLEM.json --planner NAME [...]`: plan, print costs, write a solution file.
 int runPlan(const Args& args);
 
+/// `btit run DESCRIPTOR --out DIR [...]`: run an experiment's trials in worker processes.
+int runRun(const Args& args);
+
+/// `btit validate DESCRIPTOR`: resolve and check a descriptor, print it, run nothing.
+int runValidate(const Args& args);
+
+/// `btit merge DIR... --out OUT`: join results directories (shards) of one experiment.
+int runMerge(const Args& args);
+
+/// `btit export-ompl DIR -o LOG`: write a results directory as an OMPL benchmark log.
+int runExportOmpl(const Args& args);
+
 }  // namespace btit::cli

@@ -18,12 +18,22 @@ struct Command {
 
 const std::map<std::string, Command>& commands() {
   static const std::map<std::string, Command> table = {
+      {"export-ompl",
+       {btit::cli::runExportOmpl,
+        "export-ompl DIR -o results.log   results as an OMPL benchmark log (Planner Arena)"}},
+      {"merge",
+       {btit::cli::runMerge, "merge DIR... --out OUT   join results directories (shards)"}},
       {"plan",
        {btit::cli::runPlan,
         "plan PROBLEM.json --planner NAME [--time S] [--seed N] [--out FILE]   plan (see plan --help)"}},
+      {"run",
+       {btit::cli::runRun,
+        "run DESCRIPTOR.json --out DIR [--jobs N] [--trials K] [--time S] [--shard I/N]   run an experiment"}},
       {"steer",
        {btit::cli::runSteer,
         "steer --system NAME --from X0 --to X1 [--at T]   optimal steering as JSON"}},
+      {"validate",
+       {btit::cli::runValidate, "validate DESCRIPTOR.json   check a descriptor, print it resolved"}},
   };
   return table;
 }

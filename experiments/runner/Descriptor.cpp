@@ -1,0 +1,399 @@
+#include "experiments/runner/Descriptor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "algorithms/PlannerRegistry.h"
+#include "algorithms/Problem.h"
+#include "common/Error.h"
+
+namespace btit::runner {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::set<std::string> kConfigKeys = {"planner", "label", "parameters", "adapter"};
+const std::set<std::string> kPlannerDefaultKeys = {"parameters", "adapter"};
+
+std::string shown(const json& value) {
+  std::string text = value.dump();
+  return text.size() > 80 ? text.substr(0, 77) + "..." : text;
+}
+
+json readJsonFile(const std::string& path, const std::string& what) {
+  std::ifstream file(path);
+  if (!file) {
+    throw InputError(describeInput(path, "", "cannot read the " + what));
+  }
+  try {
+    return json::parse(file);
+  } catch (const json::parse_error& error) {
+    throw InputError(describeInput(path, "", std::string("malformed JSON: ") + error.what()));
+  }
+}
+
+std::set<std::string> keysOf(const json& object) {
+  std::set<std::string> keys;
+  for (const auto& [key, value] : object.items()) {
+    keys.insert(key);
+  }
+  return keys;
+}
+
+std::string joined(const std::set<std::string>& names) {
+  std::string text;
+  for (const auto& name : names) {
+    if (!text.empty()) {
+      text += ", ";
+    }
+    text += name;
+  }
+  return text;
+}
+
+// Rejects keys of object (at field) that are not in allowed: a typo must not silently fall
+// back to a default.
+void checkKeys(const json& object, const std::set<std::string>& allowed, const std::string& source,
+               const std::string& field) {
+  if (!object.is_object()) {
+    throw InputError(describeInput(source, field, "must be an object, got " + shown(object)));
+  }
+  for (const auto& [key, value] : object.items()) {
+    if (!allowed.count(key)) {
+      throw InputError(describeInput(source, field.empty() ? key : field + "." + key,
+                                     "unknown key (allowed: " + joined(allowed) + ")"));
+    }
+  }
+}
+
+const json& required(const json& object, const std::string& key, const std::string& source,
+                     const std::string& field) {
+  const std::string path = field.empty() ? key : field + "." + key;
+  if (!object.contains(key) || object.at(key).is_null()) {
+    throw InputError(describeInput(source, path, "required"));
+  }
+  return object.at(key);
+}
+
+long positiveInteger(const json& value, const std::string& source, const std::string& field,
+                     long highest) {
+  if (!value.is_number_integer() || value.get<long>() < 1 || value.get<long>() > highest) {
+    throw InputError(describeInput(
+        source, field,
+        "must be an integer in [1, " + std::to_string(highest) + "], got " + shown(value)));
+  }
+  return value.get<long>();
+}
+
+double positiveNumber(const json& value, const std::string& source, const std::string& field) {
+  if (!value.is_number() || !std::isfinite(value.get<double>()) || !(value.get<double>() > 0.0)) {
+    throw InputError(
+        describeInput(source, field, "must be a positive number, got " + shown(value)));
+  }
+  return value.get<double>();
+}
+
+std::string parameterText(const json& value, const std::string& source, const std::string& field) {
+  if (value.is_string()) {
+    return value.get<std::string>();
+  }
+  if (value.is_boolean()) {
+    return value.get<bool>() ? "1" : "0";
+  }
+  if (value.is_number()) {
+    return value.dump();
+  }
+  throw InputError(
+      describeInput(source, field, "must be a string, a number or a boolean, got " + shown(value)));
+}
+
+algorithms::kinodynamic::AdapterOptions adapterFromJson(const json& adapter,
+                                                        const std::string& source,
+                                                        const std::string& field) {
+  checkKeys(adapter, keysOf(defaults().at("adapter")), source, field);
+  algorithms::kinodynamic::AdapterOptions options;
+  options.statesPerEdge =
+      static_cast<int>(positiveInteger(required(adapter, "states_per_edge", source, field), source,
+                                       field + ".states_per_edge", 1000000));
+  const json& bounds = required(adapter, "check_state_bounds", source, field);
+  if (!bounds.is_boolean()) {
+    throw InputError(describeInput(source, field + ".check_state_bounds",
+                                   "must be true or false, got " + shown(bounds)));
+  }
+  options.checkStateBounds = bounds.get<bool>();
+  options.sampler.attemptsPerCall = static_cast<unsigned int>(
+      positiveInteger(required(adapter, "sampler_attempts_per_call", source, field), source,
+                      field + ".sampler_attempts_per_call", 100000000));
+  const json& cache = required(adapter, "steering_cache_size", source, field);
+  if (!cache.is_number_integer() || cache.get<long long>() < 0) {
+    throw InputError(describeInput(source, field + ".steering_cache_size",
+                                   "must be a non-negative integer, got " + shown(cache)));
+  }
+  options.steeringCacheSize = cache.get<std::size_t>();
+  return options;
+}
+
+// A problem given by path is read and its world inlined, so that the resolved descriptor is
+// self-contained: a results directory keeps the exact problem its trials ran on.
+json inlineProblem(const json& problem, const fs::path& descriptorDirectory,
+                   const std::string& source, std::string& problemSource) {
+  json inlined;
+  fs::path baseDirectory = descriptorDirectory;
+  if (problem.is_string()) {
+    const fs::path path = descriptorDirectory / problem.get<std::string>();
+    problemSource = path.lexically_normal().string();
+    inlined = readJsonFile(problemSource, "problem descriptor");
+    baseDirectory = path.parent_path();
+  } else if (problem.is_object()) {
+    problemSource = source + " (inline problem)";
+    inlined = problem;
+  } else {
+    throw InputError(describeInput(source, "problem",
+                                   "must be a path or a problem object, got " + shown(problem)));
+  }
+  if (inlined.is_object() && inlined.contains("world") && inlined.at("world").is_string()) {
+    const fs::path world = baseDirectory / inlined.at("world").get<std::string>();
+    inlined["world"] = readJsonFile(world.lexically_normal().string(), "world");
+  }
+  // The problem loader reports every other mistake, naming the problem's own file.
+  algorithms::parseProblem(inlined, problemSource, baseDirectory.string());
+  return inlined;
+}
+
+}  // namespace
+
+const json& defaults() {
+  static const json parsed = json::parse(defaultsText());
+  return parsed;
+}
+
+json adapterToJson(const algorithms::kinodynamic::AdapterOptions& adapter, bool withHeuristic) {
+  json result = {{"states_per_edge", adapter.statesPerEdge},
+                 {"check_state_bounds", adapter.checkStateBounds},
+                 {"sampler_attempts_per_call", adapter.sampler.attemptsPerCall},
+                 {"steering_cache_size", adapter.steeringCacheSize}};
+  if (withHeuristic) {
+    result["heuristic"] = algorithms::kinodynamic::toString(adapter.heuristic);
+  }
+  return result;
+}
+
+Experiment resolveDescriptor(const std::string& path, const Overrides& overrides) {
+  const json patch = readJsonFile(path, "experiment descriptor");
+  const json& base = defaults();
+  checkKeys(patch, keysOf(base), path, "");
+  if (patch.contains("adapter") && !patch.at("adapter").is_null()) {
+    checkKeys(patch.at("adapter"), keysOf(base.at("adapter")), path, "adapter");
+  }
+  if (patch.contains("planner_defaults") && !patch.at("planner_defaults").is_null()) {
+    if (!patch.at("planner_defaults").is_object()) {
+      throw InputError(
+          describeInput(path, "planner_defaults",
+                        "must be an object, got " + shown(patch.at("planner_defaults"))));
+    }
+    for (const auto& [planner, entry] : patch.at("planner_defaults").items()) {
+      if (entry.is_null()) {
+        continue;
+      }
+      const std::string field = "planner_defaults." + planner;
+      checkKeys(entry, kPlannerDefaultKeys, path, field);
+      if (entry.contains("adapter") && !entry.at("adapter").is_null()) {
+        checkKeys(entry.at("adapter"), keysOf(base.at("adapter")), path, field + ".adapter");
+      }
+    }
+  }
+  json merged = base;
+  merged.merge_patch(patch);
+  if (overrides.trials) {
+    merged["trials"] = *overrides.trials;
+  }
+  if (overrides.time) {
+    merged["time"] = *overrides.time;
+  }
+
+  const fs::path directory = fs::path(path).parent_path();
+  json resolved;
+  const json name = merged.value("name", json());
+  if (!name.is_null() && !name.is_string()) {
+    throw InputError(describeInput(path, "name", "must be a string, got " + shown(name)));
+  }
+  resolved["name"] = name.is_string() ? name.get<std::string>() : fs::path(path).stem().string();
+  std::string problemSource;
+  resolved["problem"] =
+      inlineProblem(required(merged, "problem", path, ""), directory, path, problemSource);
+  resolved["problem_source"] = problemSource;
+
+  const json& planners = required(merged, "planners", path, "");
+  if (!planners.is_array() || planners.empty()) {
+    throw InputError(describeInput(
+        path, "planners",
+        "must be a non-empty list of planner configurations, got " + shown(planners)));
+  }
+  json adapterBase = merged.value("adapter", json());
+  if (!adapterBase.is_object()) {
+    throw InputError(
+        describeInput(path, "adapter", "must be an object, got " + shown(adapterBase)));
+  }
+  const json plannerDefaults = merged.value("planner_defaults", json::object());
+  json expanded = json::array();
+  for (std::size_t i = 0; i < planners.size(); ++i) {
+    const std::string field = "planners[" + std::to_string(i) + "]";
+    const json& config = planners[i];
+    checkKeys(config, kConfigKeys, path, field);
+    const json& planner = required(config, "planner", path, field);
+    if (!planner.is_string()) {
+      throw InputError(
+          describeInput(path, field + ".planner", "must be a planner name, got " + shown(planner)));
+    }
+    const json entry = plannerDefaults.contains(planner.get<std::string>())
+                           ? plannerDefaults.at(planner.get<std::string>())
+                           : json::object();
+    json parameters = entry.value("parameters", json::object());
+    if (config.contains("parameters")) {
+      if (!config.at("parameters").is_object()) {
+        throw InputError(describeInput(path, field + ".parameters",
+                                       "must be an object, got " + shown(config.at("parameters"))));
+      }
+      parameters.merge_patch(config.at("parameters"));
+    }
+    json adapter = adapterBase;
+    if (entry.contains("adapter") && !entry.at("adapter").is_null()) {
+      adapter.merge_patch(entry.at("adapter"));
+    }
+    if (config.contains("adapter")) {
+      checkKeys(config.at("adapter"), keysOf(base.at("adapter")), path, field + ".adapter");
+      adapter.merge_patch(config.at("adapter"));
+    }
+    expanded.push_back({{"label", config.value("label", json(planner))},
+                        {"planner", planner},
+                        {"parameters", parameters},
+                        {"adapter", adapter}});
+  }
+  resolved["planners"] = expanded;
+  for (const char* key : {"trials", "time", "cost_resolution", "seed"}) {
+    // A key patched to null is gone; experimentFromResolved reports it as required.
+    resolved[key] = merged.contains(key) ? merged.at(key) : json();
+  }
+  return experimentFromResolved(resolved, path);
+}
+
+Experiment experimentFromResolved(const json& resolved, const std::string& source) {
+  if (!resolved.is_object()) {
+    throw InputError(describeInput(source, "", "must be a JSON object"));
+  }
+  Experiment experiment;
+  experiment.resolved = resolved;
+  const json& name = required(resolved, "name", source, "");
+  if (!name.is_string()) {
+    throw InputError(describeInput(source, "name", "must be a string, got " + shown(name)));
+  }
+  experiment.name = name.get<std::string>();
+  experiment.problem = required(resolved, "problem", source, "");
+  experiment.trials =
+      positiveInteger(required(resolved, "trials", source, ""), source, "trials", 100000000);
+  experiment.time = positiveNumber(required(resolved, "time", source, ""), source, "time");
+  experiment.costResolution =
+      positiveNumber(required(resolved, "cost_resolution", source, ""), source, "cost_resolution");
+  if (experiment.costResolution > experiment.time) {
+    throw InputError(describeInput(source, "cost_resolution",
+                                   "must not exceed the time per trial (" +
+                                       shown(resolved.at("time")) + " s), got " +
+                                       shown(resolved.at("cost_resolution"))));
+  }
+  const json& seed = required(resolved, "seed", source, "");
+  if (!seed.is_number_integer() || seed.get<long long>() < 0 ||
+      seed.get<long long>() > 4294967295LL) {
+    throw InputError(
+        describeInput(source, "seed", "must be an integer in [0, 4294967295], got " + shown(seed)));
+  }
+  experiment.seed = static_cast<std::uint32_t>(seed.get<long long>());
+
+  const auto names = algorithms::plannerNames();
+  std::set<std::string> labels;
+  const json& planners = required(resolved, "planners", source, "");
+  if (!planners.is_array() || planners.empty()) {
+    throw InputError(describeInput(source, "planners", "must be a non-empty list"));
+  }
+  for (std::size_t i = 0; i < planners.size(); ++i) {
+    const std::string field = "planners[" + std::to_string(i) + "]";
+    const json& config = planners[i];
+    checkKeys(config, kConfigKeys, source, field);
+    PlannerConfig parsed;
+    const json& planner = required(config, "planner", source, field);
+    if (!planner.is_string() ||
+        std::find(names.begin(), names.end(), planner.get<std::string>()) == names.end()) {
+      std::string known;
+      for (const auto& knownName : names) {
+        if (!known.empty()) {
+          known += ", ";
+        }
+        known += knownName;
+      }
+      throw InputError(
+          describeInput(source, field + ".planner",
+                        "unknown planner " + shown(planner) + " (known: " + known + ")"));
+    }
+    parsed.planner = planner.get<std::string>();
+    const json& label = required(config, "label", source, field);
+    if (!label.is_string() || label.get<std::string>().empty() ||
+        label.get<std::string>().find_first_of("\n\r") != std::string::npos) {
+      throw InputError(describeInput(source, field + ".label",
+                                     "must be a non-empty one-line string, got " + shown(label)));
+    }
+    parsed.label = label.get<std::string>();
+    if (!labels.insert(parsed.label).second) {
+      throw InputError(
+          describeInput(source, field + ".label",
+                        "duplicate label " + shown(label) + " (each configuration needs its own)"));
+    }
+    const json& parameters = required(config, "parameters", source, field);
+    if (!parameters.is_object()) {
+      throw InputError(describeInput(source, field + ".parameters",
+                                     "must be an object, got " + shown(parameters)));
+    }
+    const std::string parametersField = field + ".parameters.";
+    for (const auto& [key, value] : parameters.items()) {
+      parsed.parameters[key] = parameterText(value, source, parametersField + key);
+    }
+    parsed.adapter =
+        adapterFromJson(required(config, "adapter", source, field), source, field + ".adapter");
+    parsed.adapter.heuristic = algorithms::findPlanner(parsed.planner).heuristic;
+    experiment.configs.push_back(std::move(parsed));
+  }
+  return experiment;
+}
+
+void validateExperiment(const Experiment& experiment, const std::string& source) {
+  const algorithms::Problem problem =
+      algorithms::parseProblem(experiment.problem, source + ": problem", ".");
+  for (std::size_t i = 0; i < experiment.configs.size(); ++i) {
+    const PlannerConfig& config = experiment.configs[i];
+    const std::string field = "planners[" + std::to_string(i) + "] (label '" + config.label + "')";
+    try {
+      algorithms::kinodynamic::KinodynamicSetup setup(problem, config.adapter);
+      algorithms::makePlanner(config.planner, setup.spaceInformation(), config.parameters);
+    } catch (const InputError& error) {
+      throw InputError(describeInput(source, field, error.what()));
+    }
+  }
+}
+
+bool sameExperiment(const json& a, const json& b) {
+  json left = a;
+  json right = b;
+  for (json* side : {&left, &right}) {
+    if (side->is_object()) {
+      side->erase("name");
+      side->erase("problem_source");
+    }
+  }
+  return left == right;
+}
+
+}  // namespace btit::runner
