@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # btit's main job on a fresh Debian 12 machine: installs, builds, plans on the paper's DI lab
-# with each available planner, re-renders the solution, and prints a summary. Outputs go to
-# results/main/.
+# with every registered planner (solution files and pictures), then runs the paper's DI
+# experiment through the runner and exports it for OMPL's Planner Arena. Outputs go to
+# results/main/. BTIT_TRIALS (default 10; the paper: 100) sets the trials per planner,
+# BTIT_LQ=1 adds the LQ lab experiment (10 s trials).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh"
 btit="${BTIT_BUILD_DIR:-$root/build}/bin/btit"
 out="$root/results/main"
+trials="${BTIT_TRIALS:-10}"
 mkdir -p "$out"
 cd "$root"
 
@@ -17,7 +20,7 @@ echo "== optimal steering (btit steer)"
 
 problem=environments/worlds/lab_dir.problem.json
 for planner in $("$btit" plan --list-planners); do
-  echo "== $planner on $problem (2 s, seed 1)"
+  echo "== btit plan: $planner on $problem (2 s, seed 1)"
   status=0
   "$btit" plan "$problem" --planner "$planner" --time 2 --seed 1 --out "$out/lab_dir_$planner.json" || status=$?
   if [ "$status" -eq 0 ]; then
@@ -26,4 +29,15 @@ for planner in $("$btit" plan --list-planners); do
   else
     echo "   no solution (exit $status)"
   fi
+done
+
+experiments=(dir)
+if [ "${BTIT_LQ:-0}" = 1 ]; then experiments+=(lq); fi
+for name in "${experiments[@]}"; do
+  echo "== btit run experiments/paper/$name.json ($trials trials per planner, 1 job)"
+  "$btit" run "experiments/paper/$name.json" --out "$out/paper_$name" --trials "$trials" --jobs 1
+  "$btit" export-ompl "$out/paper_$name" -o "$out/paper_$name.log"
+  rm -f "$out/paper_$name.db"
+  ompl_benchmark_statistics "$out/paper_$name.log" -d "$out/paper_$name.db" >/dev/null
+  echo "   $out/paper_$name/trials.jsonl, Planner Arena database $out/paper_$name.db"
 done
