@@ -267,6 +267,7 @@ void BTITstar::clear() {
   ob::Planner::clear();
   for (Vertex& v : vertices_) si_->freeState(v.state);
   vertices_.clear();
+  for (ob::State* s : bestPath_) si_->freeState(s);
   bestPath_.clear();
   if (nearest_) nearest_->clear();
   if (graph_) graph_->clear();
@@ -279,7 +280,6 @@ void BTITstar::clear() {
 ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   if (!setup_) return ob::PlannerStatus::ABORT;
-  startTime_ = ompl::time::now();
   if (vertices_.empty()) {
     const ob::State* start = pdef_->getStartState(0);
     const ob::State* goal = pdef_->getGoal()->as<ob::GoalState>()->getState();

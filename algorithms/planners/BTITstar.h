@@ -121,7 +121,6 @@ class BTITstar : public ompl::base::Planner {
   double bestCost_;
   double prunedAt_;
   std::vector<ompl::base::State*> bestPath_;
-  ompl::time::point startTime_;
 
   // Progress counters.
   std::uint64_t iterations_ = 0;
