@@ -360,13 +360,17 @@ void Steering::detectChains() {
     }
   }
   // z(sigma) = sum h_j sigma^j; at sigma = 1 the k-th derivative is sum_j h_j j! / (j - k)!.
-  hermiteSolvers_.resize(maxWeight_ + 1);
+  hermiteInverses_.assign(maxWeight_ + 1, {});
   for (int w = 1; w <= maxWeight_; ++w) {
     Eigen::MatrixXd conditions(w, w);
     for (int k = 0; k < w; ++k) {
       for (int j = 0; j < w; ++j) conditions(k, j) = fallingFactorial(w + j, k);
     }
-    hermiteSolvers_[w] = Eigen::FullPivLU<Eigen::MatrixXd>(conditions);
+    const Eigen::MatrixXd inverse = Eigen::FullPivLU<Eigen::MatrixXd>(conditions).inverse();
+    auto& flat = hermiteInverses_[w];
+    for (int r = 0; r < w; ++r) {
+      for (int col = 0; col < w; ++col) flat.push_back(inverse(r, col));
+    }
   }
   chains_ = std::move(chains);
 }
@@ -534,6 +538,12 @@ Trajectory Steering::trajectory(const double* x0, const double* x1) const {
 Trajectory Steering::trajectory(const double* x0, const double* x1,
                                 const SteerResult& result) const {
   Trajectory traj;
+  trajectory(x0, x1, result, traj);
+  return traj;
+}
+
+void Steering::trajectory(const double* x0, const double* x1, const SteerResult& result,
+                          Trajectory& traj) const {
   traj.tau_ = result.tau;
   traj.cost_ = result.cost;
   traj.n_ = n_;
@@ -547,12 +557,12 @@ Trajectory Steering::trajectory(const double* x0, const double* x1,
   const double tau = result.tau;
   if (!(tau > 0.0)) {
     for (int i = 0; i < n_; ++i) traj.stateCoefficients_[i * sStride] = x0[i];
-    return traj;
+    return;
   }
 
   if (!chains_.empty()) {
     hermiteTrajectory(x0, x1, traj);
-    return traj;
+    return;
   }
 
   // Costate at the end: y = G(tau)^-1 d(tau) = tau S M u(s) with S = diag(s^w), s = 1 / tau.
@@ -605,7 +615,6 @@ Trajectory Steering::trajectory(const double* x0, const double* x1,
     X[i * sStride] = x0[i];
     for (int j = 0; j + 1 < sStride; ++j) X[i * sStride + j + 1] = tau * rate[j] / (j + 1);
   }
-  return traj;
 }
 
 void Steering::hermiteTrajectory(const double* x0, const double* x1, Trajectory& traj) const {
@@ -643,14 +652,18 @@ void Steering::hermiteTrajectory(const double* x0, const double* x1, Trajectory&
       if (k > 0) factorialK *= k;
       h[k] = start[k] / factorialK;
     }
-    Eigen::VectorXd rhs(w);
+    double rhs[kMaxCoeffs];
     for (int k = 0; k < w; ++k) {
       double known = 0.0;
       for (int j = k; j < w; ++j) known += h[j] * fallingFactorial(j, k);
-      rhs(k) = end[k] - known;
+      rhs[k] = end[k] - known;
     }
-    const Eigen::VectorXd high = hermiteSolvers_[w].solve(rhs);
-    for (int j = 0; j < w; ++j) h[w + j] = high(j);
+    const double* inverse = hermiteInverses_[w].data();
+    for (int j = 0; j < w; ++j) {
+      double sum = 0.0;
+      for (int k = 0; k < w; ++k) sum += inverse[j * w + k] * rhs[k];
+      h[w + j] = sum;
+    }
 
     // x_k(sigma) = (tau^-k d^k z / dsigma^k - (a_0 ... a_(k-2)) c_(k-1)) / (a_0 ... a_(k-1)),
     // with x_w the input.

@@ -78,6 +78,10 @@ class Steering {
   Trajectory trajectory(const double* x0, const double* x1) const;
   /// Optimal trajectory with a known result of solve(x0, x1) (avoids solving twice).
   Trajectory trajectory(const double* x0, const double* x1, const SteerResult& result) const;
+  /// The same, written into out: reuses out's storage, so a caller that keeps one Trajectory
+  /// (the motion validator, per thread) builds trajectories without allocating.
+  void trajectory(const double* x0, const double* x1, const SteerResult& result,
+                  Trajectory& out) const;
 
   /// Eigen conveniences; they check the vector lengths and finiteness and throw InputError.
   SteerResult solve(const Eigen::VectorXd& x0, const Eigen::VectorXd& x1) const;
@@ -135,7 +139,10 @@ class Steering {
   void detectChains();
   void hermiteTrajectory(const double* x0, const double* x1, Trajectory& traj) const;
   std::vector<Chain> chains_;  // empty unless the whole system decomposes into chains
-  std::vector<Eigen::FullPivLU<Eigen::MatrixXd>> hermiteSolvers_;  // by chain length
+  // Inverse of the Hermite end-condition matrix by chain length w (w x w, row-major), applied
+  // as a small product: the matrices are fixed and well conditioned (w <= 11), and a dynamic
+  // Eigen solve allocated on every trajectory.
+  std::vector<std::vector<double>> hermiteInverses_;
 };
 
 }  // namespace btit::dynamics
