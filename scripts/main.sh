@@ -40,4 +40,5 @@ for name in "${experiments[@]}"; do
   rm -f "$out/paper_$name.db"
   ompl_benchmark_statistics "$out/paper_$name.log" -d "$out/paper_$name.db" >/dev/null
   echo "   $out/paper_$name/trials.jsonl, Planner Arena database $out/paper_$name.db"
+  /usr/bin/python3 analysis/summarize.py "$out/paper_$name" | tee "$out/paper_$name.summary.md"
 done

@@ -1,0 +1,183 @@
+#!/usr/bin/env -S /usr/bin/python3
+"""Summarise btit trial results: success, initial-solution time and cost, final cost.
+
+Reads one or more results directories (or trials.jsonl files) written by `btit run` and prints,
+per configuration label, a Markdown table (or JSON with --json):
+
+- success: solved trials / trials, with a Clopper-Pearson interval;
+- initial-solution time and cost, and final cost: medians with the confidence interval of
+  PDT's convention (DESIGN.md, Statistics): the median of n sorted values is at 0-based index
+  ceil(0.5 (n - 1)); its interval [x_l, x_u] is the narrowest symmetric widening [i - o, i + o]
+  whose binomial coverage F(u) - F(l), F the Binomial(n, 1/2) CDF, reaches the confidence.
+  Unsolved trials count as infinite time and cost, so a median is infinite when half of the
+  trials or more did not solve, exactly as in the cost-over-time plots.
+
+Example:
+    /usr/bin/python3 analysis/summarize.py results/dir --confidence 0.95
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+
+INF = float("inf")
+
+
+def binomial_cdf(k, n, p=0.5):
+    """P(B <= k) for B ~ Binomial(n, p)."""
+    if k < 0:
+        return 0.0
+    if k >= n:
+        return 1.0
+    return sum(math.comb(n, j) * p**j * (1 - p) ** (n - j) for j in range(k + 1))
+
+
+def median_interval(values, confidence):
+    """(median, lower, upper) of values (inf allowed); bounds None when n is too small."""
+    n = len(values)
+    if n == 0:
+        return None, None, None
+    ordered = sorted(values)
+    i = math.ceil(0.5 * (n - 1))
+    cdf = [binomial_cdf(k, n) for k in range(n)]
+    for o in range(n):
+        low, high = i - o, i + o
+        if low < 0 or high > n - 1:
+            break
+        if cdf[high] - cdf[low] >= confidence:
+            return ordered[i], ordered[low], ordered[high]
+    return ordered[i], None, None
+
+
+def beta_quantile(q, a, b):
+    """Quantile of Beta(a, b) by bisection on the regularised incomplete beta function."""
+    from scipy.special import betainc  # Debian's python3-scipy
+
+    lo, hi = 0.0, 1.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if betainc(a, b, mid) < q:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def clopper_pearson(successes, n, confidence):
+    """Exact binomial interval of a success rate."""
+    alpha = 1.0 - confidence
+    lower = 0.0 if successes == 0 else beta_quantile(alpha / 2, successes, n - successes + 1)
+    upper = 1.0 if successes == n else beta_quantile(1 - alpha / 2, successes + 1, n - successes)
+    return lower, upper
+
+
+def read_trials(paths):
+    """Trial records from results directories or trials.jsonl files, in file order."""
+    trials = []
+    for path in paths:
+        file = os.path.join(path, "trials.jsonl") if os.path.isdir(path) else path
+        if not os.path.exists(file):
+            raise SystemExit(f"summarize: {file}: no such results file")
+        with open(file, encoding="utf-8") as stream:
+            for number, line in enumerate(stream, 1):
+                if not line.strip():
+                    continue
+                try:
+                    record = json.loads(line)
+                except json.JSONDecodeError as error:
+                    raise SystemExit(f"summarize: {file}:{number}: not JSON ({error})")
+                if "label" not in record:
+                    raise SystemExit(f"summarize: {file}:{number}: field 'label' missing")
+                trials.append(record)
+    return trials
+
+
+def summarise(trials, confidence):
+    """Per label, in order of first appearance: the statistics described above."""
+    labels = []
+    for t in trials:
+        if t["label"] not in labels:
+            labels.append(t["label"])
+    rows = []
+    for label in labels:
+        mine = [t for t in trials if t["label"] == label]
+        first_times, first_costs, final_costs = [], [], []
+        solved = 0
+        for t in mine:
+            first = t.get("first_solution") or {}
+            ok = t.get("status") == "solved" and first.get("time") is not None
+            solved += ok
+            first_times.append(first["time"] if ok else INF)
+            first_costs.append(first["cost"] if ok and first.get("cost") is not None else INF)
+            final = t.get("final_cost")
+            final_costs.append(final if ok and final is not None else INF)
+        low, high = clopper_pearson(solved, len(mine), confidence)
+        rows.append(
+            {
+                "label": label,
+                "planner": mine[0].get("planner"),
+                "trials": len(mine),
+                "solved": solved,
+                "success": solved / len(mine),
+                "success_interval": [low, high],
+                "initial_time": median_interval(first_times, confidence),
+                "initial_cost": median_interval(first_costs, confidence),
+                "final_cost": median_interval(final_costs, confidence),
+            }
+        )
+    return rows
+
+
+def fmt(value, scale=1.0, digits=2):
+    if value is None:
+        return "?"
+    if math.isinf(value):
+        return "inf"
+    return f"{value * scale:.{digits}f}"
+
+
+def fmt_median(triple, scale=1.0, digits=2):
+    median, low, high = triple
+    return f"{fmt(median, scale, digits)} [{fmt(low, scale, digits)}, {fmt(high, scale, digits)}]"
+
+
+def markdown(rows, confidence):
+    pct = f"{100 * confidence:g}%"
+    lines = [
+        f"| label | trials | success ({pct} CI) | initial time ms, median ({pct} CI) "
+        f"| initial cost, median | final cost, median |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        low, high = r["success_interval"]
+        lines.append(
+            f"| {r['label']} | {r['trials']} | {100 * r['success']:.0f}% "
+            f"[{100 * low:.0f}, {100 * high:.0f}] | {fmt_median(r['initial_time'], 1e3, 1)} "
+            f"| {fmt_median(r['initial_cost'])} | {fmt_median(r['final_cost'])} |"
+        )
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("results", nargs="+", help="results directories or trials.jsonl files")
+    parser.add_argument("--confidence", type=float, default=0.95, help="interval level (0.95)")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of Markdown")
+    args = parser.parse_args(argv)
+    if not 0.0 < args.confidence < 1.0:
+        parser.error(f"--confidence: must be in (0, 1), got {args.confidence}")
+    rows = summarise(read_trials(args.results), args.confidence)
+    if not rows:
+        raise SystemExit("summarize: no trials in " + ", ".join(args.results))
+    if args.json:
+        json.dump(rows, sys.stdout, indent=1, default=lambda v: None)
+        print()
+    else:
+        print(markdown(rows, args.confidence))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

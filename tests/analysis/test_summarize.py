@@ -1,0 +1,90 @@
+"""Tests of analysis/summarize.py: PDT's median interval, Clopper-Pearson, unsolved trials.
+
+Run: /usr/bin/python3 -m unittest discover -s tests/analysis
+"""
+
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+SUMMARIZE = os.path.join(ROOT, "analysis", "summarize.py")
+sys.path.insert(0, os.path.join(ROOT, "analysis"))
+import summarize as sm  # noqa: E402
+
+
+def trial(label, time=None, cost=None, final=None):
+    record = {"label": label, "planner": "x", "status": "solved" if time is not None else "timeout"}
+    record["first_solution"] = {"time": time, "cost": cost} if time is not None else None
+    record["final_cost"] = final
+    return record
+
+
+class MedianInterval(unittest.TestCase):
+    def test_design_md_indices_for_100_values(self):
+        # DESIGN.md: n = 100, 95% -> indices 40..60, 99% -> 37..63.
+        self.assertEqual(sm.median_interval(list(range(100)), 0.95), (50, 40, 60))
+        self.assertEqual(sm.median_interval(list(range(100)), 0.99), (50, 37, 63))
+
+    def test_median_index_of_an_even_count_is_the_upper_middle(self):
+        self.assertEqual(sm.median_interval([4.0, 1.0, 3.0, 2.0], 0.5)[0], 3.0)
+
+    def test_too_few_values_leave_the_interval_open(self):
+        median, low, high = sm.median_interval([1.0, 2.0, 3.0], 0.95)
+        self.assertEqual(median, 2.0)
+        self.assertIsNone(low)
+        self.assertIsNone(high)
+
+    def test_clopper_pearson_matches_known_values(self):
+        # 89 of 100 (the paper's EIT* success on DI): exact interval 0.8117..0.9438.
+        low, high = sm.clopper_pearson(89, 100, 0.95)
+        self.assertAlmostEqual(low, 0.8117, places=3)
+        self.assertAlmostEqual(high, 0.9438, places=3)
+        self.assertEqual(sm.clopper_pearson(0, 10, 0.95)[0], 0.0)
+        self.assertEqual(sm.clopper_pearson(10, 10, 0.95)[1], 1.0)
+
+
+class Summary(unittest.TestCase):
+    def test_unsolved_trials_are_infinite_and_can_make_the_median_infinite(self):
+        trials = [trial("A", 0.1 * i, 10 + i, 5 + i) for i in range(1, 5)] + [trial("A")]
+        trials += [trial("B", 0.5, 7, 6)] + [trial("B") for _ in range(2)]
+        rows = sm.summarise(trials, 0.95)
+        self.assertEqual([r["label"] for r in rows], ["A", "B"])
+        a, b = rows
+        self.assertEqual((a["trials"], a["solved"]), (5, 4))
+        self.assertAlmostEqual(a["initial_time"][0], 0.3)
+        self.assertEqual(a["final_cost"][0], 8)
+        self.assertEqual((b["trials"], b["solved"]), (3, 1))
+        self.assertTrue(math.isinf(b["initial_time"][0]))
+
+    def test_command_line_prints_a_table_and_rejects_a_missing_file(self):
+        with tempfile.TemporaryDirectory() as folder:
+            with open(os.path.join(folder, "trials.jsonl"), "w", encoding="utf-8") as out:
+                for i in range(1, 11):
+                    out.write(json.dumps(trial("BTIT*", 0.01 * i, 30 + i, 20 + i)) + "\n")
+            done = subprocess.run([sys.executable, SUMMARIZE, folder], capture_output=True,
+                                  text=True, check=False)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            self.assertIn("| BTIT* | 10 | 100%", done.stdout)
+            missing = subprocess.run([sys.executable, SUMMARIZE, os.path.join(folder, "nope")],
+                                     capture_output=True, text=True, check=False)
+            self.assertNotEqual(missing.returncode, 0)
+            self.assertIn("nope", missing.stderr)
+
+    def test_a_record_without_label_names_the_file_line_and_field(self):
+        with tempfile.TemporaryDirectory() as folder:
+            path = os.path.join(folder, "trials.jsonl")
+            with open(path, "w", encoding="utf-8") as out:
+                out.write(json.dumps(trial("A", 1, 1, 1)) + "\n{\"status\": \"solved\"}\n")
+            with self.assertRaises(SystemExit) as raised:
+                sm.read_trials([folder])
+            self.assertIn(path + ":2", str(raised.exception))
+            self.assertIn("label", str(raised.exception))
+
+
+if __name__ == "__main__":
+    unittest.main()
