@@ -40,6 +40,11 @@ class SteeringModel {
                                   const dynamics::SteerResult& result) const {
     return steering_.trajectory(x0, x1, result);
   }
+  /// The same, written into out (reuses its storage: no allocation once out has grown).
+  void trajectory(const double* x0, const double* x1, const dynamics::SteerResult& result,
+                  dynamics::Trajectory& out) const {
+    steering_.trajectory(x0, x1, result, out);
+  }
   /// Steering requests so far (cache hits included); relaxed, readable from any thread.
   std::uint64_t steeringCalls() const { return calls_.load(std::memory_order_relaxed); }
   /// Steering problems actually solved so far (cache misses).

@@ -37,6 +37,26 @@ TEST_P(SteeringProperties, TrajectoryStartsAtX0AndEndsAtX1) {
   std::printf("worst endpoint error %.3g\n", worst);
 }
 
+TEST_P(SteeringProperties, ReusedTrajectoryEqualsAFreshOneIncludingAfterAZeroLengthEdge) {
+  // The in-place overload rewrites every coefficient: one Trajectory reused across edges
+  // (including tau = 0, which writes only the constant terms) gives bit-identical states.
+  std::mt19937_64 rng(12);
+  Trajectory reused;
+  for (int trial = 0; trial < 500; ++trial) {
+    const Eigen::VectorXd x0 = randomState(system(), rng);
+    const Eigen::VectorXd x1 = trial % 7 == 3 ? x0 : randomState(system(), rng);
+    const SteerResult result = steering.solve(x0.data(), x1.data());
+    steering.trajectory(x0.data(), x1.data(), result, reused);
+    const Trajectory fresh = steering.trajectory(x0.data(), x1.data(), result);
+    ASSERT_EQ(reused.duration(), fresh.duration());
+    for (double fraction : {0.0, 0.25, 0.5, 0.9, 1.0}) {
+      const double t = fraction * fresh.duration();
+      ASSERT_EQ(reused.state(t), fresh.state(t)) << "trial " << trial << " t " << t;
+      ASSERT_EQ(reused.control(t), fresh.control(t)) << "trial " << trial << " t " << t;
+    }
+  }
+}
+
 TEST_P(SteeringProperties, StateObeysDynamicsUnderControl) {
   std::mt19937_64 rng(12);
   const double h = 1e-5;
