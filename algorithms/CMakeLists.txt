@@ -1,8 +1,7 @@
-# algorithms library: the kinodynamic OMPL adapter, the planner registry and planner runs.
-add_library(btit_algorithms
+# The kinodynamic OMPL adapter (problem descriptors, steering, validity, motion validation,
+# informed sampling): what btit's own planners and OMPL's see.
+add_library(btit_kinodynamic
   Problem.cpp
-  PlannerRegistry.cpp
-  PlanningRun.cpp
   kinodynamic/SteeringModel.cpp
   kinodynamic/KinodynamicStateSpace.cpp
   kinodynamic/PositionLowerBound.cpp
@@ -11,6 +10,13 @@ add_library(btit_algorithms
   kinodynamic/StateValidity.cpp
   kinodynamic/TrajectoryMotionValidator.cpp
   kinodynamic/KinodynamicSetup.cpp)
-target_link_libraries(btit_algorithms
-  PUBLIC btit_common btit_dynamics btit_environments btit_ompl btit_planners Eigen3::Eigen
+target_link_libraries(btit_kinodynamic
+  PUBLIC btit_common btit_dynamics btit_environments btit_ompl Eigen3::Eigen
          nlohmann_json::nlohmann_json)
+
+# algorithms library: the planner registry and planner runs (and, through its links, the
+# adapter and btit's planners).
+add_library(btit_algorithms
+  PlannerRegistry.cpp
+  PlanningRun.cpp)
+target_link_libraries(btit_algorithms PUBLIC btit_kinodynamic btit_planners)

@@ -3,6 +3,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
+#include <algorithm>
 #include <deque>
 #include <utility>
 
@@ -91,6 +92,47 @@ bool TrajectoryMotionValidator::checkMotion(const ompl::base::State* s1,
     ++invalid_;
   }
   return valid;
+}
+
+int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
+                                          const ompl::base::State* s2, int begin,
+                                          int end) const {
+  begin = std::clamp(begin, 0, statesPerEdge_);
+  end = std::clamp(end, begin, statesPerEdge_);
+  if (begin == end) {
+    return end;
+  }
+  const double* x0 = valuesOf(s1);
+  const double* x1 = valuesOf(s2);
+  const auto result = model_->solve(x0, x1);
+  std::uint64_t checked = 0;
+  int firstInvalid = end;
+  if (result.tau <= 0.0) {
+    // checkMotion checks s2 alone; the other ranks stand for the same state.
+    if (begin == 0) {
+      checked = 1;
+      if (!validity_->isValid(x1)) firstInvalid = 0;
+    }
+  } else {
+    const auto trajectory = model_->trajectory(x0, x1, result);
+    std::vector<double> x(static_cast<std::size_t>(model_->stateDimension()));
+    const double step = result.tau / statesPerEdge_;
+    for (int rank = begin; rank < end; ++rank) {
+      ++checked;
+      const int index = order_[static_cast<std::size_t>(rank)];
+      const double* state = x1;
+      if (index != statesPerEdge_) {
+        trajectory.state(index * step, x.data());
+        state = x.data();
+      }
+      if (!validity_->isValid(state)) {
+        firstInvalid = rank;
+        break;
+      }
+    }
+  }
+  stateChecks_.fetch_add(checked, std::memory_order_relaxed);
+  return firstInvalid;
 }
 
 bool TrajectoryMotionValidator::checkMotion(

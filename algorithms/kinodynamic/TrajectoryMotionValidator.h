@@ -33,6 +33,16 @@ class TrajectoryMotionValidator : public ompl::base::MotionValidator {
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
                    std::pair<ompl::base::State*, double>& lastValid) const override;
 
+  /// Checks the states of ranks [begin, end) of checkOrder() (clamped to [0, N]) on the optimal
+  /// trajectory from s1 to s2, with one steering solve and one trajectory build. Returns the rank
+  /// of the first invalid state, or the clamped end when all are valid. Checking ranks [0, N) in
+  /// any nested sequence of calls evaluates exactly the states checkMotion(s1, s2) evaluates, so
+  /// an edge whose N ranks are all valid is exactly an edge checkMotion accepts. When tau* = 0
+  /// (s1 = s2) the only state is s2, checked at rank 0. Counts the states it checks (not a
+  /// motion: a motion is counted by checkMotion only).
+  int checkRanks(const ompl::base::State* s1, const ompl::base::State* s2, int begin,
+                 int end) const;
+
   /// States checked per edge (N).
   int statesPerEdge() const { return statesPerEdge_; }
   /// The order in which the indices 1..N are checked.

@@ -1,6 +1,8 @@
-# BTIT* as an OMPL planner on the kinodynamic adapter: oracle, budgets, parameters.
+# btit's OMPL planners on the kinodynamic adapter: oracles, budgets, parameters; and the nested
+# edge checks they share.
 add_executable(test_planners
   BTITstarTest.cpp
+  MotionChecksTest.cpp
   ${PROJECT_SOURCE_DIR}/tests/algorithms/TestSupport.cpp)
 target_link_libraries(test_planners PRIVATE btit_planners btit_algorithms GTest::gtest_main)
 target_include_directories(test_planners PRIVATE ${PROJECT_SOURCE_DIR})
