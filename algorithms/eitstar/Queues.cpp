@@ -1,0 +1,152 @@
+#include "algorithms/eitstar/Queues.h"
+
+#include <algorithm>
+
+namespace btit::eitstar {
+
+void ForwardQueue::insertOrUpdate(VertexId u, VertexId v, const ForwardKeys& keys) {
+  const std::uint64_t key = pairKey(u, v);
+  const auto [it, inserted] = entries_.try_emplace(key, keys);
+  if (!inserted) {
+    const ForwardKeys& old = it->second;
+    byLb_.erase({old.lowerBound, key});
+    byEst_.erase({old.estimate, old.lowerBound, key});
+    byEff_.erase({old.effort, old.lowerBound, key});
+    it->second = keys;
+  } else {
+    sources_[v].push_back(u);
+  }
+  byLb_.insert({keys.lowerBound, key});
+  byEst_.insert({keys.estimate, keys.lowerBound, key});
+  byEff_.insert({keys.effort, keys.lowerBound, key});
+}
+
+void ForwardQueue::erase(VertexId u, VertexId v) {
+  const std::uint64_t key = pairKey(u, v);
+  const auto it = entries_.find(key);
+  if (it == entries_.end()) return;
+  const ForwardKeys& old = it->second;
+  byLb_.erase({old.lowerBound, key});
+  byEst_.erase({old.estimate, old.lowerBound, key});
+  byEff_.erase({old.effort, old.lowerBound, key});
+  entries_.erase(it);
+  auto& sources = sources_[v];
+  sources.erase(std::find(sources.begin(), sources.end(), u));
+  if (sources.empty()) sources_.erase(v);
+}
+
+double ForwardQueue::minLowerBound() const {
+  return byLb_.empty() ? kInfinity : std::get<0>(*byLb_.begin());
+}
+
+std::pair<VertexId, VertexId> ForwardQueue::front(double epsilon) const {
+  const double lowest = std::get<0>(*byLb_.begin());
+  const double cheapest = std::get<0>(*byEst_.begin());
+  const double focalBound = inflate(epsilon, cheapest);
+  // e1: least effort among the edges with est <= eps C (ties: smaller lb, then ids).
+  std::uint64_t best = std::get<2>(*byEff_.begin());
+  if (epsilon != kInfinity) {
+    bool found = false;
+    ByEff bestKey{};
+    for (const auto& [est, lb, key] : byEst_) {
+      if (!(est <= focalBound)) break;
+      const ByEff candidate{entries_.at(key).effort, lb, key};
+      if (!found || candidate < bestKey) {
+        bestKey = candidate;
+        found = true;
+      }
+    }
+    best = std::get<2>(bestKey);
+  }
+  const std::uint64_t chosen = entries_.at(best).estimate < inflate(epsilon, lowest)
+                                   ? best
+                               : cheapest < inflate(epsilon, lowest) ? std::get<2>(*byEst_.begin())
+                                                                     : std::get<1>(*byLb_.begin());
+  return {keySource(chosen), keyTarget(chosen)};
+}
+
+std::pair<VertexId, VertexId> ForwardQueue::pop(double epsilon) {
+  const auto edge = front(epsilon);
+  erase(edge.first, edge.second);
+  return edge;
+}
+
+void ForwardQueue::clear() {
+  entries_.clear();
+  byLb_.clear();
+  byEst_.clear();
+  byEff_.clear();
+  sources_.clear();
+}
+
+std::vector<std::uint64_t> ForwardQueue::edges() const {
+  std::vector<std::uint64_t> keys;
+  keys.reserve(entries_.size());
+  for (const auto& [lb, key] : byLb_) keys.push_back(key);
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+std::vector<VertexId> ForwardQueue::sourcesOf(VertexId v) const {
+  const auto it = sources_.find(v);
+  return it == sources_.end() ? std::vector<VertexId>{} : it->second;
+}
+
+bool ForwardQueue::consistent() const {
+  if (byLb_.size() != entries_.size() || byEst_.size() != entries_.size() ||
+      byEff_.size() != entries_.size()) {
+    return false;
+  }
+  std::size_t sourced = 0;
+  for (const auto& [v, sources] : sources_) {
+    sourced += sources.size();
+    for (VertexId u : sources) {
+      if (!contains(u, v)) return false;
+    }
+  }
+  if (sourced != entries_.size()) return false;
+  for (const auto& [key, k] : entries_) {
+    if (byLb_.count({k.lowerBound, key}) == 0 || byEst_.count({k.estimate, k.lowerBound, key}) == 0 ||
+        byEff_.count({k.effort, k.lowerBound, key}) == 0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void ReverseQueue::insertOrUpdate(VertexId s, VertexId t, const ReverseKeys& keys) {
+  const std::uint64_t key = pairKey(s, t);
+  const auto [it, inserted] = entries_.try_emplace(key, keys);
+  if (!inserted) {
+    const ReverseKeys& old = it->second;
+    ordered_.erase({old.k1, old.k2, old.k3, key});
+    it->second = keys;
+  }
+  ordered_.insert({keys.k1, keys.k2, keys.k3, key});
+}
+
+double ReverseQueue::minK1() const {
+  return ordered_.empty() ? kInfinity : std::get<0>(*ordered_.begin());
+}
+
+std::pair<VertexId, VertexId> ReverseQueue::pop() {
+  const std::uint64_t key = std::get<3>(*ordered_.begin());
+  ordered_.erase(ordered_.begin());
+  entries_.erase(key);
+  return {keySource(key), keyTarget(key)};
+}
+
+void ReverseQueue::clear() {
+  entries_.clear();
+  ordered_.clear();
+}
+
+bool ReverseQueue::consistent() const {
+  if (ordered_.size() != entries_.size()) return false;
+  for (const auto& [key, k] : entries_) {
+    if (ordered_.count({k.k1, k.k2, k.k3, key}) == 0) return false;
+  }
+  return true;
+}
+
+}  // namespace btit::eitstar
