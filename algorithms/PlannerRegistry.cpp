@@ -1,5 +1,6 @@
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/planners/BTITstar.h"
+#include "algorithms/planners/EITstar.h"
 
 #include <ompl/geometric/planners/informedtrees/ABITstar.h>
 #include <ompl/geometric/planners/informedtrees/AITstar.h>
@@ -64,6 +65,7 @@ const std::vector<PlannerEntry>& plannerEntries() {
        factory<ompl::geometric::AITstar>(), kRdiscExactOnly},
       {"btitstar", "btit's Bidirectional Tight Informed Trees (BTIT*)", HeuristicMode::Steering,
        factory<planners::BTITstar>(), {}},
+      {"eitstar", "btit's Effort Informed Trees (EIT*)", HeuristicMode::Steering, factory<planners::EITstar>(), kRdisc},
   };
   return entries;
 }

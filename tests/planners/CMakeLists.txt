@@ -2,6 +2,7 @@
 # edge checks they share.
 add_executable(test_planners
   BTITstarTest.cpp
+  EITstarTest.cpp
   MotionChecksTest.cpp
   ${PROJECT_SOURCE_DIR}/tests/algorithms/TestSupport.cpp)
 target_link_libraries(test_planners PRIVATE btit_planners btit_algorithms GTest::gtest_main)

@@ -1,0 +1,163 @@
+// EIT*: Effort Informed Trees (Strub and Gammell, IJRR 2022), as btit's own OMPL planner, with
+// directed edges (../shared/reference/EIT_SPEC.md).
+#pragma once
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/samplers/InformedStateSampler.h>
+#include <ompl/datastructures/NearestNeighbors.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "algorithms/eitstar/EffortSearch.h"
+#include "algorithms/planners/MotionChecks.h"
+
+namespace btit::planners {
+
+/// EIT* (EIT_SPEC Sec. 1-4): batches of informed samples form an edge-implicit random geometric
+/// graph; a reverse search (goals -> starts, sparse checks, restarts) computes admissible
+/// cost-to-go, best-estimate cost-to-go and effort-to-go, which a forward search (starts ->
+/// goals, full checks, true costs) uses to find a first solution by least effort (epsilon =
+/// infinity) and then to converge cost-ordered (epsilon = 1). The searches are
+/// eitstar::EffortSearch; this class owns the samples, the batches, the neighbours and the
+/// per-directed-edge caches, and binds them to OMPL.
+///
+/// Departures from upstream (EIT_SPEC Sec. 3.4 and 5): every record (cost, validity, checks
+/// done) is per ordered pair; the reverse search runs on the exact transpose of the forward
+/// graph (symmetric k-nearest adjacency); edges are checked along their steering trajectory by
+/// MotionChecks, nested by rank, so sparse levels never extrapolate past the edge and full
+/// validation checks each of the N states of TrajectoryMotionValidator exactly once; restarts
+/// happen only when v is u's reverse parent; a rewire re-expands every changed vertex; the
+/// neighbour constant e + e/d is a float; sampling is bounded and stops with the termination
+/// condition. The returned path holds the graph vertices (each consecutive pair is a valid
+/// steering edge): btit's consumers re-steer each segment, so it is not filled in with
+/// trajectory states. Samples are never renumbered: a pruned vertex keeps its id and is freed.
+class EITstar : public ompl::base::Planner {
+ public:
+  /// A planner for si.
+  explicit EITstar(const ompl::base::SpaceInformationPtr& si);
+  ~EITstar() override;
+
+  /// Runs EIT* until ptc, the objective is satisfied, or (max_batches) the batch budget is used;
+  /// resumes where the last call stopped.
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  /// Forgets samples, trees, caches, the incumbent; epsilon back to infinity, sparse level to
+  /// its initial value.
+  void clear() override;
+  /// Same as clear() (single-query planner).
+  void clearQuery() override { clear(); }
+  /// Checks the problem (a goal that can be sampled) and allocates the sampler.
+  void setup() override;
+  /// Planner data: every vertex, and the forward tree's (validated, directed) edges.
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  /// Samples per batch m (1..10000).
+  void setBatchSize(unsigned int size);
+  unsigned int getBatchSize() const { return batchSize_; }
+  /// Rewire factor eta of the radius or k (1.0..3.0).
+  void setRewireFactor(double factor);
+  double getRewireFactor() const { return rewireFactor_; }
+  /// k-nearest (symmetrised) neighbours instead of r-disc.
+  void setUseKNearest(bool useKNearest) { useKNearest_ = useKNearest; }
+  bool getUseKNearest() const { return useKNearest_; }
+  /// Prune states that cannot beat the incumbent before each batch.
+  void setUseGraphPruning(bool prune) { prune_ = prune; }
+  bool getUseGraphPruning() const { return prune_; }
+  /// Report an approximate solution (the tree vertex of least h_g) when no exact one exists.
+  void setTrackApproximateSolutions(bool track) { trackApproximate_ = track; }
+  bool getTrackApproximateSolutions() const { return trackApproximate_; }
+  /// Goals taken from the goal's sampler (1..1000).
+  void setMaxNumberOfGoals(unsigned int goals);
+  unsigned int getMaxNumberOfGoals() const { return maxGoals_; }
+  /// Stop solve() after this many batches (0: no limit), for deterministic tests.
+  void setMaxBatches(unsigned int batches) { maxBatches_ = batches; }
+  unsigned int getMaxBatches() const { return maxBatches_; }
+  /// Initial sparse level (>= 1): ranks a reverse edge check covers at first. Takes effect at
+  /// the next setup() after clear(), like setSuboptimalityFactor.
+  void setInitialSparseLevel(int level);
+  int getInitialSparseLevel() const { return initialSparse_; }
+  /// Suboptimality factor before the first solution (>= 1; infinity: effort-greedy, the default).
+  void setSuboptimalityFactor(double epsilon);
+  /// Best-estimate edge cost e^(a => b) (OMPL 1.5.2 has no motionCostBestEstimate); default h^.
+  void setCostEstimate(std::function<double(const ompl::base::State*, const ompl::base::State*)> e) {
+    estimate_ = std::move(e);
+  }
+
+  /// Number of vertex ids handed out (pruned ones included).
+  std::size_t vertexCount() const { return vertices_.size(); }
+  /// State of vertex i, nullptr when pruned.
+  const ompl::base::State* vertexState(std::size_t i) const { return vertices_[i].state; }
+  /// Whether vertex i is a start or a goal.
+  bool isStart(std::size_t i) const { return vertices_[i].start; }
+  bool isGoal(std::size_t i) const { return vertices_[i].goal; }
+  /// The current graph's neighbours of vertex i (symmetric), for oracles in tests.
+  std::vector<eitstar::VertexId> neighboursOf(std::size_t i) const;
+  /// Incumbent cost (infinity before the first solution).
+  double bestCost() const { return search_ ? search_->bestCost() : eitstar::kInfinity; }
+  /// Radius (r-disc) and k (k-nearest) of the current batch's graph.
+  double lastRadius() const { return radius_; }
+  unsigned int lastK() const { return k_; }
+  /// The searches (for tests): epsilon, sparse level, restarts, records.
+  const eitstar::EffortSearch& search() const { return *search_; }
+  /// Batches committed.
+  std::uint64_t batches() const { return batches_; }
+  /// States per edge N of the edge checks.
+  int statesPerEdge() const { return checks_ ? checks_->statesPerEdge() : 0; }
+
+ private:
+  class Graph;
+  struct Vertex {
+    ompl::base::State* state = nullptr;
+    bool start = false;
+    bool goal = false;
+  };
+
+  bool continueSolving(const ompl::base::PlannerTerminationCondition& ptc) const;
+  bool addStartsAndGoals(const ompl::base::PlannerTerminationCondition& ptc);
+  eitstar::VertexId addVertex(ompl::base::State* state, bool start, bool goal);
+  bool improveApproximation(const ompl::base::PlannerTerminationCondition& ptc);
+  void pruneGraph();
+  void commitBatch();
+  void recordImprovement(double cost, const std::vector<eitstar::VertexId>& path);
+  ompl::base::PlannerStatus finish();
+
+  // Parameters (EIT_SPEC Sec. 4 defaults).
+  unsigned int batchSize_ = 100;
+  double rewireFactor_ = 1.001;
+  bool useKNearest_ = true;
+  bool prune_ = true;
+  bool trackApproximate_ = true;
+  unsigned int maxGoals_ = 1;
+  unsigned int maxBatches_ = 0;
+  int initialSparse_ = 1;
+  double initialEpsilon_ = eitstar::kInfinity;
+  std::function<double(const ompl::base::State*, const ompl::base::State*)> estimate_;
+
+  ompl::base::OptimizationObjectivePtr opt_;
+  std::vector<Vertex> vertices_;
+  std::vector<eitstar::VertexId> starts_, goals_;
+  std::vector<ompl::base::State*> pending_;  // samples of the batch being drawn
+  std::shared_ptr<ompl::NearestNeighbors<eitstar::VertexId>> nearest_;
+  ompl::base::InformedSamplerPtr sampler_;
+  std::unique_ptr<MotionChecks> checks_;
+  std::unique_ptr<Graph> graph_;
+  std::unique_ptr<eitstar::EffortSearch> search_;
+  bool started_ = false;
+  double prunedAt_ = eitstar::kInfinity;
+  double radius_ = eitstar::kInfinity;
+  unsigned int k_ = 0;
+  double minStartGoal_ = eitstar::kInfinity;
+  std::vector<ompl::base::State*> bestPath_;
+
+  // Progress counters.
+  std::uint64_t iterations_ = 0;
+  std::uint64_t batches_ = 0;
+  std::uint64_t samples_ = 0;
+  std::uint64_t stateChecks_ = 0;
+  std::uint64_t nearestCalls_ = 0;
+  std::uint64_t steeringEvaluations_ = 0;
+};
+
+}  // namespace btit::planners
