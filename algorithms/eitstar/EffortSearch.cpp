@@ -80,8 +80,9 @@ bool EffortSearch::continueForward() const {
   return !forward_.empty() && forward_.minLowerBound() < bestCost_;
 }
 
-std::vector<VertexId> EffortSearch::adjacency(VertexId v) {
-  std::vector<VertexId> out;
+const std::vector<VertexId>& EffortSearch::adjacency(VertexId v) {
+  std::vector<VertexId>& out = adjacency_;
+  out.clear();
   const Vertex& x = vertices_[v];
   const auto& near = graph_.neighbours(v);
   out.reserve(near.size() + x.children.size() + 1);

@@ -122,8 +122,8 @@ class EffortSearch {
   /// every non-start forward vertex has g = g(parent) + edge cost. Describes the first failure.
   bool consistent(std::string* failure = nullptr) const;
   /// The neighbours a search expands v to: the graph's neighbours plus v's forward parent and
-  /// children (which may come from earlier batches); symmetric.
-  std::vector<VertexId> adjacency(VertexId v);
+  /// children (which may come from earlier batches); symmetric. Valid until the next call.
+  const std::vector<VertexId>& adjacency(VertexId v);
 
  private:
   struct Vertex {
@@ -174,6 +174,7 @@ class EffortSearch {
   std::vector<VertexId> bestPath_;
   std::vector<Restart> restarts_;
   SearchCounters counters_;
+  std::vector<VertexId> adjacency_;  // adjacency()'s buffer
   std::size_t openTargets_ = 0;  // queued forward edges whose target is not reverse-closed
 };
 

@@ -5,6 +5,7 @@
 namespace btit::eitstar {
 
 void ForwardQueue::insertOrUpdate(VertexId u, VertexId v, const ForwardKeys& keys) {
+  cached_ = false;
   const std::uint64_t key = pairKey(u, v);
   const auto [it, inserted] = entries_.try_emplace(key, keys);
   if (!inserted) {
@@ -25,6 +26,7 @@ void ForwardQueue::erase(VertexId u, VertexId v) {
   const std::uint64_t key = pairKey(u, v);
   const auto it = entries_.find(key);
   if (it == entries_.end()) return;
+  cached_ = false;
   const ForwardKeys& old = it->second;
   byLb_.erase({old.lowerBound, key});
   byEst_.erase({old.estimate, old.lowerBound, key});
@@ -40,12 +42,14 @@ double ForwardQueue::minLowerBound() const {
 }
 
 std::pair<VertexId, VertexId> ForwardQueue::front(double epsilon) const {
+  if (cached_ && cachedEpsilon_ == epsilon) return cachedFront_;
   const double lowest = std::get<0>(*byLb_.begin());
   const double cheapest = std::get<0>(*byEst_.begin());
   const double focalBound = inflate(epsilon, cheapest);
   // e1: least effort among the edges with est <= eps C (ties: smaller lb, then ids).
   std::uint64_t best = std::get<2>(*byEff_.begin());
-  if (epsilon != kInfinity) {
+  // With an infinite focal bound every edge is eligible: the effort index has the answer.
+  if (focalBound != kInfinity) {
     bool found = false;
     ByEff bestKey{};
     for (const auto& [est, lb, key] : byEst_) {
@@ -62,7 +66,10 @@ std::pair<VertexId, VertexId> ForwardQueue::front(double epsilon) const {
                                    ? best
                                : cheapest < inflate(epsilon, lowest) ? std::get<2>(*byEst_.begin())
                                                                      : std::get<1>(*byLb_.begin());
-  return {keySource(chosen), keyTarget(chosen)};
+  cached_ = true;
+  cachedEpsilon_ = epsilon;
+  cachedFront_ = {keySource(chosen), keyTarget(chosen)};
+  return cachedFront_;
 }
 
 std::pair<VertexId, VertexId> ForwardQueue::pop(double epsilon) {
@@ -72,6 +79,7 @@ std::pair<VertexId, VertexId> ForwardQueue::pop(double epsilon) {
 }
 
 void ForwardQueue::clear() {
+  cached_ = false;
   entries_.clear();
   byLb_.clear();
   byEst_.clear();

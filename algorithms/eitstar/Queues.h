@@ -82,6 +82,10 @@ class ForwardQueue {
   std::set<ByEst> byEst_;
   std::set<ByEff> byEff_;
   std::unordered_map<VertexId, std::vector<VertexId>> sources_;
+  // front(epsilon) is asked before every step and the queue changes far less often.
+  mutable bool cached_ = false;
+  mutable double cachedEpsilon_ = 0.0;
+  mutable std::pair<VertexId, VertexId> cachedFront_;
 };
 
 /// The keys of a reverse edge (s, t), the motion t => s, compared lexicographically.

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "algorithms/kinodynamic/KinodynamicObjective.h"
 #include "common/Error.h"
 
 namespace btit::planners {
@@ -45,22 +46,40 @@ class EITstar::Graph : public eitstar::EffortGraph {
   const std::vector<VertexId>& goals() const override { return planner_.goals_; }
 
   const std::vector<VertexId>& neighbours(VertexId v) override {
-    if (near_.size() < planner_.vertices_.size()) near_.resize(planner_.vertices_.size());
+    const std::size_t count = planner_.vertices_.size();
+    if (near_.size() < count) near_.resize(count);
     Near& entry = near_[v];
     if (entry.tag == tag_) return entry.ids;
-    entry.tag = tag_;
-    entry.ids.clear();
     if (complete_) {
       // Before the first batch: every pair of starts and goals (the direct edge is tried first).
-      for (VertexId y = 0; y < planner_.vertices_.size(); ++y) {
+      entry.ids.clear();
+      for (VertexId y = 0; y < count; ++y) {
         if (y != v && planner_.vertices_[y].state != nullptr) entry.ids.push_back(y);
       }
+      entry.radius = kInfinity;
+    } else if (entry.tag != 0 && entry.radius >= planner_.radius_) {
+      // The set of an earlier graph with a radius at least as large holds every old neighbour
+      // within the new radius; the rest can only be vertices added since. Same set as a query
+      // (r-disc is symmetric by itself), for a few distance evaluations.
+      const auto within = [&](VertexId y) {
+        return planner_.vertices_[y].state != nullptr &&
+               planner_.si_->distance(state(v), state(y)) <= planner_.radius_;
+      };
+      entry.ids.erase(std::remove_if(entry.ids.begin(), entry.ids.end(),
+                                     [&](VertexId y) { return !within(y); }),
+                      entry.ids.end());
+      for (auto y = static_cast<VertexId>(entry.limit); y < count; ++y) {
+        if (y != v && within(y)) entry.ids.push_back(y);
+      }
+      entry.radius = planner_.radius_;
     } else {
-      // r-disc is symmetric by itself; k-nearest sets were symmetrised in newTag().
       ++planner_.nearestCalls_;
       planner_.nearest_->nearestR(v, planner_.radius_, entry.ids);
       entry.ids.erase(std::remove(entry.ids.begin(), entry.ids.end(), v), entry.ids.end());
+      entry.radius = planner_.radius_;
     }
+    entry.tag = tag_;
+    entry.limit = count;
     return entry.ids;
   }
 
@@ -76,6 +95,7 @@ class EITstar::Graph : public eitstar::EffortGraph {
     std::vector<VertexId> found;
     for (VertexId v = 0; v < planner_.vertices_.size(); ++v) {
       near_[v].tag = tag_;
+      near_[v].radius = -1.0;  // never reused as an r-disc set
       if (planner_.vertices_[v].state == nullptr) continue;
       ++planner_.nearestCalls_;
       planner_.nearest_->nearestK(v, planner_.k_ + 1, found);
@@ -105,6 +125,8 @@ class EITstar::Graph : public eitstar::EffortGraph {
   }
 
   double trueCost(VertexId a, VertexId b) override {
+    // The kinodynamic objective in Steering mode: h^ is c* itself, one solve serves both.
+    if (planner_.heuristicIsCost_) return heuristicCost(a, b);
     Costs& costs = costsOf(a, b);
     if (std::isnan(costs.cost)) {
       ++planner_.steeringEvaluations_;
@@ -127,7 +149,9 @@ class EITstar::Graph : public eitstar::EffortGraph {
 
  private:
   struct Near {
-    std::uint64_t tag = 0;
+    std::uint64_t tag = 0;   // graph the set belongs to (0: none yet)
+    double radius = -1.0;    // its r-disc radius (infinity: complete graph; < 0: k-nearest)
+    std::size_t limit = 0;   // vertex ids below this existed when it was computed
     std::vector<VertexId> ids;
   };
   struct Costs {
@@ -236,6 +260,10 @@ void EITstar::setup() {
     pdef_->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si_));
   }
   opt_ = pdef_->getOptimizationObjective();
+  const auto* kinodynamic =
+      dynamic_cast<const algorithms::kinodynamic::KinodynamicObjective*>(opt_.get());
+  heuristicIsCost_ = kinodynamic != nullptr &&
+                     kinodynamic->heuristicMode() == algorithms::kinodynamic::HeuristicMode::Steering;
   if (!pdef_->getGoal() || !pdef_->getGoal()->hasType(ob::GOAL_SAMPLEABLE_REGION)) {
     OMPL_ERROR("%s: the goal must be a GoalSampleableRegion", getName().c_str());
     setup_ = false;

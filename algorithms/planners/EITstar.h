@@ -136,6 +136,7 @@ class EITstar : public ompl::base::Planner {
   std::function<double(const ompl::base::State*, const ompl::base::State*)> estimate_;
 
   ompl::base::OptimizationObjectivePtr opt_;
+  bool heuristicIsCost_ = false;  // motionCostHeuristic is motionCost (kinodynamic, Steering)
   std::vector<Vertex> vertices_;
   std::vector<eitstar::VertexId> starts_, goals_;
   std::vector<ompl::base::State*> pending_;  // samples of the batch being drawn
