@@ -59,33 +59,9 @@ TrajectoryMotionValidator::TrajectoryMotionValidator(
 bool TrajectoryMotionValidator::checkMotion(const ompl::base::State* s1,
                                             const ompl::base::State* s2) const {
   motionChecks_.fetch_add(1, std::memory_order_relaxed);
-  const double* x0 = valuesOf(s1);
-  const double* x1 = valuesOf(s2);
-  const auto result = model_->solve(x0, x1);
-  std::uint64_t checked = 0;
-  bool valid = true;
-  if (result.tau <= 0.0) {
-    ++checked;
-    valid = validity_->isValid(x1);
-  } else {
-    const auto trajectory = model_->trajectory(x0, x1, result);
-    std::vector<double> x(static_cast<std::size_t>(model_->stateDimension()));
-    const double step = result.tau / statesPerEdge_;
-    for (const int index : order_) {
-      ++checked;
-      // The last state is the target itself: check it exactly, not its polynomial evaluation.
-      const double* state = x1;
-      if (index != statesPerEdge_) {
-        trajectory.state(index * step, x.data());
-        state = x.data();
-      }
-      if (!validity_->isValid(state)) {
-        valid = false;
-        break;
-      }
-    }
-  }
-  stateChecks_.fetch_add(checked, std::memory_order_relaxed);
+  // Every rank of the bisection order: the same states, in the same order, as any nested
+  // sequence of checkRanks calls covering [0, N).
+  const bool valid = checkRanks(s1, s2, 0, statesPerEdge_) == statesPerEdge_;
   if (valid) {
     ++valid_;
   } else {

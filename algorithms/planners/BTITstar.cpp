@@ -4,16 +4,14 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
-#include <ompl/geometric/PathGeometric.h>
-#include <ompl/util/GeometricEquations.h>
 
 #include <algorithm>
-#include <boost/math/constants/constants.hpp>
 #include <cmath>
 #include <limits>
 
 #include "algorithms/btitstar/BidirectionalSearch.h"
 #include "algorithms/btitstar/TerminationPolicy.h"
+#include "algorithms/planners/PlannerCommon.h"
 #include "common/Error.h"
 
 namespace btit::planners {
@@ -338,23 +336,9 @@ void BTITstar::search(const ob::PlannerTerminationCondition& ptc, bool complete)
 void BTITstar::recordImprovement(double cost, const std::vector<VertexId>& path) {
   if (!(cost < bestCost_)) return;
   bestCost_ = cost;
-  // The states of the path are copied: pruning may free graph states later.
-  for (ob::State* s : bestPath_) si_->freeState(s);
-  bestPath_.clear();
-  auto geometric = std::make_shared<ompl::geometric::PathGeometric>(si_);
   std::vector<const ob::State*> states;
-  for (VertexId v : path) {
-    bestPath_.push_back(si_->cloneState(vertices_[v].state));
-    geometric->append(vertices_[v].state);
-    states.push_back(bestPath_.back());
-  }
-  ob::PlannerSolution solution(geometric);
-  solution.setPlannerName(getName());
-  solution.setOptimized(opt_, ob::Cost(cost), opt_->isSatisfied(ob::Cost(cost)));
-  pdef_->addSolutionPath(solution);
-  if (const auto& callback = pdef_->getIntermediateSolutionCallback()) {
-    callback(this, states, ob::Cost(cost));
-  }
+  for (VertexId v : path) states.push_back(vertices_[v].state);
+  registerSolution(*this, opt_, states, cost, bestPath_);
 }
 
 void BTITstar::addBatch(const ob::PlannerTerminationCondition& ptc) {
@@ -419,23 +403,17 @@ double BTITstar::neighbourhoodRadius() const {
   // informed set once there is an incumbent. The authors' code puts the factor 2 inside the
   // root (BTIT_REFERENCE.md), a radius 2^(1 - 1/d) times smaller (1.68x in 4D) than the one
   // that guarantees asymptotic optimality, and than BIT*'s in the same comparison.
-  const double d = static_cast<double>(si_->getStateDimension());
-  const double n = static_cast<double>(vertices_.size());
   double measure = si_->getSpaceMeasure();
   if (informedSampling_ && informedSampler_ && std::isfinite(bestCost_)) {
     measure = std::min(measure, informedSampler_->getInformedMeasure(ob::Cost(bestCost_)));
   }
-  const double unitBall = ompl::unitNBallMeasure(si_->getStateDimension());
-  return rewireFactor_ * 2.0 *
-         std::pow((1.0 + 1.0 / d) * (measure / unitBall) * (std::log(n) / n), 1.0 / d);
+  return rdiscRadius(rewireFactor_, si_->getStateDimension(), measure,
+                     static_cast<double>(vertices_.size()));
 }
 
 unsigned int BTITstar::neighbourhoodK() const {
   // k = ceil(eta (e + e / d) log n).
-  const double d = static_cast<double>(si_->getStateDimension());
-  const double e = boost::math::constants::e<double>();
-  const double n = static_cast<double>(vertices_.size());
-  return static_cast<unsigned int>(std::ceil(rewireFactor_ * (e + e / d) * std::log(n)));
+  return kNearest(rewireFactor_, si_->getStateDimension(), static_cast<double>(vertices_.size()));
 }
 
 void BTITstar::getPlannerData(ob::PlannerData& data) const {

@@ -6,16 +6,15 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 #include <ompl/geometric/PathGeometric.h>
-#include <ompl/util/GeometricEquations.h>
 
 #include <algorithm>
-#include <boost/math/constants/constants.hpp>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
 
 #include "algorithms/kinodynamic/KinodynamicObjective.h"
+#include "algorithms/planners/PlannerCommon.h"
 #include "common/Error.h"
 
 namespace btit::planners {
@@ -195,7 +194,16 @@ EITstar::EITstar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "EITstar")
   const auto count = [](const std::uint64_t& value) {
     return [&value] { return std::to_string(value); };
   };
-  addPlannerProgressProperty("best cost DOUBLE", [this] { return std::to_string(bestCost()); });
+  // Read at every termination check by btit's runner (to see improvements): formatted only
+  // when the cost changes.
+  addPlannerProgressProperty("best cost DOUBLE", [this] {
+    const double cost = bestCost();
+    if (!(cost == bestCostShown_) || bestCostText_.empty()) {
+      bestCostShown_ = cost;
+      bestCostText_ = std::to_string(cost);
+    }
+    return bestCostText_;
+  });
   addPlannerProgressProperty("iterations INTEGER", count(iterations_));
   addPlannerProgressProperty("batches INTEGER", count(batches_));
   addPlannerProgressProperty("samples INTEGER", count(samples_));
@@ -448,40 +456,22 @@ void EITstar::commitBatch() {
   ++batches_;
   // n = states kept after pruning plus the batch.
   const double n = static_cast<double>(nearest_->size());
-  const double d = static_cast<double>(si_->getStateDimension());
   const double best = bestCost();
   double measure = si_->getSpaceMeasure();
   if (std::isfinite(best) && sampler_->hasInformedMeasure()) {
     measure = std::min(measure, sampler_->getInformedMeasure(ob::Cost(best)));
   }
-  const double unitBall = ompl::unitNBallMeasure(si_->getStateDimension());
-  radius_ = rewireFactor_ * 2.0 *
-            std::pow((1.0 + 1.0 / d) * (measure / unitBall) * (std::log(n) / n), 1.0 / d);
+  radius_ = rdiscRadius(rewireFactor_, si_->getStateDimension(), measure, n);
   // The constant e + e/d stays a float (EIT_SPEC Sec. 5: upstream truncates it).
-  const double e = boost::math::constants::e<double>();
-  k_ = static_cast<unsigned int>(std::ceil(rewireFactor_ * (e + e / d) * std::log(n)));
+  k_ = kNearest(rewireFactor_, si_->getStateDimension(), n);
   graph_->newTag(/*complete=*/false);
   search_->startBatch();
 }
 
 void EITstar::recordImprovement(double cost, const std::vector<VertexId>& path) {
-  for (ob::State* s : bestPath_) si_->freeState(s);
-  bestPath_.clear();
-  auto geometric = std::make_shared<ompl::geometric::PathGeometric>(si_);
   std::vector<const ob::State*> states;
-  for (VertexId v : path) {
-    // Copies: pruning may free graph states later.
-    bestPath_.push_back(si_->cloneState(vertices_[v].state));
-    geometric->append(bestPath_.back());
-    states.push_back(bestPath_.back());
-  }
-  ob::PlannerSolution solution(geometric);
-  solution.setPlannerName(getName());
-  solution.setOptimized(opt_, ob::Cost(cost), opt_->isSatisfied(ob::Cost(cost)));
-  pdef_->addSolutionPath(solution);
-  if (const auto& callback = pdef_->getIntermediateSolutionCallback()) {
-    callback(this, states, ob::Cost(cost));
-  }
+  for (VertexId v : path) states.push_back(vertices_[v].state);
+  registerSolution(*this, opt_, states, cost, bestPath_);
 }
 
 ob::PlannerStatus EITstar::finish() {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "algorithms/eitstar/EffortSearch.h"
@@ -153,6 +154,8 @@ class EITstar : public ompl::base::Planner {
   std::vector<ompl::base::State*> bestPath_;
 
   // Progress counters.
+  mutable double bestCostShown_ = eitstar::kInfinity;
+  mutable std::string bestCostText_;
   std::uint64_t iterations_ = 0;
   std::uint64_t batches_ = 0;
   std::uint64_t samples_ = 0;

@@ -19,6 +19,7 @@
 #include "algorithms/planners/BTITstar.h"
 #include "common/Error.h"
 #include "tests/algorithms/TestSupport.h"
+#include "tests/planners/GraphOracle.h"
 
 namespace btit::planners {
 namespace {
@@ -49,51 +50,17 @@ std::shared_ptr<BTITstar> makeBtit(const KinodynamicSetup& setup,
 // Dijkstra from source to target on the planner's graph: r-disc neighbours (the last batch's
 // radius) by the space's distance, plus the direct start-goal edge that BTIT* searches before
 // its first batch; an arc v -> y is priced and checked by the callbacks.
-struct ShortestPath {
-  double cost = std::numeric_limits<double>::infinity();
-  std::vector<std::size_t> parent;  // towards the source
-};
+using testing::ShortestPath;
 
-ShortestPath dijkstra(const BTITstar& planner, const ob::SpaceInformationPtr& si,
-                      std::size_t source, std::size_t target,
-                      const std::function<double(std::size_t, std::size_t)>& price,
+ShortestPath dijkstra(const BTITstar& planner, const ob::SpaceInformationPtr& si, std::size_t source,
+                      std::size_t target, const std::function<double(std::size_t, std::size_t)>& price,
                       const std::function<bool(std::size_t, std::size_t)>& valid) {
-  const std::size_t n = planner.vertexCount();
-  std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  std::vector<bool> closed(n, false);
-  ShortestPath result;
-  result.parent.assign(n, n);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  g[source] = 0.0;
-  open.push({0.0, source});
-  while (!open.empty()) {
-    const auto [cost, v] = open.top();
-    open.pop();
-    if (closed[v]) continue;
-    closed[v] = true;
-    if (v == target) {
-      result.cost = cost;
-      return result;
-    }
-    for (std::size_t y = 0; y < n; ++y) {
-      const bool roots = (v == 0 && y == 1) || (v == 1 && y == 0);
-      if (y == v || closed[y] ||
-          (!roots &&
-           si->distance(planner.vertexState(v), planner.vertexState(y)) > planner.lastRadius())) {
-        continue;
-      }
-      const double edge = price(v, y);
-      if (!(cost + edge < g[y]) || !valid(v, y)) continue;
-      g[y] = cost + edge;
-      result.parent[y] = v;
-      open.push({g[y], y});
-    }
-  }
-  return result;
+  return testing::rggDijkstra(
+      planner.vertexCount(), [&](std::size_t i) { return planner.vertexState(i); },
+      [&](std::size_t i) { return i < 2; }, planner.lastRadius(), si, source, target, price,
+      valid);
 }
 
-// The directed optimum from start (0) to goal (1): steering costs and the motion validator.
 double dijkstraOnPlannerGraph(const BTITstar& planner, const ob::SpaceInformationPtr& si,
                               const ob::OptimizationObjectivePtr& objective) {
   const auto state = [&](std::size_t i) { return planner.vertexState(i); };

@@ -21,6 +21,7 @@
 #include "algorithms/planners/EITstar.h"
 #include "common/Error.h"
 #include "tests/algorithms/TestSupport.h"
+#include "tests/planners/GraphOracle.h"
 
 namespace btit::planners {
 namespace {
@@ -62,49 +63,15 @@ std::shared_ptr<EITstar> makeEit(const KinodynamicSetup& setup,
   return planner;
 }
 
-struct ShortestPath {
-  double cost = std::numeric_limits<double>::infinity();
-  std::vector<std::size_t> parent;
-};
+using testing::ShortestPath;
 
-// Dijkstra on the planner's graph: its live vertices, r-disc neighbours by the space distance
-// within the last radius, plus the start-goal pair (EIT* searches it before any batch).
 ShortestPath dijkstra(const EITstar& planner, const ob::SpaceInformationPtr& si, std::size_t source,
                       std::size_t target, const std::function<double(std::size_t, std::size_t)>& price,
                       const std::function<bool(std::size_t, std::size_t)>& valid) {
-  const std::size_t n = planner.vertexCount();
-  std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  std::vector<bool> closed(n, false);
-  ShortestPath result;
-  result.parent.assign(n, n);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  g[source] = 0.0;
-  open.push({0.0, source});
-  const auto root = [&](std::size_t i) { return planner.isStart(i) || planner.isGoal(i); };
-  while (!open.empty()) {
-    const auto [cost, v] = open.top();
-    open.pop();
-    if (closed[v]) continue;
-    closed[v] = true;
-    if (v == target) {
-      result.cost = cost;
-      return result;
-    }
-    for (std::size_t y = 0; y < n; ++y) {
-      if (y == v || closed[y] || planner.vertexState(y) == nullptr) continue;
-      const bool roots = root(v) && root(y);
-      if (!roots && si->distance(planner.vertexState(v), planner.vertexState(y)) > planner.lastRadius()) {
-        continue;
-      }
-      const double edge = price(v, y);
-      if (!(cost + edge < g[y]) || !valid(v, y)) continue;
-      g[y] = cost + edge;
-      result.parent[y] = v;
-      open.push({g[y], y});
-    }
-  }
-  return result;
+  return testing::rggDijkstra(
+      planner.vertexCount(), [&](std::size_t i) { return planner.vertexState(i); },
+      [&](std::size_t i) { return planner.isStart(i) || planner.isGoal(i); }, planner.lastRadius(), si, source, target, price,
+      valid);
 }
 
 double directedOptimum(const EITstar& planner, const ob::SpaceInformationPtr& si,

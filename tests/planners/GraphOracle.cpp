@@ -1,0 +1,44 @@
+#include "tests/planners/GraphOracle.h"
+
+#include <queue>
+
+namespace btit::planners::testing {
+
+ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::State*(std::size_t)>& state,
+                         const std::function<bool(std::size_t)>& root, double radius,
+                         const ompl::base::SpaceInformationPtr& si, std::size_t source,
+                         std::size_t target,
+                         const std::function<double(std::size_t, std::size_t)>& price,
+                         const std::function<bool(std::size_t, std::size_t)>& valid) {
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  std::vector<bool> closed(n, false);
+  ShortestPath result;
+  result.parent.assign(n, n);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  g[source] = 0.0;
+  open.push({0.0, source});
+  while (!open.empty()) {
+    const auto [cost, v] = open.top();
+    open.pop();
+    if (closed[v]) continue;
+    closed[v] = true;
+    if (v == target) {
+      result.cost = cost;
+      return result;
+    }
+    for (std::size_t y = 0; y < n; ++y) {
+      if (y == v || closed[y] || state(y) == nullptr) continue;
+      const bool roots = root(v) && root(y);
+      if (!roots && si->distance(state(v), state(y)) > radius) continue;
+      const double edge = price(v, y);
+      if (!(cost + edge < g[y]) || !valid(v, y)) continue;
+      g[y] = cost + edge;
+      result.parent[y] = v;
+      open.push({g[y], y});
+    }
+  }
+  return result;
+}
+
+}  // namespace btit::planners::testing
