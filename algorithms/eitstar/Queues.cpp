@@ -122,37 +122,78 @@ bool ForwardQueue::consistent() const {
   return true;
 }
 
-void ReverseQueue::insertOrUpdate(VertexId s, VertexId t, const ReverseKeys& keys) {
-  const std::uint64_t key = pairKey(s, t);
-  const auto [it, inserted] = entries_.try_emplace(key, keys);
-  if (!inserted) {
-    const ReverseKeys& old = it->second;
-    ordered_.erase({old.k1, old.k2, old.k3, key});
-    it->second = keys;
-  }
-  ordered_.insert({keys.k1, keys.k2, keys.k3, key});
+void ReverseQueue::place(std::size_t index, const Element& element) {
+  heap_[index] = element;
+  position_[element.key] = index;
 }
 
-double ReverseQueue::minK1() const {
-  return ordered_.empty() ? kInfinity : std::get<0>(*ordered_.begin());
+void ReverseQueue::siftUp(std::size_t index) {
+  const Element element = heap_[index];
+  while (index > 0) {
+    const std::size_t parent = (index - 1) / 2;
+    if (!(element < heap_[parent])) break;
+    place(index, heap_[parent]);
+    index = parent;
+  }
+  place(index, element);
+}
+
+void ReverseQueue::siftDown(std::size_t index) {
+  const Element element = heap_[index];
+  const std::size_t n = heap_.size();
+  while (true) {
+    std::size_t child = 2 * index + 1;
+    if (child >= n) break;
+    if (child + 1 < n && heap_[child + 1] < heap_[child]) ++child;
+    if (!(heap_[child] < element)) break;
+    place(index, heap_[child]);
+    index = child;
+  }
+  place(index, element);
+}
+
+void ReverseQueue::insertOrUpdate(VertexId s, VertexId t, const ReverseKeys& keys) {
+  const Element element{keys.k1, keys.k2, keys.k3, pairKey(s, t)};
+  const auto it = position_.find(element.key);
+  if (it == position_.end()) {
+    heap_.push_back(element);
+    position_.emplace(element.key, heap_.size() - 1);
+    siftUp(heap_.size() - 1);
+    return;
+  }
+  const std::size_t index = it->second;
+  const bool decreased = element < heap_[index];
+  heap_[index] = element;
+  if (decreased) {
+    siftUp(index);
+  } else {
+    siftDown(index);
+  }
 }
 
 std::pair<VertexId, VertexId> ReverseQueue::pop() {
-  const std::uint64_t key = std::get<3>(*ordered_.begin());
-  ordered_.erase(ordered_.begin());
-  entries_.erase(key);
+  const std::uint64_t key = heap_.front().key;
+  position_.erase(key);
+  const Element last = heap_.back();
+  heap_.pop_back();
+  if (!heap_.empty()) {
+    heap_.front() = last;
+    siftDown(0);
+  }
   return {keySource(key), keyTarget(key)};
 }
 
 void ReverseQueue::clear() {
-  entries_.clear();
-  ordered_.clear();
+  heap_.clear();
+  position_.clear();
 }
 
 bool ReverseQueue::consistent() const {
-  if (ordered_.size() != entries_.size()) return false;
-  for (const auto& [key, k] : entries_) {
-    if (ordered_.count({k.k1, k.k2, k.k3, key}) == 0) return false;
+  if (position_.size() != heap_.size()) return false;
+  for (std::size_t i = 0; i < heap_.size(); ++i) {
+    const auto it = position_.find(heap_[i].key);
+    if (it == position_.end() || it->second != i) return false;
+    if (i > 0 && heap_[i] < heap_[(i - 1) / 2]) return false;
   }
   return true;
 }

@@ -95,30 +95,40 @@ struct ReverseKeys {
   double k3 = kInfinity;  ///< f_r(s) + rem(t => s) + f_s(t)
 };
 
-/// The reverse queue, ordered by (k1, k2, k3), ties by (s, t).
+/// The reverse queue, ordered by (k1, k2, k3), ties by (s, t): a binary heap with a position
+/// per queued edge, so a re-inserted edge is updated in place.
 class ReverseQueue {
  public:
   /// Inserts (s, t) or replaces its keys.
   void insertOrUpdate(VertexId s, VertexId t, const ReverseKeys& keys);
   /// Whether (s, t) is queued.
-  bool contains(VertexId s, VertexId t) const { return entries_.count(pairKey(s, t)) != 0; }
+  bool contains(VertexId s, VertexId t) const { return position_.count(pairKey(s, t)) != 0; }
   /// Whether no edge is queued.
-  bool empty() const { return entries_.empty(); }
+  bool empty() const { return heap_.empty(); }
   /// Number of queued edges.
-  std::size_t size() const { return entries_.size(); }
+  std::size_t size() const { return heap_.size(); }
   /// Least k1 (infinity when empty).
-  double minK1() const;
+  double minK1() const { return heap_.empty() ? kInfinity : heap_.front().k1; }
   /// Removes and returns the least edge (s, t). Requires a non-empty queue.
   std::pair<VertexId, VertexId> pop();
   /// Removes every edge.
   void clear();
-  /// True when the index agrees with the map (bookkeeping check for tests).
+  /// True when the heap is ordered and the positions agree with it (bookkeeping check).
   bool consistent() const;
 
  private:
-  using Ordered = std::tuple<double, double, double, std::uint64_t>;
-  std::unordered_map<std::uint64_t, ReverseKeys> entries_;
-  std::set<Ordered> ordered_;
+  struct Element {
+    double k1, k2, k3;
+    std::uint64_t key;
+    bool operator<(const Element& other) const {
+      return std::tie(k1, k2, k3, key) < std::tie(other.k1, other.k2, other.k3, other.key);
+    }
+  };
+  void place(std::size_t index, const Element& element);
+  void siftUp(std::size_t index);
+  void siftDown(std::size_t index);
+  std::vector<Element> heap_;
+  std::unordered_map<std::uint64_t, std::size_t> position_;
 };
 
 }  // namespace btit::eitstar
