@@ -288,15 +288,17 @@ void EITstar::setup() {
   sampler_ = opt_->allocInformedStateSampler(pdef_, 100u);
   checks_ = std::make_unique<MotionChecks>(si_, MotionChecks::statesPerEdgeOf(si_, 200));
   if (!graph_) graph_ = std::make_unique<Graph>(*this);
-  if (!search_) {
-    eitstar::SearchOptions options;
-    options.initialSparseLevel = initialSparse_;
-    options.initialEpsilon = initialEpsilon_;
-    search_ = std::make_unique<eitstar::EffortSearch>(*graph_, options);
-    search_->setSolutionCallback(
-        [this](double cost, const std::vector<VertexId>& path) { recordImprovement(cost, path); });
-    started_ = false;
-  }
+  if (!search_) createSearch();
+}
+
+void EITstar::createSearch() {
+  eitstar::SearchOptions options;
+  options.initialSparseLevel = initialSparse_;
+  options.initialEpsilon = initialEpsilon_;
+  search_ = std::make_unique<eitstar::EffortSearch>(*graph_, options);
+  search_->setSolutionCallback(
+      [this](double cost, const std::vector<VertexId>& path) { recordImprovement(cost, path); });
+  started_ = false;
 }
 
 void EITstar::clear() {
@@ -370,7 +372,8 @@ bool EITstar::continueSolving(const ob::PlannerTerminationCondition& ptc) const 
 
 ob::PlannerStatus EITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
-  if (!setup_ || !search_) return ob::PlannerStatus::ABORT;
+  if (!setup_ || !graph_) return ob::PlannerStatus::ABORT;
+  if (!search_) createSearch();  // after clear()
   addStartsAndGoals(ptc);
   if (starts_.empty()) return ob::PlannerStatus::INVALID_START;
   if (goals_.empty()) return ob::PlannerStatus::INVALID_GOAL;

@@ -115,6 +115,7 @@ class EITstar : public ompl::base::Planner {
     bool goal = false;
   };
 
+  void createSearch();
   bool continueSolving(const ompl::base::PlannerTerminationCondition& ptc) const;
   bool addStartsAndGoals(const ompl::base::PlannerTerminationCondition& ptc);
   eitstar::VertexId addVertex(ompl::base::State* state, bool start, bool goal);

@@ -6,6 +6,9 @@
 
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 
 #include <cmath>
@@ -261,6 +264,24 @@ TEST(EITstarMonotoneCost, CostsNeverIncreaseAcrossSolvesAndAClearedSolutionIsReg
   EXPECT_NEAR(pdef->getSolutionPath()->cost(objective).value(), previous, 1e-9 * previous);
 }
 
+TEST(EITstarClear, ForgetsEverythingAndSolvesAgain) {
+  const auto problem = load(kDetourDi);
+  AdapterOptions options;
+  options.sampler.seed = 6;
+  KinodynamicSetup setup(problem, options);
+  const auto planner = makeEit(setup, {{"batch_size", "150"}, {"max_batches", "4"}});
+  ASSERT_EQ(planner->solve(kNever), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(planner->search().epsilon(), 1.0);
+  planner->clear();
+  setup.problemDefinition()->clearSolutionPaths();
+  EXPECT_EQ(planner->vertexCount(), 0u);
+  EXPECT_FALSE(std::isfinite(planner->bestCost()));
+  EXPECT_EQ(planner->batches(), 0u);
+  ASSERT_EQ(planner->solve(kNever), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(planner->batches(), 4u);
+  EXPECT_TRUE(setup.problemDefinition()->hasExactSolution());
+}
+
 TEST(EITstarPruning, AfterASolutionNoStateThatCannotBeatItSurvivesOrIsAdded) {
   const auto problem = load(kLabDir);
   AdapterOptions options;
@@ -334,6 +355,69 @@ TEST(EITstarTermination, NoValidStatesReturnsRightAfterTheConditionFires) {
   EXPECT_EQ(validityCalls, callsWhenFired);
   EXPECT_GT(validityCalls, 100);  // it did sample (and rejected) before the condition fired
   EXPECT_FALSE(std::isfinite(planner->bestCost()));
+}
+
+TEST(EITstarApproximate, WithoutAnExactSolutionTheTreeVertexNearestTheGoalIsReported) {
+  const auto problem = load(kWalledGoal);
+  AdapterOptions options;
+  options.sampler.seed = 2;
+  KinodynamicSetup setup(problem, options);
+  const auto planner = makeEit(setup, {{"find_approximate_solutions", "1"}, {"max_batches", "2"}});
+  EXPECT_EQ(planner->solve(kNever), ob::PlannerStatus::APPROXIMATE_SOLUTION);
+  const auto pdef = setup.problemDefinition();
+  ASSERT_TRUE(pdef->hasApproximateSolution());
+  EXPECT_FALSE(pdef->hasExactSolution());
+  EXPECT_GT(pdef->getSolutionDifference(), 0.0);
+  const auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+  EXPECT_TRUE(setup.spaceInformation()->equalStates(path->getState(0), pdef->getStartState(0)));
+  // Every edge of the approximate path is a validated steering edge.
+  for (std::size_t i = 1; i < path->getStateCount(); ++i) {
+    EXPECT_TRUE(setup.spaceInformation()->checkMotion(path->getState(i - 1), path->getState(i)));
+  }
+}
+
+TEST(EITstarGeometric, RunsInAPlainOmplProgramThroughTheInterpolationFallback) {
+  // R^2 with a disc obstacle between start and goal, OMPL's own motion validator and the path
+  // length objective: EIT* checks edges by interpolate + isValid at k / 200.
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 1.0);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  const auto free = [](const ob::State* s) {
+    const double* x = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    return std::hypot(x[0] - 0.5, x[1] - 0.5) > 0.2;
+  };
+  si->setStateValidityChecker(free);
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(space), goal(space);
+  start[0] = 0.1;
+  start[1] = 0.5;
+  goal[0] = 0.9;
+  goal[1] = 0.5;
+  pdef->setStartAndGoalStates(start, goal);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  auto planner = std::make_shared<EITstar>(si);
+  planner->setBatchSize(100);
+  planner->setMaxBatches(5);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  EXPECT_EQ(planner->statesPerEdge(), 200);
+  EXPECT_EQ(planner->solve(kNever), ob::PlannerStatus::EXACT_SOLUTION);
+  const auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+  double length = 0.0;
+  ob::State* x = si->allocState();
+  for (std::size_t i = 1; i < path->getStateCount(); ++i) {
+    length += si->distance(path->getState(i - 1), path->getState(i));
+    for (int k = 1; k <= 200; ++k) {
+      space->interpolate(path->getState(i - 1), path->getState(i), k / 200.0, x);
+      EXPECT_TRUE(free(x)) << "segment " << i << " state " << k;
+    }
+  }
+  si->freeState(x);
+  EXPECT_NEAR(length, planner->bestCost(), 1e-9);
+  // Around the disc: longer than the straight line (0.8), shorter than a wide detour.
+  EXPECT_GT(length, 0.8);
+  EXPECT_LT(length, 1.2);
 }
 
 TEST(EITstarSymmetricNeighbours, KNearestAdjacencyIsSymmetricAndHoldsEveryVertexsKNearest) {
