@@ -58,16 +58,9 @@ TrajectoryMotionValidator::TrajectoryMotionValidator(
 
 bool TrajectoryMotionValidator::checkMotion(const ompl::base::State* s1,
                                             const ompl::base::State* s2) const {
-  motionChecks_.fetch_add(1, std::memory_order_relaxed);
   // Every rank of the bisection order: the same states, in the same order, as any nested
-  // sequence of checkRanks calls covering [0, N).
-  const bool valid = checkRanks(s1, s2, 0, statesPerEdge_) == statesPerEdge_;
-  if (valid) {
-    ++valid_;
-  } else {
-    ++invalid_;
-  }
-  return valid;
+  // sequence of checkRanks calls covering [0, N). Counted as one motion.
+  return checkRanks(s1, s2, 0, statesPerEdge_) == statesPerEdge_;
 }
 
 int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
@@ -108,6 +101,15 @@ int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
     }
   }
   stateChecks_.fetch_add(checked, std::memory_order_relaxed);
+  // The edge is decided (an invalid state, or its last rank checked valid): one motion.
+  if (firstInvalid < end || end == statesPerEdge_) {
+    motionChecks_.fetch_add(1, std::memory_order_relaxed);
+    if (firstInvalid < end) {
+      ++invalid_;
+    } else {
+      ++valid_;
+    }
+  }
   return firstInvalid;
 }
 

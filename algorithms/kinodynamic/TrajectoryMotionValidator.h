@@ -38,8 +38,9 @@ class TrajectoryMotionValidator : public ompl::base::MotionValidator {
   /// of the first invalid state, or the clamped end when all are valid. Checking ranks [0, N) in
   /// any nested sequence of calls evaluates exactly the states checkMotion(s1, s2) evaluates, so
   /// an edge whose N ranks are all valid is exactly an edge checkMotion accepts. When tau* = 0
-  /// (s1 = s2) the only state is s2, checked at rank 0. Counts the states it checks (not a
-  /// motion: a motion is counted by checkMotion only).
+  /// (s1 = s2) the only state is s2, checked at rank 0. Counts the states it checks, and one
+  /// motion (valid or invalid) when the call decides the edge: it finds an invalid state, or its
+  /// range ends at rank N with every state valid.
   int checkRanks(const ompl::base::State* s1, const ompl::base::State* s2, int begin,
                  int end) const;
 
@@ -47,7 +48,7 @@ class TrajectoryMotionValidator : public ompl::base::MotionValidator {
   int statesPerEdge() const { return statesPerEdge_; }
   /// The order in which the indices 1..N are checked.
   const std::vector<int>& checkOrder() const { return order_; }
-  /// Motions checked so far (both overloads).
+  /// Motions checked so far (both overloads, and checkRanks calls that decide an edge).
   std::uint64_t motionChecks() const { return motionChecks_.load(std::memory_order_relaxed); }
   /// Single states checked so far by this validator.
   std::uint64_t stateChecks() const { return stateChecks_.load(std::memory_order_relaxed); }
