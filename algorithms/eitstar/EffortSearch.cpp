@@ -185,10 +185,13 @@ std::size_t EffortSearch::expandReverse(VertexId s, VertexId exclude, bool filte
   for (VertexId t : adjacency(s)) {
     // Goals are reverse roots: an edge into one can never lower its h^_r = 0.
     if (t == s || t == exclude || vertices_[t].goal || blacklisted(t, s)) continue;
+    // k1 >= h^_r(s) + h_s(t) since h^ >= 0: the same verdict as below, without the edge's h^.
+    const bool bounded = filter && std::isfinite(bestCost_);
+    if (bounded && source.hr + vertices_[t].hs > bestCost_) continue;
     ReverseKeys keys;
     keys.k2 = source.hr + graph_.heuristicCost(t, s);
     keys.k1 = keys.k2 + vertices_[t].hs;
-    if (filter && std::isfinite(bestCost_) && keys.k1 > bestCost_) continue;
+    if (bounded && keys.k1 > bestCost_) continue;
     keys.k3 = source.fr + remaining(t, s) + vertices_[t].fs;
     reverse_.insertOrUpdate(s, t, keys);
     ++inserted;
