@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <queue>
 #include <set>
 
 #include "algorithms/PlanningRun.h"
@@ -38,37 +37,25 @@ const char* const kWalledGoal = "tests/planners/data/walled_goal.problem.json";
 
 std::shared_ptr<BTITstar> makeBtit(const KinodynamicSetup& setup,
                                    const std::map<std::string, std::string>& params) {
-  auto planner = std::make_shared<BTITstar>(setup.spaceInformation());
-  for (const auto& [name, value] : params) {
-    EXPECT_TRUE(planner->params().setParam(name, value)) << name << "=" << value;
-  }
-  planner->setProblemDefinition(setup.problemDefinition());
-  planner->setup();
-  return planner;
+  return testing::makeSetUp<BTITstar>(setup, params);
 }
 
 // Dijkstra from source to target on the planner's graph: r-disc neighbours (the last batch's
 // radius) by the space's distance, plus the direct start-goal edge that BTIT* searches before
 // its first batch; an arc v -> y is priced and checked by the callbacks.
 using testing::ShortestPath;
+bool isRoot(std::size_t i) { return i < 2; }
 
 ShortestPath dijkstra(const BTITstar& planner, const ob::SpaceInformationPtr& si, std::size_t source,
                       std::size_t target, const std::function<double(std::size_t, std::size_t)>& price,
                       const std::function<bool(std::size_t, std::size_t)>& valid) {
-  return testing::rggDijkstra(
-      planner.vertexCount(), [&](std::size_t i) { return planner.vertexState(i); },
-      [&](std::size_t i) { return i < 2; }, planner.lastRadius(), si, source, target, price,
-      valid);
+  return testing::plannerDijkstra(planner, isRoot, si, source, target, price, valid);
 }
 
+// The directed optimum from start (0) to goal (1): steering costs and the motion validator.
 double dijkstraOnPlannerGraph(const BTITstar& planner, const ob::SpaceInformationPtr& si,
                               const ob::OptimizationObjectivePtr& objective) {
-  const auto state = [&](std::size_t i) { return planner.vertexState(i); };
-  return dijkstra(
-             planner, si, 0, 1,
-             [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
-             [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
-      .cost;
+  return testing::directedOptimum(planner, isRoot, si, objective);
 }
 
 struct OracleCase {

@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <queue>
 #include <set>
 
 #include "algorithms/PlannerRegistry.h"
@@ -55,36 +54,26 @@ algorithms::Problem freeSpace() {
 }
 
 std::shared_ptr<EITstar> makeEit(const KinodynamicSetup& setup,
-                                 const std::map<std::string, std::string>& params) {
-  auto planner = std::make_shared<EITstar>(setup.spaceInformation());
-  planner->params().setParam("use_k_nearest", "0");  // btit's registry default (r-disc)
-  for (const auto& [name, value] : params) {
-    EXPECT_TRUE(planner->params().setParam(name, value)) << name << "=" << value;
-  }
-  planner->setProblemDefinition(setup.problemDefinition());
-  planner->setup();
-  return planner;
+                                 std::map<std::string, std::string> params) {
+  params.try_emplace("use_k_nearest", "0");  // btit's registry default (r-disc)
+  return testing::makeSetUp<EITstar>(setup, params);
 }
 
+// Dijkstra on the planner's graph: its live vertices, r-disc neighbours by the space distance
+// within the last radius, plus the start-goal pair (EIT* searches it before any batch).
 using testing::ShortestPath;
 
 ShortestPath dijkstra(const EITstar& planner, const ob::SpaceInformationPtr& si, std::size_t source,
                       std::size_t target, const std::function<double(std::size_t, std::size_t)>& price,
                       const std::function<bool(std::size_t, std::size_t)>& valid) {
-  return testing::rggDijkstra(
-      planner.vertexCount(), [&](std::size_t i) { return planner.vertexState(i); },
-      [&](std::size_t i) { return planner.isStart(i) || planner.isGoal(i); }, planner.lastRadius(), si, source, target, price,
-      valid);
+  const auto root = [&](std::size_t i) { return planner.isStart(i) || planner.isGoal(i); };
+  return testing::plannerDijkstra(planner, root, si, source, target, price, valid);
 }
 
 double directedOptimum(const EITstar& planner, const ob::SpaceInformationPtr& si,
                        const ob::OptimizationObjectivePtr& objective) {
-  const auto state = [&](std::size_t i) { return planner.vertexState(i); };
-  return dijkstra(
-             planner, si, 0, 1,
-             [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
-             [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
-      .cost;
+  const auto root = [&](std::size_t i) { return planner.isStart(i) || planner.isGoal(i); };
+  return testing::directedOptimum(planner, root, si, objective);
 }
 
 struct OracleCase {

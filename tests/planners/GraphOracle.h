@@ -2,11 +2,19 @@
 // rebuilt from the planner's states and radius, independently of the planner's own neighbours.
 #pragma once
 
+#include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/SpaceInformation.h>
 
 #include <functional>
 #include <limits>
+#include <map>
+#include <memory>
+#include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
+
+#include "algorithms/kinodynamic/KinodynamicSetup.h"
 
 namespace btit::planners::testing {
 
@@ -26,5 +34,47 @@ ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::St
                          std::size_t target,
                          const std::function<double(std::size_t, std::size_t)>& price,
                          const std::function<bool(std::size_t, std::size_t)>& valid);
+
+/// rggDijkstra on a planner's graph (vertexCount(), vertexState(i), lastRadius()); root(i) says
+/// which vertices are starts and goals.
+template <typename Planner>
+ShortestPath plannerDijkstra(const Planner& planner, const std::function<bool(std::size_t)>& root,
+                             const ompl::base::SpaceInformationPtr& si, std::size_t source,
+                             std::size_t target,
+                             const std::function<double(std::size_t, std::size_t)>& price,
+                             const std::function<bool(std::size_t, std::size_t)>& valid) {
+  return rggDijkstra(
+      planner.vertexCount(), [&](std::size_t i) { return planner.vertexState(i); }, root,
+      planner.lastRadius(), si, source, target, price, valid);
+}
+
+/// The directed optimum from vertex 0 (start) to vertex 1 (goal) on a planner's graph: arcs
+/// priced by the objective's motionCost and checked by si->checkMotion.
+template <typename Planner>
+double directedOptimum(const Planner& planner, const std::function<bool(std::size_t)>& root,
+                       const ompl::base::SpaceInformationPtr& si,
+                       const ompl::base::OptimizationObjectivePtr& objective) {
+  const auto state = [&](std::size_t i) { return planner.vertexState(i); };
+  return plannerDijkstra(
+             planner, root, si, 0, 1,
+             [&](std::size_t v, std::size_t y) {
+               return objective->motionCost(state(v), state(y)).value();
+             },
+             [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
+      .cost;
+}
+
+/// A planner of type Planner for setup with params (each must be accepted), set up.
+template <typename Planner>
+std::shared_ptr<Planner> makeSetUp(const algorithms::kinodynamic::KinodynamicSetup& setup,
+                                   const std::map<std::string, std::string>& params) {
+  auto planner = std::make_shared<Planner>(setup.spaceInformation());
+  for (const auto& [name, value] : params) {
+    EXPECT_TRUE(planner->params().setParam(name, value)) << name << "=" << value;
+  }
+  planner->setProblemDefinition(setup.problemDefinition());
+  planner->setup();
+  return planner;
+}
 
 }  // namespace btit::planners::testing
