@@ -18,7 +18,7 @@
 #include "algorithms/planners/BTITstar.h"
 #include "common/Error.h"
 #include "tests/algorithms/TestSupport.h"
-#include "tests/planners/GraphOracle.h"
+#include "tests/planners/PlannerTestSupport.h"
 
 namespace btit::planners {
 namespace {
@@ -234,12 +234,7 @@ TEST(BTITstarParameters, BadValuesNameTheParameterAndTheAllowedValues) {
   BTITstar planner(setup.spaceInformation());
   const auto expectRefused = [&](const std::string& name, const std::string& value,
                                  const std::string& fragment) {
-    try {
-      planner.params().setParam(name, value);
-      FAIL() << name << "=" << value << " was accepted";
-    } catch (const InputError& error) {
-      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
-    }
+    testing::expectRefused(planner, name, value, fragment);
   };
   expectRefused("termination", "meat", "allowed: ");
   expectRefused("heuristic_update", "maybe", "heuristic_update: must be 'on' or 'off'");

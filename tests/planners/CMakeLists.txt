@@ -4,7 +4,7 @@ add_executable(test_planners
   BTITstarTest.cpp
   EITstarTest.cpp
   MotionChecksTest.cpp
-  GraphOracle.cpp
+  PlannerTestSupport.cpp
   ${PROJECT_SOURCE_DIR}/tests/algorithms/TestSupport.cpp)
 target_link_libraries(test_planners PRIVATE btit_planners btit_algorithms GTest::gtest_main)
 target_include_directories(test_planners PRIVATE ${PROJECT_SOURCE_DIR})

@@ -23,7 +23,7 @@
 #include "algorithms/planners/EITstar.h"
 #include "common/Error.h"
 #include "tests/algorithms/TestSupport.h"
-#include "tests/planners/GraphOracle.h"
+#include "tests/planners/PlannerTestSupport.h"
 
 namespace btit::planners {
 namespace {
@@ -452,12 +452,7 @@ TEST(EITstarParameters, BadValuesNameTheParameterTheValueAndTheRange) {
   EITstar planner(setup.spaceInformation());
   const auto expectRefused = [&](const std::string& name, const std::string& value,
                                  const std::string& fragment) {
-    try {
-      planner.params().setParam(name, value);
-      FAIL() << name << "=" << value << " was accepted";
-    } catch (const InputError& error) {
-      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
-    }
+    testing::expectRefused(planner, name, value, fragment);
   };
   expectRefused("batch_size", "0", "eitstar: batch_size: must be in 1..10000, got 0");
   expectRefused("batch_size", "10001", "batch_size: must be in 1..10000, got 10001");

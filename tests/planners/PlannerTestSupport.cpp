@@ -1,6 +1,8 @@
-#include "tests/planners/GraphOracle.h"
+#include "tests/planners/PlannerTestSupport.h"
 
 #include <queue>
+
+#include "common/Error.h"
 
 namespace btit::planners::testing {
 
@@ -39,6 +41,16 @@ ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::St
     }
   }
   return result;
+}
+
+void expectRefused(ompl::base::Planner& planner, const std::string& name, const std::string& value,
+                   const std::string& fragment) {
+  try {
+    planner.params().setParam(name, value);
+    ADD_FAILURE() << name << "=" << value << " was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace btit::planners::testing

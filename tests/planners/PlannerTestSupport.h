@@ -1,8 +1,10 @@
-// Dijkstra on a planner's random geometric graph, for planner-level oracles: the graph is
-// rebuilt from the planner's states and radius, independently of the planner's own neighbours.
+// Helpers of the planner tests: Dijkstra on a planner's random geometric graph (rebuilt from the
+// planner's states and radius, independently of the planner's own neighbours), building a set-up
+// planner, and checking that a parameter value is refused with a message.
 #pragma once
 
 #include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/Planner.h>
 #include <ompl/base/SpaceInformation.h>
 
 #include <functional>
@@ -76,5 +78,10 @@ std::shared_ptr<Planner> makeSetUp(const algorithms::kinodynamic::KinodynamicSet
   planner->setup();
   return planner;
 }
+
+/// Expects planner.params().setParam(name, value) to throw an InputError whose message contains
+/// fragment.
+void expectRefused(ompl::base::Planner& planner, const std::string& name, const std::string& value,
+                   const std::string& fragment);
 
 }  // namespace btit::planners::testing
