@@ -447,6 +447,40 @@ TEST(EITstarSymmetricNeighbours, KNearestAdjacencyIsSymmetricAndHoldsEveryVertex
   EXPECT_GT(asymmetricPairs, 0u);
 }
 
+TEST(EITstarSymmetricNeighbours, KNearestFixedSampleSetEqualsDijkstraOnTheSymmetrisedGraph) {
+  const auto problem = load(kDetourDi);
+  AdapterOptions options;
+  options.sampler.seed = 8;
+  KinodynamicSetup setup(problem, options);
+  const auto planner = makeEit(setup, {{"use_k_nearest", "1"}, {"batch_size", "300"},
+                                       {"max_batches", "1"}, {"use_graph_pruning", "0"}});
+  planner->solve(kNever);
+  const auto si = setup.spaceInformation();
+  const auto& objective = setup.objective();
+  const std::size_t n = planner->vertexCount();
+  std::vector<std::set<eitstar::VertexId>> near(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto ids = planner->neighboursOf(v);
+    near[v].insert(ids.begin(), ids.end());
+  }
+  const auto state = [&](std::size_t i) { return planner->vertexState(i); };
+  const auto root = [&](std::size_t i) { return planner->isStart(i) || planner->isGoal(i); };
+  const double oracle =
+      testing::graphDijkstra(
+          n, state,
+          [&](std::size_t v, std::size_t y) {
+            return (root(v) && root(y)) || near[v].count(static_cast<eitstar::VertexId>(y)) != 0;
+          },
+          0, 1,
+          [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
+          [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
+          .cost;
+  std::printf("k-nearest detour: k = %u, oracle %.6f, eitstar %.6f\n", planner->lastK(), oracle,
+              planner->bestCost());
+  ASSERT_TRUE(std::isfinite(oracle));
+  EXPECT_NEAR(planner->bestCost(), oracle, 1e-9 * oracle);
+}
+
 TEST(EITstarParameters, BadValuesNameTheParameterTheValueAndTheRange) {
   KinodynamicSetup setup(load(kWallGapDi), AdapterOptions{});
   EITstar planner(setup.spaceInformation());

@@ -12,6 +12,18 @@ ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::St
                          std::size_t target,
                          const std::function<double(std::size_t, std::size_t)>& price,
                          const std::function<bool(std::size_t, std::size_t)>& valid) {
+  const auto adjacent = [&](std::size_t v, std::size_t y) {
+    return (root(v) && root(y)) || si->distance(state(v), state(y)) <= radius;
+  };
+  return graphDijkstra(n, state, adjacent, source, target, price, valid);
+}
+
+ShortestPath graphDijkstra(std::size_t n,
+                           const std::function<const ompl::base::State*(std::size_t)>& state,
+                           const std::function<bool(std::size_t, std::size_t)>& adjacent,
+                           std::size_t source, std::size_t target,
+                           const std::function<double(std::size_t, std::size_t)>& price,
+                           const std::function<bool(std::size_t, std::size_t)>& valid) {
   std::vector<double> g(n, std::numeric_limits<double>::infinity());
   std::vector<bool> closed(n, false);
   ShortestPath result;
@@ -30,9 +42,7 @@ ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::St
       return result;
     }
     for (std::size_t y = 0; y < n; ++y) {
-      if (y == v || closed[y] || state(y) == nullptr) continue;
-      const bool roots = root(v) && root(y);
-      if (!roots && si->distance(state(v), state(y)) > radius) continue;
+      if (y == v || closed[y] || state(y) == nullptr || !adjacent(v, y)) continue;
       const double edge = price(v, y);
       if (!(cost + edge < g[y]) || !valid(v, y)) continue;
       g[y] = cost + edge;

@@ -26,6 +26,15 @@ struct ShortestPath {
   std::vector<std::size_t> parent;                         ///< towards the source (n: none)
 };
 
+/// Dijkstra from source to target over the vertices 0..n-1 whose state is not null, along the
+/// pairs adjacent(v, y) accepts; an arc v -> y costs price(v, y) and exists when valid(v, y).
+ShortestPath graphDijkstra(std::size_t n,
+                           const std::function<const ompl::base::State*(std::size_t)>& state,
+                           const std::function<bool(std::size_t, std::size_t)>& adjacent,
+                           std::size_t source, std::size_t target,
+                           const std::function<double(std::size_t, std::size_t)>& price,
+                           const std::function<bool(std::size_t, std::size_t)>& valid);
+
 /// Dijkstra from source to target over the vertices 0..n-1 whose state is not null: y is a
 /// neighbour of v when si->distance(v, y) <= radius, or when both are roots (start or goal:
 /// the planners search the direct root edge before any batch). An arc v -> y costs price(v, y)
