@@ -3,6 +3,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
+#include <algorithm>
 #include <deque>
 #include <utility>
 
@@ -57,40 +58,59 @@ TrajectoryMotionValidator::TrajectoryMotionValidator(
 
 bool TrajectoryMotionValidator::checkMotion(const ompl::base::State* s1,
                                             const ompl::base::State* s2) const {
-  motionChecks_.fetch_add(1, std::memory_order_relaxed);
+  // Every rank of the bisection order: the same states, in the same order, as any nested
+  // sequence of checkRanks calls covering [0, N). Counted as one motion.
+  return checkRanks(s1, s2, 0, statesPerEdge_) == statesPerEdge_;
+}
+
+int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
+                                          const ompl::base::State* s2, int begin,
+                                          int end) const {
+  begin = std::clamp(begin, 0, statesPerEdge_);
+  end = std::clamp(end, begin, statesPerEdge_);
+  if (begin == end) {
+    return end;
+  }
   const double* x0 = valuesOf(s1);
   const double* x1 = valuesOf(s2);
   const auto result = model_->solve(x0, x1);
   std::uint64_t checked = 0;
-  bool valid = true;
+  int firstInvalid = end;
   if (result.tau <= 0.0) {
-    ++checked;
-    valid = validity_->isValid(x1);
+    // checkMotion checks s2 alone; the other ranks stand for the same state.
+    if (begin == 0) {
+      checked = 1;
+      if (!validity_->isValid(x1)) firstInvalid = 0;
+    }
   } else {
     const auto trajectory = model_->trajectory(x0, x1, result);
     std::vector<double> x(static_cast<std::size_t>(model_->stateDimension()));
     const double step = result.tau / statesPerEdge_;
-    for (const int index : order_) {
+    for (int rank = begin; rank < end; ++rank) {
       ++checked;
-      // The last state is the target itself: check it exactly, not its polynomial evaluation.
+      const int index = order_[static_cast<std::size_t>(rank)];
       const double* state = x1;
       if (index != statesPerEdge_) {
         trajectory.state(index * step, x.data());
         state = x.data();
       }
       if (!validity_->isValid(state)) {
-        valid = false;
+        firstInvalid = rank;
         break;
       }
     }
   }
   stateChecks_.fetch_add(checked, std::memory_order_relaxed);
-  if (valid) {
-    ++valid_;
-  } else {
-    ++invalid_;
+  // The edge is decided (an invalid state, or its last rank checked valid): one motion.
+  if (firstInvalid < end || end == statesPerEdge_) {
+    motionChecks_.fetch_add(1, std::memory_order_relaxed);
+    if (firstInvalid < end) {
+      ++invalid_;
+    } else {
+      ++valid_;
+    }
   }
-  return valid;
+  return firstInvalid;
 }
 
 bool TrajectoryMotionValidator::checkMotion(

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <queue>
 #include <set>
 
 #include "algorithms/PlanningRun.h"
@@ -19,6 +18,7 @@
 #include "algorithms/planners/BTITstar.h"
 #include "common/Error.h"
 #include "tests/algorithms/TestSupport.h"
+#include "tests/planners/PlannerTestSupport.h"
 
 namespace btit::planners {
 namespace {
@@ -37,71 +37,25 @@ const char* const kWalledGoal = "tests/planners/data/walled_goal.problem.json";
 
 std::shared_ptr<BTITstar> makeBtit(const KinodynamicSetup& setup,
                                    const std::map<std::string, std::string>& params) {
-  auto planner = std::make_shared<BTITstar>(setup.spaceInformation());
-  for (const auto& [name, value] : params) {
-    EXPECT_TRUE(planner->params().setParam(name, value)) << name << "=" << value;
-  }
-  planner->setProblemDefinition(setup.problemDefinition());
-  planner->setup();
-  return planner;
+  return testing::makeSetUp<BTITstar>(setup, params);
 }
 
 // Dijkstra from source to target on the planner's graph: r-disc neighbours (the last batch's
 // radius) by the space's distance, plus the direct start-goal edge that BTIT* searches before
 // its first batch; an arc v -> y is priced and checked by the callbacks.
-struct ShortestPath {
-  double cost = std::numeric_limits<double>::infinity();
-  std::vector<std::size_t> parent;  // towards the source
-};
+using testing::ShortestPath;
+bool isRoot(std::size_t i) { return i < 2; }
 
-ShortestPath dijkstra(const BTITstar& planner, const ob::SpaceInformationPtr& si,
-                      std::size_t source, std::size_t target,
-                      const std::function<double(std::size_t, std::size_t)>& price,
+ShortestPath dijkstra(const BTITstar& planner, const ob::SpaceInformationPtr& si, std::size_t source,
+                      std::size_t target, const std::function<double(std::size_t, std::size_t)>& price,
                       const std::function<bool(std::size_t, std::size_t)>& valid) {
-  const std::size_t n = planner.vertexCount();
-  std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  std::vector<bool> closed(n, false);
-  ShortestPath result;
-  result.parent.assign(n, n);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  g[source] = 0.0;
-  open.push({0.0, source});
-  while (!open.empty()) {
-    const auto [cost, v] = open.top();
-    open.pop();
-    if (closed[v]) continue;
-    closed[v] = true;
-    if (v == target) {
-      result.cost = cost;
-      return result;
-    }
-    for (std::size_t y = 0; y < n; ++y) {
-      const bool roots = (v == 0 && y == 1) || (v == 1 && y == 0);
-      if (y == v || closed[y] ||
-          (!roots &&
-           si->distance(planner.vertexState(v), planner.vertexState(y)) > planner.lastRadius())) {
-        continue;
-      }
-      const double edge = price(v, y);
-      if (!(cost + edge < g[y]) || !valid(v, y)) continue;
-      g[y] = cost + edge;
-      result.parent[y] = v;
-      open.push({g[y], y});
-    }
-  }
-  return result;
+  return testing::plannerDijkstra(planner, isRoot, si, source, target, price, valid);
 }
 
 // The directed optimum from start (0) to goal (1): steering costs and the motion validator.
 double dijkstraOnPlannerGraph(const BTITstar& planner, const ob::SpaceInformationPtr& si,
                               const ob::OptimizationObjectivePtr& objective) {
-  const auto state = [&](std::size_t i) { return planner.vertexState(i); };
-  return dijkstra(
-             planner, si, 0, 1,
-             [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
-             [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
-      .cost;
+  return testing::directedOptimum(planner, isRoot, si, objective);
 }
 
 struct OracleCase {
@@ -280,12 +234,7 @@ TEST(BTITstarParameters, BadValuesNameTheParameterAndTheAllowedValues) {
   BTITstar planner(setup.spaceInformation());
   const auto expectRefused = [&](const std::string& name, const std::string& value,
                                  const std::string& fragment) {
-    try {
-      planner.params().setParam(name, value);
-      FAIL() << name << "=" << value << " was accepted";
-    } catch (const InputError& error) {
-      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
-    }
+    testing::expectRefused(planner, name, value, fragment);
   };
   expectRefused("termination", "meat", "allowed: ");
   expectRefused("heuristic_update", "maybe", "heuristic_update: must be 'on' or 'off'");

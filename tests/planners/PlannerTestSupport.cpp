@@ -1,0 +1,66 @@
+#include "tests/planners/PlannerTestSupport.h"
+
+#include <queue>
+
+#include "common/Error.h"
+
+namespace btit::planners::testing {
+
+ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::State*(std::size_t)>& state,
+                         const std::function<bool(std::size_t)>& root, double radius,
+                         const ompl::base::SpaceInformationPtr& si, std::size_t source,
+                         std::size_t target,
+                         const std::function<double(std::size_t, std::size_t)>& price,
+                         const std::function<bool(std::size_t, std::size_t)>& valid) {
+  const auto adjacent = [&](std::size_t v, std::size_t y) {
+    return (root(v) && root(y)) || si->distance(state(v), state(y)) <= radius;
+  };
+  return graphDijkstra(n, state, adjacent, source, target, price, valid);
+}
+
+ShortestPath graphDijkstra(std::size_t n,
+                           const std::function<const ompl::base::State*(std::size_t)>& state,
+                           const std::function<bool(std::size_t, std::size_t)>& adjacent,
+                           std::size_t source, std::size_t target,
+                           const std::function<double(std::size_t, std::size_t)>& price,
+                           const std::function<bool(std::size_t, std::size_t)>& valid) {
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  std::vector<bool> closed(n, false);
+  ShortestPath result;
+  result.parent.assign(n, n);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  g[source] = 0.0;
+  open.push({0.0, source});
+  while (!open.empty()) {
+    const auto [cost, v] = open.top();
+    open.pop();
+    if (closed[v]) continue;
+    closed[v] = true;
+    if (v == target) {
+      result.cost = cost;
+      return result;
+    }
+    for (std::size_t y = 0; y < n; ++y) {
+      if (y == v || closed[y] || state(y) == nullptr || !adjacent(v, y)) continue;
+      const double edge = price(v, y);
+      if (!(cost + edge < g[y]) || !valid(v, y)) continue;
+      g[y] = cost + edge;
+      result.parent[y] = v;
+      open.push({g[y], y});
+    }
+  }
+  return result;
+}
+
+void expectRefused(ompl::base::Planner& planner, const std::string& name, const std::string& value,
+                   const std::string& fragment) {
+  try {
+    planner.params().setParam(name, value);
+    ADD_FAILURE() << name << "=" << value << " was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+  }
+}
+
+}  // namespace btit::planners::testing
