@@ -4,6 +4,9 @@
 #include <ompl/geometric/planners/informedtrees/ABITstar.h>
 #include <ompl/geometric/planners/informedtrees/AITstar.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 
 #include <memory>
@@ -52,18 +55,33 @@ const std::vector<PlannerEntry>& plannerEntries() {
   // AIT* alone tracks approximate solutions by default; btit reports exact ones only.
   const std::map<std::string, std::string> kRdiscExactOnly = {{"use_k_nearest", "0"},
                                                               {"find_approximate_solutions", "0"}};
-  // Adding a planner is one line here.
+  // RRT* and Informed RRT* reuse a neighbour's failed check of the edge neighbour -> new for
+  // the rewiring edge new -> neighbour (it only skips a rewiring); without delayed collision
+  // checking they would also reuse a successful one, and accept unchecked directed edges.
+  const std::map<std::string, std::string> kDirectedRewiring = {{"delay_collision_checking", "1"}};
+  // RRTConnect's goal tree would chain intermediate states in the wrong direction.
+  const std::map<std::string, std::string> kNoIntermediateStates = {{"intermediate_states", "0"}};
+  // Adding a planner is one line here (algorithms/README.md says what each does with the
+  // directed steering cost).
   static const std::vector<PlannerEntry> entries = {
       // BIT* and ABIT* default to k-nearest in 1.5.2 and rename themselves when toggled; built
       // under their k-nearest names, they take their plain names once r-disc is set.
       {"bitstar", "OMPL's Batch Informed Trees (BIT*)", HeuristicMode::Steering,
-       factory<ompl::geometric::BITstar>(std::string("kBITstar")), kRdisc},
+       factory<ompl::geometric::BITstar>(std::string("kBITstar")), kRdisc, {}},
       {"abitstar", "OMPL's Advanced BIT* (ABIT*)", HeuristicMode::Steering,
-       factory<ompl::geometric::ABITstar>(std::string("kABITstar")), kRdisc},
+       factory<ompl::geometric::ABITstar>(std::string("kABITstar")), kRdisc, {}},
       {"aitstar", "OMPL's Adaptively Informed Trees (AIT*)", HeuristicMode::SymmetricPositionBound,
-       factory<ompl::geometric::AITstar>(), kRdiscExactOnly},
+       factory<ompl::geometric::AITstar>(), kRdiscExactOnly, {}},
       {"btitstar", "btit's Bidirectional Tight Informed Trees (BTIT*)", HeuristicMode::Steering,
-       factory<planners::BTITstar>(), {}},
+       factory<planners::BTITstar>(), {}, {}},
+      {"rrtstar", "OMPL's RRT* (r-disc)", HeuristicMode::Steering,
+       factory<ompl::geometric::RRTstar>(), kRdisc, kDirectedRewiring},
+      {"informedrrtstar", "OMPL's Informed RRT* (r-disc, btit's informed sampler)",
+       HeuristicMode::Steering, factory<ompl::geometric::InformedRRTstar>(), kRdisc,
+       kDirectedRewiring},
+      {"rrtconnect", "OMPL's RRT-Connect (feasibility only, not optimising)",
+       HeuristicMode::Steering, factory<ompl::geometric::RRTConnect>(false), {},
+       kNoIntermediateStates},
   };
   return entries;
 }
@@ -96,7 +114,22 @@ ompl::base::PlannerPtr makePlanner(const std::string& name,
   for (const auto& [key, value] : entry.defaults) {
     declared.setParam(key, value);
   }
+  // Required values are read back in OMPL's own spelling ("1" may read back as "true").
+  std::map<std::string, std::string> required;
+  for (const auto& [key, value] : entry.required) {
+    declared.setParam(key, value);
+    required[key] = declared.getParam(key)->getValue();
+  }
   for (const auto& [key, value] : params) {
+    if (const auto fixed = required.find(key); fixed != required.end()) {
+      if (declared.setParam(key, value) && declared.getParam(key)->getValue() == fixed->second) {
+        continue;
+      }
+      throw InputError(describeInput(
+          "--set " + key + "=" + value, "",
+          "planner '" + name + "' needs " + key + "=" + entry.required.at(key) +
+              " to stay correct with directed edges (see algorithms/README.md)"));
+    }
     const bool known = declared.hasParam(key);
     if (known && declared.setParam(key, value)) {
       continue;

@@ -25,6 +25,10 @@ struct PlannerEntry {
   std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&)> create;
   /// btit's defaults, applied over OMPL's before the user's parameters (the paper's setup).
   std::map<std::string, std::string> defaults;
+  /// Parameters that must keep these values because the planner is only correct with directed
+  /// edges this way (e.g. RRT*'s delayed collision checking); they are applied with the
+  /// defaults, and a user value that differs is an InputError.
+  std::map<std::string, std::string> required;
 };
 
 /// Every registered planner, in listing order.
@@ -39,7 +43,8 @@ std::vector<std::string> plannerNames();
 /// Builds planner name on si, applies the entry's defaults, then sets params by OMPL's declared
 /// parameter names. Throws
 /// InputError naming the parameter, the value and the planner's allowed names when a name is
-/// unknown or a value is refused.
+/// unknown or a value is refused, and naming the parameter and the value when it changes a
+/// required one.
 ompl::base::PlannerPtr makePlanner(const std::string& name,
                                    const ompl::base::SpaceInformationPtr& si,
                                    const std::map<std::string, std::string>& params);

@@ -29,14 +29,17 @@ RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::Pl
   const auto elapsed = [&started] {
     return std::chrono::duration<double>(Clock::now() - started).count();
   };
-  const auto record = [&outcome, &elapsed](double cost) {
+  const auto& validator = setup.motionValidator();
+  const auto record = [&outcome, &elapsed, &validator, motionsBefore](double cost) {
     if (!std::isfinite(cost)) {
       return;
     }
+    const CostEvent event{elapsed(), cost, validator->motionChecks() - motionsBefore};
+    outcome.reported.push_back(event);
     if (!outcome.improvements.empty() && !(cost < outcome.improvements.back().cost)) {
       return;
     }
-    outcome.improvements.push_back({elapsed(), cost});
+    outcome.improvements.push_back(event);
   };
   pdef->setIntermediateSolutionCallback(
       [&record](const ompl::base::Planner*, const std::vector<const ompl::base::State*>&,
@@ -45,6 +48,10 @@ RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::Pl
   // The property is text with six significant digits: a change in it only says that the
   // planner has improved, and the exact cost is then read from the problem definition, to
   // which every planner adds its solutions.
+  const auto costOf = [&pdef](const ompl::base::PlannerSolution& solution) {
+    return solution.opt_ ? solution.cost_.value()
+                         : solution.path_->cost(pdef->getOptimizationObjective()).value();
+  };
   const auto& properties = planner->getPlannerProgressProperties();
   const auto bestCost = properties.find("best cost DOUBLE");
   std::string lastSeen;
@@ -60,12 +67,12 @@ RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::Pl
     if (!pdef->hasExactSolution()) {
       return;
     }
+    // The problem definition keeps its solutions best first.
     for (const auto& solution : pdef->getSolutions()) {
-      if (solution.approximate_) {
-        continue;
+      if (!solution.approximate_) {
+        record(costOf(solution));
+        return;
       }
-      record(solution.opt_ ? solution.cost_.value()
-                           : solution.path_->cost(pdef->getOptimizationObjective()).value());
     }
   };
   const ompl::base::PlannerTerminationCondition condition([&] {
@@ -83,6 +90,9 @@ RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::Pl
   pdef->setIntermediateSolutionCallback({});
 
   outcome.solved = status == ompl::base::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
+  if (outcome.solved && outcome.improvements.empty()) {
+    record(pdef->getSolutionPath()->cost(pdef->getOptimizationObjective()).value());
+  }
   if (outcome.solved) {
     const auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
     const int n = setup.model()->stateDimension();

@@ -17,6 +17,7 @@ namespace btit::algorithms {
 struct CostEvent {
   double time = 0.0;  ///< Seconds since solve() started.
   double cost = 0.0;  ///< Cost the planner reported.
+  std::uint64_t motionChecks = 0;  ///< Motions checked since solve() started (deterministic).
 };
 
 /// The outcome of one run.
@@ -29,6 +30,9 @@ struct RunOutcome {
   double planningTime = 0.0;
   /// Every improvement, in time order; the first is the initial solution.
   std::vector<CostEvent> improvements;
+  /// Every best cost the planner reported, in order, before improvements drops those that do
+  /// not improve (a correct anytime planner never reports a worse one; tests check that).
+  std::vector<CostEvent> reported;
   /// Steering requests during the run (cache hits included).
   std::uint64_t steeringCalls = 0;
   /// Steering problems actually solved during the run (cache misses).
@@ -49,7 +53,8 @@ struct RunOutcome {
 /// condition is evaluated and, when it changes, reading the exact cost of the solution the
 /// planner added to the problem definition. That happens on the planner's own thread between
 /// iterations, so it neither races with nor perturbs the search, and its time is exact to one
-/// iteration.
+/// iteration. A planner that reports neither way (RRTConnect) has its solution recorded when
+/// solve() returns.
 /// The informed samplers of setup stop as soon as limit holds.
 RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::PlannerPtr& planner,
                       const ompl::base::PlannerTerminationCondition& limit);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 namespace btit::algorithms::kinodynamic {
@@ -33,15 +34,16 @@ InformedSteeringSampler::InformedSteeringSampler(const ompl::base::ProblemDefini
     : ompl::base::InformedSampler(probDefn, attemptsPerCall),
       model_(std::move(model)),
       stop_(std::move(stop)),
+      kinodynamicSpace_(dynamic_cast<const KinodynamicStateSpace*>(space_.get())),
       attemptsPerCall_(std::max(1u, attemptsPerCall)),
       fullMeasure_(space_->getMeasure()) {
   if (seed) {
     rng_.setLocalSeed(*seed);
   }
+  if (kinodynamicSpace_ == nullptr) {
+    throw std::invalid_argument("InformedSteeringSampler needs a KinodynamicStateSpace");
+  }
   const auto& problem = model_->problem();
-  const auto& system = problem.system;
-  lower_.assign(system.lower.data(), system.lower.data() + system.stateDimension());
-  upper_.assign(system.upper.data(), system.upper.data() + system.stateDimension());
   minimumCost_ = model_->steering().solve(problem.start.data(), problem.goal.data()).cost;
 }
 
@@ -54,19 +56,15 @@ double InformedSteeringSampler::solutionCostThrough(const double* x, double maxC
   return toState + model_->solve(x, problem.goal.data()).cost;
 }
 
-void InformedSteeringSampler::drawUniform(double* x) {
-  for (std::size_t i = 0; i < lower_.size(); ++i) {
-    x[i] = rng_.uniformReal(lower_[i], upper_[i]);
-  }
-}
+void InformedSteeringSampler::drawUniform(double* x) { kinodynamicSpace_->drawState(rng_, x); }
 
-void InformedSteeringSampler::record(Tally& tally, double cost, bool accepted) {
+void InformedSteeringSampler::record(Tally& tally, double cost, bool accepted, double weight) {
   if (tally.cost != cost) {
-    tally = Tally{cost, 0, 0};
+    tally = Tally{cost, 0.0, 0.0};
   }
-  ++tally.draws;
+  tally.draws += weight;
   if (accepted) {
-    ++tally.accepted;
+    tally.accepted += weight;
   }
 }
 
@@ -99,9 +97,10 @@ bool InformedSteeringSampler::sampleUniform(ompl::base::State* statePtr,
     }
     const double cost = solutionCostThrough(x, upper);
     const bool belowUpper = cost < upper;
-    record(upperTally_, upper, belowUpper);
+    const double weight = kinodynamicSpace_->uniformWeight(x);
+    record(upperTally_, upper, belowUpper, weight);
     if (lowerActive) {
-      record(lowerTally_, lower, cost < lower);
+      record(lowerTally_, lower, cost < lower, weight);
     }
     if (belowUpper && (!lowerActive || cost >= lower)) {
       ++totalAccepted_;
@@ -115,10 +114,10 @@ double InformedSteeringSampler::acceptanceRate() const {
   // Before any draw at this cost the rate of the previous (larger) cost is the best guess; it
   // can only overestimate the measure, which makes the r-disc radius err on the large side.
   const Tally& tally = upperTally_;
-  if (tally.draws == 0) {
+  if (tally.draws == 0.0) {
     return 1.0;
   }
-  return (static_cast<double>(tally.accepted) + 1.0) / (static_cast<double>(tally.draws) + 2.0);
+  return (tally.accepted + 1.0) / (tally.draws + 2.0);
 }
 
 double InformedSteeringSampler::getInformedMeasure(const ompl::base::Cost& currentCost) const {
@@ -138,9 +137,8 @@ double InformedSteeringSampler::getInformedMeasure(const ompl::base::Cost& minCo
     return upperMeasure;
   }
   double lowerMeasure = 0.0;
-  if (lowerTally_.cost == minCost.value() && lowerTally_.draws > 0) {
-    lowerMeasure = fullMeasure_ * static_cast<double>(lowerTally_.accepted) /
-                   static_cast<double>(lowerTally_.draws);
+  if (lowerTally_.cost == minCost.value() && lowerTally_.draws > 0.0) {
+    lowerMeasure = fullMeasure_ * lowerTally_.accepted / lowerTally_.draws;
   }
   return std::max(upperMeasure - lowerMeasure, 0.0);
 }

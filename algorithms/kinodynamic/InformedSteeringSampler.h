@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "algorithms/kinodynamic/KinodynamicStateSpace.h"
 #include "algorithms/kinodynamic/SteeringModel.h"
 
 namespace btit::algorithms::kinodynamic {
@@ -17,7 +18,9 @@ namespace btit::algorithms::kinodynamic {
 /// Samples states x with h_S(x) + h_G(x) < C, h_S = c*(start, x), h_G = c*(x, goal): the exact
 /// set of states that could lie on a solution better than C (steering ignores obstacles, so
 /// both terms are admissible). Draws uniformly in the state bounds and rejects; h_G is only
-/// computed when h_S < C.
+/// computed when h_S < C. "Uniform draws" are draws of the space's SamplingDistribution
+/// (uniform when it is set to be); the acceptance counts are importance-weighted by
+/// KinodynamicStateSpace::uniformWeight so that they estimate uniform measure either way.
 ///
 /// Each call tries at most attemptsPerCall draws and returns false when they are used up or
 /// when the stop condition holds; the state then holds the last uniform draw (a call always
@@ -61,22 +64,22 @@ class InformedSteeringSampler : public ompl::base::InformedSampler {
 
  private:
   // Acceptance statistics of draws against one cost level; reset when the level changes.
+  // Counts are sums of importance weights (1 each for the plain uniform distribution).
   struct Tally {
     double cost = 0.0;
-    std::uint64_t draws = 0;
-    std::uint64_t accepted = 0;
+    double draws = 0.0;
+    double accepted = 0.0;
   };
   double solutionCostThrough(const double* x, double maxCost) const;
   double acceptanceRate() const;
-  void record(Tally& tally, double cost, bool accepted);
+  void record(Tally& tally, double cost, bool accepted, double weight);
 
   std::shared_ptr<const SteeringModel> model_;
   std::shared_ptr<const std::function<bool()>> stop_;
   void drawUniform(double* x);
 
   ompl::RNG rng_;
-  std::vector<double> lower_;
-  std::vector<double> upper_;
+  const KinodynamicStateSpace* kinodynamicSpace_;
   unsigned int attemptsPerCall_;
   double fullMeasure_;
   double minimumCost_;  // c*(start, goal)

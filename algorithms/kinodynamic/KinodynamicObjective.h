@@ -9,16 +9,22 @@
 #include <optional>
 
 #include "algorithms/kinodynamic/HeuristicMode.h"
+#include "algorithms/kinodynamic/KinodynamicStateSpace.h"
 #include "algorithms/kinodynamic/PositionLowerBound.h"
 #include "algorithms/kinodynamic/SteeringModel.h"
 
 namespace btit::algorithms::kinodynamic {
 
-/// Options of the informed sampler, set through the objective that allocates it.
+/// Options of the samplers: the distribution every sampler of the adapter draws from (the
+/// space's default sampler and the informed sampler), and the informed sampler's own options,
+/// set through the objective that allocates it.
 struct SamplerOptions {
+  /// The sampling distribution (KinodynamicSetup gives it to the state space).
+  SamplingDistribution distribution;
   /// Uniform draws tried per sampleUniform call before giving up (bounded on purpose).
   unsigned int attemptsPerCall = 200;
-  /// Seed of the samplers' own generator; unset draws it from OMPL's global seed sequence
+  /// Seed of the samplers' own generators (informed and default state samplers); unset draws
+  /// it from OMPL's global seed sequence
   /// (ompl::RNG::setSeed), set makes sampling independent of what else used OMPL's RNGs.
   std::optional<std::uint32_t> seed;
 };

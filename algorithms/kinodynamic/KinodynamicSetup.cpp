@@ -2,13 +2,16 @@
 
 #include <ompl/base/ScopedState.h>
 
+#include <limits>
+
 namespace btit::algorithms::kinodynamic {
 
 KinodynamicSetup::KinodynamicSetup(const Problem& problem, const AdapterOptions& options)
     : options_(options),
       model_(std::make_shared<const SteeringModel>(problem, options.steeringCacheSize)),
       collision_(std::make_shared<const environments::CollisionChecker>(problem.world)) {
-  auto space = std::make_shared<KinodynamicStateSpace>(model_);
+  auto space = std::make_shared<KinodynamicStateSpace>(model_, options.sampler.distribution,
+                                                       options.distanceWeight, options.sampler.seed);
   si_ = std::make_shared<ompl::base::SpaceInformation>(space);
   validity_ = std::make_shared<const KinodynamicValidityChecker>(si_, model_, collision_,
                                                                  options.checkStateBounds);
@@ -28,9 +31,12 @@ KinodynamicSetup::KinodynamicSetup(const Problem& problem, const AdapterOptions&
     start[static_cast<unsigned int>(i)] = problem.start(i);
     goal[static_cast<unsigned int>(i)] = problem.goal(i);
   }
-  // The goal is the exact goal state: threshold 0 (a goal region would need a final steering
-  // edge that the planners do not add).
-  pdef_->setStartAndGoalStates(start, goal, 0.0);
+  // The goal is the exact goal state (a goal region would need a final steering edge that the
+  // planners do not add). GoalRegion::isSatisfied tests distance < threshold, so threshold 0
+  // would accept nothing: planners that recognise the goal by isSatisfied (RRT*, which copies
+  // the goal state from goal-biased samples) never found it. The smallest positive double
+  // accepts the goal state itself and nothing else.
+  pdef_->setStartAndGoalStates(start, goal, std::numeric_limits<double>::denorm_min());
   pdef_->setOptimizationObjective(objective_);
 }
 

@@ -26,8 +26,10 @@ struct AdapterOptions {
   bool checkStateBounds = true;
   /// Edge heuristic; the planner registry says which one each planner needs.
   HeuristicMode heuristic = HeuristicMode::Steering;
-  /// Informed sampler options.
+  /// Sampler options, the sampling distribution included.
   SamplerOptions sampler;
+  /// Weight of the non-position coordinates in the neighbour distance (1: plain Euclidean).
+  double distanceWeight = 1.0;
   /// Slots of the directed-edge steering cache (0 disables it); see SteeringModel.
   std::size_t steeringCacheSize = std::size_t{1} << 16;
 };

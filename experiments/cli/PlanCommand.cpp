@@ -28,7 +28,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: btit plan PROBLEM.json --planner NAME [--time SECONDS] [--seed N] [--out FILE]\n"
     "                 [--set NAME=VALUE ...] [--states-per-edge N] [--no-state-bounds]\n"
-    "                 [--no-steering-cache] [--verbose]\n"
+    "                 [--no-steering-cache] [--sampler-full-share P] [--sampler-rest-fraction F]\n"
+    "                 [--distance-weight W] [--verbose]\n"
     "       btit plan --planner NAME --list-params\n"
     "       btit plan --list-planners\n"
     "  Runs one planner on a problem descriptor for at most --time seconds (default 2) and\n"
@@ -36,7 +37,11 @@ constexpr const char* kUsage =
     "  (DESIGN.md) with the seed and every planner parameter. --set sets a planner parameter\n"
     "  by its OMPL name (see --list-params). --states-per-edge: collision-check states per edge\n"
     "  (default 200). --no-state-bounds checks positions only. --no-steering-cache solves every\n"
-    "  steering request afresh (for measurements). Exit status: 0 solved,\n"
+    "  steering request afresh (for measurements). Samples are uniform in the state bounds\n"
+    "  with probability --sampler-full-share (default 0.1), else the non-position coordinates\n"
+    "  are uniform in --sampler-rest-fraction (default 0.2) of their ranges around rest (1 and 1:\n"
+    "  plain uniform). --distance-weight scales the non-position coordinates in the neighbour\n"
+    "  distance (default 1). Exit status: 0 solved,\n"
     "  1 no solution within the time limit, 2 bad input.\n";
 
 struct PlanOptions {
@@ -51,6 +56,8 @@ struct PlanOptions {
   bool listParams = false;
   bool verbose = false;
   bool steeringCache = true;
+  algorithms::kinodynamic::SamplingDistribution sampling;
+  double distanceWeight = 1.0;
 };
 
 PlanOptions parseOptions(const Args& args) {
@@ -84,6 +91,21 @@ PlanOptions parseOptions(const Args& args) {
     } else if (flag == "--list-params") {
       options.listParams = true;
 
+    } else if (flag == "--sampler-full-share") {
+      options.sampling.fullShare = parseDouble(requireValue(args, k, flag), flag);
+      if (!(options.sampling.fullShare > 0.0 && options.sampling.fullShare <= 1.0)) {
+        throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
+      }
+    } else if (flag == "--sampler-rest-fraction") {
+      options.sampling.restFraction = parseDouble(requireValue(args, k, flag), flag);
+      if (!(options.sampling.restFraction > 0.0 && options.sampling.restFraction <= 1.0)) {
+        throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
+      }
+    } else if (flag == "--distance-weight") {
+      options.distanceWeight = parseDouble(requireValue(args, k, flag), flag);
+      if (!(options.distanceWeight > 0.0 && std::isfinite(options.distanceWeight))) {
+        throw InputError(describeInput(flag, "", "must be positive, got " + args[k]));
+      }
     } else if (flag == "--no-steering-cache") {
       options.steeringCache = false;
     } else if (flag == "--verbose") {
@@ -160,6 +182,8 @@ int runPlan(const Args& args) {
   adapter.statesPerEdge = options.statesPerEdge;
   adapter.checkStateBounds = options.checkStateBounds;
   adapter.heuristic = entry.heuristic;
+  adapter.sampler.distribution = options.sampling;
+  adapter.distanceWeight = options.distanceWeight;
   if (!options.steeringCache) {
     adapter.steeringCacheSize = 0;
   }
@@ -211,7 +235,10 @@ int runPlan(const Args& args) {
                            {"check_state_bounds", adapter.checkStateBounds},
                            {"heuristic", algorithms::kinodynamic::toString(adapter.heuristic)},
                            {"sampler_attempts_per_call", adapter.sampler.attemptsPerCall},
-                           {"steering_cache_size", adapter.steeringCacheSize}};
+                           {"steering_cache_size", adapter.steeringCacheSize},
+                           {"sampler_full_share", adapter.sampler.distribution.fullShare},
+                           {"sampler_rest_fraction", adapter.sampler.distribution.restFraction},
+                           {"distance_weight", adapter.distanceWeight}};
     nlohmann::json improvements = nlohmann::json::array();
     for (const auto& event : outcome.improvements) {
       improvements.push_back({{"t", event.time}, {"cost", event.cost}});

@@ -136,6 +136,20 @@ algorithms::kinodynamic::AdapterOptions adapterFromJson(const json& adapter,
                                    "must be a non-negative integer, got " + shown(cache)));
   }
   options.steeringCacheSize = cache.get<std::size_t>();
+  const auto share = [&](const char* key) {
+    const double value = positiveNumber(required(adapter, key, source, field), source,
+                                        field + "." + key);
+    if (value > 1.0) {
+      throw InputError(describeInput(source, field + "." + key, "must be at most 1, got " +
+                                                                    shown(adapter.at(key))));
+    }
+    return value;
+  };
+  options.sampler.distribution.fullShare = share("sampler_full_share");
+  options.sampler.distribution.restFraction = share("sampler_rest_fraction");
+  options.distanceWeight =
+      positiveNumber(required(adapter, "distance_weight", source, field), source,
+                     field + ".distance_weight");
   return options;
 }
 
@@ -177,7 +191,10 @@ json adapterToJson(const algorithms::kinodynamic::AdapterOptions& adapter, bool 
   json result = {{"states_per_edge", adapter.statesPerEdge},
                  {"check_state_bounds", adapter.checkStateBounds},
                  {"sampler_attempts_per_call", adapter.sampler.attemptsPerCall},
-                 {"steering_cache_size", adapter.steeringCacheSize}};
+                 {"steering_cache_size", adapter.steeringCacheSize},
+                 {"sampler_full_share", adapter.sampler.distribution.fullShare},
+                 {"sampler_rest_fraction", adapter.sampler.distribution.restFraction},
+                 {"distance_weight", adapter.distanceWeight}};
   if (withHeuristic) {
     result["heuristic"] = algorithms::kinodynamic::toString(adapter.heuristic);
   }

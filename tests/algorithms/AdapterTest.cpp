@@ -6,10 +6,13 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "algorithms/kinodynamic/InformedSteeringSampler.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "algorithms/kinodynamic/PositionLowerBound.h"
+#include "common/Error.h"
 #include "tests/algorithms/TestSupport.h"
 
 namespace btit::algorithms::kinodynamic {
@@ -182,11 +185,13 @@ TEST(MotionValidator, CountsSteeringEvaluations) {
 }
 
 // The sampler of a DI problem in an empty 10 x 10 world from (1, 1) to (9, 9), at rest.
+// Default adapter options unless given (a test of exact counts uses the plain uniform draws).
 struct SamplerFixture {
+  explicit SamplerFixture(const AdapterOptions& options = {})
+      : setup(makeProblem("double_integrator_2d", emptyWorld2d(10, 10), start, goal), options) {}
   Eigen::VectorXd start = Eigen::Vector4d(1.0, 1.0, 0.0, 0.0);
   Eigen::VectorXd goal = Eigen::Vector4d(9.0, 9.0, 0.0, 0.0);
-  KinodynamicSetup setup{makeProblem("double_integrator_2d", emptyWorld2d(10, 10), start, goal),
-                         {}};
+  KinodynamicSetup setup;
   double minimumCost = setup.model()->steering().solve(start, goal).cost;
   ompl::base::InformedSamplerPtr sampler =
       setup.objective()->allocInformedStateSampler(setup.problemDefinition(), 50);
@@ -231,8 +236,14 @@ TEST(InformedSampler, IntervalSamplesLieBetweenTheCosts) {
   EXPECT_GT(accepted, 20);
 }
 
+AdapterOptions uniformSampling() {
+  AdapterOptions options;
+  options.sampler.distribution = SamplingDistribution{1.0, 1.0};
+  return options;
+}
+
 TEST(InformedSampler, TinyInformedSetGivesUpAfterBoundedAttempts) {
-  SamplerFixture f;
+  SamplerFixture f(uniformSampling());
   const auto* sampler = dynamic_cast<const InformedSteeringSampler*>(f.sampler.get());
   ASSERT_NE(sampler, nullptr);
   const ompl::base::Cost maxCost(f.minimumCost * (1.0 + 1e-9));
@@ -395,6 +406,109 @@ TEST(Objective, HeuristicModes) {
   EXPECT_LT(h, cost);
   EXPECT_DOUBLE_EQ(h, symmetricSetup.objective()->motionCostHeuristic(b.get(), a.get()).value());
   EXPECT_DOUBLE_EQ(symmetricSetup.objective()->motionCost(a.get(), b.get()).value(), cost);
+}
+
+// The quadrotor of empty_lq (10D), with the given options.
+KinodynamicSetup quadrotorSetup(const AdapterOptions& options) {
+  return KinodynamicSetup(
+      loadProblem(testing::sourcePath("environments/worlds/empty_lq.problem.json")), options);
+}
+
+TEST(SamplingDistribution, MixtureKeepsFullSupportAndDrawsMostlyNearRest) {
+  AdapterOptions options;
+  options.sampler.distribution = SamplingDistribution{0.1, 0.2};
+  options.sampler.seed = 5;
+  const auto setup = quadrotorSetup(options);
+  const auto& si = setup.spaceInformation();
+  const auto* space = dynamic_cast<const KinodynamicStateSpace*>(si->getStateSpace().get());
+  ASSERT_NE(space, nullptr);
+  const auto& system = setup.model()->problem().system;
+  const auto sampler = si->allocStateSampler();
+  ompl::base::ScopedState<> state(si->getStateSpace());
+  const int n = 20000;
+  int nearRest = 0;
+  double weights = 0.0;
+  double meanX = 0.0;
+  for (int k = 0; k < n; ++k) {
+    sampler->sampleUniform(state.get());
+    const Eigen::VectorXd x = valuesOf(state.get(), 10);
+    ASSERT_TRUE(si->satisfiesBounds(state.get()));
+    bool inside = true;
+    for (int i = 3; i < 10; ++i) {
+      inside = inside && x(i) >= 0.2 * system.lower(i) && x(i) <= 0.2 * system.upper(i);
+    }
+    nearRest += inside ? 1 : 0;
+    weights += space->uniformWeight(x.data());
+    meanX += x(0) / n;
+  }
+  // 0.9 + 0.1 * 0.2^7 of the draws are near rest; the others cover the whole box.
+  EXPECT_NEAR(nearRest / static_cast<double>(n), 0.9, 0.01);
+  // Importance weights have mean 1 under the mixture (they turn counts into uniform measure).
+  EXPECT_NEAR(weights / n, 1.0, 0.1);
+  EXPECT_NEAR(meanX, 0.5 * (system.lower(0) + system.upper(0)), 0.1);
+}
+
+TEST(SamplingDistribution, PlainUniformHasUnitWeights) {
+  const auto setup = quadrotorSetup(uniformSampling());
+  const auto* space = dynamic_cast<const KinodynamicStateSpace*>(
+      setup.spaceInformation()->getStateSpace().get());
+  const Eigen::VectorXd x = setup.model()->problem().system.upper;
+  EXPECT_DOUBLE_EQ(space->uniformWeight(x.data()), 1.0);
+}
+
+TEST(SamplingDistribution, OutOfRangeValuesAreInputErrorsNamingThem) {
+  for (const auto& [distribution, field] :
+       {std::pair<SamplingDistribution, std::string>{{0.0, 0.2}, "full_share"},
+        {{1.5, 0.2}, "full_share"},
+        {{0.1, 0.0}, "rest_fraction"},
+        {{0.1, 2.0}, "rest_fraction"}}) {
+    try {
+      distribution.validate();
+      FAIL() << field << ": no error";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(field), std::string::npos) << error.what();
+    }
+  }
+  EXPECT_NO_THROW((SamplingDistribution{1.0, 1.0}.validate()));
+}
+
+TEST(StateSpace, WeightedDistanceIsAMetricAndMeasureUsesItsUnits) {
+  AdapterOptions options;
+  options.distanceWeight = 0.25;
+  const auto setup = quadrotorSetup(options);
+  const auto& si = setup.spaceInformation();
+  const auto& system = setup.model()->problem().system;
+  ompl::RNG rng(3);
+  const auto draw = [&] {
+    Eigen::VectorXd x(10);
+    for (int i = 0; i < 10; ++i) x(i) = rng.uniformReal(system.lower(i), system.upper(i));
+    return x;
+  };
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::VectorXd a = draw();
+    const Eigen::VectorXd b = draw();
+    const Eigen::VectorXd c = draw();
+    Eigen::VectorXd scaled = b - a;
+    scaled.tail(7) *= 0.25;
+    const auto sa = stateOf(setup, a);
+    const auto sb = stateOf(setup, b);
+    const auto sc = stateOf(setup, c);
+    EXPECT_NEAR(si->distance(sa.get(), sb.get()), scaled.norm(), 1e-12);
+    EXPECT_DOUBLE_EQ(si->distance(sa.get(), sb.get()), si->distance(sb.get(), sa.get()));
+    EXPECT_LE(si->distance(sa.get(), sc.get()),
+              si->distance(sa.get(), sb.get()) + si->distance(sb.get(), sc.get()) + 1e-12);
+  }
+  Eigen::VectorXd widths = system.upper - system.lower;
+  widths.tail(7) *= 0.25;
+  EXPECT_NEAR(si->getSpaceMeasure(), widths.prod(), 1e-9 * widths.prod());
+  EXPECT_NEAR(si->getMaximumExtent(), widths.norm(), 1e-12);
+  EXPECT_TRUE(si->getStateSpace()->isMetricSpace());
+}
+
+TEST(StateSpace, NonPositiveDistanceWeightIsAnInputError) {
+  AdapterOptions options;
+  options.distanceWeight = 0.0;
+  EXPECT_THROW(quadrotorSetup(options), InputError);
 }
 
 }  // namespace

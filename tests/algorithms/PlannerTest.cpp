@@ -1,9 +1,19 @@
-// Every registered OMPL planner solves the wall-gap problems through the kinodynamic adapter,
-// and every returned solution passes an independent re-check.
+// Every registered planner solves the test problems through the kinodynamic adapter within a
+// fixed budget, never reports a worse cost, and every returned solution passes an independent
+// re-check; the registry's error messages.
 #include <gtest/gtest.h>
+#include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/PlanningRun.h"
@@ -13,93 +23,110 @@
 namespace btit::algorithms {
 namespace {
 
-struct PlannerCase {
-  std::string planner;
-  std::string problem;         // repository-relative problem file
-  std::uint64_t motionBudget;  // motion checks allowed (deterministic, unlike wall time)
-  std::uint32_t seed = 1;      // sampler seed: results do not depend on the test order
+// One problem every registered planner must solve: a fixed budget of motion checks (the
+// planner's work, deterministic unlike wall time) and fixed seeds.
+// A converged planner may stop checking motions (all its samples rejected by the informed
+// set), so steering requests, which every sample and edge costs, bound the run as well.
+struct ProblemCase {
+  std::string problem;           // repository-relative problem file
+  std::uint64_t motionBudget;    // motion checks for the whole run (first solution and after)
+  std::uint64_t steeringBudget;  // steering requests (cache hits included) for the whole run
+  std::uint32_t seed = 1;        // OMPL's global seed and the samplers' own seed
 };
 
-void PrintTo(const PlannerCase& c, std::ostream* out) {
-  *out << c.planner << " on " << c.problem << " (budget " << c.motionBudget << ", seed " << c.seed
-       << ")";
+void PrintTo(const ProblemCase& c, std::ostream* out) {
+  *out << c.problem << " (" << c.motionBudget << " motion checks, " << c.steeringBudget
+       << " steering requests, seed " << c.seed << ")";
 }
 
-std::string caseName(const ::testing::TestParamInfo<PlannerCase>& info) {
-  std::string problem = info.param.problem.substr(info.param.problem.rfind('/') + 1);
+using RegistryCase = std::tuple<std::string, ProblemCase>;
+
+std::string caseName(const ::testing::TestParamInfo<RegistryCase>& info) {
+  std::string problem = std::get<1>(info.param).problem;
+  problem = problem.substr(problem.rfind('/') + 1);
   problem = problem.substr(0, problem.find('.'));
-  return info.param.planner + "_" + problem;
+  return std::get<0>(info.param) + "_" + problem;
 }
 
-class PlannerSolves : public ::testing::TestWithParam<PlannerCase> {};
+class RegisteredPlanner : public ::testing::TestWithParam<RegistryCase> {};
 
-TEST_P(PlannerSolves, WithinBudgetAndPassesIndependentRecheck) {
-  const auto& param = GetParam();
+// Every planner of the registry (a planner added later is covered without editing this file):
+// it finds an exact solution within the budget, keeps running to the end of the budget (or
+// stops by itself, as RRTConnect does), never reports a cost worse than one it reported
+// before, and its returned path passes the independent re-check at the cost it reported.
+TEST_P(RegisteredPlanner, SolvesWithinBudgetNeverWorsensAndPassesRecheck) {
+  const auto& [name, param] = GetParam();
+  // Under ctest every case is its own process, so this seed fixes the planner's own generator
+  // (RRT*'s goal bias) too; the samplers get theirs explicitly.
+  ompl::RNG::setSeed(param.seed);
   const Problem problem = loadProblem(testing::sourcePath(param.problem));
   kinodynamic::AdapterOptions options;
-  options.heuristic = findPlanner(param.planner).heuristic;
+  options.heuristic = findPlanner(name).heuristic;
   options.sampler.seed = param.seed;
   kinodynamic::KinodynamicSetup setup(problem, options);
-  const auto planner = makePlanner(param.planner, setup.spaceInformation(), {});
+  const auto planner = makePlanner(name, setup.spaceInformation(), {});
 
-  // Stop at the first solution or when the budget of motion checks is spent. The wall-clock
-  // cap only guards against a hang; the budget is what the test asserts.
-  const auto& properties = planner->getPlannerProgressProperties();
-  const auto bestCost = properties.find("best cost DOUBLE");
-  ASSERT_NE(bestCost, properties.end());
+  // The wall-clock cap only guards against a hang; the budget is what the test asserts.
   const auto validator = setup.motionValidator();
+  const auto model = setup.model();
   const auto started = std::chrono::steady_clock::now();
   const ompl::base::PlannerTerminationCondition limit([&] {
-    const bool solved = std::isfinite(std::stod(bestCost->second()));
     const bool hang = std::chrono::steady_clock::now() - started > std::chrono::seconds(60);
-    return solved || hang || validator->motionChecks() >= param.motionBudget;
+    return hang || validator->motionChecks() >= param.motionBudget ||
+           model->steeringCalls() >= param.steeringBudget;
   });
   const RunOutcome outcome = runPlanner(setup, planner, limit);
 
   ASSERT_TRUE(outcome.solved) << "after " << outcome.motionChecks << " motion checks";
-  EXPECT_LE(outcome.motionChecks, param.motionBudget + 1000);  // the planner may finish a batch
+  EXPECT_LE(outcome.motionChecks, param.motionBudget + 2000);  // a planner may finish a batch
+  ASSERT_FALSE(outcome.improvements.empty());
+  EXPECT_LE(outcome.improvements.front().motionChecks, param.motionBudget);
+  std::cout << name << ": first solution after " << outcome.improvements.front().motionChecks
+            << " motion checks, " << outcome.improvements.size() << " improvements, "
+            << outcome.motionChecks << " motion checks and " << outcome.steeringCalls
+            << " steering requests in all\n";
+  for (std::size_t i = 1; i < outcome.reported.size(); ++i) {
+    EXPECT_LE(outcome.reported[i].cost, outcome.reported[i - 1].cost)
+        << "report " << i << " at " << outcome.reported[i].motionChecks << " motion checks";
+  }
+  for (std::size_t i = 1; i < outcome.improvements.size(); ++i) {
+    EXPECT_LT(outcome.improvements[i].cost, outcome.improvements[i - 1].cost);
+    EXPECT_GE(outcome.improvements[i].motionChecks, outcome.improvements[i - 1].motionChecks);
+  }
   const auto check = testing::recheckSolution(problem, outcome.waypoints, 1000);
   EXPECT_TRUE(check.ok) << check.failure;
-  ASSERT_FALSE(outcome.improvements.empty());
   EXPECT_NEAR(check.cost, outcome.improvements.back().cost, 1e-6 * check.cost);
   const double direct = dynamics::Steering(problem.system).solve(problem.start, problem.goal).cost;
   EXPECT_GE(check.cost, direct * (1.0 - 1e-9));  // the triangle inequality of c*
 }
 
-// wall_gap DI and empty LQ are solved by their direct edges (the adapter end to end, in 4D and
-// 10D); the detour and lab_dir problems need real search. wall_gap LQ: BIT* did not solve it in
-// 20 s (seeds 7, 8), nor AIT* in 10 s (seed 7) (98.7% of random LQ edges leave the state bounds;
-// algorithms/README.md), so only ABIT*, with a seed and budget that do solve it, is asserted on
-// it (seeds 1, 2 and 4 did not within 40000 motion checks). AIT* on lab_dir is just as
-// seed-dependent: 2357 to over 40000 motion checks over seeds 1-6; seed 6 is asserted.
-const char* const kWallGapDi = "environments/worlds/wall_gap_di.problem.json";
-const char* const kEmptyLq = "environments/worlds/empty_lq.problem.json";
-const char* const kDetourDi = "tests/algorithms/data/wall_gap_di_detour.problem.json";
-const char* const kLabDir = "environments/worlds/lab_dir.problem.json";
-const char* const kWallGapLq = "environments/worlds/wall_gap_lq.problem.json";
+// wall_gap DI: a wall with a gap; the detour problem (start and goal on the same side of the
+// wall, goal behind it) and lab_dir need real search; wall_gap LQ is the 10D one-wall world
+// (solvable by every planner with the adapter's rest-biased sampling, algorithms/README.md).
+// The budgets were measured with these seeds and leave a margin over the slowest planner's
+// first solution (see the README's table); after it, the planners keep improving.
+const ProblemCase kProblems[] = {
+    {"environments/worlds/wall_gap_di.problem.json", 2000, 200000},
+    {"tests/algorithms/data/wall_gap_di_detour.problem.json", 5000, 500000},
+    {"environments/worlds/lab_dir.problem.json", 10000, 1000000},
+    {"environments/worlds/wall_gap_lq.problem.json", 3000, 300000},
+};
 
-INSTANTIATE_TEST_SUITE_P(
-    Problems, PlannerSolves,
-    ::testing::Values(
-        PlannerCase{"bitstar", kWallGapDi, 100}, PlannerCase{"abitstar", kWallGapDi, 100},
-        PlannerCase{"aitstar", kWallGapDi, 100}, PlannerCase{"bitstar", kEmptyLq, 100},
-        PlannerCase{"abitstar", kEmptyLq, 100}, PlannerCase{"aitstar", kEmptyLq, 100},
-        PlannerCase{"bitstar", kDetourDi, 5000}, PlannerCase{"abitstar", kDetourDi, 5000},
-        PlannerCase{"aitstar", kDetourDi, 5000}, PlannerCase{"bitstar", kLabDir, 20000},
-        PlannerCase{"abitstar", kLabDir, 20000}, PlannerCase{"aitstar", kLabDir, 5000, 6},
-        PlannerCase{"abitstar", kWallGapLq, 15000, 3}, PlannerCase{"btitstar", kWallGapDi, 100},
-        PlannerCase{"btitstar", kEmptyLq, 100}, PlannerCase{"btitstar", kDetourDi, 5000},
-        PlannerCase{"btitstar", kLabDir, 20000}),
-    caseName);
+INSTANTIATE_TEST_SUITE_P(Registry, RegisteredPlanner,
+                         ::testing::Combine(::testing::ValuesIn(plannerNames()),
+                                            ::testing::ValuesIn(kProblems)),
+                         caseName);
 
-TEST(PlannerRegistry, KnowsTheThreeOmplPlanners) {
+TEST(PlannerRegistry, KnowsTheOmplPlannersAndTheirHeuristics) {
   const auto names = plannerNames();
-  ASSERT_GE(names.size(), 3u);
+  for (const char* name :
+       {"bitstar", "abitstar", "aitstar", "btitstar", "rrtstar", "informedrrtstar", "rrtconnect"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+  }
   EXPECT_EQ(names[0], "bitstar");
-  EXPECT_EQ(names[1], "abitstar");
-  EXPECT_EQ(names[2], "aitstar");
   EXPECT_EQ(findPlanner("aitstar").heuristic, kinodynamic::HeuristicMode::SymmetricPositionBound);
   EXPECT_EQ(findPlanner("bitstar").heuristic, kinodynamic::HeuristicMode::Steering);
+  EXPECT_EQ(findPlanner("rrtstar").heuristic, kinodynamic::HeuristicMode::Steering);
 }
 
 kinodynamic::KinodynamicSetup smallSetup() {
@@ -109,11 +136,12 @@ kinodynamic::KinodynamicSetup smallSetup() {
 TEST(PlannerRegistry, UnknownPlannerListsTheKnownOnes) {
   const auto setup = smallSetup();
   try {
-    makePlanner("rrtstar", setup.spaceInformation(), {});
+    makePlanner("rrtsharp", setup.spaceInformation(), {});
     FAIL() << "no error";
   } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("rrtstar"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("rrtsharp"), std::string::npos);
     EXPECT_NE(std::string(error.what()).find("bitstar, abitstar, aitstar"), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("rrtconnect"), std::string::npos);
   }
 }
 
@@ -152,6 +180,71 @@ TEST(PlannerRegistry, DefaultsAndParametersAreApplied) {
   EXPECT_EQ(plannerParameters(*makePlanner("aitstar", setup.spaceInformation(), {}))
                 .at("find_approximate_solutions"),
             "0");
+}
+
+TEST(PlannerRegistry, RrtDefaultsAreTheDirectedOnes) {
+  const auto setup = smallSetup();
+  for (const char* name : {"rrtstar", "informedrrtstar"}) {
+    const auto values = plannerParameters(*makePlanner(name, setup.spaceInformation(), {}));
+    EXPECT_EQ(values.at("use_k_nearest"), "0") << name;
+    EXPECT_EQ(values.at("delay_collision_checking"), "1") << name;
+  }
+  const auto connect = plannerParameters(*makePlanner("rrtconnect", setup.spaceInformation(), {}));
+  EXPECT_EQ(connect.at("intermediate_states"), "0");
+  // The user may still change what does not break directed edges.
+  const auto tuned = plannerParameters(
+      *makePlanner("rrtstar", setup.spaceInformation(), {{"range", "2.5"}, {"goal_bias", "0.1"}}));
+  EXPECT_EQ(std::stod(tuned.at("range")), 2.5);
+}
+
+TEST(PlannerRegistry, RequiredParameterCannotBeChanged) {
+  const auto setup = smallSetup();
+  for (const auto& [name, key] : {std::pair<std::string, std::string>{"rrtstar",
+                                                                      "delay_collision_checking"},
+                                  {"informedrrtstar", "delay_collision_checking"},
+                                  {"rrtconnect", "intermediate_states"}}) {
+    const std::string wrong = key == "intermediate_states" ? "1" : "0";
+    try {
+      makePlanner(name, setup.spaceInformation(), {{key, wrong}});
+      FAIL() << name << ": no error";
+    } catch (const InputError& error) {
+      const std::string message = error.what();
+      EXPECT_NE(message.find(key + "=" + wrong), std::string::npos) << message;
+      EXPECT_NE(message.find(name), std::string::npos) << message;
+    }
+    // Setting the required value itself is fine.
+    EXPECT_NO_THROW(makePlanner(name, setup.spaceInformation(),
+                                {{key, key == "intermediate_states" ? "0" : "1"}}));
+  }
+}
+
+// Re-checks `btit plan --out` solution files (paths separated by ':' in BTIT_RECHECK_SOLUTIONS,
+// problem paths inside them relative to the working directory) with the same independent
+// re-check as the planner tests: how the measurements in algorithms/README.md were verified.
+TEST(SolutionFiles, PassIndependentRecheckAtTheirCost) {
+  const char* list = std::getenv("BTIT_RECHECK_SOLUTIONS");
+  if (list == nullptr || *list == '\0') {
+    GTEST_SKIP() << "BTIT_RECHECK_SOLUTIONS not set";
+  }
+  std::stringstream paths(list);
+  std::string path;
+  while (std::getline(paths, path, ':')) {
+    std::ifstream in(path);
+    ASSERT_TRUE(in) << path;
+    const auto solution = nlohmann::json::parse(in);
+    const Problem problem = loadProblem(solution.at("problem").get<std::string>());
+    std::vector<Eigen::VectorXd> waypoints;
+    for (const auto& x : solution.at("waypoints")) {
+      const auto values = x.get<std::vector<double>>();
+      waypoints.emplace_back(Eigen::Map<const Eigen::VectorXd>(
+          values.data(), static_cast<Eigen::Index>(values.size())));
+    }
+    const auto check = testing::recheckSolution(problem, waypoints, 1000);
+    EXPECT_TRUE(check.ok) << path << ": " << check.failure;
+    const double cost = solution.at("cost").get<double>();
+    EXPECT_NEAR(check.cost, cost, 1e-6 * cost) << path;
+    std::cout << path << ": re-checked, cost " << check.cost << "\n";
+  }
 }
 
 }  // namespace

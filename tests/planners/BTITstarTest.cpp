@@ -164,9 +164,10 @@ INSTANTIATE_TEST_SUITE_P(WallGap, BTITstarOracle,
                                            OracleCase{kDetourDi, 300, 2, true},
                                            OracleCase{kDetourDi, 500, 3, true},
                                            OracleCase{kLabDir, 1500, 1, true},
-                                           // 10D: one batch of 800 does not connect the
-                                           // wall's two sides; every policy must agree.
-                                           OracleCase{kWallGapLq, 800, 1, false}));
+                                           // 10D: with the adapter's rest-biased sampling
+                                           // one batch of 800 connects the wall's two sides
+                                           // (Dijkstra: 8.37; uniform draws did not).
+                                           OracleCase{kWallGapLq, 800, 1, true}));
 
 class BTITstarBudget : public ::testing::TestWithParam<std::string> {};
 
