@@ -67,13 +67,13 @@ const std::vector<PlannerEntry>& plannerEntries() {
       // BIT* and ABIT* default to k-nearest in 1.5.2 and rename themselves when toggled; built
       // under their k-nearest names, they take their plain names once r-disc is set.
       {"bitstar", "OMPL's Batch Informed Trees (BIT*)", HeuristicMode::Steering,
-       factory<ompl::geometric::BITstar>(std::string("kBITstar")), kRdisc, {}},
+       factory<ompl::geometric::BITstar>(std::string("kBITstar")), kRdisc},
       {"abitstar", "OMPL's Advanced BIT* (ABIT*)", HeuristicMode::Steering,
-       factory<ompl::geometric::ABITstar>(std::string("kABITstar")), kRdisc, {}},
+       factory<ompl::geometric::ABITstar>(std::string("kABITstar")), kRdisc},
       {"aitstar", "OMPL's Adaptively Informed Trees (AIT*)", HeuristicMode::SymmetricPositionBound,
-       factory<ompl::geometric::AITstar>(), kRdiscExactOnly, {}},
+       factory<ompl::geometric::AITstar>(), kRdiscExactOnly},
       {"btitstar", "btit's Bidirectional Tight Informed Trees (BTIT*)", HeuristicMode::Steering,
-       factory<planners::BTITstar>(), {}, {}},
+       factory<planners::BTITstar>(), {}},
       {"rrtstar", "OMPL's RRT* (r-disc)", HeuristicMode::Steering,
        factory<ompl::geometric::RRTstar>(), kRdisc, kDirectedRewiring},
       {"informedrrtstar", "OMPL's Informed RRT* (r-disc, btit's informed sampler)",

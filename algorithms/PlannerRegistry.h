@@ -28,7 +28,7 @@ struct PlannerEntry {
   /// Parameters that must keep these values because the planner is only correct with directed
   /// edges this way (e.g. RRT*'s delayed collision checking); they are applied with the
   /// defaults, and a user value that differs is an InputError.
-  std::map<std::string, std::string> required;
+  std::map<std::string, std::string> required = {};
 };
 
 /// Every registered planner, in listing order.

@@ -56,7 +56,9 @@ double InformedSteeringSampler::solutionCostThrough(const double* x, double maxC
   return toState + model_->solve(x, problem.goal.data()).cost;
 }
 
-void InformedSteeringSampler::drawUniform(double* x) { kinodynamicSpace_->drawState(rng_, x); }
+void InformedSteeringSampler::drawUniform(double* x) {
+  kinodynamicSpace_->drawState(rng_, x);
+}
 
 void InformedSteeringSampler::record(Tally& tally, double cost, bool accepted, double weight) {
   if (tally.cost != cost) {

@@ -19,8 +19,9 @@ namespace btit::algorithms::kinodynamic {
 /// space's default sampler and the informed sampler), and the informed sampler's own options,
 /// set through the objective that allocates it.
 struct SamplerOptions {
-  /// The sampling distribution (KinodynamicSetup gives it to the state space).
-  SamplingDistribution distribution;
+  /// The sampling distribution (KinodynamicSetup gives it to the state space); unset is the
+  /// system's defaultSampling, which KinodynamicSetup::options() then reports.
+  std::optional<SamplingDistribution> distribution;
   /// Uniform draws tried per sampleUniform call before giving up (bounded on purpose).
   unsigned int attemptsPerCall = 200;
   /// Seed of the samplers' own generators (informed and default state samplers); unset draws

@@ -6,12 +6,23 @@
 
 namespace btit::algorithms::kinodynamic {
 
+namespace {
+
+AdapterOptions resolved(AdapterOptions options, const Problem& problem) {
+  if (!options.sampler.distribution) {
+    options.sampler.distribution = defaultSampling(problem.system);
+  }
+  return options;
+}
+
+}  // namespace
+
 KinodynamicSetup::KinodynamicSetup(const Problem& problem, const AdapterOptions& options)
-    : options_(options),
+    : options_(resolved(options, problem)),
       model_(std::make_shared<const SteeringModel>(problem, options.steeringCacheSize)),
       collision_(std::make_shared<const environments::CollisionChecker>(problem.world)) {
-  auto space = std::make_shared<KinodynamicStateSpace>(model_, options.sampler.distribution,
-                                                       options.distanceWeight, options.sampler.seed);
+  auto space = std::make_shared<KinodynamicStateSpace>(
+      model_, *options_.sampler.distribution, options.distanceWeight, options.sampler.seed);
   si_ = std::make_shared<ompl::base::SpaceInformation>(space);
   validity_ = std::make_shared<const KinodynamicValidityChecker>(si_, model_, collision_,
                                                                  options.checkStateBounds);

@@ -62,7 +62,7 @@ class KinodynamicSetup {
   }
   /// The objective.
   const std::shared_ptr<KinodynamicObjective>& objective() const { return objective_; }
-  /// The options this setup was built with.
+  /// The options this setup was built with, the sampling distribution resolved.
   const AdapterOptions& options() const { return options_; }
 
  private:

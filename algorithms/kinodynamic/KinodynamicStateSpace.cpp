@@ -48,6 +48,13 @@ void SamplingDistribution::validate() const {
   }
 }
 
+SamplingDistribution defaultSampling(const dynamics::LtiSystem& system) {
+  if (system.name == "linearized_quadrotor") {
+    return SamplingDistribution{};
+  }
+  return SamplingDistribution{1.0, 1.0};
+}
+
 KinodynamicStateSpace::KinodynamicStateSpace(std::shared_ptr<const SteeringModel> model,
                                              SamplingDistribution sampling,
                                              double nonPositionWeight,
@@ -142,13 +149,13 @@ double KinodynamicStateSpace::getMaximumExtent() const {
 
 ompl::base::StateSamplerPtr KinodynamicStateSpace::allocDefaultStateSampler() const {
   // Not the informed sampler's seed: the two generators must not draw the same sequence.
-  const auto seed = samplerSeed_ ? std::optional<std::uint32_t>(*samplerSeed_ ^ 0x9e3779b9u)
-                                 : std::nullopt;
+  const auto seed =
+      samplerSeed_ ? std::optional<std::uint32_t>(*samplerSeed_ ^ 0x9e3779b9u) : std::nullopt;
   return std::make_shared<MixtureStateSampler>(this, seed);
 }
 
 void KinodynamicStateSpace::drawState(ompl::RNG& rng, double* x) const {
-  const bool full = sampling_.fullShare >= 1.0 || rng.uniform01() < sampling_.fullShare;
+  const bool full = sampling_.uniform() || rng.uniform01() < sampling_.fullShare;
   for (unsigned int i = 0; i < dimension_; ++i) {
     const auto rest = static_cast<std::size_t>(static_cast<int>(i) - positions_);
     if (full || static_cast<int>(i) < positions_) {

@@ -21,7 +21,9 @@ namespace btit::algorithms::kinodynamic {
 /// are uniform in their bounds and every other coordinate is uniform in its bounds scaled by
 /// restFraction towards rest (zero). fullShare = 1 or restFraction = 1 is the plain uniform
 /// distribution. Every density stays at least fullShare times the uniform one, so every open
-/// set keeps positive probability (what the asymptotic-optimality arguments need).
+/// set keeps positive probability (what the asymptotic-optimality arguments need). The member
+/// defaults are the rest-biased mixture; which distribution a system gets unless told is
+/// defaultSampling's choice.
 struct SamplingDistribution {
   /// Probability of a draw uniform in the full state bounds, in (0, 1].
   double fullShare = 0.1;
@@ -30,7 +32,15 @@ struct SamplingDistribution {
 
   /// Throws InputError naming the field and the value when a value is out of range.
   void validate() const;
+  /// True for the plain uniform distribution.
+  bool uniform() const { return fullShare >= 1.0 || restFraction >= 1.0; }
 };
+
+/// The distribution a system samples from unless told otherwise: the rest-biased mixture for
+/// the linearized quadrotor (uniform draws almost never give edges inside its state bounds),
+/// plain uniform for the double integrators (where uniform works and the paper's DI
+/// experiment is reproduced as it was). algorithms/README.md has the measurements.
+SamplingDistribution defaultSampling(const dynamics::LtiSystem& system);
 
 /// R^n with the problem's state bounds. interpolate(from, to, t) is the state of the optimal
 /// steering trajectory from `from` to `to` at time t * tau*, so anything OMPL builds by

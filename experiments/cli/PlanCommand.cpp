@@ -38,10 +38,10 @@ constexpr const char* kUsage =
     "  by its OMPL name (see --list-params). --states-per-edge: collision-check states per edge\n"
     "  (default 200). --no-state-bounds checks positions only. --no-steering-cache solves every\n"
     "  steering request afresh (for measurements). Samples are uniform in the state bounds\n"
-    "  with probability --sampler-full-share (default 0.1), else the non-position coordinates\n"
-    "  are uniform in --sampler-rest-fraction (default 0.2) of their ranges around rest (1 and 1:\n"
-    "  plain uniform). --distance-weight scales the non-position coordinates in the neighbour\n"
-    "  distance (default 1). Exit status: 0 solved,\n"
+    "  with probability --sampler-full-share, else the non-position coordinates are uniform in\n"
+    "  --sampler-rest-fraction of their ranges around rest (defaults: 0.1 and 0.2 for the\n"
+    "  quadrotor, 1 and 1, plain uniform, for the double integrators). --distance-weight scales\n"
+    "  the non-position coordinates in the neighbour distance (default 1). Exit status: 0 solved,\n"
     "  1 no solution within the time limit, 2 bad input.\n";
 
 struct PlanOptions {
@@ -56,7 +56,8 @@ struct PlanOptions {
   bool listParams = false;
   bool verbose = false;
   bool steeringCache = true;
-  algorithms::kinodynamic::SamplingDistribution sampling;
+  std::optional<double> fullShare;     // unset: the system's default distribution
+  std::optional<double> restFraction;  // unset: the system's default distribution
   double distanceWeight = 1.0;
 };
 
@@ -92,13 +93,13 @@ PlanOptions parseOptions(const Args& args) {
       options.listParams = true;
 
     } else if (flag == "--sampler-full-share") {
-      options.sampling.fullShare = parseDouble(requireValue(args, k, flag), flag);
-      if (!(options.sampling.fullShare > 0.0 && options.sampling.fullShare <= 1.0)) {
+      options.fullShare = parseDouble(requireValue(args, k, flag), flag);
+      if (!(*options.fullShare > 0.0 && *options.fullShare <= 1.0)) {
         throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
       }
     } else if (flag == "--sampler-rest-fraction") {
-      options.sampling.restFraction = parseDouble(requireValue(args, k, flag), flag);
-      if (!(options.sampling.restFraction > 0.0 && options.sampling.restFraction <= 1.0)) {
+      options.restFraction = parseDouble(requireValue(args, k, flag), flag);
+      if (!(*options.restFraction > 0.0 && *options.restFraction <= 1.0)) {
         throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
       }
     } else if (flag == "--distance-weight") {
@@ -182,7 +183,10 @@ int runPlan(const Args& args) {
   adapter.statesPerEdge = options.statesPerEdge;
   adapter.checkStateBounds = options.checkStateBounds;
   adapter.heuristic = entry.heuristic;
-  adapter.sampler.distribution = options.sampling;
+  auto sampling = algorithms::kinodynamic::defaultSampling(problem.system);
+  sampling.fullShare = options.fullShare.value_or(sampling.fullShare);
+  sampling.restFraction = options.restFraction.value_or(sampling.restFraction);
+  adapter.sampler.distribution = sampling;
   adapter.distanceWeight = options.distanceWeight;
   if (!options.steeringCache) {
     adapter.steeringCacheSize = 0;
@@ -236,8 +240,8 @@ int runPlan(const Args& args) {
                            {"heuristic", algorithms::kinodynamic::toString(adapter.heuristic)},
                            {"sampler_attempts_per_call", adapter.sampler.attemptsPerCall},
                            {"steering_cache_size", adapter.steeringCacheSize},
-                           {"sampler_full_share", adapter.sampler.distribution.fullShare},
-                           {"sampler_rest_fraction", adapter.sampler.distribution.restFraction},
+                           {"sampler_full_share", sampling.fullShare},
+                           {"sampler_rest_fraction", sampling.restFraction},
                            {"distance_weight", adapter.distanceWeight}};
     nlohmann::json improvements = nlohmann::json::array();
     for (const auto& event : outcome.improvements) {

@@ -136,20 +136,32 @@ algorithms::kinodynamic::AdapterOptions adapterFromJson(const json& adapter,
                                    "must be a non-negative integer, got " + shown(cache)));
   }
   options.steeringCacheSize = cache.get<std::size_t>();
-  const auto share = [&](const char* key) {
-    const double value = positiveNumber(required(adapter, key, source, field), source,
-                                        field + "." + key);
-    if (value > 1.0) {
-      throw InputError(describeInput(source, field + "." + key, "must be at most 1, got " +
-                                                                    shown(adapter.at(key))));
+  // Both null or absent (a merge patch drops null keys): each problem's system default
+  // (defaultSampling); both numbers: that mixture.
+  const json none;
+  const json& fullShare =
+      adapter.contains("sampler_full_share") ? adapter.at("sampler_full_share") : none;
+  const json& restFraction =
+      adapter.contains("sampler_rest_fraction") ? adapter.at("sampler_rest_fraction") : none;
+  if (fullShare.is_null() != restFraction.is_null()) {
+    throw InputError(describeInput(source, field + ".sampler_full_share",
+                                   "set it and sampler_rest_fraction both or neither (null), got " +
+                                       shown(fullShare) + " and " + shown(restFraction)));
+  }
+  const auto share = [&](const json& value, const char* key) {
+    const double number = positiveNumber(value, source, field + "." + key);
+    if (number > 1.0) {
+      throw InputError(
+          describeInput(source, field + "." + key, "must be at most 1, got " + shown(value)));
     }
-    return value;
+    return number;
   };
-  options.sampler.distribution.fullShare = share("sampler_full_share");
-  options.sampler.distribution.restFraction = share("sampler_rest_fraction");
-  options.distanceWeight =
-      positiveNumber(required(adapter, "distance_weight", source, field), source,
-                     field + ".distance_weight");
+  if (!fullShare.is_null()) {
+    options.sampler.distribution = algorithms::kinodynamic::SamplingDistribution{
+        share(fullShare, "sampler_full_share"), share(restFraction, "sampler_rest_fraction")};
+  }
+  options.distanceWeight = positiveNumber(required(adapter, "distance_weight", source, field),
+                                          source, field + ".distance_weight");
   return options;
 }
 
@@ -192,8 +204,12 @@ json adapterToJson(const algorithms::kinodynamic::AdapterOptions& adapter, bool 
                  {"check_state_bounds", adapter.checkStateBounds},
                  {"sampler_attempts_per_call", adapter.sampler.attemptsPerCall},
                  {"steering_cache_size", adapter.steeringCacheSize},
-                 {"sampler_full_share", adapter.sampler.distribution.fullShare},
-                 {"sampler_rest_fraction", adapter.sampler.distribution.restFraction},
+                 {"sampler_full_share", adapter.sampler.distribution
+                                            ? json(adapter.sampler.distribution->fullShare)
+                                            : json(nullptr)},
+                 {"sampler_rest_fraction", adapter.sampler.distribution
+                                               ? json(adapter.sampler.distribution->restFraction)
+                                               : json(nullptr)},
                  {"distance_weight", adapter.distanceWeight}};
   if (withHeuristic) {
     result["heuristic"] = algorithms::kinodynamic::toString(adapter.heuristic);

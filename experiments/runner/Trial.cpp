@@ -124,7 +124,7 @@ void runTrialChild(const Experiment& experiment, std::size_t configIndex, long t
   const double setupTime = std::chrono::duration<double>(Clock::now() - setupStart).count();
   emit({{"event", "start"},
         {"parameters", algorithms::plannerParameters(*planner)},
-        {"adapter", adapterToJson(config.adapter, true)},
+        {"adapter", adapterToJson(setup.options(), true)},
         {"setup_time", setupTime},
         {"entered", sinceEpoch(entered)},
         {"planning_starts", sinceEpoch(Clock::now())}});

@@ -448,10 +448,20 @@ TEST(SamplingDistribution, MixtureKeepsFullSupportAndDrawsMostlyNearRest) {
   EXPECT_NEAR(meanX, 0.5 * (system.lower(0) + system.upper(0)), 0.1);
 }
 
+TEST(SamplingDistribution, DefaultIsTheMixtureForTheQuadrotorOnlyAndIsReported) {
+  const auto quadrotor = quadrotorSetup({});
+  ASSERT_TRUE(quadrotor.options().sampler.distribution);
+  EXPECT_EQ(quadrotor.options().sampler.distribution->fullShare, 0.1);
+  EXPECT_EQ(quadrotor.options().sampler.distribution->restFraction, 0.2);
+  SamplerFixture di;
+  ASSERT_TRUE(di.setup.options().sampler.distribution);
+  EXPECT_TRUE(di.setup.options().sampler.distribution->uniform());
+}
+
 TEST(SamplingDistribution, PlainUniformHasUnitWeights) {
   const auto setup = quadrotorSetup(uniformSampling());
-  const auto* space = dynamic_cast<const KinodynamicStateSpace*>(
-      setup.spaceInformation()->getStateSpace().get());
+  const auto* space =
+      dynamic_cast<const KinodynamicStateSpace*>(setup.spaceInformation()->getStateSpace().get());
   const Eigen::VectorXd x = setup.model()->problem().system.upper;
   EXPECT_DOUBLE_EQ(space->uniformWeight(x.data()), 1.0);
 }

@@ -110,6 +110,29 @@ TEST(Descriptor, UnknownKeysAreRefusedByName) {
   EXPECT_NE(refusal(descriptor).find("planner_defaults.bitstar.params"), std::string::npos);
 }
 
+TEST(Descriptor, SamplingDistributionIsBothOrNeitherAndInRange) {
+  json descriptor = minimal();
+  descriptor["adapter"] = {{"sampler_full_share", 0.1}};
+  std::string message = refusal(descriptor);
+  EXPECT_NE(message.find("both or neither"), std::string::npos) << message;
+  descriptor["adapter"] = {{"sampler_full_share", 0.1}, {"sampler_rest_fraction", 1.5}};
+  message = refusal(descriptor);
+  EXPECT_NE(message.find("adapter.sampler_rest_fraction: must be at most 1, got 1.5"),
+            std::string::npos)
+      << message;
+  descriptor["adapter"] = {{"sampler_full_share", 0.1}, {"sampler_rest_fraction", 0.2}};
+  EXPECT_EQ(refusal(descriptor), "");
+  ScratchDirectory scratch;
+  const std::string path = scratch / "descriptor.json";
+  testing::writeText(path, descriptor.dump());
+  const auto& distribution = resolveDescriptor(path).configs.at(0).adapter.sampler.distribution;
+  ASSERT_TRUE(distribution);
+  EXPECT_DOUBLE_EQ(distribution->restFraction, 0.2);
+  // Left out: the problem's system decides (unset here, resolved by the setup).
+  EXPECT_FALSE(
+      resolveDescriptor(testing::dataFile("tiny.json")).configs.at(0).adapter.sampler.distribution);
+}
+
 TEST(Descriptor, TrialsMustBePositiveIntegers) {
   for (const json& value : {json(0), json(-1), json(1.5), json("2")}) {
     json descriptor = minimal();
