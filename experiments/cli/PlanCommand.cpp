@@ -28,7 +28,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: btit plan PROBLEM.json --planner NAME [--time SECONDS] [--seed N] [--out FILE]\n"
     "                 [--set NAME=VALUE ...] [--states-per-edge N] [--no-state-bounds]\n"
-    "                 [--no-steering-cache] [--verbose]\n"
+    "                 [--no-steering-cache] [--sampler-full-share P] [--sampler-rest-fraction F]\n"
+    "                 [--distance-weight W] [--verbose]\n"
     "       btit plan --planner NAME --list-params\n"
     "       btit plan --list-planners\n"
     "  Runs one planner on a problem descriptor for at most --time seconds (default 2) and\n"
@@ -36,7 +37,11 @@ constexpr const char* kUsage =
     "  (DESIGN.md) with the seed and every planner parameter. --set sets a planner parameter\n"
     "  by its OMPL name (see --list-params). --states-per-edge: collision-check states per edge\n"
     "  (default 200). --no-state-bounds checks positions only. --no-steering-cache solves every\n"
-    "  steering request afresh (for measurements). Exit status: 0 solved,\n"
+    "  steering request afresh (for measurements). Samples are uniform in the state bounds\n"
+    "  with probability --sampler-full-share, else the non-position coordinates are uniform in\n"
+    "  --sampler-rest-fraction of their ranges around rest (defaults: 0.1 and 0.2 for the\n"
+    "  quadrotor, 1 and 1, plain uniform, for the double integrators). --distance-weight scales\n"
+    "  the non-position coordinates in the neighbour distance (default 1). Exit status: 0 solved,\n"
     "  1 no solution within the time limit, 2 bad input.\n";
 
 struct PlanOptions {
@@ -51,6 +56,9 @@ struct PlanOptions {
   bool listParams = false;
   bool verbose = false;
   bool steeringCache = true;
+  std::optional<double> fullShare;     // unset: the system's default distribution
+  std::optional<double> restFraction;  // unset: the system's default distribution
+  double distanceWeight = 1.0;
 };
 
 PlanOptions parseOptions(const Args& args) {
@@ -84,6 +92,21 @@ PlanOptions parseOptions(const Args& args) {
     } else if (flag == "--list-params") {
       options.listParams = true;
 
+    } else if (flag == "--sampler-full-share") {
+      options.fullShare = parseDouble(requireValue(args, k, flag), flag);
+      if (!(*options.fullShare > 0.0 && *options.fullShare <= 1.0)) {
+        throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
+      }
+    } else if (flag == "--sampler-rest-fraction") {
+      options.restFraction = parseDouble(requireValue(args, k, flag), flag);
+      if (!(*options.restFraction > 0.0 && *options.restFraction <= 1.0)) {
+        throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
+      }
+    } else if (flag == "--distance-weight") {
+      options.distanceWeight = parseDouble(requireValue(args, k, flag), flag);
+      if (!(options.distanceWeight > 0.0 && std::isfinite(options.distanceWeight))) {
+        throw InputError(describeInput(flag, "", "must be positive, got " + args[k]));
+      }
     } else if (flag == "--no-steering-cache") {
       options.steeringCache = false;
     } else if (flag == "--verbose") {
@@ -160,6 +183,11 @@ int runPlan(const Args& args) {
   adapter.statesPerEdge = options.statesPerEdge;
   adapter.checkStateBounds = options.checkStateBounds;
   adapter.heuristic = entry.heuristic;
+  auto sampling = algorithms::kinodynamic::defaultSampling(problem.system);
+  sampling.fullShare = options.fullShare.value_or(sampling.fullShare);
+  sampling.restFraction = options.restFraction.value_or(sampling.restFraction);
+  adapter.sampler.distribution = sampling;
+  adapter.distanceWeight = options.distanceWeight;
   if (!options.steeringCache) {
     adapter.steeringCacheSize = 0;
   }
@@ -211,7 +239,10 @@ int runPlan(const Args& args) {
                            {"check_state_bounds", adapter.checkStateBounds},
                            {"heuristic", algorithms::kinodynamic::toString(adapter.heuristic)},
                            {"sampler_attempts_per_call", adapter.sampler.attemptsPerCall},
-                           {"steering_cache_size", adapter.steeringCacheSize}};
+                           {"steering_cache_size", adapter.steeringCacheSize},
+                           {"sampler_full_share", sampling.fullShare},
+                           {"sampler_rest_fraction", sampling.restFraction},
+                           {"distance_weight", adapter.distanceWeight}};
     nlohmann::json improvements = nlohmann::json::array();
     for (const auto& event : outcome.improvements) {
       improvements.push_back({{"t", event.time}, {"cost", event.cost}});
