@@ -66,8 +66,15 @@ bool TrajectoryMotionValidator::checkMotion(const ompl::base::State* s1,
 int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
                                           const ompl::base::State* s2, int begin,
                                           int end) const {
-  begin = std::clamp(begin, 0, statesPerEdge_);
-  end = std::clamp(end, begin, statesPerEdge_);
+  return checkRanks(s1, s2, begin, end, order_);
+}
+
+int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
+                                          const ompl::base::State* s2, int begin, int end,
+                                          const std::vector<int>& order) const {
+  const int statesPerEdge = static_cast<int>(order.size());
+  begin = std::clamp(begin, 0, statesPerEdge);
+  end = std::clamp(end, begin, statesPerEdge);
   if (begin == end) {
     return end;
   }
@@ -83,14 +90,18 @@ int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
       if (!validity_->isValid(x1)) firstInvalid = 0;
     }
   } else {
-    const auto trajectory = model_->trajectory(x0, x1, result);
-    std::vector<double> x(static_cast<std::size_t>(model_->stateDimension()));
-    const double step = result.tau / statesPerEdge_;
+    // Per-thread scratch: building the trajectory into reused storage allocates nothing (the
+    // validator is const and may be shared by threads).
+    thread_local dynamics::Trajectory trajectory;
+    thread_local std::vector<double> x;
+    model_->trajectory(x0, x1, result, trajectory);
+    x.resize(static_cast<std::size_t>(model_->stateDimension()));
+    const double step = result.tau / statesPerEdge;
     for (int rank = begin; rank < end; ++rank) {
       ++checked;
-      const int index = order_[static_cast<std::size_t>(rank)];
+      const int index = order[static_cast<std::size_t>(rank)];
       const double* state = x1;
-      if (index != statesPerEdge_) {
+      if (index != statesPerEdge) {
         trajectory.state(index * step, x.data());
         state = x.data();
       }
@@ -102,7 +113,7 @@ int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
   }
   stateChecks_.fetch_add(checked, std::memory_order_relaxed);
   // The edge is decided (an invalid state, or its last rank checked valid): one motion.
-  if (firstInvalid < end || end == statesPerEdge_) {
+  if (firstInvalid < end || end == statesPerEdge) {
     motionChecks_.fetch_add(1, std::memory_order_relaxed);
     if (firstInvalid < end) {
       ++invalid_;

@@ -43,6 +43,10 @@ class TrajectoryMotionValidator : public ompl::base::MotionValidator {
   /// range ends at rank N with every state valid.
   int checkRanks(const ompl::base::State* s1, const ompl::base::State* s2, int begin,
                  int end) const;
+  /// The same with another resolution: order must be bisectionOrder(M) for the M states
+  /// t_k = k / M tau* this check is about (a planner's own states-per-edge parameter).
+  int checkRanks(const ompl::base::State* s1, const ompl::base::State* s2, int begin, int end,
+                 const std::vector<int>& order) const;
 
   /// States checked per edge (N).
   int statesPerEdge() const { return statesPerEdge_; }

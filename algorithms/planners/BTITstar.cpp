@@ -11,6 +11,7 @@
 
 #include "algorithms/btitstar/BidirectionalSearch.h"
 #include "algorithms/btitstar/TerminationPolicy.h"
+#include "algorithms/planners/MotionChecks.h"
 #include "algorithms/planners/PlannerCommon.h"
 #include "common/Error.h"
 
@@ -78,7 +79,8 @@ class BTITstar::Graph : public btitstar::SearchGraph {
     const auto found = validity_.find(key);
     if (found != validity_.end()) return found->second;
     ++planner_.collisionChecks_;
-    const bool valid = planner_.si_->checkMotion(from, to);
+    const int states = static_cast<int>(planner_.collisionStates_);
+    const bool valid = planner_.checks_->check(from, to, 0, states) == states;
     validity_.emplace(key, valid);
     return valid;
   }
@@ -173,6 +175,8 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
   declareParam<double>("rewire_factor", this, &BTITstar::setRewireFactor,
                        &BTITstar::getRewireFactor, "1.0:0.01:3.0");
   declareParam<bool>("prune", this, &BTITstar::setPruning, &BTITstar::getPruning, "0,1");
+  declareParam<unsigned int>("collision_states", this, &BTITstar::setCollisionStates,
+                             &BTITstar::getCollisionStates, "1:1:100000");
   declareParam<unsigned int>("max_batches", this, &BTITstar::setMaxBatches,
                              &BTITstar::getMaxBatches, "0:1:1000000");
 
@@ -236,6 +240,18 @@ void BTITstar::setRewireFactor(double factor) {
   rewireFactor_ = factor;
 }
 
+void BTITstar::setCollisionStates(unsigned int states) {
+  if (states == 0) {
+    throw InputError("btitstar: collision_states: must be >= 1 (states checked per edge), got 0");
+  }
+  collisionStates_ = states;
+  // Edges checked at another resolution are not the same checks: start the caches afresh.
+  if (checks_) {
+    checks_ = std::make_unique<MotionChecks>(si_, static_cast<int>(collisionStates_));
+    if (graph_) graph_->clear();
+  }
+}
+
 void BTITstar::setup() {
   ob::Planner::setup();
   if (!pdef_) return;
@@ -259,6 +275,7 @@ void BTITstar::setup() {
   }
   uniformSampler_ = si_->allocStateSampler();
   graph_ = std::make_unique<Graph>(*this);
+  checks_ = std::make_unique<MotionChecks>(si_, static_cast<int>(collisionStates_));
 }
 
 void BTITstar::clear() {

@@ -15,6 +15,8 @@
 
 namespace btit::planners {
 
+class MotionChecks;
+
 /// BTIT* (paper, Alg. 1 and 2): batches of informed samples define an implicit random geometric
 /// graph; on each batch a bidirectional heuristic search (btitstar::BidirectionalSearch, one loop
 /// parameterised by direction) runs over it with non-lazy edge checks, the on-the-fly heuristic
@@ -62,6 +64,10 @@ class BTITstar : public ompl::base::Planner {
   /// Rewire factor eta >= 1 of the connection radius or k.
   void setRewireFactor(double factor);
   double getRewireFactor() const { return rewireFactor_; }
+  /// States checked along each edge's trajectory (>= 1; the paper: 200), in bisection order
+  /// through planners::MotionChecks.
+  void setCollisionStates(unsigned int states);
+  unsigned int getCollisionStates() const { return collisionStates_; }
   /// Prune samples that cannot improve the incumbent when it improves.
   void setPruning(bool prune) { prune_ = prune; }
   bool getPruning() const { return prune_; }
@@ -105,6 +111,7 @@ class BTITstar : public ompl::base::Planner {
   unsigned int samplesPerBatch_ = 100;
   double rewireFactor_ = 1.001;
   bool prune_ = true;
+  unsigned int collisionStates_ = 200;
   unsigned int maxBatches_ = 0;
   bool rootsSearched_ = false;
   double lastRadius_ = 0.0;
@@ -117,6 +124,7 @@ class BTITstar : public ompl::base::Planner {
   ompl::base::InformedSamplerPtr informedSampler_;
   ompl::base::StateSamplerPtr uniformSampler_;
   std::unique_ptr<Graph> graph_;
+  std::unique_ptr<MotionChecks> checks_;  // made in setup() (needs si's motion validator)
 
   double bestCost_;
   double prunedAt_;

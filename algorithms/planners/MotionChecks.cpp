@@ -19,8 +19,11 @@ MotionChecks::MotionChecks(ob::SpaceInformationPtr si, int statesPerEdge, bool a
   }
   const auto* validator =
       dynamic_cast<const TrajectoryMotionValidator*>(si_->getMotionValidator().get());
-  if (allowFastPath && validator != nullptr && validator->statesPerEdge() == statesPerEdge) {
+  if (allowFastPath && validator != nullptr) {
     validator_ = validator;
+    if (validator->statesPerEdge() != statesPerEdge) {
+      order_ = algorithms::kinodynamic::bisectionOrder(statesPerEdge);
+    }
   } else {
     order_ = algorithms::kinodynamic::bisectionOrder(statesPerEdge);
     scratch_ = si_->allocState();
@@ -43,7 +46,8 @@ int MotionChecks::check(const ob::State* from, const ob::State* to, int begin, i
   if (begin == end) return end;
   if (validator_ != nullptr) {
     const std::uint64_t before = validator_->stateChecks();
-    const int result = validator_->checkRanks(from, to, begin, end);
+    const int result = order_.empty() ? validator_->checkRanks(from, to, begin, end)
+                                      : validator_->checkRanks(from, to, begin, end, order_);
     stateChecks_ += validator_->stateChecks() - before;
     return result;
   }

@@ -19,16 +19,17 @@ namespace btit::planners {
 /// order. A planner that checks [0, n1), then [n1, n2), ... up to N has evaluated each of the N
 /// states exactly once, and the first n ranks are always the coarsest n-point cover of the edge.
 ///
-/// With the btit adapter (si's motion validator is a TrajectoryMotionValidator with the same N)
-/// the states are those of the optimal steering trajectory and an edge whose N ranks are valid is
-/// exactly an edge that si->checkMotion accepts; one steering solve serves one call. In any other
+/// With the btit adapter (si's motion validator is a TrajectoryMotionValidator) the states are
+/// those of the optimal steering trajectory, one steering solve serves one call, and when N is
+/// the validator's own an edge whose N ranks are valid is exactly an edge that si->checkMotion
+/// accepts (another N checks the same trajectory at t_k = k / N instead). In any other
 /// OMPL program it falls back to si->getStateSpace()->interpolate(from, to, t) and si->isValid,
 /// which for the kinodynamic space is the same trajectory and for a geometric space the straight
 /// line that OMPL's DiscreteMotionValidator would check (on its own grid).
 class MotionChecks {
  public:
   /// Checks for si with N = statesPerEdge states per edge (N >= 1); uses the adapter's fast path
-  /// when si's motion validator is a TrajectoryMotionValidator with this N (and allowFastPath).
+  /// when si's motion validator is a TrajectoryMotionValidator (and allowFastPath).
   MotionChecks(ompl::base::SpaceInformationPtr si, int statesPerEdge, bool allowFastPath = true);
   ~MotionChecks();
   MotionChecks(const MotionChecks&) = delete;

@@ -243,6 +243,28 @@ TEST(BTITstarParameters, BadValuesNameTheParameterAndTheAllowedValues) {
   expectRefused("connection", "k-nn", "connection: must be 'r-disc' or 'k-nearest'");
   expectRefused("samples_per_batch", "0", "samples_per_batch: must be >= 1");
   expectRefused("rewire_factor", "0.5", "rewire_factor: must be a finite number >= 1");
+  expectRefused("collision_states", "0", "collision_states: must be >= 1");
+}
+
+TEST(BTITstarParameters, CollisionStatesIsTheNumberOfStatesCheckedPerEdge) {
+  // wall_gap_di is solved by its valid direct edge before any batch: with collision_states = N
+  // that edge costs exactly N state checks, whatever the adapter's own resolution (200).
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kWallGapDi));
+  for (const unsigned int states : {37u, 200u, 311u}) {
+    KinodynamicSetup setup(problem, AdapterOptions{});
+    const auto planner = makeBtit(setup, {{"collision_states", std::to_string(states)},
+                                          {"max_batches", "1"}});
+    const auto& validator = setup.motionValidator();
+    const std::uint64_t before = validator->stateChecks();
+    planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+    ASSERT_TRUE(std::isfinite(planner->bestCost())) << states;
+    const double direct =
+        setup.objective()->motionCost(planner->vertexState(0), planner->vertexState(1)).value();
+    EXPECT_NEAR(planner->bestCost(), direct, 1e-9 * direct);
+    const auto& progress = planner->getPlannerProgressProperties();
+    EXPECT_EQ(progress.at("collision checks INTEGER")(), "1") << states;
+    EXPECT_EQ(validator->stateChecks() - before, states);
+  }
 }
 
 TEST(BTITstarParameters, ComponentsAreParametersWithThePaperDefaults) {
@@ -257,6 +279,7 @@ TEST(BTITstarParameters, ComponentsAreParametersWithThePaperDefaults) {
   EXPECT_EQ(values.at("connection"), "r-disc");
   EXPECT_EQ(values.at("samples_per_batch"), "100");
   EXPECT_EQ(values.at("prune"), "1");
+  EXPECT_EQ(values.at("collision_states"), "200");
   const auto& progress = planner.getPlannerProgressProperties();
   for (const char* property :
        {"best cost DOUBLE", "iterations INTEGER", "batches INTEGER", "samples INTEGER",

@@ -124,5 +124,26 @@ TEST_F(MotionChecksTest, InterpolationFallbackAgreesWithTheValidatorFastPath) {
   }
 }
 
+TEST_F(MotionChecksTest, AnotherResolutionUsesTheFastPathAndAgreesWithTheFallback) {
+  // A planner's own states-per-edge (37, 311) differs from the validator's (200): the fast path
+  // checks the same trajectory states at t_k = k / N as the interpolation fallback.
+  const auto& si = setup_.spaceInformation();
+  edges_ = randomEdges(si, 300, 15);
+  for (const int n : {37, 311}) {
+    MotionChecks fast(si, n);
+    MotionChecks fallback(si, n, /*allowFastPath=*/false);
+    ASSERT_TRUE(fast.usesTrajectoryValidator());
+    int invalid = 0;
+    for (const auto& [a, b] : edges_) {
+      const int rank = fast.check(a, b, 0, n);
+      EXPECT_EQ(rank, fallback.check(a, b, 0, n)) << "N = " << n;
+      invalid += rank < n;
+    }
+    EXPECT_EQ(fast.stateChecks(), fallback.stateChecks());
+    EXPECT_GT(invalid, 0);  // both outcomes occur, so the comparison is not vacuous
+    EXPECT_LT(invalid, static_cast<int>(edges_.size()));
+  }
+}
+
 }  // namespace
 }  // namespace btit::planners

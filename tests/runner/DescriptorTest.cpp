@@ -197,44 +197,30 @@ TEST(Descriptor, BadProblemNamesTheProblemFile) {
   EXPECT_NE(message.find("no_such.problem.json"), std::string::npos) << message;
 }
 
-// Every descriptor of experiments/paper and experiments/ablations resolves, and each of its
-// configurations builds; configurations of planners not registered yet (EIT*, and BTIT* until
-// it lands) are left out and reported, so the rest is still checked.
-TEST(Descriptor, PaperAndAblationDescriptorsAreValid) {
+// Every descriptor of experiments/paper, experiments/baselines and experiments/ablations
+// resolves, names only registered planners, and each of its configurations builds.
+TEST(Descriptor, PaperBaselineAndAblationDescriptorsAreValid) {
   namespace fs = std::filesystem;
   const auto names = algorithms::plannerNames();
-  std::string missing;
   int checked = 0;
-  for (const char* folder : {"paper", "ablations"}) {
+  for (const char* folder : {"paper", "baselines", "ablations"}) {
     const fs::path root = fs::path(BTIT_SOURCE_DIR) / "experiments" / folder;
     for (const auto& entry : fs::directory_iterator(root)) {
       if (entry.path().extension() != ".json") continue;
       SCOPED_TRACE(entry.path().string());
       std::ifstream file(entry.path());
       json descriptor = json::parse(file);
-      json kept = json::array();
       for (const auto& config : descriptor["planners"]) {
-        if (std::find(names.begin(), names.end(), config["planner"]) != names.end()) {
-          kept.push_back(config);
-        } else {
-          missing += " ";
-          missing += entry.path().filename().string();
-          missing += ":";
-          missing += config["label"].get<std::string>();
-        }
+        EXPECT_NE(std::find(names.begin(), names.end(), config["planner"]), names.end())
+            << config["label"];
       }
-      if (kept.empty()) continue;
-      descriptor["planners"] = kept;
       descriptor["problem"] =
           (entry.path().parent_path() / descriptor["problem"].get<std::string>()).string();
       EXPECT_EQ(refusal(descriptor), "");
       ++checked;
     }
   }
-  EXPECT_GE(checked, 2);
-  if (!missing.empty()) {
-    std::cout << "[ note     ] not registered, not checked:" << missing << "\n";
-  }
+  EXPECT_GE(checked, 12);
 }
 
 }  // namespace
