@@ -40,17 +40,9 @@ std::shared_ptr<BTITstar> makeBtit(const KinodynamicSetup& setup,
   return testing::makeSetUp<BTITstar>(setup, params);
 }
 
-// Dijkstra from source to target on the planner's graph: r-disc neighbours (the last batch's
-// radius) by the space's distance, plus the direct start-goal edge that BTIT* searches before
-// its first batch; an arc v -> y is priced and checked by the callbacks.
-using testing::ShortestPath;
+// The roots of BTIT*'s graph (start 0, goal 1): the oracles join them directly, as BTIT*
+// searches the direct start-goal edge before its first batch.
 bool isRoot(std::size_t i) { return i < 2; }
-
-ShortestPath dijkstra(const BTITstar& planner, const ob::SpaceInformationPtr& si, std::size_t source,
-                      std::size_t target, const std::function<double(std::size_t, std::size_t)>& price,
-                      const std::function<bool(std::size_t, std::size_t)>& valid) {
-  return testing::plannerDijkstra(planner, isRoot, si, source, target, price, valid);
-}
 
 // The directed optimum from start (0) to goal (1): steering costs and the motion validator.
 double dijkstraOnPlannerGraph(const BTITstar& planner, const ob::SpaceInformationPtr& si,
@@ -211,22 +203,15 @@ TEST(BTITstarAsymmetry, DirectedEdgesGiveTheTrueOptimumWhereSymmetricCostsMislea
   ASSERT_TRUE(std::isfinite(directed));
   EXPECT_NEAR(planner->bestCost(), directed, 1e-9 * directed);
 
-  // Symmetric mistake: Dijkstra from the goal over reversed arcs y -> v priced as c*(v, y).
-  const auto state = [&](std::size_t i) { return planner->vertexState(i); };
-  const ShortestPath mistaken = dijkstra(
-      *planner, si, 1, 0,
-      [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
-      [&](std::size_t v, std::size_t y) { return si->checkMotion(state(y), state(v)); });
-  ASSERT_TRUE(std::isfinite(mistaken.cost));
-  double trueCost = 0.0;
-  for (std::size_t v = 0; v != 1; v = mistaken.parent[v]) {
-    trueCost += objective->motionCost(state(v), state(mistaken.parent[v])).value();
-  }
-  std::printf("directed optimum %.6f; symmetric search claims %.6f for a path that costs %.6f\n",
-              directed, mistaken.cost, trueCost);
-  EXPECT_GT(std::abs(trueCost - mistaken.cost), 1e-3 * directed)
+  // Symmetric mistake: Dijkstra from the goal over reversed arcs priced and checked as if
+  // c*(v, y) and v -> y were the motion y -> v.
+  const auto mistaken = testing::symmetricMistake(*planner, isRoot, si, objective);
+  ASSERT_TRUE(std::isfinite(mistaken.claimed));
+  std::printf("directed optimum %.6f; symmetric search claims %.6f for a path that costs %.6f (%s)\n",
+              directed, mistaken.claimed, mistaken.trueCost, mistaken.valid ? "valid" : "INVALID");
+  EXPECT_GT(std::abs(mistaken.trueCost - mistaken.claimed), 1e-3 * directed)
       << "the symmetric claim is not wrong here";
-  EXPECT_GE(trueCost, directed * (1 - 1e-9));
+  EXPECT_GE(mistaken.trueCost, directed * (1 - 1e-9));
 }
 
 TEST(BTITstarParameters, BadValuesNameTheParameterAndTheAllowedValues) {

@@ -59,17 +59,9 @@ std::shared_ptr<EITstar> makeEit(const KinodynamicSetup& setup,
   return testing::makeSetUp<EITstar>(setup, params);
 }
 
-// Dijkstra on the planner's graph: its live vertices, r-disc neighbours by the space distance
-// within the last radius, plus the start-goal pair (EIT* searches it before any batch).
-using testing::ShortestPath;
-
-ShortestPath dijkstra(const EITstar& planner, const ob::SpaceInformationPtr& si, std::size_t source,
-                      std::size_t target, const std::function<double(std::size_t, std::size_t)>& price,
-                      const std::function<bool(std::size_t, std::size_t)>& valid) {
-  const auto root = [&](std::size_t i) { return planner.isStart(i) || planner.isGoal(i); };
-  return testing::plannerDijkstra(planner, root, si, source, target, price, valid);
-}
-
+// The directed optimum on the planner's graph: its live vertices, r-disc neighbours by the
+// space distance within the last radius, plus the start-goal pair (EIT* searches it before
+// any batch).
 double directedOptimum(const EITstar& planner, const ob::SpaceInformationPtr& si,
                        const ob::OptimizationObjectivePtr& objective) {
   const auto root = [&](std::size_t i) { return planner.isStart(i) || planner.isGoal(i); };
@@ -140,22 +132,13 @@ TEST(EITstarAsymmetry, SymmetricEdgesMisleadWhereDirectedEITstarDoesNot) {
   const double directed = directedOptimum(*planner, si, objective);
   ASSERT_TRUE(std::isfinite(directed));
   EXPECT_NEAR(planner->bestCost(), directed, 1e-9 * directed);
-  const auto state = [&](std::size_t i) { return planner->vertexState(i); };
-  const ShortestPath mistaken = dijkstra(
-      *planner, si, 1, 0,
-      [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
-      [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); });
-  ASSERT_TRUE(std::isfinite(mistaken.cost));
-  double trueCost = 0.0;
-  bool allValid = true;
-  for (std::size_t v = 0; v != 1; v = mistaken.parent[v]) {
-    trueCost += objective->motionCost(state(v), state(mistaken.parent[v])).value();
-    allValid = allValid && si->checkMotion(state(v), state(mistaken.parent[v]));
-  }
+  const auto root = [&](std::size_t i) { return planner->isStart(i) || planner->isGoal(i); };
+  const auto mistaken = testing::symmetricMistake(*planner, root, si, objective);
+  ASSERT_TRUE(std::isfinite(mistaken.claimed));
   std::printf("directed optimum %.6f; symmetric search claims %.6f for a path that costs %.6f (%s)\n",
-              directed, mistaken.cost, trueCost, allValid ? "valid" : "INVALID");
-  EXPECT_TRUE(std::abs(trueCost - mistaken.cost) > 1e-3 * directed || !allValid);
-  EXPECT_GE(trueCost, directed * (1 - 1e-9));
+              directed, mistaken.claimed, mistaken.trueCost, mistaken.valid ? "valid" : "INVALID");
+  EXPECT_TRUE(std::abs(mistaken.trueCost - mistaken.claimed) > 1e-3 * directed || !mistaken.valid);
+  EXPECT_GE(mistaken.trueCost, directed * (1 - 1e-9));
 }
 
 struct BudgetCase {

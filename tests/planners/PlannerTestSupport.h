@@ -7,6 +7,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/base/SpaceInformation.h>
 
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <map>
@@ -73,6 +74,36 @@ double directedOptimum(const Planner& planner, const std::function<bool(std::siz
              },
              [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
       .cost;
+}
+
+/// What a search that treats edges as symmetric makes of a planner's graph: Dijkstra from the
+/// goal (1) to the start (0) in which the reversed arc v -> y (the motion y -> v) is priced
+/// c*(v, y) and checked as the motion v -> y, and the true cost and validity of the path it
+/// returns, re-evaluated in the direction of travel.
+struct SymmetricMistake {
+  double claimed = std::numeric_limits<double>::infinity();  ///< the search's cost
+  double trueCost = 0.0;                                      ///< sum of c* along the path
+  bool valid = true;                                          ///< every motion passes checkMotion
+};
+
+template <typename Planner>
+SymmetricMistake symmetricMistake(const Planner& planner,
+                                  const std::function<bool(std::size_t)>& root,
+                                  const ompl::base::SpaceInformationPtr& si,
+                                  const ompl::base::OptimizationObjectivePtr& objective) {
+  const auto state = [&](std::size_t i) { return planner.vertexState(i); };
+  const ShortestPath path = plannerDijkstra(
+      planner, root, si, 1, 0,
+      [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
+      [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); });
+  SymmetricMistake result;
+  result.claimed = path.cost;
+  if (!std::isfinite(path.cost)) return result;
+  for (std::size_t v = 0; v != 1; v = path.parent[v]) {
+    result.trueCost += objective->motionCost(state(v), state(path.parent[v])).value();
+    result.valid = result.valid && si->checkMotion(state(v), state(path.parent[v]));
+  }
+  return result;
 }
 
 /// A planner of type Planner for setup with params (each must be accepted), set up.
