@@ -55,7 +55,10 @@ TEST(RunCommand, RecordsEveryTrialWithItsConfigurationAndOutcome) {
     EXPECT_TRUE(record["progress"].contains("best cost"));
     EXPECT_GT(record["peak_memory_kib"].get<long>(), 1000);
     EXPECT_GE(record["wall_time"].get<double>(), record["planning_time"].get<double>());
-    EXPECT_LE(record["planning_time"].get<double>(), 0.2 + 0.1);
+    // A hang guard, not a timing assertion: two trials share two cores with the rest of a
+    // parallel ctest run, so a child can be preempted past the limit (a CI run measured 0.37 s).
+    // How closely planners keep the limit is measured by the runner's overrun count instead.
+    EXPECT_LE(record["planning_time"].get<double>(), 0.2 + 1.0);
   }
   const json descriptor = json::parse(testing::readText(scratch / "out/descriptor.json"));
   EXPECT_EQ(descriptor["trials"], 2);
