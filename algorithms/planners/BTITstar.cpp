@@ -424,13 +424,22 @@ double BTITstar::neighbourhoodRadius() const {
   if (informedSampling_ && informedSampler_ && std::isfinite(bestCost_)) {
     measure = std::min(measure, informedSampler_->getInformedMeasure(ob::Cost(bestCost_)));
   }
-  return rdiscRadius(rewireFactor_, si_->getStateDimension(), measure,
-                     static_cast<double>(vertices_.size()));
+  return rdiscRadius(rewireFactor_, si_->getStateDimension(), measure, densityCount());
 }
 
 unsigned int BTITstar::neighbourhoodK() const {
   // k = ceil(eta (e + e / d) log n).
-  return kNearest(rewireFactor_, si_->getStateDimension(), static_cast<double>(vertices_.size()));
+  return kNearest(rewireFactor_, si_->getStateDimension(), densityCount());
+}
+
+double BTITstar::densityCount() const {
+  // The n that goes with the measure. Informed: the kept samples, all inside the informed set
+  // whose measure is used. Uniform: every sample drawn so far (plus the two roots), pruned ones
+  // included, because the measure is the whole space's: the kept samples are exactly the draws
+  // of one uniform process that fall in the informed set, so counting only them would
+  // understate the density and inflate the radius after each pruning.
+  return informedSampling_ ? static_cast<double>(vertices_.size())
+                           : static_cast<double>(samples_ + 2);
 }
 
 void BTITstar::getPlannerData(ob::PlannerData& data) const {

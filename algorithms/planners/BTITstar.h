@@ -101,6 +101,7 @@ class BTITstar : public ompl::base::Planner {
   void prune();
   double neighbourhoodRadius() const;
   unsigned int neighbourhoodK() const;
+  double densityCount() const;
   void recordImprovement(double cost, const std::vector<btitstar::VertexId>& path);
 
   // Parameters (with the paper's defaults).

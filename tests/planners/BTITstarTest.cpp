@@ -16,6 +16,7 @@
 #include "algorithms/btitstar/TerminationPolicy.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "algorithms/planners/BTITstar.h"
+#include "algorithms/planners/PlannerCommon.h"
 #include "common/Error.h"
 #include "tests/algorithms/TestSupport.h"
 #include "tests/planners/PlannerTestSupport.h"
@@ -250,6 +251,26 @@ TEST(BTITstarParameters, CollisionStatesIsTheNumberOfStatesCheckedPerEdge) {
     EXPECT_EQ(progress.at("collision checks INTEGER")(), "1") << states;
     EXPECT_EQ(validator->stateChecks() - before, states);
   }
+}
+
+TEST(BTITstarSampling, UniformRadiusCountsEveryDrawnSampleNotOnlyThePrunedSet) {
+  // Uniform sampling prices the radius with the whole space's measure, so its n is every
+  // sample drawn (plus the roots), also after pruning has removed some; informed sampling uses
+  // the kept samples with the informed measure.
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kDetourDi));
+  AdapterOptions options;
+  options.sampler.seed = 7;
+  KinodynamicSetup setup(problem, options);
+  const auto planner = makeBtit(setup, {{"sampling", "uniform"}, {"max_batches", "8"}});
+  planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+  ASSERT_TRUE(std::isfinite(planner->bestCost()));
+  const double drawn =
+      std::stod(planner->getPlannerProgressProperties().at("samples INTEGER")()) + 2.0;
+  ASSERT_LT(static_cast<double>(planner->vertexCount()), drawn) << "no pruning happened";
+  const auto& si = setup.spaceInformation();
+  // The last batch's graph had every sample of the last batch too: the radius of n = drawn.
+  EXPECT_DOUBLE_EQ(planner->lastRadius(),
+                   rdiscRadius(1.001, si->getStateDimension(), si->getSpaceMeasure(), drawn));
 }
 
 TEST(BTITstarParameters, ComponentsAreParametersWithThePaperDefaults) {
