@@ -88,6 +88,8 @@ def read_trials(paths):
                     record = json.loads(line)
                 except json.JSONDecodeError as error:
                     raise SystemExit(f"summarize: {file}:{number}: not JSON ({error})")
+                if not isinstance(record, dict):
+                    raise SystemExit(f"summarize: {file}:{number}: not a JSON object")
                 if "label" not in record:
                     raise SystemExit(f"summarize: {file}:{number}: field 'label' missing")
                 trials.append(record)

@@ -85,6 +85,16 @@ class Summary(unittest.TestCase):
             self.assertIn(path + ":2", str(raised.exception))
             self.assertIn("label", str(raised.exception))
 
+    def test_a_line_that_is_not_an_object_names_the_file_and_line(self):
+        for line in ("5", '"label"', "[1, 2]"):
+            with tempfile.TemporaryDirectory() as folder:
+                path = os.path.join(folder, "trials.jsonl")
+                with open(path, "w", encoding="utf-8") as out:
+                    out.write(json.dumps(trial("A", 1, 1, 1)) + "\n" + line + "\n")
+                with self.assertRaises(SystemExit) as raised:
+                    sm.read_trials([folder])
+                self.assertIn(path + ":2: not a JSON object", str(raised.exception))
+
 
 if __name__ == "__main__":
     unittest.main()
