@@ -1,0 +1,352 @@
+#!/usr/bin/env -S /usr/bin/python3
+"""Paper-style figures of btit results: median cost over time and success rate over time.
+
+Usage:
+    /usr/bin/python3 analysis/plot_results.py RESULTS_DIR [RESULTS_DIR ...] -o OUT.png [-o OUT.svg]
+        [--confidence 0.95] [--resolution S] [--log-time] [--title T] [--labels A,B,...]
+        [--csv FILE]
+
+Statistics follow DESIGN.md (Statistics, PDT's convention) and reuse analysis/summarize.py:
+
+- top panel, per configuration label: on the grid r, 2r, ..., time limit (r the descriptor's
+  `cost_resolution`, or --resolution), each trial's best cost so far (infinite before its
+  first improvement; trials whose status is not "solved" are infinite throughout, as in
+  summarize.py), and the median over the trials with its order-statistic interval
+  (summarize.median_interval). The median is infinite until more than half of the trials have
+  a solution. The band is drawn where both bounds are finite; each bound's line where it is
+  finite. A marker sits at the median initial-solution time and cost (summarize.summarise),
+  with error bars for both intervals when both bounds of an interval are finite;
+- bottom panel: the fraction of trials with a solution by t, with its Clopper-Pearson band
+  (summarize.clopper_pearson).
+
+Several results directories (e.g. shards) are merged; a label with two different time limits
+is an error. The output format follows each -o file's extension (.png, .svg, .pdf); --csv
+writes the plotted numbers (infinite values as "inf", undefined bounds empty). Exit status 2
+on bad input, naming the file and the field; no output file is left behind then.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import summarize  # noqa: E402
+
+PROG = "plot_results.py"
+INF = float("inf")
+FORMATS = (".png", ".svg", ".pdf")
+CSV_FIELDS = ["label", "t", "median", "lower", "upper", "success", "success_lower",
+              "success_upper"]
+
+
+class InputError(Exception):
+    """Bad input; the message names the file and the field."""
+
+
+def _number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def load(directories):
+    """Trials of the results directories, each with the keys '_source' ("file:line") and the
+    directories' descriptors: returns (trials, {directory: descriptor or None})."""
+    trials, descriptors = [], {}
+    for directory in directories:
+        if not os.path.isdir(directory):
+            raise InputError(f"{directory}: no such results directory")
+        file = os.path.join(directory, "trials.jsonl")
+        try:
+            records = summarize.read_trials([directory])
+        except SystemExit as error:  # summarize's messages name the file and the line
+            raise InputError(str(error.code).removeprefix("summarize: ")) from None
+        numbers = [n for n, line in enumerate(open(file, encoding="utf-8"), 1) if line.strip()]
+        for number, record in zip(numbers, records):
+            record["_source"] = f"{file}:{number}"
+            validate(record)
+        trials.extend(records)
+        path = os.path.join(directory, "descriptor.json")
+        descriptors[directory] = None
+        if os.path.exists(path):
+            try:
+                with open(path, encoding="utf-8") as stream:
+                    descriptors[directory] = json.load(stream)
+            except json.JSONDecodeError as error:
+                raise InputError(f"{path}: not JSON ({error})") from None
+    if not trials:
+        raise InputError("no trials in " + ", ".join(directories))
+    return trials, descriptors
+
+
+def validate(record):
+    where = record["_source"]
+    if not isinstance(record["label"], str):
+        raise InputError(f"{where}: field 'label': expected a string, got {record['label']!r}")
+    limit = record.get("time_limit")
+    if not _number(limit) or limit <= 0:
+        raise InputError(f"{where}: field 'time_limit': expected a positive number, got {limit!r}")
+    if record.get("status") != "solved":
+        return
+    improvements = record.get("improvements")
+    if not isinstance(improvements, list) or not improvements:
+        raise InputError(f"{where}: field 'improvements': a solved trial needs a non-empty list, "
+                         f"got {improvements!r}")
+    for k, item in enumerate(improvements):
+        for key in ("time", "cost"):
+            value = item.get(key) if isinstance(item, dict) else None
+            if not _number(value):
+                raise InputError(f"{where}: field 'improvements[{k}].{key}': expected a number, "
+                                 f"got {value!r}")
+    first = record.get("first_solution")
+    if not isinstance(first, dict) or not _number(first.get("time")):
+        raise InputError(f"{where}: field 'first_solution': a solved trial needs "
+                         f"{{time, cost}}, got {first!r}")
+
+
+def time_limits(trials):
+    """{label: time limit}; a label with two limits is an error naming both records."""
+    limits = {}
+    for t in trials:
+        seen = limits.setdefault(t["label"], (t["time_limit"], t["_source"]))
+        if seen[0] != t["time_limit"]:
+            raise InputError(f"label {t['label']!r}: time limit {seen[0]} s in {seen[1]} but "
+                             f"{t['time_limit']} s in {t['_source']}")
+    return {label: value for label, (value, _) in limits.items()}
+
+
+def resolution_of(descriptors, override):
+    if override is not None:
+        return override
+    values = {}
+    for directory, descriptor in descriptors.items():
+        path = os.path.join(directory, "descriptor.json")
+        if descriptor is None:
+            raise InputError(f"{path}: missing (it gives cost_resolution; or pass --resolution)")
+        value = descriptor.get("cost_resolution") if isinstance(descriptor, dict) else None
+        if not _number(value) or value <= 0:
+            raise InputError(f"{path}: field 'cost_resolution': expected a positive number, "
+                             f"got {value!r}")
+        values.setdefault(value, path)
+    if len(values) > 1:
+        (a, pa), (b, pb) = list(values.items())[:2]
+        raise InputError(f"cost_resolution {a} in {pa} but {b} in {pb} (pass --resolution)")
+    return next(iter(values))
+
+
+def grid(resolution, limit):
+    """resolution, 2 resolution, ..., limit (the limit itself appended when not a multiple)."""
+    import numpy as np
+
+    count = int(math.floor(limit / resolution + 1e-9))
+    points = [k * resolution for k in range(1, count + 1)]
+    if not points or points[-1] < limit * (1 - 1e-9):
+        points.append(limit)
+    return np.array(points)
+
+
+def cost_matrix(trials, times):
+    """Best cost so far of each trial (rows) at each grid time (columns); inf before the first
+    improvement and for trials that did not solve."""
+    import numpy as np
+
+    costs = np.full((len(trials), len(times)), INF)
+    for row, t in enumerate(trials):
+        if t.get("status") != "solved":
+            continue
+        events = sorted((i["time"], i["cost"]) for i in t["improvements"])
+        event_times = np.array([e[0] for e in events])
+        best = np.minimum.accumulate(np.array([e[1] for e in events]))
+        index = np.searchsorted(event_times, times, side="right") - 1  # last event <= t
+        costs[row, index >= 0] = best[index[index >= 0]]
+    return costs
+
+
+def curves(trials, times, confidence):
+    """Per grid time: (median, lower, upper) of the cost, the success rate and its interval."""
+    import numpy as np
+
+    n = len(trials)
+    # The order-statistic indices depend only on n and the level: summarize.median_interval on
+    # 0..n-1 returns them (None when n is too small for the level).
+    i, low, high = summarize.median_interval(list(range(n)), confidence)
+    ordered = np.sort(cost_matrix(trials, times), axis=0)
+    column = lambda k: list(ordered[k]) if k is not None else [None] * len(times)  # noqa: E731
+    solved = np.sum(np.isfinite(ordered), axis=0)
+    intervals = {}
+    for s in set(solved.tolist()):
+        intervals[s] = summarize.clopper_pearson(s, n, confidence)
+    return {
+        "t": list(times),
+        "median": column(i),
+        "lower": column(low),
+        "upper": column(high),
+        "success": [s / n for s in solved.tolist()],
+        "success_lower": [intervals[s][0] for s in solved.tolist()],
+        "success_upper": [intervals[s][1] for s in solved.tolist()],
+    }
+
+
+def analyse(trials, confidence, resolution, labels=None):
+    """[(label, curves, summarize row)] in the order of `labels` (default: first appearance)."""
+    limits = time_limits(trials)
+    rows = {r["label"]: r for r in summarize.summarise(trials, confidence)}
+    if labels is None:
+        labels = list(rows)
+    result = []
+    for label in labels:
+        mine = [t for t in trials if t["label"] == label]
+        result.append((label, curves(mine, grid(resolution, limits[label]), confidence),
+                       rows[label]))
+    return result
+
+
+def _finite(value):
+    return value is not None and math.isfinite(value)
+
+
+def _drawable(values):
+    return [v if _finite(v) else math.nan for v in values]
+
+
+def plot(series, colours, outputs, confidence, log_time, title):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 7.5),
+                                      gridspec_kw={"height_ratios": [2.2, 1]})
+    pct = f"{100 * confidence:g}%"
+    for label, c, row in series:
+        colour = colours[label]
+        t = np.array(c["t"])
+        median, lower, upper = (np.array(_drawable(c[k])) for k in ("median", "lower", "upper"))
+        top.plot(t, median, color=colour, lw=1.8, label=label, drawstyle="steps-post")
+        both = np.isfinite(lower) & np.isfinite(upper)
+        top.fill_between(t, lower, upper, where=both, color=colour, alpha=0.18, lw=0,
+                         step="post")
+        top.plot(t, lower, color=colour, lw=0.6, alpha=0.6, drawstyle="steps-post")
+        top.plot(t, upper, color=colour, lw=0.6, alpha=0.6, drawstyle="steps-post")
+        (mt, tl, tu), (mc, cl, cu) = row["initial_time"], row["initial_cost"]
+        if _finite(mt) and _finite(mc):
+            xerr = [[mt - tl], [tu - mt]] if _finite(tl) and _finite(tu) else None
+            yerr = [[mc - cl], [cu - mc]] if _finite(cl) and _finite(cu) else None
+            top.errorbar([mt], [mc], xerr=xerr, yerr=yerr, fmt="o", color=colour, ms=5,
+                         capsize=3, lw=1, mec="black", mew=0.6, zorder=5)
+        bottom.plot(t, np.array(c["success"]) * 100, color=colour, lw=1.8, label=label,
+                    drawstyle="steps-post")
+        bottom.fill_between(t, np.array(c["success_lower"]) * 100,
+                            np.array(c["success_upper"]) * 100, color=colour, alpha=0.12, lw=0,
+                            step="post")
+    if log_time:
+        bottom.set_xscale("log")
+    top.set_ylabel(f"median solution cost ({pct} CI)")
+    top.grid(True, which="both", alpha=0.3)
+    top.legend(loc="lower left", fontsize=9)
+    bottom.set_ylabel(f"success rate % ({pct} CI)")
+    bottom.set_xlabel("computation time (s)")
+    bottom.set_ylim(-3, 103)
+    bottom.grid(True, which="both", alpha=0.3)
+    counts = sorted({row["trials"] for _, _, row in series})
+    top.set_title(title or "median cost over time (markers: median initial solution), "
+                  f"{'/'.join(map(str, counts))} trials per planner", fontsize=10)
+    fig.tight_layout()
+    for out, temporary in outputs:
+        fig.savefig(temporary, dpi=150, format=os.path.splitext(out)[1][1:].lower())
+    plt.close(fig)
+
+
+def write_csv(series, stream):
+    def cell(value):
+        if value is None:
+            return ""
+        return "inf" if math.isinf(value) else repr(float(value))
+
+    writer = csv.writer(stream, lineterminator="\n")
+    writer.writerow(CSV_FIELDS)
+    for label, c, _ in series:
+        for k in range(len(c["t"])):
+            writer.writerow([label] + [cell(c[field][k]) for field in CSV_FIELDS[1:]])
+
+
+def _temporary(path):
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    handle, name = tempfile.mkstemp(prefix=".plot_results.", suffix=os.path.splitext(path)[1],
+                                    dir=directory)
+    os.close(handle)
+    return name
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
+    parser.add_argument("results", nargs="+", help="results directories (merged)")
+    parser.add_argument("-o", "--out", action="append", required=True,
+                        help="output figure (.png, .svg, .pdf); repeat for several formats")
+    parser.add_argument("--confidence", type=float, default=0.95, help="interval level (0.95)")
+    parser.add_argument("--resolution", type=float,
+                        help="grid step in s (default: the descriptors' cost_resolution)")
+    parser.add_argument("--log-time", action="store_true", help="logarithmic time axis")
+    parser.add_argument("--title", help="figure title")
+    parser.add_argument("--labels", help="comma-separated labels to plot, in this order")
+    parser.add_argument("--csv", help="also write the plotted numbers to this CSV file")
+    args = parser.parse_args(argv)
+
+    def fail(message):
+        print(f"{PROG}: error: {message}", file=sys.stderr)
+        return 2
+
+    outs = [x for o in args.out for x in o.split(",") if x]
+    for out in outs:
+        if os.path.splitext(out)[1].lower() not in FORMATS:
+            return fail(f"output {out}: unsupported extension {os.path.splitext(out)[1]!r} "
+                        f"(use {', '.join(FORMATS)})")
+    if not 0.0 < args.confidence < 1.0:
+        return fail(f"--confidence: must be in (0, 1), got {args.confidence}")
+    if args.resolution is not None and not (_number(args.resolution) and args.resolution > 0):
+        return fail(f"--resolution: must be a positive number of seconds, got {args.resolution}")
+    try:
+        trials, descriptors = load(args.results)
+        known = list(dict.fromkeys(t["label"] for t in trials))
+        labels = known
+        if args.labels is not None:
+            labels = [x.strip() for x in args.labels.split(",") if x.strip()]
+            for label in labels:
+                if label not in known:
+                    raise InputError(f"--labels: unknown label {label!r} (the results have "
+                                     f"{', '.join(known)})")
+            if not labels:
+                raise InputError("--labels: no label given")
+        resolution = resolution_of(descriptors, args.resolution)
+        series = analyse(trials, args.confidence, resolution, labels)
+    except InputError as error:
+        return fail(error)
+
+    palette = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2",
+               "#7f7f7f", "#bcbd22", "#17becf"]
+    colours = {label: palette[k % len(palette)] for k, label in enumerate(known)}
+    pending = [(out, _temporary(out)) for out in outs]
+    if args.csv:
+        pending.append((args.csv, _temporary(args.csv)))
+    try:
+        plot(series, colours, pending[: len(outs)], args.confidence, args.log_time, args.title)
+        if args.csv:
+            with open(pending[-1][1], "w", encoding="utf-8") as stream:
+                write_csv(series, stream)
+        for final, temporary in pending:
+            os.replace(temporary, final)
+    finally:
+        for _, temporary in pending:
+            if os.path.exists(temporary):
+                os.remove(temporary)
+    for final, _ in pending:
+        print(final)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,288 @@
+"""Tests of analysis/plot_results.py: cost and success over time, CSV, figures, bad input.
+
+Run: /usr/bin/python3 -m unittest discover -s tests/analysis
+"""
+
+import contextlib
+import csv
+import io
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+PLOT = os.path.join(ROOT, "analysis", "plot_results.py")
+sys.path.insert(0, os.path.join(ROOT, "analysis"))
+import plot_results as pr  # noqa: E402
+import summarize as sm  # noqa: E402
+
+
+def trial(label, improvements=(), limit=1.0):
+    """A trial record; solved when it has improvements [(time, cost), ...]."""
+    events = [{"time": t, "cost": c} for t, c in improvements]
+    return {
+        "label": label,
+        "planner": "x",
+        "status": "solved" if events else "unsolved",
+        "time_limit": limit,
+        "improvements": events,
+        "first_solution": events[0] if events else None,
+        "final_cost": events[-1]["cost"] if events else None,
+        "_source": "test",
+    }
+
+
+def curves_at(trials, times, confidence=0.95):
+    import numpy as np
+
+    return pr.curves(trials, np.array(times), confidence)
+
+
+class Grid(unittest.TestCase):
+    def test_multiples_of_the_resolution_up_to_the_limit(self):
+        points = list(pr.grid(0.1, 1.0))
+        self.assertEqual(len(points), 10)
+        self.assertAlmostEqual(points[0], 0.1)
+        self.assertAlmostEqual(points[-1], 1.0)
+
+    def test_the_limit_is_appended_when_not_a_multiple(self):
+        points = list(pr.grid(0.3, 1.0))
+        self.assertEqual(len(points), 4)
+        self.assertAlmostEqual(points[2], 0.9)
+        self.assertEqual(points[3], 1.0)
+
+
+class CostOverTime(unittest.TestCase):
+    def setUp(self):
+        self.trials = [
+            trial("A", [(0.15, 10.0), (0.55, 8.0)]),
+            trial("A", [(0.25, 12.0), (0.65, 7.0)]),
+            trial("A", [(0.35, 9.0)]),
+            trial("A"),
+        ]
+
+    def test_cost_is_the_best_so_far_and_infinite_before_the_first_solution(self):
+        costs = pr.cost_matrix(self.trials, [0.1, 0.15, 0.2, 0.6, 1.0])
+        self.assertEqual(list(costs[0]), [math.inf, 10.0, 10.0, 8.0, 8.0])  # event at t counts
+        self.assertEqual(list(costs[1]), [math.inf, math.inf, math.inf, 12.0, 7.0])
+        self.assertTrue(all(math.isinf(c) for c in costs[3]))
+
+    def test_median_is_infinite_until_more_than_half_solved(self):
+        # n = 4: median at index ceil(1.5) = 2, the third smallest.
+        c = curves_at(self.trials, [0.1, 0.2, 0.3, 0.4, 0.6, 0.7])
+        self.assertEqual(c["success"], [0.0, 0.25, 0.5, 0.75, 0.75, 0.75])
+        self.assertTrue(all(math.isinf(m) for m in c["median"][:3]))  # exactly half: still inf
+        self.assertEqual(c["median"][3:], [12.0, 12.0, 9.0])  # {10,12,9,inf} {8,12,9} {8,7,9}
+
+    def test_unsolved_status_is_infinite_even_with_improvements(self):
+        # As summarize.py: only "solved" trials have a cost.
+        overran = trial("A", [(0.1, 1.0)])
+        overran["status"] = "overran"
+        self.assertTrue(math.isinf(pr.cost_matrix([overran], [0.5])[0][0]))
+
+    def test_median_index_and_interval_at_a_grid_time_for_100_trials(self):
+        rng = random.Random(3)
+        costs = [100.0 + i for i in range(100)]
+        rng.shuffle(costs)
+        trials = [trial("A", [(0.05, c + 50), (0.08, c)]) for c in costs]
+        at95 = curves_at(trials, [0.1], 0.95)
+        at99 = curves_at(trials, [0.1], 0.99)
+        # DESIGN.md: n = 100, 95% -> indices 40..60, 99% -> 37..63 of the sorted values.
+        self.assertEqual((at95["median"][0], at95["lower"][0], at95["upper"][0]),
+                         (150.0, 140.0, 160.0))
+        self.assertEqual((at99["median"][0], at99["lower"][0], at99["upper"][0]),
+                         (150.0, 137.0, 163.0))
+        self.assertEqual(at95["median"][0], sm.median_interval(costs, 0.95)[0])
+
+    def test_interval_matches_summarize_with_infinite_values(self):
+        rng = random.Random(5)
+        trials = []
+        for _ in range(30):
+            if rng.random() < 0.3:
+                trials.append(trial("A"))
+            else:
+                t0 = rng.uniform(0.0, 0.9)
+                trials.append(trial("A", [(t0, rng.uniform(20, 40)), (t0 + 0.05, rng.uniform(5, 20))]))
+        times = [0.2, 0.5, 1.0]
+        c = curves_at(trials, times)
+        for k, t in enumerate(times):
+            column = pr.cost_matrix(trials, [t])[:, 0].tolist()
+            self.assertEqual((c["median"][k], c["lower"][k], c["upper"][k]),
+                             sm.median_interval(column, 0.95))
+
+    def test_too_few_trials_leave_the_interval_undefined(self):
+        c = curves_at([trial("A", [(0.1, 3.0)])] * 3, [0.5])
+        self.assertEqual(c["median"], [3.0])
+        self.assertEqual((c["lower"], c["upper"]), ([None], [None]))
+
+    def test_success_interval_is_clopper_pearson(self):
+        trials = [trial("A", [(0.1 * (i + 1), 5.0)]) for i in range(7)] + [trial("A")] * 13
+        c = curves_at(trials, [0.35, 1.0], 0.95)
+        self.assertEqual(c["success"], [3 / 20, 7 / 20])
+        self.assertEqual((c["success_lower"][0], c["success_upper"][0]),
+                         sm.clopper_pearson(3, 20, 0.95))
+        self.assertEqual((c["success_lower"][1], c["success_upper"][1]),
+                         sm.clopper_pearson(7, 20, 0.95))
+
+
+class CommandLine(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def results(self, name, trials, resolution=0.1, lines=None):
+        path = os.path.join(self.dir, name)
+        os.makedirs(path, exist_ok=True)
+        with open(os.path.join(path, "descriptor.json"), "w") as f:
+            json.dump({"name": name, "time": 1.0, "cost_resolution": resolution}, f)
+        with open(os.path.join(path, "trials.jsonl"), "w") as f:
+            for t in trials:
+                f.write(json.dumps({k: v for k, v in t.items() if k != "_source"}) + "\n")
+            for line in lines or []:
+                f.write(line + "\n")
+        return path
+
+    def main(self, *args):
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            status = pr.main([str(a) for a in args])
+        return status, err.getvalue()
+
+    def read_csv(self, path):
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+
+    def sample(self):
+        return ([trial("A", [(0.15, 10.0), (0.55, 8.0)]), trial("A", [(0.25, 12.0)]),
+                 trial("A", [(0.35, 9.0)]), trial("A")]
+                + [trial("B", [(0.05, 20.0)])] * 2)
+
+    def test_png_svg_and_csv(self):
+        d = self.results("r", self.sample())
+        png, svg, table = (os.path.join(self.dir, "out", n) for n in ("f.png", "f.svg", "f.csv"))
+        status, err = self.main(d, "-o", png, "-o", svg, "--csv", table, "--log-time",
+                                "--title", "T")
+        self.assertEqual(status, 0, err)
+        with open(png, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        self.assertGreater(os.path.getsize(png), 10000)
+        with open(svg) as f:
+            self.assertIn("<svg", f.read(2000))
+        rows = self.read_csv(table)
+        self.assertEqual(list(rows[0]), pr.CSV_FIELDS)
+        self.assertEqual([r["label"] for r in rows], ["A"] * 10 + ["B"] * 10)
+        a = {round(float(r["t"]), 6): r for r in rows if r["label"] == "A"}
+        self.assertEqual(a[0.3]["median"], "inf")
+        self.assertEqual(float(a[0.4]["median"]), 12.0)
+        self.assertEqual(float(a[0.6]["median"]), 12.0)  # {8, 12, 9, inf}
+        self.assertEqual(float(a[0.4]["success"]), 0.75)
+        self.assertEqual(a[0.4]["lower"], "")  # n = 4 is too few for a 95% interval
+        low, high = sm.clopper_pearson(3, 4, 0.95)
+        self.assertAlmostEqual(float(a[0.4]["success_lower"]), low, places=12)
+        self.assertAlmostEqual(float(a[0.4]["success_upper"]), high, places=12)
+        self.assertEqual(sorted(os.listdir(os.path.join(self.dir, "out"))),
+                         ["f.csv", "f.png", "f.svg"])  # no temporary files left
+
+    def test_resolution_and_labels_select_and_order(self):
+        d = self.results("r", self.sample())
+        table = os.path.join(self.dir, "t.csv")
+        status, err = self.main(d, "-o", os.path.join(self.dir, "f.png"), "--csv", table,
+                                "--resolution", "0.25", "--labels", "B,A")
+        self.assertEqual(status, 0, err)
+        rows = self.read_csv(table)
+        self.assertEqual([r["label"] for r in rows], ["B"] * 4 + ["A"] * 4)
+        self.assertEqual([float(r["t"]) for r in rows[:4]], [0.25, 0.5, 0.75, 1.0])
+
+    def test_directories_are_merged(self):
+        trials = self.sample()
+        one = self.results("one", trials[:2] + trials[4:5])
+        two = self.results("two", trials[2:4] + trials[5:])
+        whole = self.results("whole", trials)
+        merged, single = (os.path.join(self.dir, n) for n in ("m.csv", "s.csv"))
+        self.assertEqual(self.main(one, two, "-o", os.path.join(self.dir, "m.png"),
+                                   "--csv", merged)[0], 0)
+        self.assertEqual(self.main(whole, "-o", os.path.join(self.dir, "s.png"),
+                                   "--csv", single)[0], 0)
+        self.assertEqual(self.read_csv(merged), self.read_csv(single))
+
+    def test_time_limit_conflict_names_both(self):
+        one = self.results("one", [trial("A", [(0.1, 1.0)], limit=1.0)])
+        two = self.results("two", [trial("A", [(0.1, 1.0)], limit=2.0)])
+        out = os.path.join(self.dir, "f.png")
+        status, err = self.main(one, two, "-o", out)
+        self.assertEqual(status, 2)
+        for needle in ("'A'", "1.0 s", "2.0 s", os.path.join(one, "trials.jsonl:1"),
+                       os.path.join(two, "trials.jsonl:1")):
+            self.assertIn(needle, err)
+        self.assertFalse(os.path.exists(out))
+
+    def assertBadInput(self, args, *needles):
+        out = os.path.join(self.dir, "bad", "f.png")
+        table = os.path.join(self.dir, "bad", "f.csv")
+        status, err = self.main(*args, "-o", out, "--csv", table)
+        self.assertEqual(status, 2, err)
+        self.assertIn("plot_results.py: error:", err)
+        for needle in needles:
+            self.assertIn(needle, err)
+        leftovers = os.listdir(os.path.dirname(out)) if os.path.isdir(os.path.dirname(out)) else []
+        self.assertEqual(leftovers, [])
+
+    def test_bad_inputs_exit_2_and_write_nothing(self):
+        good = [trial("A", [(0.1, 1.0)])]
+        missing = os.path.join(self.dir, "nowhere")
+        self.assertBadInput([missing], missing, "no such results directory")
+        empty = self.results("empty", [])
+        self.assertBadInput([empty], "no trials", empty)
+        bad = self.results("badjson", good, lines=["{not json"])
+        self.assertBadInput([bad], os.path.join(bad, "trials.jsonl") + ":2", "not JSON")
+        scalar = self.results("scalar", good, lines=["5"])
+        self.assertBadInput([scalar], os.path.join(scalar, "trials.jsonl") + ":2",
+                            "not a JSON object")
+        nolabel = self.results("nolabel", good, lines=['{"status": "solved"}'])
+        self.assertBadInput([nolabel], ":2", "'label'")
+        broken = trial("A", [(0.1, 1.0)])
+        broken["improvements"] = [{"time": 0.1}]
+        noimp = self.results("noimp", [broken])
+        self.assertBadInput([noimp], os.path.join(noimp, "trials.jsonl") + ":1",
+                            "'improvements[0].cost'")
+        nolimit = dict(good[0], time_limit=None)
+        nl = self.results("nolimit", [nolimit])
+        self.assertBadInput([nl], "'time_limit'", "None")
+        ok = self.results("ok", good)
+        self.assertBadInput([ok, "--labels", "A,Z"], "--labels", "'Z'", "A")
+        os.remove(os.path.join(ok, "descriptor.json"))
+        self.assertBadInput([ok], "descriptor.json", "--resolution")
+        coarse = self.results("coarse", good, resolution=0.2)
+        fine = self.results("fine", good, resolution=0.1)
+        self.assertBadInput([coarse, fine], "cost_resolution", "0.2", "0.1")
+
+    def test_bad_extension_and_real_exit_status(self):
+        d = self.results("r", self.sample())
+        p = subprocess.run([sys.executable, PLOT, d, "-o", os.path.join(self.dir, "f.gif")],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("f.gif", p.stderr)
+        self.assertIn("unsupported extension", p.stderr)
+        self.assertNotIn("Traceback", p.stderr)
+        p = subprocess.run([sys.executable, PLOT, os.path.join(self.dir, "none"), "-o",
+                            os.path.join(self.dir, "f.png")], capture_output=True, text=True,
+                           timeout=120)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("no such results directory", p.stderr)
+        self.assertNotIn("Traceback", p.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
