@@ -137,11 +137,12 @@ def resolution_of(descriptors, override):
 
 
 def grid(resolution, limit):
-    """resolution, 2 resolution, ..., limit (the limit itself appended when not a multiple)."""
+    """resolution, 2 resolution, ..., limit (the limit itself appended when not a multiple).
+    As `btit export-ompl`'s progress grid, the times are rounded to a nanosecond."""
     import numpy as np
 
     count = int(math.floor(limit / resolution + 1e-9))
-    points = [k * resolution for k in range(1, count + 1)]
+    points = [round(k * resolution * 1e9) / 1e9 for k in range(1, count + 1)]
     if not points or points[-1] < limit * (1 - 1e-9):
         points.append(limit)
     return np.array(points)
@@ -211,7 +212,7 @@ def _drawable(values):
     return [v if _finite(v) else math.nan for v in values]
 
 
-def plot(series, colours, outputs, confidence, log_time, title):
+def plot(series, colours, outputs, confidence, log_time, title, name=None):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -252,8 +253,9 @@ def plot(series, colours, outputs, confidence, log_time, title):
     bottom.set_ylim(-3, 103)
     bottom.grid(True, which="both", alpha=0.3)
     counts = sorted({row["trials"] for _, _, row in series})
-    top.set_title(title or "median cost over time (markers: median initial solution), "
-                  f"{'/'.join(map(str, counts))} trials per planner", fontsize=10)
+    default = (f"{name + ': ' if name else ''}median cost over time (markers: median initial "
+               f"solution), {'/'.join(map(str, counts))} trials per planner")
+    top.set_title(title or default, fontsize=10)
     fig.tight_layout()
     for out, temporary in outputs:
         fig.savefig(temporary, dpi=150, format=os.path.splitext(out)[1][1:].lower())
@@ -333,7 +335,10 @@ def main(argv=None):
     if args.csv:
         pending.append((args.csv, _temporary(args.csv)))
     try:
-        plot(series, colours, pending[: len(outs)], args.confidence, args.log_time, args.title)
+        names = dict.fromkeys(d.get("name") for d in descriptors.values() if isinstance(d, dict))
+        name = ", ".join(str(n) for n in names if n)
+        plot(series, colours, pending[: len(outs)], args.confidence, args.log_time, args.title,
+             name)
         if args.csv:
             with open(pending[-1][1], "w", encoding="utf-8") as stream:
                 write_csv(series, stream)

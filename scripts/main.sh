@@ -41,4 +41,5 @@ for name in "${experiments[@]}"; do
   ompl_benchmark_statistics "$out/paper_$name.log" -d "$out/paper_$name.db" >/dev/null
   echo "   $out/paper_$name/trials.jsonl, Planner Arena database $out/paper_$name.db"
   /usr/bin/python3 analysis/summarize.py "$out/paper_$name" | tee "$out/paper_$name.summary.md"
+  /usr/bin/python3 analysis/plot_results.py "$out/paper_$name" -o "$out/paper_$name.png" --log-time
 done

@@ -52,7 +52,8 @@ class Grid(unittest.TestCase):
         points = list(pr.grid(0.1, 1.0))
         self.assertEqual(len(points), 10)
         self.assertAlmostEqual(points[0], 0.1)
-        self.assertAlmostEqual(points[-1], 1.0)
+        self.assertEqual(points[2], 0.3)  # rounded to a nanosecond, as btit export-ompl
+        self.assertEqual(points[-1], 1.0)
 
     def test_the_limit_is_appended_when_not_a_multiple(self):
         points = list(pr.grid(0.3, 1.0))
