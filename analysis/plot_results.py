@@ -81,6 +81,18 @@ def load(directories):
     return trials, descriptors
 
 
+def check_unique(trials):
+    """A (label, trial) twice: the same directory given twice, or a merged one with its shards."""
+    seen = {}
+    for t in trials:
+        if isinstance(t.get("trial"), int):
+            key = (t["label"], t["trial"])
+            if key in seen:
+                raise InputError(f"label {t['label']!r} trial {t['trial']} recorded twice: "
+                                 f"{seen[key]} and {t['_source']}")
+            seen[key] = t["_source"]
+
+
 def validate(record):
     where = record["_source"]
     if not isinstance(record["label"], str):
@@ -193,6 +205,7 @@ def curves(trials, times, confidence):
 def analyse(trials, confidence, resolution, labels=None):
     """[(label, curves, summarize row)] in the order of `labels` (default: first appearance)."""
     limits = time_limits(trials)
+    check_unique(trials)
     rows = {r["label"]: r for r in summarize.summarise(trials, confidence)}
     if labels is None:
         labels = list(rows)

@@ -229,6 +229,15 @@ class CommandLine(unittest.TestCase):
             self.assertIn(needle, err)
         self.assertFalse(os.path.exists(out))
 
+    def test_a_trial_recorded_twice_is_an_error(self):
+        records = [dict(trial("A", [(0.1, 1.0)]), trial=k) for k in range(2)]
+        one = self.results("one", records)
+        status, err = self.main(one, one, "-o", os.path.join(self.dir, "f.png"))
+        self.assertEqual(status, 2)
+        self.assertIn("trial 0 recorded twice", err)
+        self.assertIn(os.path.join(one, "trials.jsonl:1"), err)
+        self.assertEqual(self.main(one, "-o", os.path.join(self.dir, "f.png"))[0], 0)
+
     def assertBadInput(self, args, *needles):
         out = os.path.join(self.dir, "bad", "f.png")
         table = os.path.join(self.dir, "bad", "f.csv")
