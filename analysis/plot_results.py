@@ -63,7 +63,8 @@ def load(directories):
             records = summarize.read_trials([directory])
         except SystemExit as error:  # summarize's messages name the file and the line
             raise InputError(str(error.code).removeprefix("summarize: ")) from None
-        numbers = [n for n, line in enumerate(open(file, encoding="utf-8"), 1) if line.strip()]
+        with open(file, encoding="utf-8") as stream:  # read_trials skips blank lines
+            numbers = [n for n, line in enumerate(stream, 1) if line.strip()]
         for number, record in zip(numbers, records):
             record["_source"] = f"{file}:{number}"
             validate(record)
