@@ -295,6 +295,10 @@ def _temporary(path):
     handle, name = tempfile.mkstemp(prefix=".plot_results.", suffix=os.path.splitext(path)[1],
                                     dir=directory)
     os.close(handle)
+    # mkstemp creates the file 0600; outputs get the usual permissions (0666 less the umask).
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(name, 0o666 & ~umask)
     return name
 
 
