@@ -28,13 +28,11 @@ namespace ob = ompl::base;
 using algorithms::kinodynamic::AdapterOptions;
 using algorithms::kinodynamic::KinodynamicSetup;
 
-const char* const kWallGapDi = "environments/worlds/wall_gap_di.problem.json";
-// Start and goal on the same side of the wall, the direct edge blocked: needs a real search.
-const char* const kDetourDi = "tests/algorithms/data/wall_gap_di_detour.problem.json";
-const char* const kLabDir = "environments/worlds/lab_dir.problem.json";
-const char* const kWallGapLq = "environments/worlds/wall_gap_lq.problem.json";
-// The goal inside a closed room: no path exists on any graph.
-const char* const kWalledGoal = "tests/planners/data/walled_goal.problem.json";
+using testing::kDetourDi;
+using testing::kLabDir;
+using testing::kWallGapDi;
+using testing::kWallGapLq;
+using testing::kWalledGoal;
 
 std::shared_ptr<BTITstar> makeBtit(const KinodynamicSetup& setup,
                                    const std::map<std::string, std::string>& params) {

@@ -32,10 +32,11 @@ namespace ob = ompl::base;
 using algorithms::kinodynamic::AdapterOptions;
 using algorithms::kinodynamic::KinodynamicSetup;
 
-const char* const kWallGapDi = "environments/worlds/wall_gap_di.problem.json";
-const char* const kDetourDi = "tests/algorithms/data/wall_gap_di_detour.problem.json";
-const char* const kLabDir = "environments/worlds/lab_dir.problem.json";
-const char* const kWalledGoal = "tests/planners/data/walled_goal.problem.json";
+using testing::kDetourDi;
+using testing::kLabDir;
+using testing::kWallGapDi;
+using testing::kWallGapLq;
+using testing::kWalledGoal;
 
 const ob::PlannerTerminationCondition kNever([] { return false; });
 

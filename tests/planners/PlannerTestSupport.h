@@ -21,6 +21,15 @@
 
 namespace btit::planners::testing {
 
+/// Problems the planner tests share (repository-relative paths).
+inline constexpr const char* kWallGapDi = "environments/worlds/wall_gap_di.problem.json";
+/// Start and goal on the same side of the wall, the direct edge blocked: needs a real search.
+inline constexpr const char* kDetourDi = "tests/algorithms/data/wall_gap_di_detour.problem.json";
+inline constexpr const char* kLabDir = "environments/worlds/lab_dir.problem.json";
+inline constexpr const char* kWallGapLq = "environments/worlds/wall_gap_lq.problem.json";
+/// The goal inside a closed room: no path exists on any graph.
+inline constexpr const char* kWalledGoal = "tests/planners/data/walled_goal.problem.json";
+
 /// A shortest path found by rggDijkstra.
 struct ShortestPath {
   double cost = std::numeric_limits<double>::infinity();  ///< infinity: target unreachable
