@@ -198,6 +198,69 @@ def lab_lq():
             "robot": {"radius": 0.25}, "obstacles": obs}
 
 
+
+# ---------------------------------------------------------------------------------------------
+# Held-out worlds: laid out once for measuring planners on maps nobody tuned a parameter on.
+# Their layouts were fixed before any planner ran on them; do not adjust them to a result.
+
+
+def office_di():
+    """12 x 9 m office floor: two rows of offices on either side of a corridor that bends."""
+    obs = []
+    # south row of offices (y 0..3.6), doors onto the corridor at uneven positions
+    obs += hwall(3.6, 0.0, 12.0, gaps=[(1.0, 1.8), (5.3, 6.1), (9.9, 10.7)])
+    obs += vwall(3.5, 0.0, 3.5)
+    obs += vwall(7.8, 0.0, 3.5, gaps=[(0.4, 1.2)])          # connecting door near the floor
+    # north row of offices (y 5.4..9), doors elsewhere
+    obs += hwall(5.4, 0.0, 12.0, gaps=[(2.6, 3.4), (7.0, 7.8), (10.8, 11.6)])
+    obs += vwall(4.6, 5.5, 9.0)
+    obs += vwall(8.9, 5.5, 9.0, gaps=[(7.9, 8.7)])
+    # furniture: desks rotated in the offices, a copier block in the corridor
+    obs.append(box2(2.0, 1.6, 1.4, 0.6, yaw=0.5))
+    obs.append(box2(5.7, 2.2, 1.6, 0.6, yaw=-0.4))
+    obs.append(box2(10.0, 1.8, 1.2, 1.2, yaw=0.785398))
+    obs.append(box2(6.4, 4.5, 0.8, 0.6))                    # copier: corridor narrows to 0.6 m
+    obs.append(box2(2.3, 7.3, 1.8, 0.7, yaw=-0.3))
+    obs.append(box2(6.8, 7.2, 1.0, 1.4, yaw=0.2))
+    obs.append(box2(10.4, 7.6, 1.5, 0.5, yaw=0.6))
+    return {"name": "office_di", "dimension": 2,
+            "bounds": {"lower": [0, 0], "upper": [12, 9]},
+            "robot": {"radius": 0.2}, "obstacles": obs}
+
+
+def warehouse_di():
+    """16 x 10 m warehouse: shelving rows with cross aisles at different heights."""
+    obs = []
+    xs = [2.5, 4.5, 6.5, 8.5, 10.5, 12.5]
+    cross = [(3.0, 4.0), (6.2, 7.2), (1.2, 2.2), (4.6, 5.6), (7.4, 8.4), (2.8, 3.8)]
+    for x, gap in zip(xs, cross):
+        obs += vwall(x, 0.9, 9.1, gaps=[gap], t=0.6)        # a shelving row, 0.6 m deep
+    obs.append(box2(1.2, 5.0, 0.8, 0.8, yaw=0.4))           # pallets in the aisles
+    obs.append(box2(7.5, 2.0, 0.7, 0.9, yaw=-0.5))
+    obs.append(box2(9.5, 8.2, 0.9, 0.6, yaw=0.3))
+    obs.append(box2(14.3, 4.4, 1.6, 0.5, yaw=-0.6))
+    return {"name": "warehouse_di", "dimension": 2,
+            "bounds": {"lower": [0, 0], "upper": [16, 10]},
+            "robot": {"radius": 0.2}, "obstacles": obs}
+
+
+def atrium_lq():
+    """16 x 10 x 7 m two-storey hall: a floor at z = 3.5 with a stairwell opening and an
+    atrium hole, a wall across each storey with windows, start low, goal high."""
+    t = 0.3
+    obs = []
+    obs += slab(2, 3.5, (0, 0), (16, 10),
+                holes=[((2.0, 6.5), (3.4, 7.9)), ((9.0, 1.5), (11.0, 3.5))], t=t)
+    obs += slab(0, 7.0, (0, 0), (10, 3.35), holes=[((4.0, 1.0), (5.3, 2.3))], t=t)   # ground
+    obs += slab(0, 5.5, (0, 3.65), (10, 7), holes=[((7.5, 4.6), (8.8, 5.9))], t=t)    # upper
+    obs.append(box3((3.5, 2.0, 0.8), (1.2, 2.0, 1.6), rpy=(0, 0, 0.4)))     # crates below
+    obs.append(box3((12.5, 6.5, 1.2), (2.0, 1.0, 2.4), rpy=(0, 0, -0.3)))
+    obs.append(box3((8.0, 8.0, 5.2), (0.3, 0.3, 3.2), rpy=(0.5, 0, 0)))    # slanted strut
+    obs.append(box3((13.0, 3.0, 5.0), (2.0, 1.5, 0.3), rpy=(0.2, 0.3, 0.1)))
+    return {"name": "atrium_lq", "dimension": 3,
+            "bounds": {"lower": [0, 0, 0], "upper": [16, 10, 7]},
+            "robot": {"radius": 0.25}, "obstacles": obs}
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -250,6 +313,15 @@ def main():
           problem(lq, "wall_gap_3d.json", hover([2.0, 3.0, 3.0]), hover([8.0, 7.0, 7.0])))
     write("empty_di.problem.json",
           problem(di, "empty_2d.json", [2.0, 2.0, 0.0, 0.0], [8.0, 8.0, 0.0, 0.0]))
+    write("office_di.json", office_di())
+    write("warehouse_di.json", warehouse_di())
+    write("atrium_lq.json", atrium_lq())
+    write("office_di.problem.json",
+          problem(di, "office_di.json", [1.0, 1.0, 0.0, 0.0], [11.2, 6.3, 0.0, 0.0]))
+    write("warehouse_di.problem.json",
+          problem(di, "warehouse_di.json", [0.8, 0.6, 0.0, 0.0], [15.2, 9.4, 0.0, 0.0]))
+    write("atrium_lq.problem.json",
+          problem(lq, "atrium_lq.json", hover([1.5, 1.5, 1.5]), hover([14.5, 8.5, 5.5])))
     write("empty_lq.problem.json",
           problem(lq, "empty_3d.json", hover([2.0, 2.0, 2.0]), hover([8.0, 8.0, 8.0])))
 
