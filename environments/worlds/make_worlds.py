@@ -261,6 +261,33 @@ def atrium_lq():
             "bounds": {"lower": [0, 0, 0], "upper": [16, 10, 7]},
             "robot": {"radius": 0.25}, "obstacles": obs}
 
+# Enclosure family: one 14 x 8 m lab, start and goal rooms whose doors narrow from absent to
+# tight, the rest fixed. It isolates what enclosures around start and goal do to planners
+# (the paper's DI lab has them): the door faces away from the other room, so the straight
+# line to the other root always hits the room's wall.
+ENCLOSURE_DOORS = [None, 1.6, 1.1, 0.8, 0.6]  # door width [m]; None: no rooms at all
+
+
+def enclosure_di(door):
+    obs = []
+    if door is not None:
+        # start room [0, 3] x [0, 2.5]: door in its north wall at the west end
+        obs += vwall(3.1, 0.0, 2.7)
+        obs += hwall(2.6, 0.0, 3.2, gaps=[(0.3, 0.3 + door)])
+        # goal room [11, 14] x [5.5, 8]: door in its south wall at the east end
+        obs += vwall(10.9, 5.3, 8.0)
+        obs += hwall(5.4, 10.8, 14.0, gaps=[(13.7 - door, 13.7)])
+    # the fixed middle: a few islands between the rooms
+    obs.append(box2(6.0, 3.2, 2.2, 0.8, yaw=0.4))
+    obs.append(box2(8.6, 5.2, 1.6, 0.8, yaw=-0.5))
+    obs.append(box2(9.0, 1.8, 1.0, 1.0, yaw=0.785398))
+    obs.append(box2(4.2, 6.2, 1.4, 0.7, yaw=-0.2))
+    name = "enclosure_di_open" if door is None else "enclosure_di_%03d" % round(door * 100)
+    return name, {"name": name, "dimension": 2,
+                  "bounds": {"lower": [0, 0], "upper": [14, 8]},
+                  "robot": {"radius": 0.2}, "obstacles": obs}
+
+
 # ---------------------------------------------------------------------------------------------
 
 
@@ -322,6 +349,11 @@ def main():
           problem(di, "warehouse_di.json", [0.8, 0.6, 0.0, 0.0], [15.2, 9.4, 0.0, 0.0]))
     write("atrium_lq.problem.json",
           problem(lq, "atrium_lq.json", hover([1.5, 1.5, 1.5]), hover([14.5, 8.5, 5.5])))
+    for door in ENCLOSURE_DOORS:
+        name, world = enclosure_di(door)
+        write(name + ".json", world)
+        write(name + ".problem.json",
+              problem(di, name + ".json", [1.0, 1.0, 0.0, 0.0], [13.0, 7.0, 0.0, 0.0]))
     write("empty_lq.problem.json",
           problem(lq, "empty_3d.json", hover([2.0, 2.0, 2.0]), hover([8.0, 8.0, 8.0])))
 
