@@ -4,7 +4,7 @@
 Reads one or more results directories (or trials.jsonl files) written by `btit run` and prints,
 per configuration label, a Markdown table (or JSON with --json):
 
-- success: solved trials / trials, with a Clopper-Pearson interval;
+- success: solved trials / trials, with a Clopper-Pearson interval (scipy.stats.beta);
 - initial-solution time and cost, and final cost: medians with the confidence interval of
   PDT's convention (DESIGN.md, Statistics): the median of n sorted values is at 0-based index
   ceil(0.5 (n - 1)); its interval [x_l, x_u] is the narrowest symmetric widening [i - o, i + o]
@@ -26,22 +26,22 @@ INF = float("inf")
 
 
 def binomial_cdf(k, n, p=0.5):
-    """P(B <= k) for B ~ Binomial(n, p)."""
-    if k < 0:
-        return 0.0
-    if k >= n:
-        return 1.0
-    return sum(math.comb(n, j) * p**j * (1 - p) ** (n - j) for j in range(k + 1))
+    """P(B <= k) for B ~ Binomial(n, p) (scipy.stats.binom)."""
+    from scipy.stats import binom  # Debian's python3-scipy
+
+    return float(binom.cdf(k, n, p))
 
 
 def median_interval(values, confidence):
     """(median, lower, upper) of values (inf allowed); bounds None when n is too small."""
+    from scipy.stats import binom
+
     n = len(values)
     if n == 0:
         return None, None, None
     ordered = sorted(values)
     i = math.ceil(0.5 * (n - 1))
-    cdf = [binomial_cdf(k, n) for k in range(n)]
+    cdf = binom.cdf(range(n), n, 0.5)
     for o in range(n):
         low, high = i - o, i + o
         if low < 0 or high > n - 1:
@@ -52,21 +52,15 @@ def median_interval(values, confidence):
 
 
 def beta_quantile(q, a, b):
-    """Quantile of Beta(a, b) by bisection on the regularised incomplete beta function."""
-    from scipy.special import betainc  # Debian's python3-scipy
+    """Quantile of Beta(a, b) (scipy.stats.beta.ppf)."""
+    from scipy.stats import beta
 
-    lo, hi = 0.0, 1.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if betainc(a, b, mid) < q:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
+    return float(beta.ppf(q, a, b))
 
 
 def clopper_pearson(successes, n, confidence):
-    """Exact binomial interval of a success rate."""
+    """Exact binomial interval of a success rate: the Beta quantiles of Clopper and Pearson
+    (1934), which scipy.stats.binomtest(...).proportion_ci(method="exact") also gives."""
     alpha = 1.0 - confidence
     lower = 0.0 if successes == 0 else beta_quantile(alpha / 2, successes, n - successes + 1)
     upper = 1.0 if successes == n else beta_quantile(1 - alpha / 2, successes + 1, n - successes)

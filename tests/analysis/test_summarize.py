@@ -48,6 +48,29 @@ class MedianInterval(unittest.TestCase):
         self.assertEqual(sm.clopper_pearson(10, 10, 0.95)[1], 1.0)
 
 
+class ScipyStatistics(unittest.TestCase):
+    """The intervals come from scipy; these pin them to independent computations."""
+
+    def test_binomial_cdf_equals_the_exact_sum(self):
+        for n in (1, 7, 30, 100):
+            for k in range(-1, n + 2):
+                exact = sum(math.comb(n, j) for j in range(0, min(k, n) + 1)) / 2**n
+                self.assertAlmostEqual(sm.binomial_cdf(k, n), exact, places=12, msg=(n, k))
+
+    def test_clopper_pearson_equals_scipys_exact_binomial_interval(self):
+        from scipy.stats import binomtest
+
+        checked = 0
+        for n in (5, 20, 100):
+            for k in range(0, n + 1, max(1, n // 10)):
+                ci = binomtest(k, n).proportion_ci(confidence_level=0.95, method="exact")
+                low, high = sm.clopper_pearson(k, n, 0.95)
+                self.assertAlmostEqual(low, ci.low, places=9, msg=(k, n))
+                self.assertAlmostEqual(high, ci.high, places=9, msg=(k, n))
+                checked += 1
+        self.assertGreater(checked, 20)
+
+
 class Summary(unittest.TestCase):
     def test_unsolved_trials_are_infinite_and_can_make_the_median_infinite(self):
         trials = [trial("A", 0.1 * i, 10 + i, 5 + i) for i in range(1, 5)] + [trial("A")]
