@@ -3,13 +3,15 @@
 
 Usage:
     /usr/bin/python3 analysis/plot_results.py RESULTS_DIR [RESULTS_DIR ...] -o OUT.png [-o OUT.svg]
-        [--confidence 0.95] [--resolution S] [--log-time] [--title T] [--labels A,B,...]
-        [--csv FILE]
+        [--confidence 0.95] [--resolution S] [--log-time [--per-decade N] [--t-min S]]
+        [--title T] [--labels A,B,...] [--csv FILE]
 
 Statistics follow DESIGN.md (Statistics, PDT's convention) and reuse analysis/summarize.py:
 
 - top panel, per configuration label: on the grid r, 2r, ..., time limit (r the descriptor's
-  `cost_resolution`, or --resolution), each trial's best cost so far (infinite before its
+  `cost_resolution`, or --resolution) or, with --log-time, on a log-spaced grid (N points per
+  decade from --t-min to the time limit, so first solutions of 5 and 20 ms fall on different
+  steps, which a 0.01 s grid cannot show), each trial's best cost so far (infinite before its
   first improvement; trials whose status is not "solved" are infinite throughout, as in
   summarize.py), and the median over the trials with its order-statistic interval
   (summarize.median_interval). The median is infinite until more than half of the trials have
@@ -18,6 +20,10 @@ Statistics follow DESIGN.md (Statistics, PDT's convention) and reuse analysis/su
   with error bars for both intervals when both bounds of an interval are finite;
 - bottom panel: the fraction of trials with a solution by t, with its Clopper-Pearson band
   (summarize.clopper_pearson).
+
+Colours: when every plotted label is a different planner, each planner has its own colour in
+every figure (PLANNER_COLOURS: BTIT* blue, BIT* red, ABIT* green, ...); an ablation figure,
+whose labels share a planner, colours its labels in order.
 
 Several results directories (e.g. shards) are merged; a label with two different time limits
 is an error. The output format follows each -o file's extension (.png, .svg, .pdf); --csv
@@ -161,6 +167,18 @@ def grid(resolution, limit):
     return np.array(points)
 
 
+def log_grid(t_min, limit, per_decade):
+    """per_decade points per decade from t_min to limit (both included), log-spaced, rounded
+    to a nanosecond like grid()."""
+    import numpy as np
+
+    if not (0 < t_min < limit):
+        raise InputError(f"--t-min: must be in (0, time limit = {limit}), got {t_min}")
+    count = max(2, int(math.ceil(per_decade * math.log10(limit / t_min))) + 1)
+    points = np.round(np.geomspace(t_min, limit, count) * 1e9) / 1e9
+    return np.unique(points)
+
+
 def cost_matrix(trials, times):
     """Best cost so far of each trial (rows) at each grid time (columns); inf before the first
     improvement and for trials that did not solve."""
@@ -203,8 +221,9 @@ def curves(trials, times, confidence):
     }
 
 
-def analyse(trials, confidence, resolution, labels=None):
-    """[(label, curves, summarize row)] in the order of `labels` (default: first appearance)."""
+def analyse(trials, confidence, resolution, labels=None, log_grid_of=None):
+    """[(label, curves, summarize row)] in the order of `labels` (default: first appearance).
+    log_grid_of(limit), when given, makes each label's grid instead of grid(resolution, limit)."""
     limits = time_limits(trials)
     check_unique(trials)
     rows = {r["label"]: r for r in summarize.summarise(trials, confidence)}
@@ -213,8 +232,8 @@ def analyse(trials, confidence, resolution, labels=None):
     result = []
     for label in labels:
         mine = [t for t in trials if t["label"] == label]
-        result.append((label, curves(mine, grid(resolution, limits[label]), confidence),
-                       rows[label]))
+        times = log_grid_of(limits[label]) if log_grid_of else grid(resolution, limits[label])
+        result.append((label, curves(mine, times, confidence), rows[label]))
     return result
 
 
@@ -276,6 +295,26 @@ def plot(series, colours, outputs, confidence, log_time, title, name=None):
     plt.close(fig)
 
 
+PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2",
+           "#7f7f7f", "#bcbd22", "#17becf"]
+# One colour per planner across all of btit's figures.
+PLANNER_COLOURS = {"btitstar": "#1f77b4", "bitstar": "#d62728", "abitstar": "#2ca02c",
+                   "aitstar": "#ff7f0e", "eitstar": "#9467bd", "rrtstar": "#8c564b",
+                   "informedrrtstar": "#e377c2", "rrtconnect": "#7f7f7f"}
+
+
+def colours_of(series, known=None):
+    """{label: colour}: the planner's colour when every label is another planner, else the
+    palette in the order of `known` (all labels of the results, by first appearance, so that
+    --labels does not recolour them; default: the series' order), as for an ablation, whose
+    labels are configurations of one planner."""
+    planners = [row.get("planner") for _, _, row in series]
+    if len(set(planners)) == len(planners) and all(p in PLANNER_COLOURS for p in planners):
+        return {label: PLANNER_COLOURS[row["planner"]] for label, _, row in series}
+    order = known if known is not None else [label for label, _, _ in series]
+    return {label: PALETTE[order.index(label) % len(PALETTE)] for label, _, _ in series}
+
+
 def write_csv(series, stream):
     def cell(value):
         if value is None:
@@ -310,7 +349,12 @@ def main(argv=None):
     parser.add_argument("--confidence", type=float, default=0.95, help="interval level (0.95)")
     parser.add_argument("--resolution", type=float,
                         help="grid step in s (default: the descriptors' cost_resolution)")
-    parser.add_argument("--log-time", action="store_true", help="logarithmic time axis")
+    parser.add_argument("--log-time", action="store_true",
+                        help="logarithmic time axis on a log-spaced grid")
+    parser.add_argument("--per-decade", type=int, default=40,
+                        help="with --log-time: grid points per decade (40)")
+    parser.add_argument("--t-min", type=float, default=1e-3,
+                        help="with --log-time: first grid time in s (0.001)")
     parser.add_argument("--title", help="figure title")
     parser.add_argument("--labels", help="comma-separated labels to plot, in this order")
     parser.add_argument("--csv", help="also write the plotted numbers to this CSV file")
@@ -329,6 +373,10 @@ def main(argv=None):
         return fail(f"--confidence: must be in (0, 1), got {args.confidence}")
     if args.resolution is not None and not (_number(args.resolution) and args.resolution > 0):
         return fail(f"--resolution: must be a positive number of seconds, got {args.resolution}")
+    if not 1 <= args.per_decade <= 10000:
+        return fail(f"--per-decade: must be an integer in 1..10000, got {args.per_decade}")
+    if not (_number(args.t_min) and args.t_min > 0):
+        return fail(f"--t-min: must be a positive number of seconds, got {args.t_min}")
     try:
         trials, descriptors = load(args.results)
         known = list(dict.fromkeys(t["label"] for t in trials))
@@ -341,14 +389,17 @@ def main(argv=None):
                                      f"{', '.join(known)})")
             if not labels:
                 raise InputError("--labels: no label given")
-        resolution = resolution_of(descriptors, args.resolution)
-        series = analyse(trials, args.confidence, resolution, labels)
+        if args.log_time:
+            resolution = None
+            series = analyse(trials, args.confidence, resolution, labels,
+                             lambda limit: log_grid(args.t_min, limit, args.per_decade))
+        else:
+            resolution = resolution_of(descriptors, args.resolution)
+            series = analyse(trials, args.confidence, resolution, labels)
     except InputError as error:
         return fail(error)
 
-    palette = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2",
-               "#7f7f7f", "#bcbd22", "#17becf"]
-    colours = {label: palette[k % len(palette)] for k, label in enumerate(known)}
+    colours = colours_of(series, known)
     pending = [(out, _temporary(out)) for out in outs]
     if args.csv:
         pending.append((args.csv, _temporary(args.csv)))

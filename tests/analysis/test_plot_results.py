@@ -62,6 +62,52 @@ class Grid(unittest.TestCase):
         self.assertEqual(points[3], 1.0)
 
 
+class LogGrid(unittest.TestCase):
+    def test_log_spaced_from_t_min_to_the_limit_with_the_asked_density(self):
+        import numpy as np
+
+        points = pr.log_grid(1e-3, 2.0, 40)
+        self.assertAlmostEqual(points[0], 1e-3)
+        self.assertEqual(points[-1], 2.0)
+        ratios = points[1:] / points[:-1]
+        self.assertTrue(np.all(ratios > 1.0))
+        self.assertAlmostEqual(float(np.max(ratios)), float(np.min(ratios)), places=4)
+        decades = math.log10(2.0 / 1e-3)
+        self.assertGreaterEqual(len(points), 40 * decades)
+
+    def test_first_solutions_of_5_and_20_ms_fall_on_different_steps(self):
+        # On the 0.01 s grid both show first at t = 0.01 s (and 20 ms at 0.02 s); on the log
+        # grid each appears within 6% of its own time.
+        trials = [trial("A", [(0.005, 10.0)]), trial("A", [(0.005, 10.0)]),
+                  trial("A", [(0.020, 5.0)])]
+        times = pr.log_grid(1e-3, 1.0, 40)
+        c = curves_at(trials, times)
+        first = [t for t, m in zip(c["t"], c["median"]) if math.isfinite(m)][0]
+        self.assertTrue(0.005 <= first < 0.005 * 1.06, first)
+        coarse = curves_at(trials, pr.grid(0.01, 1.0))
+        self.assertEqual([t for t, m in zip(coarse["t"], coarse["median"])
+                          if math.isfinite(m)][0], 0.01)
+
+    def test_bad_t_min_is_an_input_error(self):
+        with self.assertRaises(pr.InputError):
+            pr.log_grid(3.0, 2.0, 10)
+
+
+class Colours(unittest.TestCase):
+    def test_each_planner_keeps_its_colour_whatever_the_label_order(self):
+        a = [("x", None, {"planner": "abitstar"}), ("y", None, {"planner": "btitstar"})]
+        b = [("y", None, {"planner": "btitstar"}), ("z", None, {"planner": "eitstar"}),
+             ("x", None, {"planner": "abitstar"})]
+        ca, cb = pr.colours_of(a), pr.colours_of(b)
+        self.assertEqual(ca["x"], cb["x"])
+        self.assertEqual(ca["y"], cb["y"])
+        self.assertEqual(ca["y"], pr.PLANNER_COLOURS["btitstar"])
+
+    def test_an_ablation_of_one_planner_gets_distinct_colours(self):
+        series = [(f"c{k}", None, {"planner": "btitstar"}) for k in range(4)]
+        self.assertEqual(len(set(pr.colours_of(series).values())), 4)
+
+
 class CostOverTime(unittest.TestCase):
     def setUp(self):
         self.trials = [
@@ -170,11 +216,24 @@ class CommandLine(unittest.TestCase):
                  trial("A", [(0.35, 9.0)]), trial("A")]
                 + [trial("B", [(0.05, 20.0)])] * 2)
 
+    def test_log_time_plots_on_a_log_spaced_grid(self):
+        d = self.results("r", self.sample())
+        png, table = (os.path.join(self.dir, "out", n) for n in ("g.png", "g.csv"))
+        status, err = self.main(d, "-o", png, "--csv", table, "--log-time", "--per-decade", "10",
+                                "--t-min", "0.01")
+        self.assertEqual(status, 0, err)
+        times = [float(r["t"]) for r in self.read_csv(table) if r["label"] == "A"]
+        self.assertEqual(len(times), 21)  # two decades, 10 per decade, both ends
+        self.assertAlmostEqual(times[0], 0.01)
+        self.assertAlmostEqual(times[10], 0.1, places=9)
+        status, err = self.main(d, "-o", png, "--log-time", "--t-min", "0")
+        self.assertEqual(status, 2)
+        self.assertIn("--t-min", err)
+
     def test_png_svg_and_csv(self):
         d = self.results("r", self.sample())
         png, svg, table = (os.path.join(self.dir, "out", n) for n in ("f.png", "f.svg", "f.csv"))
-        status, err = self.main(d, "-o", png, "-o", svg, "--csv", table, "--log-time",
-                                "--title", "T")
+        status, err = self.main(d, "-o", png, "-o", svg, "--csv", table, "--title", "T")
         self.assertEqual(status, 0, err)
         with open(png, "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
