@@ -33,6 +33,7 @@ on bad input, naming the file and the field; no output file is left behind then.
 
 import argparse
 import csv
+import gzip
 import json
 import math
 import os
@@ -65,11 +66,14 @@ def load(directories):
         if not os.path.isdir(directory):
             raise InputError(f"{directory}: no such results directory")
         file = os.path.join(directory, "trials.jsonl")
+        if not os.path.exists(file) and os.path.exists(file + ".gz"):
+            file += ".gz"
         try:
             records = summarize.read_trials([directory])
         except SystemExit as error:  # summarize's messages name the file and the line
             raise InputError(str(error.code).removeprefix("summarize: ")) from None
-        with open(file, encoding="utf-8") as stream:  # read_trials skips blank lines
+        opener = gzip.open if file.endswith(".gz") else open
+        with opener(file, "rt", encoding="utf-8") as stream:  # read_trials skips blank lines
             numbers = [n for n, line in enumerate(stream, 1) if line.strip()]
         for number, record in zip(numbers, records):
             record["_source"] = f"{file}:{number}"
@@ -291,7 +295,10 @@ def plot(series, colours, outputs, confidence, log_time, title, name=None):
     top.set_title(title or default, fontsize=10)
     fig.tight_layout()
     for out, temporary in outputs:
-        fig.savefig(temporary, dpi=150, format=os.path.splitext(out)[1][1:].lower())
+        kind = os.path.splitext(out)[1][1:].lower()
+        # No creation date in SVG and PDF: the same results give the same bytes.
+        metadata = {"Date": None} if kind == "svg" else {"CreationDate": None} if kind == "pdf" else None
+        fig.savefig(temporary, dpi=150, format=kind, metadata=metadata)
     plt.close(fig)
 
 

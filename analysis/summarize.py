@@ -17,6 +17,7 @@ Example:
 """
 
 import argparse
+import gzip
 import json
 import math
 import os
@@ -72,9 +73,12 @@ def read_trials(paths):
     trials = []
     for path in paths:
         file = os.path.join(path, "trials.jsonl") if os.path.isdir(path) else path
+        if os.path.isdir(path) and not os.path.exists(file) and os.path.exists(file + ".gz"):
+            file += ".gz"  # committed results are compressed (paper/results)
         if not os.path.exists(file):
             raise SystemExit(f"summarize: {file}: no such results file")
-        with open(file, encoding="utf-8") as stream:
+        opener = gzip.open if file.endswith(".gz") else open
+        with opener(file, "rt", encoding="utf-8") as stream:
             for number, line in enumerate(stream, 1):
                 if not line.strip():
                     continue

@@ -71,6 +71,21 @@ class ScipyStatistics(unittest.TestCase):
         self.assertGreater(checked, 20)
 
 
+class CompressedResults(unittest.TestCase):
+    def test_a_directory_with_trials_jsonl_gz_reads_like_the_plain_file(self):
+        import gzip
+
+        records = [trial("A", 0.1, 10, 5), trial("A"), trial("B", 0.2, 9, 8)]
+        text = "".join(json.dumps(r) + "\n" for r in records)
+        with tempfile.TemporaryDirectory() as plain, tempfile.TemporaryDirectory() as packed:
+            with open(os.path.join(plain, "trials.jsonl"), "w") as f:
+                f.write(text)
+            with gzip.open(os.path.join(packed, "trials.jsonl.gz"), "wt") as f:
+                f.write(text)
+            self.assertEqual(sm.read_trials([packed]), sm.read_trials([plain]))
+            self.assertEqual(len(sm.read_trials([packed])), 3)
+
+
 class Summary(unittest.TestCase):
     def test_unsolved_trials_are_infinite_and_can_make_the_median_infinite(self):
         trials = [trial("A", 0.1 * i, 10 + i, 5 + i) for i in range(1, 5)] + [trial("A")]

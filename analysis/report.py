@@ -1,0 +1,488 @@
+#!/usr/bin/env -S /usr/bin/python3
+"""Write btit's reproduction report from committed raw results and nothing else.
+
+Usage:
+    /usr/bin/python3 analysis/report.py RESULTS_ROOT -o paper/README.md [--figures DIR]
+        [--theorem1 FILE.json] [--bench FILE.md] [--confidence 0.95] [--no-figures]
+
+RESULTS_ROOT holds one directory per experiment, as `btit run` writes them (descriptor.json,
+trials.jsonl or trials.jsonl.gz, version.json) plus an optional machine.json ({"cpu": ...,
+"cores": ..., "memory": ..., "note": ...}). Experiments are told apart by their descriptor's
+`name`:
+
+- `paper-dir`, `paper-lq`: the paper's two experiments. Each claim of the paper (CLAIMS below)
+  is set beside the measured value with its interval and a verdict (VERDICTS);
+- any other experiment (ablations, hypotheses): a table of its configurations with success,
+  median initial time and cost and final cost, each with its interval, and the ratio of median
+  initial times against the experiment's first configuration (the reference: the paper's
+  setting in every ablation descriptor), with a bootstrap interval.
+
+Statistics: summarize.py (PDT's median interval, Clopper-Pearson); unsolved trials count as
+infinite time and cost. The ratio of two median initial-solution times r = m(A) / m(B) gets a
+percentile bootstrap interval: both samples are resampled with replacement (B = 4000 times,
+numpy's default_rng(20240601), so the report is reproducible to the byte), the ratio of the
+resampled medians is taken each time (infinite medians give inf or 0), and the interval is
+the (alpha/2, 1 - alpha/2) quantiles of those ratios.
+
+Figures (PNG and SVG, with --figures): median cost and success rate over time on a log grid
+per experiment (plot_results.py). The Theorem 1 table comes from `btit_theorem1 --json`
+output (--theorem1), the microbenchmark summary from the benchmark report (--bench; its
+section "## Summary" is quoted). Exit status 2 on bad input, naming the file and the field;
+the output is written only when everything was read.
+"""
+
+import argparse
+import gzip
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_results  # noqa: E402
+import summarize  # noqa: E402
+
+PROG = "report.py"
+INF = float("inf")
+BOOTSTRAP_SAMPLES = 4000
+BOOTSTRAP_SEED = 20240601
+
+# The paper's claims (Experimental Results). kind: "speedup" = median initial time of `other`
+# over BTIT*'s (the paper's "x times faster"); "success" = success rate of `label`;
+# "fails" = `label` solves (almost) no trial; "final_cost" = BTIT*'s median final cost below
+# every other non-lazy batch planner's.
+CLAIMS = {
+    "paper-dir": [
+        {"kind": "speedup", "label": "BTIT*", "other": "ABIT*", "paper": 3.6,
+         "text": "DI: BTIT* reaches a first solution 3.6x sooner than ABIT*"},
+        {"kind": "speedup", "label": "BTIT*", "other": "BIT*", "paper": 8.1,
+         "text": "DI: BTIT* reaches a first solution 8.1x sooner than BIT*"},
+        {"kind": "success", "label": "EIT*", "paper": 0.89, "text": "DI: EIT* succeeds in 89%"},
+        {"kind": "success", "label": "AIT*", "paper": 0.70, "text": "DI: AIT* succeeds in 70%"},
+        {"kind": "final_cost", "label": "BTIT*", "others": ["BIT*", "ABIT*"],
+         "text": "DI: BTIT* converges to lower costs than BIT* and ABIT*"},
+    ],
+    "paper-lq": [
+        {"kind": "speedup", "label": "BTIT*", "other": "ABIT*", "paper": 1.48,
+         "text": "LQ: BTIT* reaches a first solution 1.48x sooner than ABIT*"},
+        {"kind": "speedup", "label": "BTIT*", "other": "BIT*", "paper": 2.37,
+         "text": "LQ: BTIT* reaches a first solution 2.37x sooner than BIT*"},
+        {"kind": "fails", "label": "AIT*", "text": "LQ: AIT* fails"},
+        {"kind": "fails", "label": "EIT*", "text": "LQ: EIT* fails"},
+        {"kind": "final_cost", "label": "BTIT*", "others": ["BIT*", "ABIT*"],
+         "text": "LQ: BTIT* converges to lower costs than BIT* and ABIT*"},
+    ],
+}
+
+VERDICTS = """Verdicts: a ratio claim is *reproduced* when the paper's value lies inside the measured
+ratio's interval, *exceeded* when the whole interval lies above it, *weaker* when the interval
+lies between 1 and the paper's value, *contradicted* when the interval lies below 1 (the claimed
+winner is slower); *undecided* when the interval contains 1 but not the paper's value. A success
+claim is *reproduced* when the paper's rate lies inside the Clopper-Pearson interval, *higher* or
+*lower* otherwise; "fails" is *reproduced* when at most 10% of the trials solve. A convergence
+claim is *reproduced* when BTIT*'s median final cost interval lies below every other planner's,
+*not reproduced* when one of them lies below BTIT*'s, *undecided* when they overlap."""
+
+
+class InputError(Exception):
+    """Bad input; the message names the file and the field."""
+
+
+# -- reading ----------------------------------------------------------------------------------
+
+
+def read_experiment(directory):
+    """(descriptor, trials, version, machine) of one results directory."""
+    descriptor = read_json(os.path.join(directory, "descriptor.json"))
+    if not isinstance(descriptor, dict) or not isinstance(descriptor.get("name"), str):
+        raise InputError(f"{directory}/descriptor.json: field 'name': expected a string")
+    plain = os.path.join(directory, "trials.jsonl")
+    packed = plain + ".gz"
+    if os.path.exists(plain) == os.path.exists(packed):
+        raise InputError(f"{directory}: expected exactly one of trials.jsonl and trials.jsonl.gz")
+    path = plain if os.path.exists(plain) else packed
+    opener = gzip.open if path.endswith(".gz") else open
+    trials = []
+    with opener(path, "rt", encoding="utf-8") as stream:
+        for number, line in enumerate(stream, 1):
+            if not line.strip():
+                continue
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError as error:
+                raise InputError(f"{path}:{number}: not JSON ({error})") from None
+            if not isinstance(record, dict) or not isinstance(record.get("label"), str):
+                raise InputError(f"{path}:{number}: field 'label': expected a string")
+            record["_source"] = f"{path}:{number}"
+            plot_results.validate(record)
+            trials.append(record)
+    if not trials:
+        raise InputError(f"{path}: no trials")
+    version = optional_json(os.path.join(directory, "version.json"))
+    machine = optional_json(os.path.join(directory, "machine.json"))
+    return descriptor, trials, version, machine
+
+
+def read_json(path):
+    try:
+        with open(path, encoding="utf-8") as stream:
+            return json.load(stream)
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+    except json.JSONDecodeError as error:
+        raise InputError(f"{path}: not JSON ({error})") from None
+
+
+def optional_json(path):
+    return read_json(path) if os.path.exists(path) else None
+
+
+def read_results(root):
+    """{experiment name: (directory, descriptor, trials, version, machine)}, sorted by name."""
+    if not os.path.isdir(root):
+        raise InputError(f"{root}: no such results directory")
+    experiments = {}
+    for entry in sorted(os.listdir(root)):
+        directory = os.path.join(root, entry)
+        if not os.path.isdir(directory):
+            continue
+        descriptor, trials, version, machine = read_experiment(directory)
+        name = descriptor["name"]
+        if name in experiments:
+            raise InputError(f"experiment {name!r} twice: {experiments[name][0]} and {directory}")
+        experiments[name] = (directory, descriptor, trials, version, machine)
+    if not experiments:
+        raise InputError(f"{root}: no experiment directories")
+    return experiments
+
+
+# -- statistics -------------------------------------------------------------------------------
+
+
+def initial_times(trials, label):
+    values = []
+    for t in trials:
+        if t["label"] != label:
+            continue
+        first = t.get("first_solution") or {}
+        ok = t.get("status") == "solved" and first.get("time") is not None
+        values.append(first["time"] if ok else INF)
+    return values
+
+
+def ratio(a, b):
+    if math.isinf(a) and math.isinf(b):
+        return math.nan
+    if b == 0:
+        return INF
+    return a / b
+
+
+def median_ratio_interval(numerator, denominator, confidence, seed=BOOTSTRAP_SEED):
+    """(ratio of medians, lower, upper): percentile bootstrap over both samples."""
+    import numpy as np
+
+    def median(values):
+        return summarize.median_interval(list(values), confidence)[0]
+
+    point = ratio(median(numerator), median(denominator))
+    rng = np.random.default_rng(seed)
+    a, b = np.array(numerator, dtype=float), np.array(denominator, dtype=float)
+    ia = rng.integers(0, len(a), size=(BOOTSTRAP_SAMPLES, len(a)))
+    ib = rng.integers(0, len(b), size=(BOOTSTRAP_SAMPLES, len(b)))
+    # PDT's median index ceil(0.5 (n - 1)) of each resample, as summarize.median_interval.
+    ma = np.sort(a[ia], axis=1)[:, math.ceil(0.5 * (len(a) - 1))]
+    mb = np.sort(b[ib], axis=1)[:, math.ceil(0.5 * (len(b) - 1))]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratios = np.where(np.isinf(ma) & np.isinf(mb), np.nan, ma / mb)
+    ratios = ratios[~np.isnan(ratios)]
+    if len(ratios) < BOOTSTRAP_SAMPLES / 2:
+        return point, None, None
+    alpha = 1.0 - confidence
+    low, high = np.quantile(ratios, [alpha / 2, 1 - alpha / 2], method="inverted_cdf")
+    return point, float(low), float(high)
+
+
+def rows_by_label(trials, confidence):
+    return {r["label"]: r for r in summarize.summarise(trials, confidence)}
+
+
+# -- verdicts ---------------------------------------------------------------------------------
+
+
+def speedup_verdict(paper, low, high):
+    if low is None or high is None:
+        return "undecided (too few solved trials)"
+    if low <= paper <= high:
+        return "reproduced"
+    if low > paper:
+        return "exceeded"
+    if high < 1.0:
+        return "contradicted"
+    if low >= 1.0:
+        return "weaker"
+    return "undecided"
+
+
+def claim_row(claim, trials, rows, confidence):
+    """(claim text, paper value, measured text, verdict)."""
+    kind = claim["kind"]
+    label = claim["label"]
+    if label not in rows:
+        return claim["text"], paper_text(claim), f"no configuration {label!r}", "not measured"
+    if kind == "speedup":
+        other = claim["other"]
+        if other not in rows:
+            return claim["text"], paper_text(claim), f"no configuration {other!r}", "not measured"
+        value, low, high = median_ratio_interval(initial_times(trials, other),
+                                                 initial_times(trials, label), confidence)
+        mine, theirs = rows[label]["initial_time"][0], rows[other]["initial_time"][0]
+        measured = (f"{fmt_ratio(value)} [{fmt_ratio(low)}, {fmt_ratio(high)}] "
+                    f"({fmt_ms(theirs)} vs {fmt_ms(mine)})")
+        return claim["text"], paper_text(claim), measured, speedup_verdict(claim["paper"], low,
+                                                                           high)
+    row = rows[label]
+    low, high = row["success_interval"]
+    success = f"{100 * row['success']:.0f}% [{100 * low:.0f}, {100 * high:.0f}] of {row['trials']}"
+    if kind == "success":
+        paper = claim["paper"]
+        verdict = "reproduced" if low <= paper <= high else ("higher" if low > paper else "lower")
+        return claim["text"], paper_text(claim), success, verdict
+    if kind == "fails":
+        verdict = "reproduced" if row["success"] <= 0.10 else "not reproduced"
+        return claim["text"], paper_text(claim), success, verdict
+    if kind == "final_cost":
+        mine = row["final_cost"]
+        parts, verdicts = [f"{label} {fmt_triple(mine)}"], []
+        for other in claim["others"]:
+            if other not in rows:
+                continue
+            theirs = rows[other]["final_cost"]
+            parts.append(f"{other} {fmt_triple(theirs)}")
+            if None in mine or None in theirs:
+                verdicts.append("undecided")
+            elif mine[2] < theirs[1]:
+                verdicts.append("reproduced")
+            elif theirs[2] < mine[1]:
+                verdicts.append("not reproduced")
+            else:
+                verdicts.append("undecided")
+        verdict = ("not reproduced" if "not reproduced" in verdicts
+                   else "undecided" if "undecided" in verdicts or not verdicts else "reproduced")
+        return claim["text"], paper_text(claim), "; ".join(parts), verdict
+    raise InputError(f"claim kind {kind!r} unknown")
+
+
+def paper_text(claim):
+    kind = claim["kind"]
+    if kind == "speedup":
+        return f"{claim['paper']:g}x"
+    if kind == "success":
+        return f"{100 * claim['paper']:.0f}%"
+    if kind == "fails":
+        return "fails"
+    return "lower"
+
+
+# -- formatting -------------------------------------------------------------------------------
+
+
+def fmt(value, digits=2, scale=1.0):
+    if value is None:
+        return "?"
+    if math.isinf(value):
+        return "inf"
+    if math.isnan(value):
+        return "n/a"
+    return f"{value * scale:.{digits}f}"
+
+
+def fmt_ms(value):
+    return "inf" if value is None or math.isinf(value) else f"{value * 1e3:.1f} ms"
+
+
+def fmt_ratio(value):
+    return fmt(value, 2) + ("x" if value is not None and math.isfinite(value) else "")
+
+
+def fmt_triple(triple, digits=2, scale=1.0):
+    median, low, high = triple
+    return (f"{fmt(median, digits, scale)} [{fmt(low, digits, scale)}, "
+            f"{fmt(high, digits, scale)}]")
+
+
+def configuration_table(trials, confidence):
+    rows = summarize.summarise(trials, confidence)
+    reference = rows[0]["label"]
+    pct = f"{100 * confidence:g}%"
+    lines = [
+        f"| configuration | trials | success ({pct}) | initial time, ms | initial cost "
+        f"| final cost | initial time vs `{reference}` ({pct}, bootstrap) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    base = initial_times(trials, reference)
+    for r in rows:
+        low, high = r["success_interval"]
+        if r["label"] == reference:
+            versus = "reference"
+        else:
+            value, lo, hi = median_ratio_interval(initial_times(trials, r["label"]), base,
+                                                  confidence)
+            versus = f"{fmt_ratio(value)} [{fmt_ratio(lo)}, {fmt_ratio(hi)}]"
+        lines.append(
+            f"| {r['label']} | {r['trials']} | {100 * r['success']:.0f}% [{100 * low:.0f}, "
+            f"{100 * high:.0f}] | {fmt_triple(r['initial_time'], 1, 1e3)} "
+            f"| {fmt_triple(r['initial_cost'])} | {fmt_triple(r['final_cost'])} | {versus} |")
+    return lines
+
+
+def setup_lines(name, directory, descriptor, trials, version, machine):
+    labels = list(dict.fromkeys(t["label"] for t in trials))
+    counts = {label: sum(t["label"] == label for t in trials) for label in labels}
+    problem = descriptor.get("problem_source") or "inline problem"
+    lines = [f"Results: `{directory}` ({len(trials)} trials: "
+             + ", ".join(f"{label} {counts[label]}" for label in labels) + f"); problem "
+             f"`{problem}`, {descriptor.get('time', '?')} s per trial."]
+    if version:
+        lines.append(f"btit {version.get('btit', '?')} (git {version.get('git_describe_build', '?')}),"
+                     f" host {version.get('host', '?')}, run started {version.get('created', '?')}.")
+    if machine:
+        lines.append("Machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()) + ".")
+    return lines
+
+
+def figure_lines(name, trials, figures, confidence, relative):
+    if figures is None:
+        return []
+    os.makedirs(figures, exist_ok=True)
+    series = plot_results.analyse(trials, confidence, None, None,
+                                  lambda limit: plot_results.log_grid(1e-3, limit, 40))
+    known = list(dict.fromkeys(t["label"] for t in trials))
+    colours = plot_results.colours_of(series, known)
+    outputs = [os.path.join(figures, f"{name}.{ext}") for ext in ("png", "svg")]
+    import matplotlib
+
+    matplotlib.rcParams["svg.hashsalt"] = "btit"  # identical SVG ids from run to run
+    matplotlib.rcParams["svg.fonttype"] = "none"
+    plot_results.plot(series, colours, [(o, o) for o in outputs], confidence, True, None, name)
+    return [f"![{name}: median cost and success rate over time]({relative}/{name}.png) "
+            f"([SVG]({relative}/{name}.svg))"]
+
+
+def theorem1_lines(path):
+    data = read_json(path)
+    if not isinstance(data, dict) or not isinstance(data.get("tables"), list):
+        raise InputError(f"{path}: field 'tables': expected a list")
+    lines = [f"From `{path}` (`btit_theorem1 --json`, {data.get('command', '')})."]
+    for table in data["tables"]:
+        if not isinstance(table, dict) or not isinstance(table.get("rows"), list):
+            raise InputError(f"{path}: field 'tables[].rows': expected a list")
+        lines += ["", f"**{table.get('title', '')}**", "",
+                  "| policy | solved | % above optimum | median gap | worst gap |", "|---|---|---|---|---|"]
+        for row in table["rows"]:
+            lines.append(f"| {row.get('policy')} | {row.get('solved')} | "
+                         f"{fmt(row.get('above_percent'), 1)} | {row.get('median_gap', '-')} | "
+                         f"{row.get('worst_gap', '-')} |")
+    return lines
+
+
+def bench_lines(path):
+    try:
+        with open(path, encoding="utf-8") as stream:
+            text = stream.read()
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+    start = text.find("## Summary")
+    if start < 0:
+        raise InputError(f"{path}: no section '## Summary' to quote")
+    end = text.find("\n## ", start + 1)
+    body = text[start:end if end > 0 else len(text)].splitlines()[1:]
+    return [f"From `{path}`:", ""] + [line for line in body]
+
+
+def with_blank(lines):
+    return lines + [""] if lines else []
+
+
+# -- the report -------------------------------------------------------------------------------
+
+
+def report(root, figures, relative, theorem1, bench, confidence):
+    experiments = read_results(root)
+    out = ["# paper — the reproduction report", "",
+           "<!-- Generated by analysis/report.py from the committed results; do not edit by hand:",
+           f"     /usr/bin/python3 analysis/report.py {root} -o paper/README.md"
+           + (f" --figures {figures}" if figures else "")
+           + (f" --theorem1 {theorem1}" if theorem1 else "")
+           + (f" --bench {bench}" if bench else "") + " -->", "",
+           "Each claim of the BTIT* paper beside what btit measured, and every ablation, computed "
+           "from the raw trial records under "
+           f"`{root}`. Medians with {100 * confidence:g}% intervals (PDT's order statistics), "
+           "success with Clopper-Pearson intervals, unsolved trials counted as infinite.", ""]
+    for name in ("paper-dir", "paper-lq"):
+        if name not in experiments:
+            continue
+        directory, descriptor, trials, version, machine = experiments[name]
+        rows = rows_by_label(trials, confidence)
+        out += [f"## Claims: `{name}`", ""]
+        out += setup_lines(name, directory, descriptor, trials, version, machine) + [""]
+        out += ["| claim | paper | btit | verdict |", "|---|---|---|---|"]
+        for claim in CLAIMS[name]:
+            text, paper, measured, verdict = claim_row(claim, trials, rows, confidence)
+            out.append(f"| {text} | {paper} | {measured} | {verdict} |")
+        out += [""] + configuration_table(trials, confidence) + [""]
+        out += with_blank(figure_lines(name, trials, figures, confidence, relative))
+    out += [VERDICTS, ""]
+    others = [n for n in experiments if n not in CLAIMS]
+    if others:
+        out += ["## Ablations and hypotheses", "",
+                "Each table's first configuration is the reference (the paper's setting); the "
+                "last column is the ratio of median initial-solution times, configuration over "
+                "reference (below 1: sooner).", ""]
+    for name in others:
+        directory, descriptor, trials, version, machine = experiments[name]
+        out += [f"### `{name}`", ""]
+        out += setup_lines(name, directory, descriptor, trials, version, machine) + [""]
+        out += configuration_table(trials, confidence) + [""]
+        out += with_blank(figure_lines(name, trials, figures, confidence, relative))
+    if theorem1:
+        out += ["## Theorem 1", ""] + theorem1_lines(theorem1) + [""]
+    if bench:
+        out += ["## Microbenchmarks", ""] + bench_lines(bench) + [""]
+    while out and out[-1] == "":
+        out.pop()
+    return "\n".join(out) + "\n"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
+    parser.add_argument("results", help="directory of experiment results directories")
+    parser.add_argument("-o", "--out", required=True, help="the report (Markdown)")
+    parser.add_argument("--figures", help="write figures (PNG and SVG) into this directory")
+    parser.add_argument("--theorem1", help="btit_theorem1 --json output to tabulate")
+    parser.add_argument("--bench", help="benchmark report whose '## Summary' is quoted")
+    parser.add_argument("--confidence", type=float, default=0.95, help="interval level (0.95)")
+    args = parser.parse_args(argv)
+    if not 0.0 < args.confidence < 1.0:
+        print(f"{PROG}: error: --confidence: must be in (0, 1), got {args.confidence}",
+              file=sys.stderr)
+        return 2
+    relative = None
+    if args.figures:
+        relative = os.path.relpath(args.figures, os.path.dirname(os.path.abspath(args.out)))
+    try:
+        text = report(args.results, args.figures, relative, args.theorem1, args.bench,
+                      args.confidence)
+    except (InputError, plot_results.InputError) as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return 2
+    temporary = args.out + ".tmp"
+    with open(temporary, "w", encoding="utf-8") as stream:
+        stream.write(text)
+    os.replace(temporary, args.out)
+    print(args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

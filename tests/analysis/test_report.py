@@ -1,0 +1,192 @@
+"""Tests of analysis/report.py: claims and verdicts, ablation tables, the ratio interval,
+reproducibility, bad input.
+
+Run: /usr/bin/python3 -m unittest discover -s tests/analysis
+"""
+
+import gzip
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+REPORT = os.path.join(ROOT, "analysis", "report.py")
+sys.path.insert(0, os.path.join(ROOT, "analysis"))
+import report as rp  # noqa: E402
+
+
+def record(label, planner, trial, first=None, final=None, limit=2.0):
+    events = [] if first is None else [{"time": first, "cost": 40.0}, {"time": first * 2,
+                                                                      "cost": final}]
+    return {"label": label, "planner": planner, "trial": trial, "time_limit": limit,
+            "status": "solved" if events else "unsolved", "improvements": events,
+            "first_solution": events[0] if events else None,
+            "final_cost": final if events else None}
+
+
+def write_experiment(root, name, records, packed=True):
+    directory = os.path.join(root, name)
+    os.makedirs(directory)
+    with open(os.path.join(directory, "descriptor.json"), "w") as f:
+        json.dump({"name": name, "time": 2.0, "cost_resolution": 0.01,
+                   "problem_source": "lab.problem.json"}, f)
+    with open(os.path.join(directory, "version.json"), "w") as f:
+        json.dump({"btit": "0.2.0", "git_describe_build": "abc", "host": "vm",
+                   "created": "2026-12-15T00:00:00Z"}, f)
+    text = "".join(json.dumps(r) + "\n" for r in records)
+    if packed:
+        with gzip.open(os.path.join(directory, "trials.jsonl.gz"), "wt") as f:
+            f.write(text)
+    else:
+        with open(os.path.join(directory, "trials.jsonl"), "w") as f:
+            f.write(text)
+    return directory
+
+
+def paper_dir_trials(n=40, seed=3):
+    """BTIT* 10 ms, ABIT* 36 ms (3.6x: reproduced), BIT* 20 ms (2x: weaker than 8.1x), EIT*
+    all solved (89%: higher), AIT* 30% (70%: lower); BTIT* final 27 vs 35 (converges lower)."""
+    rng = random.Random(seed)
+    out = []
+    for k in range(n):
+        jitter = lambda: math.exp(rng.gauss(0, 0.1))  # noqa: E731
+        out.append(record("BTIT*", "btitstar", k, 0.010 * jitter(), 27 + rng.random()))
+        out.append(record("ABIT*", "abitstar", k, 0.036 * jitter(), 35 + rng.random()))
+        out.append(record("BIT*", "bitstar", k, 0.020 * jitter(), 35 + rng.random()))
+        out.append(record("EIT*", "eitstar", k, 0.025 * jitter(), 26 + rng.random()))
+        solved = k % 10 < 3
+        out.append(record("AIT*", "aitstar", k, 0.5 if solved else None, 30 if solved else None))
+    return out
+
+
+class RatioInterval(unittest.TestCase):
+    def test_contains_the_true_ratio_of_scaled_samples(self):
+        rng = random.Random(1)
+        base = [math.exp(rng.gauss(0, 0.3)) for _ in range(100)]
+        value, low, high = rp.median_ratio_interval([2 * x for x in base], base, 0.95)
+        self.assertAlmostEqual(value, 2.0, places=9)
+        self.assertLess(low, 2.0)
+        self.assertGreater(high, 2.0)
+        self.assertLess(high / low, 1.5)  # 100 trials of 30% spread: a few tens of percent
+
+    def test_is_reproducible(self):
+        a, b = [0.1, 0.2, 0.3, 0.4] * 5, [0.2, 0.3] * 10
+        self.assertEqual(rp.median_ratio_interval(a, b, 0.95), rp.median_ratio_interval(a, b, 0.95))
+
+    def test_infinite_medians_are_handled(self):
+        value, _, _ = rp.median_ratio_interval([math.inf] * 10, [1.0] * 10, 0.95)
+        self.assertEqual(value, math.inf)
+        value, low, high = rp.median_ratio_interval([math.inf] * 10, [math.inf] * 10, 0.95)
+        self.assertTrue(math.isnan(value))
+        self.assertIsNone(low)
+
+
+class Verdicts(unittest.TestCase):
+    def test_speedup_verdicts(self):
+        self.assertEqual(rp.speedup_verdict(3.6, 3.0, 4.0), "reproduced")
+        self.assertEqual(rp.speedup_verdict(3.6, 4.0, 5.0), "exceeded")
+        self.assertEqual(rp.speedup_verdict(3.6, 1.2, 2.0), "weaker")
+        self.assertEqual(rp.speedup_verdict(3.6, 0.4, 0.8), "contradicted")
+        self.assertEqual(rp.speedup_verdict(3.6, 0.8, 1.3), "undecided")
+
+
+class Report(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.root = os.path.join(self.tmp.name, "results")
+        os.makedirs(self.root)
+        write_experiment(self.root, "paper-dir", paper_dir_trials())
+        ablation = []
+        for k in range(30):
+            ablation.append(record("BTIT* eager", "btitstar", k, 0.010, 27.0))
+            ablation.append(record("BTIT* lazy", "btitstar", k, 0.005, 27.5))
+        write_experiment(self.root, "ablation-edges-dir", ablation, packed=False)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def run_report(self, *extra, out=None):
+        out = out or os.path.join(self.tmp.name, "README.md")
+        result = subprocess.run([sys.executable, REPORT, self.root, "-o", out, *extra],
+                                capture_output=True, text=True)
+        text = None
+        if result.returncode == 0:
+            with open(out) as f:
+                text = f.read()
+        return result, text
+
+    def claim_verdicts(self, text):
+        verdicts = {}
+        for line in text.splitlines():
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            if len(cells) == 4 and cells[0].startswith("DI:"):
+                verdicts[cells[0]] = cells[3]
+        return verdicts
+
+    def test_each_claim_gets_the_verdict_its_data_imply(self):
+        result, text = self.run_report()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        verdicts = self.claim_verdicts(text)
+        self.assertEqual(len(verdicts), 5, verdicts)
+        self.assertEqual(verdicts["DI: BTIT* reaches a first solution 3.6x sooner than ABIT*"],
+                         "reproduced")
+        self.assertEqual(verdicts["DI: BTIT* reaches a first solution 8.1x sooner than BIT*"],
+                         "weaker")
+        self.assertEqual(verdicts["DI: EIT* succeeds in 89%"], "higher")
+        self.assertEqual(verdicts["DI: AIT* succeeds in 70%"], "lower")
+        self.assertEqual(verdicts["DI: BTIT* converges to lower costs than BIT* and ABIT*"],
+                         "reproduced")
+
+    def test_ablation_table_has_the_ratio_against_the_first_configuration(self):
+        _, text = self.run_report()
+        lines = [l for l in text.splitlines() if l.startswith("| BTIT* lazy |")]
+        self.assertEqual(len(lines), 1)
+        self.assertIn("0.50x", lines[0])
+        self.assertTrue(any(l.startswith("| BTIT* eager |") and "reference" in l
+                            for l in text.splitlines()))
+
+    def test_the_report_and_its_figures_are_reproducible_to_the_byte(self):
+        figures = os.path.join(self.tmp.name, "figures")
+        a = os.path.join(self.tmp.name, "a.md")
+        b = os.path.join(self.tmp.name, "b.md")
+        result, first = self.run_report("--figures", figures, out=a)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(os.path.join(figures, "paper-dir.svg")) as f:
+            svg = f.read()
+        self.assertIn("<svg", svg[:2000])
+        self.assertTrue(os.path.getsize(os.path.join(figures, "ablation-edges-dir.png")) > 10000)
+        _, second = self.run_report("--figures", figures, out=b)
+        self.assertEqual(first, second)
+        with open(os.path.join(figures, "paper-dir.svg")) as f:
+            self.assertEqual(svg, f.read())
+        self.assertIn("](figures/paper-dir.png)", first)
+
+    def test_bad_input_names_the_file_and_writes_nothing(self):
+        bad = os.path.join(self.root, "broken")
+        os.makedirs(bad)
+        with open(os.path.join(bad, "descriptor.json"), "w") as f:
+            f.write("{not json")
+        out = os.path.join(self.tmp.name, "never.md")
+        result, _ = self.run_report(out=out)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("broken/descriptor.json", result.stderr)
+        self.assertFalse(os.path.exists(out))
+
+    def test_a_record_without_improvements_is_refused_with_its_line(self):
+        directory = os.path.join(self.root, "ablation-edges-dir")
+        with open(os.path.join(directory, "trials.jsonl"), "a") as f:
+            f.write(json.dumps({"label": "X", "status": "solved", "time_limit": 2.0,
+                                "improvements": []}) + "\n")
+        result, _ = self.run_report()
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("trials.jsonl:61", result.stderr)
+        self.assertIn("improvements", result.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
