@@ -25,7 +25,14 @@ BidirectionalSearch::BidirectionalSearch(SearchGraph& graph, const SearchOptions
 
 BidirectionalSearch::BidirectionalSearch(SearchGraph& graph, SearchOptions options,
                                          std::unique_ptr<TerminationPolicy> policy)
-    : graph_(graph), options_(std::move(options)), policy_(std::move(policy)) {}
+    : graph_(graph), options_(std::move(options)), policy_(std::move(policy)) {
+  checkInflation(options_.inflation);
+}
+
+void BidirectionalSearch::setInflation(double e) {
+  checkInflation(e);
+  options_.inflation = e;
+}
 
 void BidirectionalSearch::queue(Direction d, VertexId v) {
   const SearchState& s = *state_;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "algorithms/btitstar/SearchGraph.h"
+#include "algorithms/btitstar/SearchModes.h"
 #include "algorithms/btitstar/SearchState.h"
 #include "algorithms/btitstar/TerminationPolicy.h"
 
@@ -37,6 +38,16 @@ struct SearchOptions {
   std::function<void(double, const std::vector<VertexId>&)> onImprovement;
   /// Record every expansion in SearchResult::expanded (for tests and analysis).
   bool recordExpansions = false;
+  /// What one search object keeps between run()s: nothing (restart) or its trees (persist:
+  /// the previous run's tree edges that are still arcs are re-walked without isValid).
+  TreeReuse treeReuse = TreeReuse::Restart;
+  /// When edges are checked: before g is set (eager, the paper's) or only on a candidate
+  /// solution about to become the incumbent (lazy).
+  EdgeEvaluation edgeEvaluation = EdgeEvaluation::Eager;
+  /// Heuristic inflation e >= 1 in the queue keys (ABIT*-style): with the update on the key is
+  /// g + max(e h, g), off g + e h; a sound policy then returns at most e times the optimum.
+  /// InputError when below 1 or not finite.
+  double inflation = 1.0;
 };
 
 /// One expansion: the side, the vertex and its g when it was expanded.
@@ -65,6 +76,14 @@ struct SearchResult {
   StopReason stopReason = StopReason::QueuesEmpty;
   /// True when the abort predicate ended the search.
   bool aborted = false;
+  /// Wall time (steady clock) spent inside the termination policy's hooks, in seconds.
+  double terminationSeconds = 0.0;
+  /// Lazy evaluation: candidate solutions rejected because one of their edges was invalid.
+  std::size_t lazyRepairs = 0;
+  /// Lazy evaluation: searches run within this run() (1 + re-runs after a rejected candidate).
+  std::size_t lazySearches = 0;
+  /// Persist: arcs re-walked without isValid because they were edges of a previous run's tree.
+  std::size_t reWalkedEdges = 0;
   /// Every expansion in order, when SearchOptions::recordExpansions is set.
   std::vector<ExpansionRecord> expanded;
   /// Total expansions over both directions.
@@ -88,9 +107,15 @@ class BidirectionalSearch {
   /// A search with a policy object supplied by the caller (options.termination is ignored).
   BidirectionalSearch(SearchGraph& graph, SearchOptions options,
                       std::unique_ptr<TerminationPolicy> policy);
-  /// Runs one search from scratch and returns its result; may be called again (for example
-  /// after the graph grew), each run starting from empty trees and the initial incumbent.
+  /// Runs the search of one batch and returns its result. May be called again after the graph
+  /// grew (vertexCount() larger, ids stable, arcs added or gone): with TreeReuse::Restart each
+  /// run starts from empty trees; with TreeReuse::Persist it re-queues the roots and re-walks
+  /// the previous run's tree edges that are still arcs without calling isValid.
   SearchResult run();
+  /// Sets the initial incumbent C0 of the next run() (per batch: the planner's best cost).
+  void setInitialIncumbent(double c0) { options_.initialIncumbent = c0; }
+  /// Sets the inflation factor of the next run() (per batch); InputError if < 1 or not finite.
+  void setInflation(double e);
   /// The policy in use.
   const TerminationPolicy& policy() const { return *policy_; }
   /// The options in use.

@@ -2,6 +2,7 @@
 # termination policies, provable against an oracle on explicit graphs.
 add_library(btit_search
   ExplicitGraph.cpp
+  SearchModes.cpp
   SearchState.cpp
   TerminationPolicy.cpp
   MeetTermination.cpp

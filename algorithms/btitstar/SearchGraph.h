@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "algorithms/btitstar/Direction.h"
@@ -51,6 +52,14 @@ class SearchGraph {
   /// Backward y -> v. Called only when the arc would improve g (non-lazy BTIT*, Alg. 2 l. 9);
   /// may be expensive, so an implementation should cache it per directed edge.
   virtual bool isValid(Direction d, VertexId v, VertexId y) = 0;
+  /// What is already known, without a collision check, about the validity of the edge an arc
+  /// stands for (Forward v -> y, Backward y -> v): true / false once checked (a cache hit),
+  /// nullopt when unknown. Lazy evaluation reads it to skip known-invalid arcs and to avoid
+  /// re-checking known-valid ones; it must be cheap. Default: nothing is known.
+  virtual std::optional<bool> knownValidity(Direction d, VertexId v, VertexId y) {
+    (void)d, (void)v, (void)y;
+    return std::nullopt;
+  }
   /// A lower bound on every arc cost, MM's epsilon (Holte et al. 2016) and MEET's TC2 epsilon;
   /// 0 when unknown, which is always correct (in a continuous RGG the shortest edge tends to 0).
   virtual double minimumArcCost() const { return 0.0; }

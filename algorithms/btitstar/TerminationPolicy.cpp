@@ -30,6 +30,8 @@ const char* toString(StopReason reason) {
   switch (reason) {
     case StopReason::QueuesEmpty:
       return "queues-empty";
+    case StopReason::OneQueueEmpty:
+      return "one-queue-empty";
     case StopReason::Aborted:
       return "aborted";
     case StopReason::FirstIntersection:

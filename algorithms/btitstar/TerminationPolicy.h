@@ -14,7 +14,8 @@ namespace btit::btitstar {
 
 /// Why a search ended.
 enum class StopReason {
-  QueuesEmpty,        ///< Both queues ran empty (the only end of `exhaustive`).
+  QueuesEmpty,        ///< Both queues ran empty (the only end of `exhaustive` once C < inf).
+  OneQueueEmpty,      ///< With no incumbent (C = inf) one queue ran empty: this graph has no path.
   Aborted,            ///< The caller's abort predicate fired (the planner ran out of time).
   FirstIntersection,  ///< The first improving meeting (Alg. 2 l. 18-19).
   TC1a,               ///< The smaller top key reached C (MEET_SPEC Sec. 3 TC1a; MM's U <= C).
