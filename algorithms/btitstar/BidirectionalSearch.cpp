@@ -37,6 +37,7 @@ void BidirectionalSearch::setInflation(double e) {
 void BidirectionalSearch::queue(Direction d, VertexId v) {
   const SearchState& s = *state_;
   queues_[index(d)].push({s.key(d, v), s.costToCome(d, v), s.heuristic(d, v), nextOrder_++, v});
+  HookTimer timer(hookTime_);
   policy_->onQueued(s, d, v);
 }
 
@@ -53,8 +54,8 @@ const BidirectionalSearch::QueueEntry* BidirectionalSearch::top(Direction d) {
   return nullptr;
 }
 
-void BidirectionalSearch::recordMeeting(VertexId y, SearchResult& result) {
-  SearchState& s = *state_;
+std::vector<VertexId> BidirectionalSearch::meetingPath(VertexId y, VertexId& join) {
+  const SearchState& s = *state_;
   // The forward half start .. y and the backward half y .. goal, both along tree parents.
   std::vector<VertexId> forwardHalf;
   for (VertexId v = y; v != kNoVertex; v = s.parent(Direction::Forward, v)) {
@@ -83,9 +84,46 @@ void BidirectionalSearch::recordMeeting(VertexId y, SearchResult& result) {
   for (VertexId v : forwardHalf) {
     positionInPath_[v] = kNotOnPath;
   }
-  const VertexId join = backwardHalf[joinB];
+  join = backwardHalf[joinB];
   std::vector<VertexId> path(forwardHalf.begin(), forwardHalf.begin() + joinF + 1);
   path.insert(path.end(), backwardHalf.begin() + joinB + 1, backwardHalf.end());
+  return path;
+}
+
+std::optional<bool> BidirectionalSearch::knownValidity(VertexId tail, VertexId head) {
+  const auto it = learned_.find(edgeKey(tail, head));
+  if (it != learned_.end()) {
+    return it->second;
+  }
+  return graph_.knownValidity(Direction::Forward, tail, head);
+}
+
+bool BidirectionalSearch::validatePath(const std::vector<VertexId>& path, SearchResult& result) {
+  // LazySP's "forward" edge selector: check the unknown edges from the start, stop at the
+  // first invalid one (it alone forces the re-run).
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const VertexId tail = path[k];
+    const VertexId head = path[k + 1];
+    const std::optional<bool> known = knownValidity(tail, head);
+    if (known && *known) {
+      continue;
+    }
+    bool valid = false;
+    if (!known) {
+      ++result.edgesEvaluated;
+      valid = graph_.isValid(Direction::Forward, tail, head);
+      learned_[edgeKey(tail, head)] = valid;
+    }
+    if (!valid) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void BidirectionalSearch::acceptMeeting(std::vector<VertexId> path, VertexId join,
+                                        SearchResult& result) {
+  SearchState& s = *state_;
   s.incumbentCost_ =
       s.costToCome(Direction::Forward, join) + s.costToCome(Direction::Backward, join);
   s.incumbentVertex_ = join;
@@ -97,10 +135,19 @@ void BidirectionalSearch::recordMeeting(VertexId y, SearchResult& result) {
   }
 }
 
-bool BidirectionalSearch::expand(Direction d, SearchResult& result) {
+bool BidirectionalSearch::inPreviousTree(VertexId tail, VertexId head) const {
+  // Forward tree: parent_F(head) = tail; backward tree: parent_B(tail) = head (the backward
+  // parent is the next vertex towards the goal). Vertices added since have no entry.
+  const auto& pF = previousParent_[index(Direction::Forward)];
+  const auto& pB = previousParent_[index(Direction::Backward)];
+  return (head < pF.size() && pF[head] == tail) || (tail < pB.size() && pB[tail] == head);
+}
+
+BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, SearchResult& result) {
   SearchState& s = *state_;
   const Direction other = opposite(d);
   const std::size_t i = index(d);
+  const bool forward = d == Direction::Forward;
   const VertexId x = top(d)->vertex;
   queues_[i].pop();
   s.closed_[i][x] = 1;  // Alg. 2 l. 1: x joins the tree of d for good (no reopening)
@@ -108,7 +155,10 @@ bool BidirectionalSearch::expand(Direction d, SearchResult& result) {
   if (options_.recordExpansions) {
     result.expanded.push_back({d, x, s.costToCome(d, x)});
   }
-  policy_->onExpansionStart(s, d, x);
+  {
+    HookTimer timer(hookTime_);
+    policy_->onExpansionStart(s, d, x);
+  }
 
   const double gx = s.costToCome(d, x);
   graph_.neighbours(d, x, arcs_);
@@ -131,32 +181,58 @@ bool BidirectionalSearch::expand(Direction d, SearchResult& result) {
     if (pruned && !recordPruned_) {
       continue;
     }
-    ++result.edgesEvaluated;
-    if (!graph_.isValid(d, x, y)) {
-      continue;  // Alg. 2 l. 9-10: non-lazy, before g is set
+    const VertexId tail = forward ? x : y;  // the directed edge the arc stands for
+    const VertexId head = forward ? y : x;
+    if (lazy_) {
+      // Lazy: an edge of unknown validity is taken as valid; only a known-invalid one is
+      // skipped. The edges are checked when a path through them would become the incumbent.
+      const std::optional<bool> known = knownValidity(tail, head);
+      if (known && !*known) {
+        continue;
+      }
+    } else if (inPreviousTree(tail, head)) {
+      ++result.reWalkedEdges;  // persist: re-walked without a collision check (Alg. 2 l. 5-7)
+    } else {
+      ++result.edgesEvaluated;
+      if (!graph_.isValid(d, x, y)) {
+        continue;  // Alg. 2 l. 9-10: non-lazy, before g is set
+      }
     }
     s.g_[i][y] = gy;  // Alg. 2 l. 11-13
     s.parent_[i][y] = x;
     if (!pruned) {
       queue(d, y);  // Alg. 2 l. 21-22
     }
-    policy_->onSuccessor(s, d, x, y, !pruned);
+    {
+      HookTimer timer(hookTime_);
+      policy_->onSuccessor(s, d, x, y, !pruned);
+    }
     if (gOther < kInfinity && gy + gOther <= C) {  // Alg. 2 l. 14: y is in the other tree
       if (improvingMeeting) {
-        recordMeeting(y, result);  // Alg. 2 l. 17
+        VertexId join = kNoVertex;
+        std::vector<VertexId> path = meetingPath(y, join);
+        if (lazy_ && !validatePath(path, result)) {
+          ++result.lazyRepairs;  // the candidate had an invalid edge: re-run (LazySP)
+          return ExpansionEnd::CandidateRejected;
+        }
+        acceptMeeting(std::move(path), join, result);  // Alg. 2 l. 17
       }
-      if (policy_->onMeeting(s, d, x, y, gy + gOther, improvingMeeting) && improvingMeeting) {
-        return true;  // Alg. 2 l. 18-19: first intersection ends this search
+      bool stop = false;
+      {
+        HookTimer timer(hookTime_);
+        stop = policy_->onMeeting(s, d, x, y, gy + gOther, improvingMeeting);
+      }
+      if (stop && improvingMeeting) {
+        return ExpansionEnd::FirstIntersection;  // Alg. 2 l. 18-19
       }
     }
   }
-  return false;
+  return ExpansionEnd::Continue;
 }
 
-SearchResult BidirectionalSearch::run() {
-  SearchResult result;
-  state_ =
-      std::make_unique<SearchState>(graph_, options_.heuristicUpdate, options_.initialIncumbent);
+bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
+  state_ = std::make_unique<SearchState>(graph_, options_.heuristicUpdate, incumbent,
+                                         options_.inflation);
   SearchState& s = *state_;
   for (Queue& q : queues_) {
     q = Queue();
@@ -168,20 +244,23 @@ SearchResult BidirectionalSearch::run() {
   for (Direction d : kDirections) {  // Alg. 1 l. 6: Q_F <- {start}, Q_B <- {goal}
     s.g_[index(d)][s.root(d)] = 0.0;
   }
-  policy_->begin(s);
+  {
+    HookTimer timer(hookTime_);
+    policy_->begin(s);
+  }
   recordPruned_ = policy_->recordsPrunedSuccessors();
   for (Direction d : kDirections) {
     queue(d, s.root(d));
   }
   if (s.root(Direction::Forward) == s.root(Direction::Backward) && 0.0 < s.incumbentCost()) {
-    recordMeeting(s.root(Direction::Forward), result);  // start = goal: the empty motion
+    acceptMeeting({s.root(Direction::Forward)}, s.root(Direction::Forward), result);
   }
 
   while (true) {
     if (options_.abort && options_.abort()) {
       result.stopReason = StopReason::Aborted;
       result.aborted = true;
-      break;
+      return true;
     }
     SideChoice choice;
     for (Direction d : kDirections) {
@@ -191,8 +270,16 @@ SearchResult BidirectionalSearch::run() {
       }
     }
     if (choice.top[0] == kNoVertex && choice.top[1] == kNoVertex) {
-      result.stopReason = StopReason::QueuesEmpty;  // MEET_SPEC Sec. 1: both empty, not either
-      break;
+      result.stopReason = StopReason::QueuesEmpty;
+      return true;
+    }
+    if (!(s.incumbentCost() < kInfinity) &&
+        (choice.top[0] == kNoVertex || choice.top[1] == kNoVertex)) {
+      // No incumbent and no pruning yet: the empty side closed everything it reaches without
+      // meeting the other tree (which holds the other root), so this graph has no path
+      // (Alg. 1 l. 4 samples the next batch here). With C < inf pruning may have emptied it.
+      result.stopReason = StopReason::OneQueueEmpty;
+      return true;
     }
     // MEET_SPEC Sec. 1 "Choosing the side": smaller top key; tie: smaller g; then Forward.
     const auto topG = [&](Direction d) {
@@ -206,20 +293,63 @@ SearchResult BidirectionalSearch::run() {
     choice.side = forward ? Direction::Forward : Direction::Backward;
 
     ++result.terminationChecks;
-    if (auto reason = policy_->beforeExpansion(s, choice)) {
-      result.stopReason = *reason;
-      break;
+    std::optional<StopReason> reason;
+    {
+      HookTimer timer(hookTime_);
+      reason = policy_->beforeExpansion(s, choice);
     }
-    if (expand(choice.side, result)) {
+    if (reason) {
+      result.stopReason = *reason;
+      return true;
+    }
+    const ExpansionEnd end = expand(choice.side, result);
+    if (end == ExpansionEnd::CandidateRejected) {
+      return false;
+    }
+    if (end == ExpansionEnd::FirstIntersection) {
       result.stopReason = StopReason::FirstIntersection;
-      break;
+      return true;
     }
     ++result.terminationChecks;
-    if (auto reason = policy_->afterExpansion(s, choice.side, choice.top[index(choice.side)])) {
+    {
+      HookTimer timer(hookTime_);
+      reason = policy_->afterExpansion(s, choice.side, choice.top[index(choice.side)]);
+    }
+    if (reason) {
       result.stopReason = *reason;
-      break;
+      return true;
     }
   }
+}
+
+SearchResult BidirectionalSearch::run() {
+  SearchResult result;
+  hookTime_ = Clock::duration::zero();
+  lazy_ = options_.edgeEvaluation == EdgeEvaluation::Lazy;
+  const bool persist = options_.treeReuse == TreeReuse::Persist;
+  if (!persist) {
+    previousParent_[0].clear();
+    previousParent_[1].clear();
+    learned_.clear();
+  }
+  // Lazy: each rejected candidate adds a known-invalid edge, so the re-runs end. A re-run
+  // starts from the best accepted (fully checked) path, so callbacks keep decreasing.
+  double incumbent = options_.initialIncumbent;
+  while (true) {
+    ++result.lazySearches;
+    if (search(incumbent, result)) {
+      break;
+    }
+    incumbent = std::min(incumbent, result.cost);
+  }
+  if (persist && !lazy_) {
+    // Eager: every parent edge passed isValid (or was itself re-walked), so both trees can be
+    // re-walked next time. Lazy keeps learned_ instead, which holds every checked edge.
+    for (Direction d : kDirections) {
+      previousParent_[index(d)] = state_->parent_[index(d)];
+    }
+  }
+  result.terminationSeconds = std::chrono::duration<double>(hookTime_).count();
   return result;
 }
 

@@ -4,11 +4,15 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <queue>
+#include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "algorithms/btitstar/SearchGraph.h"
@@ -133,11 +137,37 @@ class BidirectionalSearch {
     bool operator()(const QueueEntry& a, const QueueEntry& b) const;
   };
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, LaterEntry>;
+  // How one expansion ended: go on, first intersection, or (lazy) a rejected candidate.
+  enum class ExpansionEnd { Continue, FirstIntersection, CandidateRejected };
+  using Clock = std::chrono::steady_clock;
+  // Adds the wall time of its scope to the policy's account (SearchResult::terminationSeconds).
+  struct HookTimer {
+    explicit HookTimer(Clock::duration& account) : account_(account), start_(Clock::now()) {}
+    ~HookTimer() { account_ += Clock::now() - start_; }
+    HookTimer(const HookTimer&) = delete;
+    HookTimer& operator=(const HookTimer&) = delete;
+    Clock::duration& account_;
+    Clock::time_point start_;
+  };
 
+  // One search from empty trees with incumbent C (lazy: re-run until no candidate is rejected).
+  bool search(double incumbent, SearchResult& result);
   void queue(Direction d, VertexId v);
   const QueueEntry* top(Direction d);
-  bool expand(Direction d, SearchResult& result);
-  void recordMeeting(VertexId y, SearchResult& result);
+  ExpansionEnd expand(Direction d, SearchResult& result);
+  // The path start .. goal through meeting vertex y along both parent chains, joined at the
+  // shared vertex nearest the goal; join receives the vertex where the halves are joined.
+  std::vector<VertexId> meetingPath(VertexId y, VertexId& join);
+  // Lazy: checks the not-yet-known edges of path in order; false at the first invalid one.
+  bool validatePath(const std::vector<VertexId>& path, SearchResult& result);
+  void acceptMeeting(std::vector<VertexId> path, VertexId join, SearchResult& result);
+  // Eager + persist: the directed edge tail -> head was in a tree of the previous run.
+  bool inPreviousTree(VertexId tail, VertexId head) const;
+  // Lazy: what the search or the graph knows about the edge tail -> head.
+  std::optional<bool> knownValidity(VertexId tail, VertexId head);
+  static std::uint64_t edgeKey(VertexId tail, VertexId head) {
+    return (static_cast<std::uint64_t>(tail) << 32) | head;
+  }
 
   SearchGraph& graph_;
   SearchOptions options_;
@@ -147,9 +177,15 @@ class BidirectionalSearch {
   std::uint64_t nextOrder_ = 0;
   bool prune_ = true;
   bool recordPruned_ = false;
+  bool lazy_ = false;
   std::vector<Arc> arcs_;
   static constexpr std::size_t kNotOnPath = static_cast<std::size_t>(-1);
   std::vector<std::size_t> positionInPath_;  // index in the forward half, while joining a path
+  Clock::duration hookTime_{};               // time inside policy hooks in this run()
+  // Persist: the parents of the previous run's trees (eager: each edge passed isValid).
+  std::array<std::vector<VertexId>, 2> previousParent_;
+  // Lazy: every validity result this search object learned (kept across runs with persist).
+  std::unordered_map<std::uint64_t, bool> learned_;
 };
 
 }  // namespace btit::btitstar

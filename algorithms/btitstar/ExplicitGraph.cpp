@@ -64,6 +64,66 @@ void ExplicitGraph::setHeuristics(Direction d, const std::vector<double>& values
   heuristics_[index(d)] = values;
 }
 
+VertexId ExplicitGraph::addVertex(double forwardHeuristic, double backwardHeuristic) {
+  const auto v = static_cast<VertexId>(outArcs_.size());
+  outArcs_.emplace_back();
+  inArcs_.emplace_back();
+  heuristics_[0].push_back(forwardHeuristic);
+  heuristics_[1].push_back(backwardHeuristic);
+  return v;
+}
+
+void ExplicitGraph::reindex() {
+  for (auto& list : outArcs_) {
+    list.clear();
+  }
+  for (auto& list : inArcs_) {
+    list.clear();
+  }
+  for (std::size_t a = 0; a < arcs_.size(); ++a) {
+    outArcs_[arcs_[a].from].push_back(a);
+    inArcs_[arcs_[a].to].push_back(a);
+  }
+}
+
+void ExplicitGraph::removeArc(VertexId from, VertexId to) {
+  const auto it = std::find_if(arcs_.begin(), arcs_.end(), [&](const ExplicitArc& a) {
+    return a.from == from && a.to == to;
+  });
+  if (it == arcs_.end()) {
+    throw InputError(describeInput("ExplicitGraph",
+                                   "arc " + std::to_string(from) + "->" + std::to_string(to),
+                                   "no such arc to remove"));
+  }
+  arcs_.erase(it);
+  reindex();  // minimumArcCost_ stays a lower bound (over every arc ever added)
+}
+
+void ExplicitGraph::isolateVertex(VertexId v) {
+  checkVertex(v, "isolateVertex");
+  arcs_.erase(std::remove_if(arcs_.begin(), arcs_.end(),
+                             [&](const ExplicitArc& a) { return a.from == v || a.to == v; }),
+              arcs_.end());
+  reindex();
+}
+
+bool ExplicitGraph::passedValidation(VertexId from, VertexId to) const {
+  const auto it = checked_.find(edgeKey(from, to));
+  return it != checked_.end() && it->second;
+}
+
+std::optional<bool> ExplicitGraph::knownValidity(Direction d, VertexId v, VertexId y) {
+  if (!cachesValidity_) {
+    return std::nullopt;
+  }
+  const auto it =
+      checked_.find(d == Direction::Forward ? edgeKey(v, y) : edgeKey(y, v));
+  if (it == checked_.end()) {
+    return std::nullopt;
+  }
+  return it->second;
+}
+
 const ExplicitArc* ExplicitGraph::findArc(VertexId from, VertexId to) const {
   if (from >= outArcs_.size()) {
     return nullptr;
@@ -103,8 +163,11 @@ void ExplicitGraph::neighbours(Direction d, VertexId v, std::vector<Arc>& out) {
 
 bool ExplicitGraph::isValid(Direction d, VertexId v, VertexId y) {
   ++validityChecks_;
-  const ExplicitArc* arc = d == Direction::Forward ? findArc(v, y) : findArc(y, v);
-  return arc != nullptr && arc->valid;
+  const bool forward = d == Direction::Forward;
+  const ExplicitArc* arc = forward ? findArc(v, y) : findArc(y, v);
+  const bool valid = arc != nullptr && arc->valid;
+  checked_[forward ? edgeKey(v, y) : edgeKey(y, v)] = valid;
+  return valid;
 }
 
 }  // namespace btit::btitstar

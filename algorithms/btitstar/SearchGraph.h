@@ -49,8 +49,10 @@ class SearchGraph {
   /// yields (y, c(y, v)). Their order is the order successors are generated in.
   virtual void neighbours(Direction d, VertexId v, std::vector<Arc>& out) = 0;
   /// Validity (collision check) of the directed edge an arc stands for: Forward v -> y,
-  /// Backward y -> v. Called only when the arc would improve g (non-lazy BTIT*, Alg. 2 l. 9);
-  /// may be expensive, so an implementation should cache it per directed edge.
+  /// Backward y -> v. Eager evaluation calls it when the arc would improve g (non-lazy BTIT*,
+  /// Alg. 2 l. 9); lazy evaluation only for the edges of a candidate solution, always with
+  /// Direction::Forward. May be expensive, so an implementation should cache it per directed
+  /// edge (and report the cache through knownValidity).
   virtual bool isValid(Direction d, VertexId v, VertexId y) = 0;
   /// What is already known, without a collision check, about the validity of the edge an arc
   /// stands for (Forward v -> y, Backward y -> v): true / false once checked (a cache hit),

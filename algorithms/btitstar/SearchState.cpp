@@ -4,9 +4,11 @@
 
 namespace btit::btitstar {
 
-SearchState::SearchState(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent)
+SearchState::SearchState(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent,
+                         double inflation)
     : roots_{graph.root(Direction::Forward), graph.root(Direction::Backward)},
       heuristicUpdate_(heuristicUpdate),
+      inflation_(inflation),
       incumbentCost_(initialIncumbent),
       minimumArcCost_(graph.minimumArcCost()) {
   const std::size_t n = graph.vertexCount();
@@ -23,7 +25,9 @@ SearchState::SearchState(const SearchGraph& graph, bool heuristicUpdate, double 
 }
 
 double SearchState::keyFor(Direction d, VertexId v, double g) const {
-  const double h = heuristic(d, v);
+  // ABIT*-style inflation of h only; with e = 1 the product is exact, so the keys (and the
+  // expansion order) are those of the uninflated search bit for bit.
+  const double h = inflation_ * heuristic(d, v);
   return heuristicUpdate_ ? g + std::max(h, g) : g + h;
 }
 

@@ -14,8 +14,10 @@ namespace btit::btitstar {
 /// writes it; policies get it read-only.
 class SearchState {
  public:
-  /// Sizes the tables for graph and copies its static heuristics (read once per search).
-  SearchState(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent);
+  /// Sizes the tables for graph and copies its static heuristics (read once per search);
+  /// inflation e >= 1 scales h in the keys (see keyFor).
+  SearchState(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent,
+              double inflation = 1.0);
 
   /// Number of vertices.
   std::size_t vertexCount() const { return g_[0].size(); }
@@ -36,8 +38,11 @@ class SearchState {
   /// Queue key of v on d with its current g (see keyFor).
   double key(Direction d, VertexId v) const { return keyFor(d, v, costToCome(d, v)); }
   /// Queue key of v on d if its g were g: with the heuristic update (component C1, h <- max(h,
-  /// g), Alg. 2 l. 20) k = g + max(h, g) = max(f, 2g), MM's pr; without it k = f = g + h.
+  /// g), Alg. 2 l. 20) k = g + max(e h, g) = max(g + e h, 2g), MM's pr when e = 1; without it
+  /// k = g + e h. e is the inflation (1 unless SearchOptions::inflation says otherwise).
   double keyFor(Direction d, VertexId v, double g) const;
+  /// The heuristic inflation e >= 1 of the keys.
+  double inflation() const { return inflation_; }
   /// Whether keys use the on-the-fly heuristic update (component C1).
   bool heuristicUpdate() const { return heuristicUpdate_; }
   /// Cost C of the incumbent: the initial incumbent C0, or the best meeting found since.
@@ -56,6 +61,7 @@ class SearchState {
   std::array<std::vector<VertexId>, 2> parent_;
   std::array<std::vector<char>, 2> closed_;
   bool heuristicUpdate_ = true;
+  double inflation_ = 1.0;
   double incumbentCost_ = kInfinity;
   VertexId incumbentVertex_ = kNoVertex;
   double minimumArcCost_ = 0.0;
