@@ -337,9 +337,11 @@ SearchResult BidirectionalSearch::run() {
   double incumbent = options_.initialIncumbent;
   while (true) {
     ++result.lazySearches;
+    const std::size_t before = result.totalExpansions();
     if (search(incumbent, result)) {
       break;
     }
+    result.reRunExpansions += result.totalExpansions() - before;
     incumbent = std::min(incumbent, result.cost);
   }
   if (persist && !lazy_) {

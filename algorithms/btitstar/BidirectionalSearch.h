@@ -84,8 +84,11 @@ struct SearchResult {
   double terminationSeconds = 0.0;
   /// Lazy evaluation: candidate solutions rejected because one of their edges was invalid.
   std::size_t lazyRepairs = 0;
-  /// Lazy evaluation: searches run within this run() (1 + re-runs after a rejected candidate).
+  /// Searches run within this run(): 1, plus (lazy) one re-run per rejected candidate.
   std::size_t lazySearches = 0;
+  /// Lazy: expansions of the searches that ended in a rejected candidate (included in
+  /// expansions): the most that repairing the trees instead of re-running could save.
+  std::size_t reRunExpansions = 0;
   /// Persist: arcs re-walked without isValid because they were edges of a previous run's tree.
   std::size_t reWalkedEdges = 0;
   /// Every expansion in order, when SearchOptions::recordExpansions is set.

@@ -5,7 +5,8 @@ add_executable(test_btitstar
   RandomInstances.cpp
   OracleTest.cpp
   SpecGraphsTest.cpp
-  SearchContractTest.cpp)
+  SearchContractTest.cpp
+  BatchesTest.cpp)
 target_link_libraries(test_btitstar PRIVATE btit_search GTest::gtest_main)
 target_compile_definitions(test_btitstar PRIVATE ${BTIT_TEST_DEFINITIONS})
 gtest_discover_tests(test_btitstar TEST_PREFIX "btitstar." DISCOVERY_TIMEOUT 60)

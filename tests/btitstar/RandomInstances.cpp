@@ -1,5 +1,6 @@
 #include "RandomInstances.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -120,6 +121,96 @@ RandomInstance makeUnitCostInstance(std::uint32_t seed) {
                       scaledHeuristic(dijkstraDistances(graph, 0, false, true), factor, true));
   return {std::move(graph), "unit-cost seed " + std::to_string(seed) + ", n " + std::to_string(n) +
                                 ", factor " + std::to_string(factor)};
+}
+
+GrowingInstance::GrowingInstance(std::uint32_t seed) : graph_(2, 0, 1) {
+  std::mt19937 rng(seed ^ 0x9e3779b9u);
+  auto uniform = [&](double a, double b) {
+    return std::uniform_real_distribution<double>(a, b)(rng);
+  };
+  auto integer = [&](int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); };
+  const int n = integer(4, 30);
+  batches_ = static_cast<std::size_t>(integer(2, 5));
+  const int costKind = integer(0, 2);  // 0: integer 1-4, 1: {1, 2}, 2: real
+  const double density = uniform(0.08, 0.4);
+  // Start 0 and goal 1 are there from batch 0 and never pruned; the others arrive in order of
+  // their ids and about one in five is pruned in a later batch.
+  arrival_.assign(static_cast<std::size_t>(n), 0);
+  for (int v = 2; v < n; ++v) {
+    arrival_[v] = static_cast<std::size_t>(integer(0, static_cast<int>(batches_) - 1));
+  }
+  std::sort(arrival_.begin() + 2, arrival_.end());
+  pruned_.assign(static_cast<std::size_t>(n), batches_);
+  for (int v = 2; v < n; ++v) {
+    if (arrival_[v] + 1 < batches_ && uniform(0.0, 1.0) < 0.2) {
+      pruned_[v] = static_cast<std::size_t>(
+          integer(static_cast<int>(arrival_[v]) + 1, static_cast<int>(batches_) - 1));
+    }
+  }
+  ExplicitGraph all(static_cast<std::size_t>(n), 0, 1);  // the union, for the heuristics
+  for (int u = 0; u < n; ++u) {
+    for (int v = 0; v < n; ++v) {
+      if (u == v || uniform(0.0, 1.0) >= density) {
+        continue;
+      }
+      double cost = costKind == 0 ? integer(1, 4) : costKind == 1 ? integer(1, 2)
+                                                                  : uniform(0.1, 10.0);
+      UniverseArc a{static_cast<VertexId>(u), static_cast<VertexId>(v), cost,
+                    uniform(0.0, 1.0) >= 0.15, std::max(arrival_[u], arrival_[v]), batches_};
+      if (a.firstBatch + 1 < batches_ && uniform(0.0, 1.0) < 0.2) {
+        ++a.firstBatch;  // an arc that appears after both ends (a neighbourhood that grew)
+      }
+      if (a.firstBatch + 1 < batches_ && uniform(0.0, 1.0) < 0.15) {
+        a.endBatch = static_cast<std::size_t>(
+            integer(static_cast<int>(a.firstBatch) + 1, static_cast<int>(batches_) - 1));
+      }
+      all.addArc(a.from, a.to, cost, a.valid);
+      universe_.push_back(a);
+    }
+  }
+  const int heuristicKind = integer(0, 3);  // 0: zero, 1: exact, 2: half, 3: random factor
+  const double factor = heuristicKind == 0   ? 0.0
+                        : heuristicKind == 1 ? 1.0
+                        : heuristicKind == 2 ? 0.5
+                                             : uniform(0.0, 1.0);
+  const bool floorValues = costKind != 2;
+  hForward_ = scaledHeuristic(dijkstraDistances(all, 1, true, true), factor, floorValues);
+  hBackward_ = scaledHeuristic(dijkstraDistances(all, 0, false, true), factor, floorValues);
+  graph_.setHeuristics(Direction::Forward, {hForward_[0], hForward_[1]});
+  graph_.setHeuristics(Direction::Backward, {hBackward_[0], hBackward_[1]});
+  applyBatch(0);
+  const char* costs[] = {"integer 1-4", "{1,2}", "real"};
+  description_ = "growing seed " + std::to_string(seed) + ", n " + std::to_string(n) + ", " +
+                 std::to_string(batches_) + " batches, costs " + costs[costKind] +
+                 ", heuristic factor " + std::to_string(factor);
+}
+
+bool GrowingInstance::present(const UniverseArc& a, std::size_t b) const {
+  return a.firstBatch <= b && b < a.endBatch && b < pruned_[a.from] && b < pruned_[a.to];
+}
+
+void GrowingInstance::applyBatch(std::size_t b) {
+  for (std::size_t v = graph_.vertexCount(); v < arrival_.size() && arrival_[v] <= b; ++v) {
+    graph_.addVertex(hForward_[v], hBackward_[v]);
+  }
+  for (const UniverseArc& a : universe_) {
+    const bool was = b > 0 && present(a, b - 1);
+    const bool is = present(a, b);
+    if (was && !is) {
+      graph_.removeArc(a.from, a.to);
+    } else if (is && !was) {
+      graph_.addArc(a.from, a.to, a.cost, a.valid);
+    }
+  }
+  batch_ = b;
+}
+
+bool GrowingInstance::advance() {
+  if (batch_ + 1 >= batches_) {
+    return false;
+  }
+  applyBatch(batch_ + 1);
+  return true;
 }
 
 }  // namespace btit::btitstar::testing

@@ -1,0 +1,490 @@
+// The per-batch options of the search: tree_reuse (restart | persist) on graphs that grow batch
+// by batch, edge_evaluation (eager | lazy), inflation, the one-queue-empty stop and the time
+// spent in the policy's hooks; each checked against Dijkstra on the batch's graph.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "DijkstraOracle.h"
+#include "RandomInstances.h"
+#include "algorithms/btitstar/BidirectionalSearch.h"
+#include "common/Error.h"
+
+namespace btit::btitstar::testing {
+namespace {
+
+const std::vector<std::string> kSoundPolicies = {"exhaustive", "meet-safe", "mm"};
+
+bool sameCost(double a, double b) {
+  if (std::isinf(a) || std::isinf(b)) {
+    return a == b;
+  }
+  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
+}
+
+// What a search with initial incumbent c0 must return on a graph of optimum `optimum`.
+double expectedCost(double optimum, double c0) { return optimum < c0 ? optimum : kInfinity; }
+
+// Sound result: the expected cost; when C0 = C* (an incumbent of an earlier batch, summed in
+// another order) either "nothing cheaper" or the optimum one ulp below C0.
+bool soundResult(double cost, double optimum, double c0) {
+  return sameCost(cost, expectedCost(optimum, c0)) ||
+         (sameCost(c0, optimum) && (std::isinf(cost) || sameCost(cost, optimum)));
+}
+
+std::string trace(const SearchResult& r) {
+  std::string out;
+  for (const ExpansionRecord& e : r.expanded) {
+    out += (e.side == Direction::Forward ? "F" : "B") + std::to_string(e.vertex) + " ";
+  }
+  return out;
+}
+
+constexpr std::uint32_t kSequences = 400;
+
+// Issue 10 item 1. Persist re-walks the previous run's tree edges without isValid; everything
+// else is the restart search, so for the sound policies every batch returns the same cost as
+// restart and as Dijkstra on that batch's graph, with no more isValid calls (the graph does
+// not cache, so every call is a check).
+TEST(TreeReuse, PersistEqualsRestartAndDijkstraOnEveryBatchWithNoMoreChecks) {
+  std::size_t batches = 0, exercised = 0, checksRestart = 0, checksPersist = 0, reWalked = 0;
+  for (std::uint32_t seed = 0; seed < kSequences; ++seed) {
+    for (const std::string& policy : kSoundPolicies) {
+      GrowingInstance instance(seed);
+      ExplicitGraph& graph = instance.graph();
+      SearchOptions options;
+      options.termination = policy;
+      BidirectionalSearch restart(graph, options);
+      options.treeReuse = TreeReuse::Persist;
+      BidirectionalSearch persist(graph, options);
+      double incumbent = kInfinity;  // the planner's C0: the best cost of earlier batches
+      do {
+        ASSERT_TRUE(graph.heuristicsConsistent()) << instance.description();
+        const double optimum = optimalCost(graph);
+        restart.setInitialIncumbent(incumbent);
+        persist.setInitialIncumbent(incumbent);
+        std::size_t before = graph.validityChecks();
+        const SearchResult r = restart.run();
+        const std::size_t restartChecks = graph.validityChecks() - before;
+        before = graph.validityChecks();
+        const SearchResult p = persist.run();
+        const std::size_t persistChecks = graph.validityChecks() - before;
+        const std::string where = instance.description() + ", batch " +
+                                  std::to_string(instance.batch()) + ", policy " + policy +
+                                  ", C0 " + std::to_string(incumbent) + ", optimum " +
+                                  std::to_string(optimum);
+        ASSERT_TRUE(soundResult(r.cost, optimum, incumbent)) << where << ", restart " << r.cost;
+        ASSERT_EQ(p.cost, r.cost) << where;
+        ASSERT_EQ(p.path, r.path) << where;
+        ASSERT_LE(persistChecks, restartChecks) << where;
+        ASSERT_EQ(p.edgesEvaluated, persistChecks) << where;
+        ASSERT_EQ(p.edgesEvaluated + p.reWalkedEdges, r.edgesEvaluated) << where;
+        ++batches;
+        checksRestart += restartChecks;
+        checksPersist += persistChecks;
+        reWalked += p.reWalkedEdges;
+        if (p.reWalkedEdges > 0 && p.path.size() >= 4) {
+          ++exercised;  // re-walks happened and the optimum needs at least 3 arcs
+        }
+        incumbent = std::min(incumbent, r.cost);
+      } while (instance.advance());
+    }
+  }
+  std::printf("[ persist ] %zu batches, %zu with re-walks and an optimum of >= 3 arcs; isValid "
+              "calls restart %zu, persist %zu (%zu re-walked)\n",
+              batches, exercised, checksRestart, checksPersist, reWalked);
+  EXPECT_GT(exercised, 200u);
+  EXPECT_LT(checksPersist, checksRestart);
+}
+
+// Persistence changes no decision of the search (a re-walked edge is valid, as its check
+// would have said), so even the unsound policies expand the same vertices in the same order
+// and return the same cost with persist as with restart: they stay exactly as unsound.
+TEST(TreeReuse, PersistRepeatsTheRestartExpansionSequenceForEveryPolicy) {
+  std::size_t batches = 0, costDifferences = 0;
+  for (std::uint32_t seed = 0; seed < 200; ++seed) {
+    for (const std::string& policy : terminationPolicyNames()) {
+      GrowingInstance instance(seed);
+      SearchOptions options;
+      options.termination = policy;
+      options.recordExpansions = true;
+      BidirectionalSearch restart(instance.graph(), options);
+      options.treeReuse = TreeReuse::Persist;
+      BidirectionalSearch persist(instance.graph(), options);
+      double cR = kInfinity, cP = kInfinity;
+      do {
+        restart.setInitialIncumbent(cR);
+        persist.setInitialIncumbent(cP);
+        const SearchResult r = restart.run();
+        const SearchResult p = persist.run();
+        ++batches;
+        costDifferences += r.cost != p.cost ? 1 : 0;
+        ASSERT_EQ(trace(p), trace(r)) << instance.description() << ", " << policy;
+        ASSERT_EQ(p.stopReason, r.stopReason) << instance.description() << ", " << policy;
+        cR = std::min(cR, r.cost);
+        cP = std::min(cP, p.cost);
+      } while (instance.advance());
+    }
+  }
+  std::printf("[ persist ] all 7 policies: %zu batches, %zu cost differences to restart\n",
+              batches, costDifferences);
+  EXPECT_EQ(costDifferences, 0u);
+}
+
+// Issue 10 item 2. Lazy search over edges of unknown validity, checking a candidate's edges
+// before it becomes the incumbent and re-running on a rejection: a sound policy returns the
+// optimum of the valid graph, with fewer isValid calls than eager on the same graphs.
+TEST(EdgeEvaluation, LazyEqualsDijkstraOnTheValidGraphWithFewerChecksThanEager) {
+  std::size_t runs = 0, rejected = 0, exercised = 0;
+  std::size_t eagerChecks = 0, lazyChecks = 0, eagerDistinct = 0, lazyDistinct = 0;
+  std::size_t eagerExpansions = 0, lazyExpansions = 0, reRunExpansions = 0;
+  for (std::uint32_t seed = 0; seed < 2000; ++seed) {
+    const RandomInstance base = makeRandomInstance(seed);
+    const double optimum = optimalCost(base.graph);
+    std::set<double> incumbents{kInfinity};
+    if (std::isfinite(optimum)) {
+      incumbents.insert({optimum, 1.25 * optimum});
+    }
+    for (const std::string& policy : kSoundPolicies) {
+      for (double c0 : incumbents) {
+        SearchOptions options;
+        options.termination = policy;
+        options.initialIncumbent = c0;
+        ExplicitGraph eagerGraph = base.graph;  // fresh copies: distinct-edge counts per search
+        ExplicitGraph lazyGraph = base.graph;
+        const SearchResult e = BidirectionalSearch(eagerGraph, options).run();
+        options.edgeEvaluation = EdgeEvaluation::Lazy;
+        const SearchResult l = BidirectionalSearch(lazyGraph, options).run();
+        const std::string where = base.description + ", policy " + policy + ", C0 " +
+                                  std::to_string(c0) + ", optimum " + std::to_string(optimum);
+        ASSERT_TRUE(soundResult(l.cost, optimum, c0)) << where << ", lazy " << l.cost;
+        ASSERT_EQ(l.edgesEvaluated, lazyGraph.validityChecks()) << where;
+        if (std::isfinite(l.cost)) {
+          std::string why;
+          ASSERT_GE(checkedPathCost(base.graph, l.path, &why), 0.0) << where << ": " << why;
+        }
+        ++runs;
+        rejected += l.lazyRepairs > 0 ? 1 : 0;
+        if (l.lazyRepairs > 0 && l.path.size() >= 4) {
+          ++exercised;
+        }
+        eagerChecks += e.edgesEvaluated;
+        lazyChecks += l.edgesEvaluated;
+        eagerDistinct += eagerGraph.distinctEdgesChecked();
+        lazyDistinct += lazyGraph.distinctEdgesChecked();
+        eagerExpansions += e.totalExpansions();
+        lazyExpansions += l.totalExpansions();
+        reRunExpansions += l.reRunExpansions;
+      }
+    }
+  }
+  std::printf("[ lazy ] %zu searches, %zu with a rejected candidate (%zu of them with an optimum "
+              "of >= 3 arcs); isValid calls eager %zu, lazy %zu; distinct edges checked eager %zu, "
+              "lazy %zu; expansions eager %zu, lazy %zu (of which %zu in re-run searches)\n",
+              runs, rejected, exercised, eagerChecks, lazyChecks, eagerDistinct, lazyDistinct,
+              eagerExpansions, lazyExpansions, reRunExpansions);
+  EXPECT_GT(exercised, 200u);
+  EXPECT_LT(lazyChecks, eagerChecks);
+  EXPECT_LT(lazyDistinct, eagerDistinct);
+}
+
+// Lazy on growing graphs, with persist and restart: the same contract batch by batch, and
+// every improvement callback, in any mode and policy, reports a path whose every edge has
+// passed isValid (the planner only ever reports checked paths).
+TEST(EdgeEvaluation, ImprovementsOnlyReportPathsWhoseEveryEdgePassedIsValid) {
+  std::size_t callbacks = 0, lazyBatches = 0, lazyRejections = 0;
+  std::size_t checks[2][2] = {{0, 0}, {0, 0}};  // [eager, lazy][restart, persist]
+  for (std::uint32_t seed = 0; seed < 150; ++seed) {
+    for (const std::string& policy : terminationPolicyNames()) {
+      for (EdgeEvaluation evaluation : {EdgeEvaluation::Eager, EdgeEvaluation::Lazy}) {
+        for (TreeReuse reuse : {TreeReuse::Restart, TreeReuse::Persist}) {
+          GrowingInstance instance(seed);
+          ExplicitGraph& graph = instance.graph();
+          SearchOptions options;
+          options.termination = policy;
+          options.edgeEvaluation = evaluation;
+          options.treeReuse = reuse;
+          double last = kInfinity;
+          options.onImprovement = [&](double cost, const std::vector<VertexId>& path) {
+            ++callbacks;
+            for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+              ASSERT_TRUE(graph.passedValidation(path[k], path[k + 1]))
+                  << instance.description() << ", " << policy << ", edge " << path[k] << "->"
+                  << path[k + 1];
+            }
+            EXPECT_LT(cost, last);
+            last = cost;
+          };
+          BidirectionalSearch search(graph, options);
+          double incumbent = kInfinity;
+          do {
+            const double optimum = optimalCost(graph);
+            search.setInitialIncumbent(incumbent);
+            last = incumbent;
+            const std::size_t before = graph.validityChecks();
+            const SearchResult r = search.run();
+            checks[evaluation == EdgeEvaluation::Lazy][reuse == TreeReuse::Persist] +=
+                graph.validityChecks() - before;
+            const std::string where = instance.description() + ", batch " +
+                                      std::to_string(instance.batch()) + ", " + policy + ", " +
+                                      toString(evaluation) + ", " + toString(reuse);
+            if (std::find(kSoundPolicies.begin(), kSoundPolicies.end(), policy) !=
+                kSoundPolicies.end()) {
+              ASSERT_TRUE(soundResult(r.cost, optimum, incumbent)) << where << ": " << r.cost;
+            }
+            if (std::isfinite(r.cost)) {
+              std::string why;
+              ASSERT_GE(checkedPathCost(graph, r.path, &why), 0.0) << where << ": " << why;
+              ASSERT_GE(r.cost, optimum * (1.0 - 1e-12)) << where;
+            } else if (std::isinf(incumbent)) {
+              ASSERT_TRUE(std::isinf(optimum)) << where;  // no incumbent: every policy finds one
+            }
+            if (evaluation == EdgeEvaluation::Lazy) {
+              ++lazyBatches;
+              lazyRejections += r.lazyRepairs;
+            }
+            incumbent = std::min(incumbent, r.cost);
+          } while (instance.advance());
+        }
+      }
+    }
+  }
+  std::printf("[ lazy ] growing graphs, 7 policies: isValid calls eager/restart %zu, "
+              "eager/persist %zu, lazy/restart %zu, lazy/persist %zu; %zu rejected candidates "
+              "in %zu lazy batches\n",
+              checks[0][0], checks[0][1], checks[1][0], checks[1][1], lazyRejections,
+              lazyBatches);
+  EXPECT_GT(callbacks, 1000u);
+  EXPECT_GT(lazyRejections, 100u);
+  EXPECT_LT(checks[1][0], checks[0][0]);
+  EXPECT_LE(checks[1][1], checks[1][0]);
+}
+
+// A graph that knows validity results (a planner's cache): lazy skips the known-invalid arcs
+// and never asks isValid about an edge the graph already knows.
+TEST(EdgeEvaluation, LazyNeverChecksAnEdgeTheGraphAlreadyKnows) {
+  std::size_t skipped = 0;
+  for (std::uint32_t seed = 0; seed < 500; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    ExplicitGraph& graph = instance.graph;
+    graph.setCachesValidity(true);
+    SearchOptions options;
+    options.termination = "meet-safe";
+    options.edgeEvaluation = EdgeEvaluation::Lazy;
+    const SearchResult first = BidirectionalSearch(graph, options).run();  // fills the cache
+    const SearchResult second = BidirectionalSearch(graph, options).run();
+    ASSERT_EQ(second.cost, first.cost) << instance.description;
+    ASSERT_LE(second.lazyRepairs, first.lazyRepairs) << instance.description;
+    ASSERT_EQ(graph.validityChecks(), graph.distinctEdgesChecked()) << instance.description;
+    skipped += first.lazyRepairs;
+  }
+  EXPECT_GT(skipped, 50u);
+}
+
+// Issue 10 item 3. Keys g + max(e h, g) (update on) or g + e h (off), no reopening: with a
+// sound policy min(C0, cost) <= e * C*, and the returned path is valid and never cheaper.
+TEST(Inflation, SoundPoliciesReturnAtMostTheFactorTimesDijkstra) {
+  std::size_t checked = 0, aboveOptimum = 0, fewerExpansions = 0;
+  for (std::uint32_t seed = 0; seed < 1500; ++seed) {
+    const RandomInstance instance = makeRandomInstance(seed);
+    ExplicitGraph graph = instance.graph;
+    const double optimum = optimalCost(graph);
+    if (!std::isfinite(optimum)) {
+      continue;
+    }
+    for (const std::string& policy : kSoundPolicies) {
+      for (bool update : {true, false}) {
+        for (double e : {1.25, 2.0, 4.0}) {
+          for (double c0 : {kInfinity, 1.5 * optimum}) {
+            SearchOptions options;
+            options.termination = policy;
+            options.heuristicUpdate = update;
+            options.initialIncumbent = c0;
+            const SearchResult exact = BidirectionalSearch(graph, options).run();
+            options.inflation = e;
+            const SearchResult r = BidirectionalSearch(graph, options).run();
+            const std::string where = instance.description + ", " + policy + ", update " +
+                                      (update ? "on" : "off") + ", e " + std::to_string(e) +
+                                      ", C0 " + std::to_string(c0) + ", optimum " +
+                                      std::to_string(optimum) + ", cost " +
+                                      std::to_string(r.cost);
+            ASSERT_LE(std::min(c0, r.cost), e * optimum * (1.0 + 1e-9)) << where;
+            if (std::isfinite(r.cost)) {
+              std::string why;
+              ASSERT_GE(checkedPathCost(graph, r.path, &why), 0.0) << where << ": " << why;
+              ASSERT_GE(r.cost, optimum * (1.0 - 1e-12)) << where;
+              aboveOptimum += sameCost(r.cost, optimum) ? 0 : 1;
+            }
+            fewerExpansions += r.totalExpansions() < exact.totalExpansions() ? 1 : 0;
+            ++checked;
+          }
+        }
+      }
+    }
+  }
+  std::printf("[ inflation ] %zu searches, %zu above the optimum, %zu with fewer expansions "
+              "than e = 1\n",
+              checked, aboveOptimum, fewerExpansions);
+  EXPECT_GT(aboveOptimum, 100u);  // the bound is exercised, not met trivially by the optimum
+  EXPECT_GT(fewerExpansions, 100u);
+}
+
+// e = 1 is the uninflated search bit for bit, also after a batch run with e > 1.
+TEST(Inflation, FactorOneRepeatsTheUninflatedExpansionSequence) {
+  std::size_t differentWhenInflated = 0;
+  for (std::uint32_t seed = 0; seed < 300; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    for (const std::string& policy : terminationPolicyNames()) {
+      SearchOptions options;
+      options.termination = policy;
+      options.recordExpansions = true;
+      const SearchResult plain = BidirectionalSearch(instance.graph, options).run();
+      BidirectionalSearch search(instance.graph, options);
+      search.setInflation(3.0);
+      const SearchResult inflated = search.run();
+      search.setInflation(1.0);
+      const SearchResult again = search.run();
+      ASSERT_EQ(trace(again), trace(plain)) << instance.description << ", " << policy;
+      ASSERT_EQ(again.cost, plain.cost) << instance.description << ", " << policy;
+      differentWhenInflated += trace(inflated) != trace(plain) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(differentWhenInflated, 100u);
+}
+
+TEST(Inflation, BelowOneOrNotFiniteIsAnInputErrorNamingTheValue) {
+  ExplicitGraph graph(2, 0, 1);
+  for (double bad : {0.99, 0.0, -2.0, kInfinity, std::nan("")}) {
+    SearchOptions options;
+    options.inflation = bad;
+    EXPECT_THROW(BidirectionalSearch(graph, options), InputError) << bad;
+    BidirectionalSearch search(graph, SearchOptions{});
+    try {
+      search.setInflation(bad);
+      FAIL() << "no exception for " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("inflation"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(">= 1"), std::string::npos) << e.what();
+    }
+  }
+  BidirectionalSearch search(graph, SearchOptions{});
+  EXPECT_NO_THROW(search.setInflation(1.0));
+  EXPECT_NO_THROW(search.setInflation(7.5));
+}
+
+TEST(Modes, NamesRoundTripAndUnknownNamesAreInputErrorsNamingTheAllowedValues) {
+  for (const std::string& n : treeReuseNames()) {
+    EXPECT_EQ(toString(treeReuseFromString(n)), n);
+  }
+  for (const std::string& n : edgeEvaluationNames()) {
+    EXPECT_EQ(toString(edgeEvaluationFromString(n)), n);
+  }
+  EXPECT_EQ(treeReuseFromString("persist"), TreeReuse::Persist);
+  EXPECT_EQ(edgeEvaluationFromString("lazy"), EdgeEvaluation::Lazy);
+  try {
+    treeReuseFromString("keep");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    for (const char* part : {"tree_reuse", "keep", "restart", "persist"}) {
+      EXPECT_NE(m.find(part), std::string::npos) << m;
+    }
+  }
+  try {
+    edgeEvaluationFromString("Lazy");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    for (const char* part : {"edge_evaluation", "Lazy", "eager", "lazy"}) {
+      EXPECT_NE(m.find(part), std::string::npos) << m;
+    }
+  }
+  EXPECT_STREQ(toString(StopReason::OneQueueEmpty), "one-queue-empty");
+}
+
+// Issue 10 item 7. Without an incumbent an empty queue proves there is no path: the search
+// stops there (the result is still "no path") instead of exhausting the other side too.
+TEST(OneQueueEmpty, UnconnectedSearchStopsAtTheFirstEmptyQueueWithFewerExpansions) {
+  std::size_t unsolvable = 0, saved = 0;
+  for (std::uint32_t seed = 0; seed < 3000; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    const ExplicitGraph& graph = instance.graph;
+    if (std::isfinite(optimalCost(graph))) {
+      continue;
+    }
+    ++unsolvable;
+    // Searching both sides to exhaustion (the old end) expands every vertex reachable from the
+    // start over valid arcs, and every vertex that reaches the goal.
+    std::size_t exhaustive = 0;
+    for (double d : dijkstraDistances(graph, graph.root(Direction::Forward), false)) {
+      exhaustive += std::isfinite(d) ? 1 : 0;
+    }
+    for (double d : dijkstraDistances(graph, graph.root(Direction::Backward), true)) {
+      exhaustive += std::isfinite(d) ? 1 : 0;
+    }
+    for (const std::string& policy : terminationPolicyNames()) {
+      for (EdgeEvaluation evaluation : {EdgeEvaluation::Eager, EdgeEvaluation::Lazy}) {
+        SearchOptions options;
+        options.termination = policy;
+        options.edgeEvaluation = evaluation;
+        const SearchResult r = BidirectionalSearch(instance.graph, options).run();
+        ASSERT_TRUE(std::isinf(r.cost)) << instance.description << ", " << policy;
+        ASSERT_EQ(r.stopReason, StopReason::OneQueueEmpty) << instance.description;
+        if (evaluation == EdgeEvaluation::Eager) {
+          ASSERT_LE(r.totalExpansions(), exhaustive) << instance.description;
+          saved += r.totalExpansions() < exhaustive ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(unsolvable, 100u);
+  EXPECT_GT(saved, 100u);
+}
+
+// With an incumbent an empty queue proves nothing (pruning may have emptied it): the search
+// still ends only when both are empty, as the sound policies' oracle tests require.
+TEST(OneQueueEmpty, WithAnIncumbentOnlyBothEmptyQueuesEndTheSearch) {
+  std::size_t seen = 0;
+  for (std::uint32_t seed = 0; seed < 500; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    const double optimum = optimalCost(instance.graph);
+    SearchOptions options;
+    options.termination = "exhaustive";
+    options.initialIncumbent = std::isfinite(optimum) ? 1.25 * optimum : 100.0;
+    const SearchResult r = BidirectionalSearch(instance.graph, options).run();
+    ASSERT_EQ(r.stopReason, StopReason::QueuesEmpty) << instance.description;
+    ++seen;
+  }
+  EXPECT_EQ(seen, 500u);
+}
+
+// Issue 11 item 2 needs the time inside the policy's hooks: a share of the run, positive once
+// a policy was consulted.
+TEST(TerminationTime, HookTimeIsPositiveAndWithinTheRunsWallTime) {
+  std::size_t positive = 0;
+  for (std::uint32_t seed = 0; seed < 200; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    for (const std::string& policy : terminationPolicyNames()) {
+      SearchOptions options;
+      options.termination = policy;
+      const auto start = std::chrono::steady_clock::now();
+      const SearchResult r = BidirectionalSearch(instance.graph, options).run();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ASSERT_GE(r.terminationSeconds, 0.0);
+      ASSERT_LE(r.terminationSeconds, wall);
+      ASSERT_GT(r.terminationChecks, 0u);
+      positive += r.terminationSeconds > 0.0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(positive, 1000u);
+}
+
+}  // namespace
+}  // namespace btit::btitstar::testing
