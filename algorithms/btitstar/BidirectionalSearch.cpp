@@ -34,10 +34,21 @@ void BidirectionalSearch::setInflation(double e) {
   options_.inflation = e;
 }
 
+double BidirectionalSearch::HookClock::estimateSeconds() const {
+  double seconds = 0.0;
+  for (std::size_t h = 0; h < kHooks; ++h) {
+    if (timed[h] > 0) {
+      seconds += std::chrono::duration<double>(time[h]).count() * static_cast<double>(calls[h]) /
+                 static_cast<double>(timed[h]);
+    }
+  }
+  return seconds;
+}
+
 void BidirectionalSearch::queue(Direction d, VertexId v) {
   const SearchState& s = *state_;
   queues_[index(d)].push({s.key(d, v), s.costToCome(d, v), s.heuristic(d, v), nextOrder_++, v});
-  HookTimer timer(hookTime_);
+  HookTimer timer(hookClock_, kQueued);
   policy_->onQueued(s, d, v);
 }
 
@@ -156,7 +167,7 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
     result.expanded.push_back({d, x, s.costToCome(d, x)});
   }
   {
-    HookTimer timer(hookTime_);
+    HookTimer timer(hookClock_, kStart);
     policy_->onExpansionStart(s, d, x);
   }
 
@@ -204,7 +215,7 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
       queue(d, y);  // Alg. 2 l. 21-22
     }
     {
-      HookTimer timer(hookTime_);
+      HookTimer timer(hookClock_, kSuccessor);
       policy_->onSuccessor(s, d, x, y, !pruned);
     }
     if (gOther < kInfinity && gy + gOther <= C) {  // Alg. 2 l. 14: y is in the other tree
@@ -219,7 +230,7 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
       }
       bool stop = false;
       {
-        HookTimer timer(hookTime_);
+        HookTimer timer(hookClock_, kMeeting);
         stop = policy_->onMeeting(s, d, x, y, gy + gOther, improvingMeeting);
       }
       if (stop && improvingMeeting) {
@@ -245,7 +256,7 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
     s.g_[index(d)][s.root(d)] = 0.0;
   }
   {
-    HookTimer timer(hookTime_);
+    HookTimer timer(hookClock_, kBegin);
     policy_->begin(s);
   }
   recordPruned_ = policy_->recordsPrunedSuccessors();
@@ -295,7 +306,7 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
     ++result.terminationChecks;
     std::optional<StopReason> reason;
     {
-      HookTimer timer(hookTime_);
+      HookTimer timer(hookClock_, kBefore);
       reason = policy_->beforeExpansion(s, choice);
     }
     if (reason) {
@@ -312,7 +323,7 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
     }
     ++result.terminationChecks;
     {
-      HookTimer timer(hookTime_);
+      HookTimer timer(hookClock_, kAfter);
       reason = policy_->afterExpansion(s, choice.side, choice.top[index(choice.side)]);
     }
     if (reason) {
@@ -324,7 +335,7 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
 
 SearchResult BidirectionalSearch::run() {
   SearchResult result;
-  hookTime_ = Clock::duration::zero();
+  hookClock_ = HookClock();
   lazy_ = options_.edgeEvaluation == EdgeEvaluation::Lazy;
   const bool persist = options_.treeReuse == TreeReuse::Persist;
   if (!persist) {
@@ -351,7 +362,7 @@ SearchResult BidirectionalSearch::run() {
       previousParent_[index(d)] = state_->parent_[index(d)];
     }
   }
-  result.terminationSeconds = std::chrono::duration<double>(hookTime_).count();
+  result.terminationSeconds = hookClock_.estimateSeconds();
   return result;
 }
 

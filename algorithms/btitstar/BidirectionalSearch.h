@@ -80,7 +80,8 @@ struct SearchResult {
   StopReason stopReason = StopReason::QueuesEmpty;
   /// True when the abort predicate ended the search.
   bool aborted = false;
-  /// Wall time (steady clock) spent inside the termination policy's hooks, in seconds.
+  /// Wall time (steady clock) spent inside the termination policy's hooks, in seconds: every
+  /// 8th call of each hook is timed and scaled by that hook's calls (clock reads are costly).
   double terminationSeconds = 0.0;
   /// Lazy evaluation: candidate solutions rejected because one of their edges was invalid.
   std::size_t lazyRepairs = 0;
@@ -143,14 +144,41 @@ class BidirectionalSearch {
   // How one expansion ended: go on, first intersection, or (lazy) a rejected candidate.
   enum class ExpansionEnd { Continue, FirstIntersection, CandidateRejected };
   using Clock = std::chrono::steady_clock;
-  // Adds the wall time of its scope to the policy's account (SearchResult::terminationSeconds).
-  struct HookTimer {
-    explicit HookTimer(Clock::duration& account) : account_(account), start_(Clock::now()) {}
-    ~HookTimer() { account_ += Clock::now() - start_; }
+  // The policy hooks, each timed on its own sample of calls.
+  enum Hook { kBegin, kQueued, kBefore, kStart, kSuccessor, kMeeting, kAfter, kHooks };
+  // A clock read costs 35-80 ns where btit runs (measured, README), a policy hook often less,
+  // so every call is counted but only one in kHookSamplePeriod of each hook is timed;
+  // terminationSeconds scales each hook's timed share by its calls (an unbiased estimate).
+  static constexpr std::uint32_t kHookSamplePeriod = 8;
+  struct HookClock {
+    std::array<std::uint64_t, kHooks> calls{};
+    std::array<std::uint64_t, kHooks> timed{};
+    std::array<Clock::duration, kHooks> time{};
+    double estimateSeconds() const;
+  };
+  // Times the scope when this call of the hook falls in the sample.
+  class HookTimer {
+   public:
+    HookTimer(HookClock& clock, Hook hook)
+        : clock_(clock), hook_(hook), on_(clock.calls[hook]++ % kHookSamplePeriod == 0) {
+      if (on_) {
+        start_ = Clock::now();
+      }
+    }
+    ~HookTimer() {
+      if (on_) {
+        clock_.time[hook_] += Clock::now() - start_;
+        ++clock_.timed[hook_];
+      }
+    }
     HookTimer(const HookTimer&) = delete;
     HookTimer& operator=(const HookTimer&) = delete;
-    Clock::duration& account_;
-    Clock::time_point start_;
+
+   private:
+    HookClock& clock_;
+    Hook hook_;
+    bool on_;
+    Clock::time_point start_{};
   };
 
   // One search from empty trees with incumbent C (lazy: re-run until no candidate is rejected).
@@ -184,7 +212,7 @@ class BidirectionalSearch {
   std::vector<Arc> arcs_;
   static constexpr std::size_t kNotOnPath = static_cast<std::size_t>(-1);
   std::vector<std::size_t> positionInPath_;  // index in the forward half, while joining a path
-  Clock::duration hookTime_{};               // time inside policy hooks in this run()
+  HookClock hookClock_;                      // time inside policy hooks in this run()
   // Persist: the parents of the previous run's trees (eager: each edge passed isValid).
   std::array<std::vector<VertexId>, 2> previousParent_;
   // Lazy: every validity result this search object learned (kept across runs with persist).

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -464,26 +466,52 @@ TEST(OneQueueEmpty, WithAnIncumbentOnlyBothEmptyQueuesEndTheSearch) {
   EXPECT_EQ(seen, 500u);
 }
 
-// Issue 11 item 2 needs the time inside the policy's hooks: a share of the run, positive once
-// a policy was consulted.
-TEST(TerminationTime, HookTimeIsPositiveAndWithinTheRunsWallTime) {
-  std::size_t positive = 0;
-  for (std::uint32_t seed = 0; seed < 200; ++seed) {
-    RandomInstance instance = makeRandomInstance(seed);
-    for (const std::string& policy : terminationPolicyNames()) {
-      SearchOptions options;
-      options.termination = policy;
-      const auto start = std::chrono::steady_clock::now();
-      const SearchResult r = BidirectionalSearch(instance.graph, options).run();
-      const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      ASSERT_GE(r.terminationSeconds, 0.0);
-      ASSERT_LE(r.terminationSeconds, wall);
-      ASSERT_GT(r.terminationChecks, 0u);
-      positive += r.terminationSeconds > 0.0 ? 1 : 0;
+// A policy whose termination check takes a known time: it spins for 20 us before every
+// expansion and never stops the search.
+class SpinningPolicy : public TerminationPolicy {
+ public:
+  std::string name() const override { return "spinning"; }
+  std::optional<StopReason> beforeExpansion(const SearchState&, const SideChoice&) override {
+    ++calls;
+    const auto start = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - start < std::chrono::microseconds(20)) {
     }
+    return std::nullopt;
   }
-  EXPECT_GT(positive, 1000u);
+  std::size_t calls = 0;
+};
+
+// Issue 11 item 2 needs the time inside the policy's hooks. Every 8th call of each hook is
+// timed and scaled up, so a hook of known cost must be estimated at least at that cost and
+// within the run's wall time.
+TEST(TerminationTime, HookTimeEstimatesAKnownCheckCostWithinTheRunsWallTime) {
+  std::size_t searches = 0;
+  for (std::uint32_t seed = 0; seed < 80; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    auto policy = std::make_unique<SpinningPolicy>();
+    SpinningPolicy& spinning = *policy;
+    BidirectionalSearch search(instance.graph, SearchOptions{}, std::move(policy));
+    const auto start = std::chrono::steady_clock::now();
+    const SearchResult r = search.run();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (spinning.calls < 8) {
+      continue;
+    }
+    ++searches;
+    EXPECT_GE(r.terminationSeconds, 20e-6 * static_cast<double>(spinning.calls)) << seed;
+    EXPECT_LE(r.terminationSeconds, 1.5 * wall) << seed;
+  }
+  EXPECT_GT(searches, 20u);
+  // Every registered policy: a non-negative, finite time once it was consulted.
+  for (const std::string& name : terminationPolicyNames()) {
+    SearchOptions options;
+    options.termination = name;
+    RandomInstance instance = makeRandomInstance(3);
+    const SearchResult r = BidirectionalSearch(instance.graph, options).run();
+    EXPECT_GT(r.terminationChecks, 0u) << name;
+    EXPECT_TRUE(std::isfinite(r.terminationSeconds) && r.terminationSeconds >= 0.0) << name;
+  }
 }
 
 }  // namespace
