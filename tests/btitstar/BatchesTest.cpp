@@ -413,7 +413,7 @@ TEST(Modes, NamesRoundTripAndUnknownNamesAreInputErrorsNamingTheAllowedValues) {
 // Issue 10 item 7. Without an incumbent an empty queue proves there is no path: the search
 // stops there (the result is still "no path") instead of exhausting the other side too.
 TEST(OneQueueEmpty, UnconnectedSearchStopsAtTheFirstEmptyQueueWithFewerExpansions) {
-  std::size_t unsolvable = 0, saved = 0;
+  std::size_t unsolvable = 0, saved = 0, expansions = 0, bothSides = 0;
   for (std::uint32_t seed = 0; seed < 3000; ++seed) {
     RandomInstance instance = makeRandomInstance(seed);
     const ExplicitGraph& graph = instance.graph;
@@ -441,10 +441,15 @@ TEST(OneQueueEmpty, UnconnectedSearchStopsAtTheFirstEmptyQueueWithFewerExpansion
         if (evaluation == EdgeEvaluation::Eager) {
           ASSERT_LE(r.totalExpansions(), exhaustive) << instance.description;
           saved += r.totalExpansions() < exhaustive ? 1 : 0;
+          expansions += r.totalExpansions();
+          bothSides += exhaustive;
         }
       }
     }
   }
+  std::printf("[ one-queue-empty ] %zu unsolvable instances x 7 policies: fewer expansions in %zu "
+              "searches; %zu expansions against %zu for both sides exhausted\n",
+              unsolvable, saved, expansions, bothSides);
   EXPECT_GT(unsolvable, 100u);
   EXPECT_GT(saved, 100u);
 }
