@@ -337,6 +337,57 @@ TEST(Inflation, SoundPoliciesReturnAtMostTheFactorTimesDijkstra) {
   EXPECT_GT(fewerExpansions, 100u);
 }
 
+// The planner's combination: one search object per run, persist or restart, eager or lazy,
+// an inflation that decays batch by batch (ABIT*-style, here 3 -> 1 by factor 0.6): with a
+// sound policy every batch's min(C0, cost) is at most e times Dijkstra's on that batch.
+TEST(Inflation, DecayingInflationOnGrowingGraphsStaysWithinTheFactorInEveryMode) {
+  std::size_t batches = 0, above = 0;
+  for (std::uint32_t seed = 0; seed < 150; ++seed) {
+    for (const std::string& policy : kSoundPolicies) {
+      for (EdgeEvaluation evaluation : {EdgeEvaluation::Eager, EdgeEvaluation::Lazy}) {
+        for (TreeReuse reuse : {TreeReuse::Restart, TreeReuse::Persist}) {
+          GrowingInstance instance(seed);
+          ExplicitGraph& graph = instance.graph();
+          SearchOptions options;
+          options.termination = policy;
+          options.edgeEvaluation = evaluation;
+          options.treeReuse = reuse;
+          BidirectionalSearch search(graph, options);
+          double incumbent = kInfinity;
+          double e = 3.0;
+          do {
+            const double optimum = optimalCost(graph);
+            search.setInitialIncumbent(incumbent);
+            search.setInflation(e);
+            const SearchResult r = search.run();
+            const std::string where = instance.description() + ", batch " +
+                                      std::to_string(instance.batch()) + ", " + policy + ", " +
+                                      toString(evaluation) + ", " + toString(reuse) + ", e " +
+                                      std::to_string(e) + ", cost " + std::to_string(r.cost) +
+                                      ", optimum " + std::to_string(optimum);
+            if (std::isfinite(optimum)) {
+              ASSERT_LE(std::min(incumbent, r.cost), e * optimum * (1.0 + 1e-9)) << where;
+            } else {
+              ASSERT_TRUE(std::isinf(r.cost)) << where;
+            }
+            if (std::isfinite(r.cost)) {
+              std::string why;
+              ASSERT_GE(checkedPathCost(graph, r.path, &why), 0.0) << where << ": " << why;
+              above += sameCost(r.cost, optimum) ? 0 : 1;
+            }
+            ++batches;
+            incumbent = std::min(incumbent, r.cost);
+            e = std::max(1.0, 0.6 * e);
+          } while (instance.advance());
+        }
+      }
+    }
+  }
+  std::printf("[ inflation ] growing graphs: %zu batches, %zu returned above the optimum\n",
+              batches, above);
+  EXPECT_GT(above, 20u);
+}
+
 // e = 1 is the uninflated search bit for bit, also after a batch run with e > 1.
 TEST(Inflation, FactorOneRepeatsTheUninflatedExpansionSequence) {
   std::size_t differentWhenInflated = 0;
