@@ -101,12 +101,14 @@ struct SearchResult {
 /// The one search loop of BTIT*, written once and parameterised by Direction.
 ///
 /// Loop (MEET_SPEC Sec. 2, Alg. 1 l. 7-13): take the tops of both queues (lazy deletion skips
-/// closed and stale entries); stop when both are empty; pick the side with the smaller top key,
-/// on a tie the top with the smaller g, then Forward (MEET_SPEC Sec. 1); ask the policy; expand.
+/// closed and stale entries); stop when both are empty, or one is while C = inf; pick the side
+/// with the smaller top key, on a tie the top with the smaller g, then Forward (MEET_SPEC
+/// Sec. 1); ask the policy; expand.
 /// Expansion (Alg. 2): close x; for each arc (x, y, c) with y open on D and g_D(x) + c < g_D(y):
 /// prune if C < inf and key(y) >= C unless y is an improving meeting; validate the edge
-/// (Alg. 2 l. 9); set g and parent (l. 11-13); if g_Dbar(y) < inf test the meeting
-/// g_F(y) + g_B(y) < C (l. 14-17); queue y. No reopening: heuristics are consistent.
+/// (Alg. 2 l. 9; eager only, and not for a re-walked tree edge with persist); set g and parent
+/// (l. 11-13); if g_Dbar(y) < inf test the meeting g_F(y) + g_B(y) < C (l. 14-17; lazy checks
+/// the candidate's edges first); queue y. No reopening: heuristics are consistent.
 class BidirectionalSearch {
  public:
   /// A search over graph with the given options; builds the named policy (InputError for an
@@ -146,7 +148,8 @@ class BidirectionalSearch {
   using Clock = std::chrono::steady_clock;
   // The policy hooks, each timed on its own sample of calls.
   enum Hook { kBegin, kQueued, kBefore, kStart, kSuccessor, kMeeting, kAfter, kHooks };
-  // A clock read costs 35-80 ns where btit runs (measured, README), a policy hook often less,
+  // A clock read costs ~30 ns of CPU here (60-80 ns wall on a loaded machine; README), often
+  // more than a policy hook,
   // so every call is counted but only one in kHookSamplePeriod of each hook is timed;
   // terminationSeconds scales each hook's timed share by its calls (an unbiased estimate).
   static constexpr std::uint32_t kHookSamplePeriod = 8;
@@ -181,7 +184,8 @@ class BidirectionalSearch {
     Clock::time_point start_{};
   };
 
-  // One search from empty trees with incumbent C (lazy: re-run until no candidate is rejected).
+  // One search from empty trees with incumbent C; false when (lazy) a candidate was rejected
+  // and the search must be re-run with what it learned.
   bool search(double incumbent, SearchResult& result);
   void queue(Direction d, VertexId v);
   const QueueEntry* top(Direction d);

@@ -48,6 +48,10 @@ struct Settings {
   double spread = 0.0;  // share of the non-position bounds that samples are drawn from
   bool heuristicUpdate = true;
   bool ablation = false;
+  // The batch options of the search (issue 10); the defaults are the search's.
+  TreeReuse treeReuse = TreeReuse::Restart;
+  EdgeEvaluation edgeEvaluation = EdgeEvaluation::Eager;
+  double inflation = 1.0;
 };
 
 // Start, goal and world of one system: those of environments/worlds/wall_gap_{di,lq}.problem.json.
@@ -140,12 +144,19 @@ struct Instance {
 
 // The RGG over the first `limit` vertices of an instance (a "batch"), validity cached per
 // directed arc in the instance so every search and the oracle share one collision check.
+// setLimit grows it in place (the next batch), so one search object can persist across both.
 class RggGraph : public SearchGraph {
  public:
   RggGraph(Instance& instance, const EdgeChecker& checker, std::size_t limit)
-      : instance_(instance), checker_(checker), out_(limit), in_(limit) {
-    for (std::size_t a = 0; a < instance.arcs.size(); ++a) {
-      const ArcData& arc = instance.arcs[a];
+      : instance_(instance), checker_(checker) {
+    setLimit(limit);
+  }
+  void setLimit(std::size_t limit) {
+    out_.assign(limit, {});
+    in_.assign(limit, {});
+    minimumCost_ = kInfinity;
+    for (std::size_t a = 0; a < instance_.arcs.size(); ++a) {
+      const ArcData& arc = instance_.arcs[a];
       if (arc.from >= limit || arc.to >= limit) {
         continue;
       }
@@ -381,7 +392,6 @@ void runSystem(const std::string& system, Settings settings) {
         makeInstance(steering, checker, lower, upper, world.dimension, setup, settings, rng);
     const std::size_t n = inst.heuristic[0].size();
     RggGraph full(inst, checker, n);
-    RggGraph half(inst, checker, 2 + (n - 2) / 2);
     const double optimum = dijkstra(full);
     if (!std::isfinite(optimum)) {
       continue;
@@ -390,10 +400,17 @@ void runSystem(const std::string& system, Settings settings) {
     for (const std::string& policy : policies) {
       SearchOptions options;
       options.heuristicUpdate = settings.heuristicUpdate;
+      options.treeReuse = settings.treeReuse;
+      options.edgeEvaluation = settings.edgeEvaluation;
+      options.inflation = settings.inflation;
       const SearchResult one = BidirectionalSearch(full, options, makePolicy(policy)).run();
-      const SearchResult first = BidirectionalSearch(half, options, makePolicy(policy)).run();
-      options.initialIncumbent = first.cost;
-      const SearchResult second = BidirectionalSearch(full, options, makePolicy(policy)).run();
+      // One search object over a graph that grows from half the samples to all of them.
+      RggGraph batch(inst, checker, 2 + (n - 2) / 2);
+      BidirectionalSearch batches(batch, options, makePolicy(policy));
+      const SearchResult first = batches.run();
+      batch.setLimit(n);
+      batches.setInitialIncumbent(first.cost);
+      const SearchResult second = batches.run();
       const double twoBatchCost = std::min(first.cost, second.cost);
       auto record = [&](Tally& t, double cost, double expansions, double checks, StopReason why) {
         t.reasons[toString(why)] += 1;
@@ -509,6 +526,26 @@ int main(int argc, char** argv) {
           throw InputError(describeInput(arg, "", "expected on or off, got \"" + text + "\""));
         }
         settings.heuristicUpdate = text == "on";
+      } else if (arg == "--tree-reuse") {
+        settings.treeReuse = treeReuseFromString(value());
+      } else if (arg == "--edge-evaluation") {
+        settings.edgeEvaluation = edgeEvaluationFromString(value());
+      } else if (arg == "--inflation") {
+        const std::string text = value();
+        double e = std::nan("");
+        try {
+          std::size_t used = 0;
+          e = std::stod(text, &used);
+          if (used != text.size()) {
+            e = std::nan("");
+          }
+        } catch (const std::exception&) {
+        }
+        if (std::isnan(e)) {
+          throw InputError(describeInput(arg, "", "expected a number >= 1, got \"" + text + "\""));
+        }
+        checkInflation(e, arg);
+        settings.inflation = e;
       } else if (arg == "--ablation") {
         settings.ablation = true;
       } else if (arg == "--worlds") {
@@ -517,7 +554,8 @@ int main(int argc, char** argv) {
         std::cout << "usage: btit_theorem1 [--instances N (1000)] [--system double_integrator_2d|"
                      "linearized_quadrotor (both)] [--seed S (1)] [--min-states N] [--max-states N]"
                      " [--degree K] [--spread S] [--heuristic-update on|off] [--ablation] "
-                     "[--worlds DIR]\n";
+                     "[--worlds DIR] [--tree-reuse restart|persist] [--edge-evaluation eager|lazy]"
+                     " [--inflation E (1)]\n";
         return 0;
       } else {
         throw InputError(describeInput(arg, "", "unknown option"));
@@ -528,6 +566,12 @@ int main(int argc, char** argv) {
         "heuristic update %s\n",
         settings.instances, static_cast<unsigned long long>(settings.seed), kCheckedStatesPerEdge,
         settings.heuristicUpdate ? "on" : "off");
+    if (settings.treeReuse != TreeReuse::Restart ||
+        settings.edgeEvaluation != EdgeEvaluation::Eager || settings.inflation != 1.0) {
+      std::printf("tree reuse %s, edge evaluation %s, inflation %g\n",
+                  toString(settings.treeReuse), toString(settings.edgeEvaluation),
+                  settings.inflation);
+    }
     for (const std::string& system : settings.systems) {
       runSystem(system, settings);
     }
