@@ -126,6 +126,8 @@ bool BidirectionalSearch::validatePath(const std::vector<VertexId>& path, Search
       learned_[edgeKey(tail, head)] = valid;
     }
     if (!valid) {
+      invalidTail_ = tail;
+      invalidHead_ = head;
       return false;
     }
   }
@@ -144,6 +146,127 @@ void BidirectionalSearch::acceptMeeting(std::vector<VertexId> path, VertexId joi
   if (options_.onImprovement) {
     options_.onImprovement(result.cost, result.path);
   }
+}
+
+void BidirectionalSearch::resetSubtree(Direction d, std::vector<VertexId>& changed) {
+  SearchState& s = *state_;
+  const std::size_t i = index(d);
+  // Forward tree edge tail -> head: parent_F(head) = tail; backward: parent_B(tail) = head.
+  const VertexId top = d == Direction::Forward ? invalidHead_ : invalidTail_;
+  const VertexId above = d == Direction::Forward ? invalidTail_ : invalidHead_;
+  if (s.parent(d, top) != above) {
+    return;
+  }
+  const std::size_t n = s.vertexCount();
+  subtreeMark_.assign(n, 0);
+  subtreeMark_[top] = 1;
+  for (VertexId v = 0; v < n; ++v) {
+    if (subtreeMark_[v] != 0 || !(s.costToCome(d, v) < kInfinity)) {
+      continue;
+    }
+    chain_.clear();
+    VertexId w = v;
+    while (w != kNoVertex && subtreeMark_[w] == 0) {
+      chain_.push_back(w);
+      w = s.parent(d, w);
+    }
+    const char mark = w == kNoVertex ? 2 : subtreeMark_[w];
+    for (VertexId c : chain_) {
+      subtreeMark_[c] = mark;
+    }
+  }
+  for (VertexId v = 0; v < n; ++v) {
+    if (subtreeMark_[v] == 1) {
+      s.g_[i][v] = kInfinity;
+      s.parent_[i][v] = kNoVertex;
+      s.closed_[i][v] = 0;  // reopened: its g came through the invalid edge
+      changed.push_back(v);
+    }
+  }
+}
+
+void BidirectionalSearch::rederive(Direction d, VertexId v) {
+  SearchState& s = *state_;
+  const std::size_t i = index(d);
+  const bool forward = d == Direction::Forward;
+  double best = kInfinity;
+  VertexId bestParent = kNoVertex;
+  graph_.neighbours(opposite(d), v, repairArcs_);  // the arcs into v on side d
+  for (const Arc& arc : repairArcs_) {
+    const VertexId u = arc.target;
+    if (!s.isClosed(d, u) || !(s.costToCome(d, u) + arc.cost < best)) {
+      continue;
+    }
+    const std::optional<bool> known = forward ? knownValidity(u, v) : knownValidity(v, u);
+    if (known && !*known) {
+      continue;
+    }
+    best = s.costToCome(d, u) + arc.cost;
+    bestParent = u;
+  }
+  if (bestParent == kNoVertex) {
+    return;
+  }
+  const double gOther = s.costToCome(opposite(d), v);
+  const double C = s.incumbentCost();
+  const bool improvingMeeting = gOther < kInfinity && best + gOther < C;
+  const bool pruned =
+      prune_ && C < kInfinity && !(s.keyFor(d, v, best) < C) && !improvingMeeting;
+  if (pruned && !recordPruned_) {
+    return;
+  }
+  s.g_[i][v] = best;
+  s.parent_[i][v] = bestParent;
+  if (!pruned) {
+    queue(d, v);
+  }
+}
+
+BidirectionalSearch::ExpansionEnd BidirectionalSearch::repair(SearchResult& result) {
+  SearchState& s = *state_;
+  // Work list of (side, vertex) whose g changed and whose meeting must be re-tested, as an
+  // expansion tests the meeting of every g it sets.
+  std::vector<std::pair<Direction, VertexId>> retest;
+  auto resetAndRederive = [&] {
+    for (Direction d : kDirections) {
+      std::vector<VertexId> changed;
+      resetSubtree(d, changed);
+      result.repairedVertices += changed.size();
+      for (VertexId v : changed) {
+        rederive(d, v);  // closed predecessors are all outside the subtree, so order is free
+      }
+      for (VertexId v : changed) {
+        retest.emplace_back(d, v);
+      }
+    }
+  };
+  resetAndRederive();
+  while (!retest.empty()) {
+    const auto [d, v] = retest.back();
+    retest.pop_back();
+    const double g = s.costToCome(d, v);
+    const double gOther = s.costToCome(opposite(d), v);
+    if (!(g < kInfinity && gOther < kInfinity && g + gOther < s.incumbentCost())) {
+      continue;
+    }
+    VertexId join = kNoVertex;
+    std::vector<VertexId> path = meetingPath(v, join);
+    if (!validatePath(path, result)) {
+      ++result.lazyRepairs;
+      resetAndRederive();  // v's path used the new invalid edge, so v is re-tested too
+      continue;
+    }
+    acceptMeeting(std::move(path), join, result);
+    bool stop = false;
+    {
+      HookTimer timer(hookClock_, kMeeting);
+      stop = policy_->onMeeting(s, d, s.parent(d, v), v, g + gOther, true);
+    }
+    if (stop) {
+      return ExpansionEnd::FirstIntersection;
+    }
+  }
+  return ExpansionEnd::Continue;
 }
 
 bool BidirectionalSearch::inPreviousTree(VertexId tail, VertexId head) const {
@@ -223,8 +346,15 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
         VertexId join = kNoVertex;
         std::vector<VertexId> path = meetingPath(y, join);
         if (lazy_ && !validatePath(path, result)) {
-          ++result.lazyRepairs;  // the candidate had an invalid edge: re-run (LazySP)
-          return ExpansionEnd::CandidateRejected;
+          ++result.lazyRepairs;  // the candidate had an invalid edge
+          if (options_.lazyRecovery == LazyRecovery::Rerun) {
+            return ExpansionEnd::CandidateRejected;  // LazySP: search again with what we know
+          }
+          const ExpansionEnd end = repair(result);
+          if (end != ExpansionEnd::Continue || !s.isClosed(d, x)) {
+            return end;  // x itself hung below the invalid edge: it is open again
+          }
+          continue;
         }
         acceptMeeting(std::move(path), join, result);  // Alg. 2 l. 17
       }

@@ -52,6 +52,8 @@ struct SearchOptions {
   /// g + max(e h, g), off g + e h; a sound policy then returns at most e times the optimum.
   /// InputError when below 1 or not finite.
   double inflation = 1.0;
+  /// Lazy: repair the trees after a rejected candidate (default, measured cheaper) or re-run.
+  LazyRecovery lazyRecovery = LazyRecovery::Repair;
 };
 
 /// One expansion: the side, the vertex and its g when it was expanded.
@@ -87,9 +89,11 @@ struct SearchResult {
   std::size_t lazyRepairs = 0;
   /// Searches run within this run(): 1, plus (lazy) one re-run per rejected candidate.
   std::size_t lazySearches = 0;
-  /// Lazy: expansions of the searches that ended in a rejected candidate (included in
-  /// expansions): the most that repairing the trees instead of re-running could save.
+  /// Lazy re-run: expansions of the searches that ended in a rejected candidate (included in
+  /// expansions).
   std::size_t reRunExpansions = 0;
+  /// Lazy repair: vertices whose g was reset because their tree path used an invalid edge.
+  std::size_t repairedVertices = 0;
   /// Persist: arcs re-walked without isValid because they were edges of a previous run's tree.
   std::size_t reWalkedEdges = 0;
   /// Every expansion in order, when SearchOptions::recordExpansions is set.
@@ -193,8 +197,19 @@ class BidirectionalSearch {
   // The path start .. goal through meeting vertex y along both parent chains, joined at the
   // shared vertex nearest the goal; join receives the vertex where the halves are joined.
   std::vector<VertexId> meetingPath(VertexId y, VertexId& join);
-  // Lazy: checks the not-yet-known edges of path in order; false at the first invalid one.
+  // Lazy: checks the not-yet-known edges of path in order; false at the first invalid one,
+  // which is left in invalidTail_ -> invalidHead_.
   bool validatePath(const std::vector<VertexId>& path, SearchResult& result);
+  // Lazy repair after the edge invalidTail_ -> invalidHead_ was found invalid: resets the
+  // subtrees below it, re-derives their g, and re-tests their meetings (which may find more
+  // invalid edges). Returns FirstIntersection if an accepted meeting ends the search.
+  ExpansionEnd repair(SearchResult& result);
+  // Resets the subtree of side d's tree hanging below the invalid edge (if it is a tree edge
+  // there) and appends its vertices to changed.
+  void resetSubtree(Direction d, std::vector<VertexId>& changed);
+  // Gives v the best g over its closed predecessors on d (as their expansions would have),
+  // with the same pruning rule as an expansion; queues it.
+  void rederive(Direction d, VertexId v);
   void acceptMeeting(std::vector<VertexId> path, VertexId join, SearchResult& result);
   // Eager + persist: the directed edge tail -> head was in a tree of the previous run.
   bool inPreviousTree(VertexId tail, VertexId head) const;
@@ -221,6 +236,10 @@ class BidirectionalSearch {
   std::array<std::vector<VertexId>, 2> previousParent_;
   // Lazy: every validity result this search object learned (kept across runs with persist).
   std::unordered_map<std::uint64_t, bool> learned_;
+  VertexId invalidTail_ = kNoVertex, invalidHead_ = kNoVertex;
+  std::vector<Arc> repairArcs_;          // predecessor arcs while re-deriving (arcs_ is in use)
+  std::vector<char> subtreeMark_;        // 0 unknown, 1 below the invalid edge, 2 not
+  std::vector<VertexId> chain_;          // a parent chain being classified
 };
 
 }  // namespace btit::btitstar

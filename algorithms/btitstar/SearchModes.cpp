@@ -27,6 +27,10 @@ const char* toString(EdgeEvaluation evaluation) {
   return evaluation == EdgeEvaluation::Lazy ? "lazy" : "eager";
 }
 
+const char* toString(LazyRecovery recovery) {
+  return recovery == LazyRecovery::Rerun ? "rerun" : "repair";
+}
+
 std::vector<std::string> treeReuseNames() { return {"restart", "persist"}; }
 
 std::vector<std::string> edgeEvaluationNames() { return {"eager", "lazy"}; }

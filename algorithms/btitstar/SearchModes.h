@@ -26,10 +26,21 @@ enum class EdgeEvaluation {
   Lazy,
 };
 
+/// What lazy evaluation does when a candidate solution has an invalid edge.
+enum class LazyRecovery {
+  /// Reset the subtrees hanging below the invalid edge, re-derive their g from the closed
+  /// vertices outside them and go on (LPA*-style repair of both trees).
+  Repair,
+  /// Abandon the search and run it again from empty trees with every result cached (LazySP).
+  Rerun,
+};
+
 /// "restart" or "persist".
 const char* toString(TreeReuse reuse);
 /// "eager" or "lazy".
 const char* toString(EdgeEvaluation evaluation);
+/// "repair" or "rerun".
+const char* toString(LazyRecovery recovery);
 /// Parses "restart" / "persist"; InputError naming the value and the allowed values otherwise.
 TreeReuse treeReuseFromString(const std::string& name);
 /// Parses "eager" / "lazy"; InputError naming the value and the allowed values otherwise.

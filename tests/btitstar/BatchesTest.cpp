@@ -140,12 +140,13 @@ TEST(TreeReuse, PersistRepeatsTheRestartExpansionSequenceForEveryPolicy) {
 }
 
 // Issue 10 item 2. Lazy search over edges of unknown validity, checking a candidate's edges
-// before it becomes the incumbent and re-running on a rejection: a sound policy returns the
-// optimum of the valid graph, with fewer isValid calls than eager on the same graphs.
+// before it becomes the incumbent: a sound policy returns the optimum of the valid graph, with
+// fewer isValid calls than eager on the same graphs. Both recoveries from a rejected candidate
+// (repair the trees, or re-run LazySP-style) are held to it; their costs decide the default.
 TEST(EdgeEvaluation, LazyEqualsDijkstraOnTheValidGraphWithFewerChecksThanEager) {
-  std::size_t runs = 0, rejected = 0, exercised = 0;
-  std::size_t eagerChecks = 0, lazyChecks = 0, eagerDistinct = 0, lazyDistinct = 0;
-  std::size_t eagerExpansions = 0, lazyExpansions = 0, reRunExpansions = 0;
+  std::size_t runs = 0, rejected = 0, exercised = 0, repairedVertices = 0;
+  std::size_t eagerChecks = 0, eagerDistinct = 0, eagerExpansions = 0, reRunExpansions = 0;
+  std::size_t lazyChecks[2] = {0, 0}, lazyDistinct[2] = {0, 0}, lazyExpansions[2] = {0, 0};
   for (std::uint32_t seed = 0; seed < 2000; ++seed) {
     const RandomInstance base = makeRandomInstance(seed);
     const double optimum = optimalCost(base.graph);
@@ -159,58 +160,74 @@ TEST(EdgeEvaluation, LazyEqualsDijkstraOnTheValidGraphWithFewerChecksThanEager) 
         options.termination = policy;
         options.initialIncumbent = c0;
         ExplicitGraph eagerGraph = base.graph;  // fresh copies: distinct-edge counts per search
-        ExplicitGraph lazyGraph = base.graph;
         const SearchResult e = BidirectionalSearch(eagerGraph, options).run();
-        options.edgeEvaluation = EdgeEvaluation::Lazy;
-        const SearchResult l = BidirectionalSearch(lazyGraph, options).run();
-        const std::string where = base.description + ", policy " + policy + ", C0 " +
-                                  std::to_string(c0) + ", optimum " + std::to_string(optimum);
-        ASSERT_TRUE(soundResult(l.cost, optimum, c0)) << where << ", lazy " << l.cost;
-        ASSERT_EQ(l.edgesEvaluated, lazyGraph.validityChecks()) << where;
-        if (std::isfinite(l.cost)) {
-          std::string why;
-          ASSERT_GE(checkedPathCost(base.graph, l.path, &why), 0.0) << where << ": " << why;
-        }
-        ++runs;
-        rejected += l.lazyRepairs > 0 ? 1 : 0;
-        if (l.lazyRepairs > 0 && l.path.size() >= 4) {
-          ++exercised;
-        }
         eagerChecks += e.edgesEvaluated;
-        lazyChecks += l.edgesEvaluated;
         eagerDistinct += eagerGraph.distinctEdgesChecked();
-        lazyDistinct += lazyGraph.distinctEdgesChecked();
         eagerExpansions += e.totalExpansions();
-        lazyExpansions += l.totalExpansions();
-        reRunExpansions += l.reRunExpansions;
+        options.edgeEvaluation = EdgeEvaluation::Lazy;
+        for (LazyRecovery recovery : {LazyRecovery::Repair, LazyRecovery::Rerun}) {
+          const int k = recovery == LazyRecovery::Rerun ? 1 : 0;
+          options.lazyRecovery = recovery;
+          ExplicitGraph lazyGraph = base.graph;
+          const SearchResult l = BidirectionalSearch(lazyGraph, options).run();
+          const std::string where = base.description + ", policy " + policy + ", C0 " +
+                                    std::to_string(c0) + ", optimum " + std::to_string(optimum) +
+                                    ", " + toString(recovery);
+          ASSERT_TRUE(soundResult(l.cost, optimum, c0)) << where << ", lazy " << l.cost;
+          ASSERT_EQ(l.edgesEvaluated, lazyGraph.validityChecks()) << where;
+          if (std::isfinite(l.cost)) {
+            std::string why;
+            ASSERT_GE(checkedPathCost(base.graph, l.path, &why), 0.0) << where << ": " << why;
+          }
+          lazyChecks[k] += l.edgesEvaluated;
+          lazyDistinct[k] += lazyGraph.distinctEdgesChecked();
+          lazyExpansions[k] += l.totalExpansions();
+          if (recovery == LazyRecovery::Rerun) {
+            reRunExpansions += l.reRunExpansions;
+          } else {
+            ++runs;
+            repairedVertices += l.repairedVertices;
+            rejected += l.lazyRepairs > 0 ? 1 : 0;
+            if (l.lazyRepairs > 0 && l.path.size() >= 4) {
+              ++exercised;
+            }
+          }
+        }
       }
     }
   }
   std::printf("[ lazy ] %zu searches, %zu with a rejected candidate (%zu of them with an optimum "
-              "of >= 3 arcs); isValid calls eager %zu, lazy %zu; distinct edges checked eager %zu, "
-              "lazy %zu; expansions eager %zu, lazy %zu (of which %zu in re-run searches)\n",
-              runs, rejected, exercised, eagerChecks, lazyChecks, eagerDistinct, lazyDistinct,
-              eagerExpansions, lazyExpansions, reRunExpansions);
+              "of >= 3 arcs); isValid calls eager %zu, lazy repair %zu, lazy re-run %zu; distinct "
+              "edges checked eager %zu, repair %zu, re-run %zu; expansions eager %zu, repair %zu "
+              "(%zu vertices reset), re-run %zu (%zu in abandoned searches)\n",
+              runs, rejected, exercised, eagerChecks, lazyChecks[0], lazyChecks[1], eagerDistinct,
+              lazyDistinct[0], lazyDistinct[1], eagerExpansions, lazyExpansions[0],
+              repairedVertices, lazyExpansions[1], reRunExpansions);
   EXPECT_GT(exercised, 200u);
-  EXPECT_LT(lazyChecks, eagerChecks);
-  EXPECT_LT(lazyDistinct, eagerDistinct);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_LT(lazyChecks[k], eagerChecks);
+    EXPECT_LT(lazyDistinct[k], eagerDistinct);
+  }
+  EXPECT_LT(lazyExpansions[0], lazyExpansions[1]);  // why repair is the default
 }
 
-// Lazy on growing graphs, with persist and restart: the same contract batch by batch, and
-// every improvement callback, in any mode and policy, reports a path whose every edge has
-// passed isValid (the planner only ever reports checked paths).
+// Lazy (repair and re-run) on growing graphs, with persist and restart: the same contract
+// batch by batch, and every improvement callback, in any mode and policy, reports a path whose
+// every edge has passed isValid (the planner only ever reports checked paths).
 TEST(EdgeEvaluation, ImprovementsOnlyReportPathsWhoseEveryEdgePassedIsValid) {
   std::size_t callbacks = 0, lazyBatches = 0, lazyRejections = 0;
   std::size_t checks[2][2] = {{0, 0}, {0, 0}};  // [eager, lazy][restart, persist]
   for (std::uint32_t seed = 0; seed < 150; ++seed) {
     for (const std::string& policy : terminationPolicyNames()) {
-      for (EdgeEvaluation evaluation : {EdgeEvaluation::Eager, EdgeEvaluation::Lazy}) {
+      for (int mode = 0; mode < 3; ++mode) {  // eager, lazy with repair, lazy with re-run
+        const EdgeEvaluation evaluation = mode == 0 ? EdgeEvaluation::Eager : EdgeEvaluation::Lazy;
         for (TreeReuse reuse : {TreeReuse::Restart, TreeReuse::Persist}) {
           GrowingInstance instance(seed);
           ExplicitGraph& graph = instance.graph();
           SearchOptions options;
           options.termination = policy;
           options.edgeEvaluation = evaluation;
+          options.lazyRecovery = mode == 2 ? LazyRecovery::Rerun : LazyRecovery::Repair;
           options.treeReuse = reuse;
           double last = kInfinity;
           options.onImprovement = [&](double cost, const std::vector<VertexId>& path) {
@@ -231,11 +248,13 @@ TEST(EdgeEvaluation, ImprovementsOnlyReportPathsWhoseEveryEdgePassedIsValid) {
             last = incumbent;
             const std::size_t before = graph.validityChecks();
             const SearchResult r = search.run();
-            checks[evaluation == EdgeEvaluation::Lazy][reuse == TreeReuse::Persist] +=
-                graph.validityChecks() - before;
+            if (mode < 2) {
+              checks[mode][reuse == TreeReuse::Persist] += graph.validityChecks() - before;
+            }
             const std::string where = instance.description() + ", batch " +
                                       std::to_string(instance.batch()) + ", " + policy + ", " +
-                                      toString(evaluation) + ", " + toString(reuse);
+                                      toString(evaluation) + ", " + toString(reuse) + ", " +
+                                      toString(options.lazyRecovery);
             if (std::find(kSoundPolicies.begin(), kSoundPolicies.end(), policy) !=
                 kSoundPolicies.end()) {
               ASSERT_TRUE(soundResult(r.cost, optimum, incumbent)) << where << ": " << r.cost;
@@ -247,7 +266,7 @@ TEST(EdgeEvaluation, ImprovementsOnlyReportPathsWhoseEveryEdgePassedIsValid) {
             } else if (std::isinf(incumbent)) {
               ASSERT_TRUE(std::isinf(optimum)) << where;  // no incumbent: every policy finds one
             }
-            if (evaluation == EdgeEvaluation::Lazy) {
+            if (mode == 1) {
               ++lazyBatches;
               lazyRejections += r.lazyRepairs;
             }
