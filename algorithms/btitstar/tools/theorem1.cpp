@@ -52,6 +52,7 @@ struct Settings {
   TreeReuse treeReuse = TreeReuse::Restart;
   EdgeEvaluation edgeEvaluation = EdgeEvaluation::Eager;
   double inflation = 1.0;
+  LazyRecovery lazyRecovery = LazyRecovery::Repair;
 };
 
 // Start, goal and world of one system: those of environments/worlds/wall_gap_{di,lq}.problem.json.
@@ -403,6 +404,7 @@ void runSystem(const std::string& system, Settings settings) {
       options.treeReuse = settings.treeReuse;
       options.edgeEvaluation = settings.edgeEvaluation;
       options.inflation = settings.inflation;
+      options.lazyRecovery = settings.lazyRecovery;
       const SearchResult one = BidirectionalSearch(full, options, makePolicy(policy)).run();
       // One search object over a graph that grows from half the samples to all of them.
       RggGraph batch(inst, checker, 2 + (n - 2) / 2);
@@ -530,6 +532,13 @@ int main(int argc, char** argv) {
         settings.treeReuse = treeReuseFromString(value());
       } else if (arg == "--edge-evaluation") {
         settings.edgeEvaluation = edgeEvaluationFromString(value());
+      } else if (arg == "--lazy-recovery") {
+        const std::string text = value();
+        if (text != "repair" && text != "rerun") {
+          throw InputError(
+              describeInput(arg, "", "expected repair or rerun, got \"" + text + "\""));
+        }
+        settings.lazyRecovery = text == "rerun" ? LazyRecovery::Rerun : LazyRecovery::Repair;
       } else if (arg == "--inflation") {
         const std::string text = value();
         double e = std::nan("");
@@ -555,7 +564,7 @@ int main(int argc, char** argv) {
                      "linearized_quadrotor (both)] [--seed S (1)] [--min-states N] [--max-states N]"
                      " [--degree K] [--spread S] [--heuristic-update on|off] [--ablation] "
                      "[--worlds DIR] [--tree-reuse restart|persist] [--edge-evaluation eager|lazy]"
-                     " [--inflation E (1)]\n";
+                     " [--lazy-recovery repair|rerun] [--inflation E (1)]\n";
         return 0;
       } else {
         throw InputError(describeInput(arg, "", "unknown option"));
@@ -568,9 +577,9 @@ int main(int argc, char** argv) {
         settings.heuristicUpdate ? "on" : "off");
     if (settings.treeReuse != TreeReuse::Restart ||
         settings.edgeEvaluation != EdgeEvaluation::Eager || settings.inflation != 1.0) {
-      std::printf("tree reuse %s, edge evaluation %s, inflation %g\n",
+      std::printf("tree reuse %s, edge evaluation %s (%s), inflation %g\n",
                   toString(settings.treeReuse), toString(settings.edgeEvaluation),
-                  settings.inflation);
+                  toString(settings.lazyRecovery), settings.inflation);
     }
     for (const std::string& system : settings.systems) {
       runSystem(system, settings);
