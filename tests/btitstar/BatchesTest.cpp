@@ -211,6 +211,56 @@ TEST(EdgeEvaluation, LazyEqualsDijkstraOnTheValidGraphWithFewerChecksThanEager) 
   EXPECT_LT(lazyExpansions[0], lazyExpansions[1]);  // why repair is the default
 }
 
+// Every policy, lazy with either recovery, on the oracle test's instances and incumbents: a
+// checked path never cheaper than the optimum and below C0, a path whenever C0 = inf and one
+// exists, the optimum for the sound policies.
+TEST(EdgeEvaluation, EveryPolicyReturnsCheckedPathsNeverCheaperWhenLazy) {
+  std::size_t rejections = 0;
+  for (std::uint32_t seed = 0; seed < 1000; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    const double optimum = optimalCost(instance.graph);
+    std::set<double> incumbents{kInfinity};
+    if (std::isfinite(optimum)) {
+      incumbents.insert({0.8 * optimum, optimum, 1.25 * optimum});
+    }
+    for (const std::string& policy : terminationPolicyNames()) {
+      for (LazyRecovery recovery : {LazyRecovery::Repair, LazyRecovery::Rerun}) {
+        for (double c0 : incumbents) {
+          SearchOptions options;
+          options.termination = policy;
+          options.edgeEvaluation = EdgeEvaluation::Lazy;
+          options.lazyRecovery = recovery;
+          options.initialIncumbent = c0;
+          const SearchResult r = BidirectionalSearch(instance.graph, options).run();
+          const std::string where = instance.description + ", " + policy + ", " +
+                                    toString(recovery) + ", C0 " + std::to_string(c0) +
+                                    ", optimum " + std::to_string(optimum) + ", cost " +
+                                    std::to_string(r.cost);
+          rejections += r.lazyRepairs;
+          if (std::find(kSoundPolicies.begin(), kSoundPolicies.end(), policy) !=
+              kSoundPolicies.end()) {
+            ASSERT_TRUE(soundResult(r.cost, optimum, c0)) << where;
+          }
+          if (std::isinf(r.cost)) {
+            ASSERT_TRUE(r.path.empty()) << where;
+            if (std::isinf(c0)) {
+              ASSERT_TRUE(std::isinf(optimum)) << where;
+            }
+            continue;
+          }
+          std::string why;
+          const double pathCost = checkedPathCost(instance.graph, r.path, &why);
+          ASSERT_GE(pathCost, 0.0) << where << ": " << why;
+          ASSERT_TRUE(sameCost(pathCost, r.cost)) << where;
+          ASSERT_GE(r.cost, optimum * (1.0 - 1e-12)) << where;
+          ASSERT_LT(r.cost, c0) << where;
+        }
+      }
+    }
+  }
+  EXPECT_GT(rejections, 1000u);
+}
+
 // Lazy (repair and re-run) on growing graphs, with persist and restart: the same contract
 // batch by batch, and every improvement callback, in any mode and policy, reports a path whose
 // every edge has passed isValid (the planner only ever reports checked paths).
