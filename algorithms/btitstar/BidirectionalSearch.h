@@ -85,9 +85,10 @@ struct SearchResult {
   /// Wall time (steady clock) spent inside the termination policy's hooks, in seconds: every
   /// 8th call of each hook is timed and scaled by that hook's calls (clock reads are costly).
   double terminationSeconds = 0.0;
-  /// Lazy evaluation: candidate solutions rejected because one of their edges was invalid.
+  /// Lazy evaluation: candidate solutions rejected because one of their edges was invalid (each
+  /// one repaired or re-run, see SearchOptions::lazyRecovery).
   std::size_t lazyRepairs = 0;
-  /// Searches run within this run(): 1, plus (lazy) one re-run per rejected candidate.
+  /// Searches run within this run(): 1, plus one per rejected candidate with LazyRecovery::Rerun.
   std::size_t lazySearches = 0;
   /// Lazy re-run: expansions of the searches that ended in a rejected candidate (included in
   /// expansions).
