@@ -43,7 +43,9 @@ bool soundResult(double cost, double optimum, double c0) {
 std::string trace(const SearchResult& r) {
   std::string out;
   for (const ExpansionRecord& e : r.expanded) {
-    out += (e.side == Direction::Forward ? "F" : "B") + std::to_string(e.vertex) + " ";
+    out += e.side == Direction::Forward ? 'F' : 'B';
+    out += std::to_string(e.vertex);
+    out += ' ';
   }
   return out;
 }
@@ -498,6 +500,36 @@ TEST(Inflation, BelowOneOrNotFiniteIsAnInputErrorNamingTheValue) {
   BidirectionalSearch search(graph, SearchOptions{});
   EXPECT_NO_THROW(search.setInflation(1.0));
   EXPECT_NO_THROW(search.setInflation(7.5));
+}
+
+// ExplicitGraph grows like the planner's graph: new ids at the end, arcs removed in place,
+// a pruned vertex loses its arcs and keeps its id; removing a missing arc is an InputError.
+TEST(Modes, ExplicitGraphGrowsWithStableIds) {
+  ExplicitGraph graph(2, 0, 1);
+  EXPECT_EQ(graph.addVertex(3.0, 4.0), 2u);
+  EXPECT_EQ(graph.vertexCount(), 3u);
+  EXPECT_EQ(graph.heuristic(Direction::Forward, 2), 3.0);
+  EXPECT_EQ(graph.heuristic(Direction::Backward, 2), 4.0);
+  graph.addArc(0, 2, 1.0);
+  graph.addArc(2, 1, 1.0);
+  graph.addArc(0, 1, 5.0);
+  EXPECT_THROW(graph.removeArc(1, 0), InputError);
+  graph.removeArc(0, 1);
+  EXPECT_EQ(graph.findArc(0, 1), nullptr);
+  std::vector<Arc> arcs;
+  graph.neighbours(Direction::Forward, 0, arcs);
+  ASSERT_EQ(arcs.size(), 1u);
+  EXPECT_EQ(arcs[0].target, 2u);
+  graph.isolateVertex(2);
+  EXPECT_TRUE(graph.arcs().empty());
+  EXPECT_EQ(graph.vertexCount(), 3u);
+  EXPECT_THROW(graph.isolateVertex(7), InputError);
+  EXPECT_FALSE(graph.knownValidity(Direction::Forward, 0, 2).has_value());
+  graph.setCachesValidity(true);
+  graph.addArc(0, 2, 1.0, false);
+  EXPECT_FALSE(graph.isValid(Direction::Backward, 2, 0));  // the edge 0 -> 2, seen backward
+  EXPECT_EQ(graph.knownValidity(Direction::Forward, 0, 2), std::optional<bool>(false));
+  EXPECT_FALSE(graph.passedValidation(0, 2));
 }
 
 TEST(Modes, NamesRoundTripAndUnknownNamesAreInputErrorsNamingTheAllowedValues) {
