@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "algorithms/btitstar/Direction.h"
@@ -48,9 +49,19 @@ class SearchGraph {
   /// yields (y, c(y, v)). Their order is the order successors are generated in.
   virtual void neighbours(Direction d, VertexId v, std::vector<Arc>& out) = 0;
   /// Validity (collision check) of the directed edge an arc stands for: Forward v -> y,
-  /// Backward y -> v. Called only when the arc would improve g (non-lazy BTIT*, Alg. 2 l. 9);
-  /// may be expensive, so an implementation should cache it per directed edge.
+  /// Backward y -> v. Eager evaluation calls it when the arc would improve g (non-lazy BTIT*,
+  /// Alg. 2 l. 9); lazy evaluation only for the edges of a candidate solution, always with
+  /// Direction::Forward. May be expensive, so an implementation should cache it per directed
+  /// edge (and report the cache through knownValidity).
   virtual bool isValid(Direction d, VertexId v, VertexId y) = 0;
+  /// What is already known, without a collision check, about the validity of the edge an arc
+  /// stands for (Forward v -> y, Backward y -> v): true / false once checked (a cache hit),
+  /// nullopt when unknown. Lazy evaluation reads it to skip known-invalid arcs and to avoid
+  /// re-checking known-valid ones; it must be cheap. Default: nothing is known.
+  virtual std::optional<bool> knownValidity(Direction d, VertexId v, VertexId y) {
+    (void)d, (void)v, (void)y;
+    return std::nullopt;
+  }
   /// A lower bound on every arc cost, MM's epsilon (Holte et al. 2016) and MEET's TC2 epsilon;
   /// 0 when unknown, which is always correct (in a continuous RGG the shortest edge tends to 0).
   virtual double minimumArcCost() const { return 0.0; }
