@@ -114,6 +114,52 @@ INSTANTIATE_TEST_SUITE_P(WallGap, BTITstarOracle,
                                            // (Dijkstra: 8.37; uniform draws did not).
                                            OracleCase{kWallGapLq, 800, 1, true}));
 
+TEST(BTITstarKNearest, SoundPoliciesEqualDijkstraOnTheSymmetrisedKNearestGraph) {
+  // With connection = k-nearest both searches must see one graph: y is a neighbour of x when
+  // either is among the other's k nearest. The oracle builds that graph by a linear scan and
+  // runs a directed Dijkstra on it (plus the direct root edge, searched before any batch).
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kDetourDi));
+  int compared = 0, mismatches = 0;
+  for (const std::uint32_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    for (const char* policy : {"exhaustive", "meet-safe", "mm"}) {
+      AdapterOptions options;
+      options.sampler.seed = seed;
+      KinodynamicSetup setup(problem, options);
+      const auto planner = makeBtit(setup, {{"termination", policy},
+                                            {"connection", "k-nearest"},
+                                            {"samples_per_batch", "150"},
+                                            {"max_batches", "1"}});
+      planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+      const auto si = setup.spaceInformation();
+      const auto& objective = setup.objective();
+      const std::size_t n = planner->vertexCount();
+      const auto state = [&](std::size_t i) { return planner->vertexState(i); };
+      const auto near = testing::symmetricKNearest(n, state, planner->lastK(), si);
+      const double oracle =
+          testing::graphDijkstra(
+              n, state,
+              [&](std::size_t v, std::size_t y) { return (isRoot(v) && isRoot(y)) || near[v][y]; },
+              0, 1,
+              [&](std::size_t v, std::size_t y) {
+                return objective->motionCost(state(v), state(y)).value();
+              },
+              [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
+              .cost;
+      SCOPED_TRACE(std::string(policy) + " seed " + std::to_string(seed));
+      if (!std::isfinite(oracle)) {
+        EXPECT_FALSE(std::isfinite(planner->bestCost()));
+        continue;
+      }
+      ++compared;
+      EXPECT_NEAR(planner->bestCost(), oracle, 1e-9 * oracle) << "k = " << planner->lastK();
+      if (std::abs(planner->bestCost() - oracle) > 1e-9 * oracle) ++mismatches;
+    }
+  }
+  std::printf("k-nearest: %d solvable instances, %d differ from the symmetrised oracle\n", compared,
+              mismatches);
+  EXPECT_GE(compared, 12);
+}
+
 class BTITstarBudget : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BTITstarBudget, SolvesTheDetourWithinTwentyBatchesAndPassesRecheck) {

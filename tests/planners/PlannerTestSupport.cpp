@@ -1,5 +1,6 @@
 #include "tests/planners/PlannerTestSupport.h"
 
+#include <algorithm>
 #include <queue>
 
 #include "common/Error.h"
@@ -51,6 +52,25 @@ ShortestPath graphDijkstra(std::size_t n,
     }
   }
   return result;
+}
+
+std::vector<std::vector<bool>> symmetricKNearest(
+    std::size_t n, const std::function<const ompl::base::State*(std::size_t)>& state,
+    unsigned int k, const ompl::base::SpaceInformationPtr& si) {
+  std::vector<std::vector<bool>> near(n, std::vector<bool>(n, false));
+  for (std::size_t x = 0; x < n; ++x) {
+    if (state(x) == nullptr) continue;
+    std::vector<std::pair<double, std::size_t>> byDistance;
+    for (std::size_t y = 0; y < n; ++y) {
+      if (y != x && state(y) != nullptr) byDistance.push_back({si->distance(state(x), state(y)), y});
+    }
+    std::sort(byDistance.begin(), byDistance.end());
+    for (std::size_t i = 0; i < k && i < byDistance.size(); ++i) {
+      near[x][byDistance[i].second] = true;
+      near[byDistance[i].second][x] = true;
+    }
+  }
+  return near;
 }
 
 void expectRefused(ompl::base::Planner& planner, const std::string& name, const std::string& value,

@@ -56,6 +56,13 @@ ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::St
                          const std::function<double(std::size_t, std::size_t)>& price,
                          const std::function<bool(std::size_t, std::size_t)>& valid);
 
+/// The symmetrised k-nearest graph over the vertices 0..n-1 whose state is not null, by a linear
+/// scan of si->distance (independent of any planner's nearest-neighbour structure): y is a
+/// neighbour of x when either is among the other's k nearest. Entry x holds x's neighbours.
+std::vector<std::vector<bool>> symmetricKNearest(
+    std::size_t n, const std::function<const ompl::base::State*(std::size_t)>& state,
+    unsigned int k, const ompl::base::SpaceInformationPtr& si);
+
 /// rggDijkstra on a planner's graph (vertexCount(), vertexState(i), lastRadius()); root(i) says
 /// which vertices are starts and goals.
 template <typename Planner>
