@@ -4,14 +4,19 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <queue>
+#include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "algorithms/btitstar/SearchGraph.h"
+#include "algorithms/btitstar/SearchModes.h"
 #include "algorithms/btitstar/SearchState.h"
 #include "algorithms/btitstar/TerminationPolicy.h"
 
@@ -37,6 +42,16 @@ struct SearchOptions {
   std::function<void(double, const std::vector<VertexId>&)> onImprovement;
   /// Record every expansion in SearchResult::expanded (for tests and analysis).
   bool recordExpansions = false;
+  /// What one search object keeps between run()s: nothing (restart) or its trees (persist:
+  /// the previous run's tree edges that are still arcs are re-walked without isValid).
+  TreeReuse treeReuse = TreeReuse::Restart;
+  /// When edges are checked: before g is set (eager, the paper's) or only on a candidate
+  /// solution about to become the incumbent (lazy).
+  EdgeEvaluation edgeEvaluation = EdgeEvaluation::Eager;
+  /// Heuristic inflation e >= 1 in the queue keys (ABIT*-style): with the update on the key is
+  /// g + max(e h, g), off g + e h; a sound policy then returns at most e times the optimum.
+  /// InputError when below 1 or not finite.
+  double inflation = 1.0;
 };
 
 /// One expansion: the side, the vertex and its g when it was expanded.
@@ -65,6 +80,14 @@ struct SearchResult {
   StopReason stopReason = StopReason::QueuesEmpty;
   /// True when the abort predicate ended the search.
   bool aborted = false;
+  /// Wall time (steady clock) spent inside the termination policy's hooks, in seconds.
+  double terminationSeconds = 0.0;
+  /// Lazy evaluation: candidate solutions rejected because one of their edges was invalid.
+  std::size_t lazyRepairs = 0;
+  /// Lazy evaluation: searches run within this run() (1 + re-runs after a rejected candidate).
+  std::size_t lazySearches = 0;
+  /// Persist: arcs re-walked without isValid because they were edges of a previous run's tree.
+  std::size_t reWalkedEdges = 0;
   /// Every expansion in order, when SearchOptions::recordExpansions is set.
   std::vector<ExpansionRecord> expanded;
   /// Total expansions over both directions.
@@ -88,9 +111,15 @@ class BidirectionalSearch {
   /// A search with a policy object supplied by the caller (options.termination is ignored).
   BidirectionalSearch(SearchGraph& graph, SearchOptions options,
                       std::unique_ptr<TerminationPolicy> policy);
-  /// Runs one search from scratch and returns its result; may be called again (for example
-  /// after the graph grew), each run starting from empty trees and the initial incumbent.
+  /// Runs the search of one batch and returns its result. May be called again after the graph
+  /// grew (vertexCount() larger, ids stable, arcs added or gone): with TreeReuse::Restart each
+  /// run starts from empty trees; with TreeReuse::Persist it re-queues the roots and re-walks
+  /// the previous run's tree edges that are still arcs without calling isValid.
   SearchResult run();
+  /// Sets the initial incumbent C0 of the next run() (per batch: the planner's best cost).
+  void setInitialIncumbent(double c0) { options_.initialIncumbent = c0; }
+  /// Sets the inflation factor of the next run() (per batch); InputError if < 1 or not finite.
+  void setInflation(double e);
   /// The policy in use.
   const TerminationPolicy& policy() const { return *policy_; }
   /// The options in use.
@@ -108,11 +137,37 @@ class BidirectionalSearch {
     bool operator()(const QueueEntry& a, const QueueEntry& b) const;
   };
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, LaterEntry>;
+  // How one expansion ended: go on, first intersection, or (lazy) a rejected candidate.
+  enum class ExpansionEnd { Continue, FirstIntersection, CandidateRejected };
+  using Clock = std::chrono::steady_clock;
+  // Adds the wall time of its scope to the policy's account (SearchResult::terminationSeconds).
+  struct HookTimer {
+    explicit HookTimer(Clock::duration& account) : account_(account), start_(Clock::now()) {}
+    ~HookTimer() { account_ += Clock::now() - start_; }
+    HookTimer(const HookTimer&) = delete;
+    HookTimer& operator=(const HookTimer&) = delete;
+    Clock::duration& account_;
+    Clock::time_point start_;
+  };
 
+  // One search from empty trees with incumbent C (lazy: re-run until no candidate is rejected).
+  bool search(double incumbent, SearchResult& result);
   void queue(Direction d, VertexId v);
   const QueueEntry* top(Direction d);
-  bool expand(Direction d, SearchResult& result);
-  void recordMeeting(VertexId y, SearchResult& result);
+  ExpansionEnd expand(Direction d, SearchResult& result);
+  // The path start .. goal through meeting vertex y along both parent chains, joined at the
+  // shared vertex nearest the goal; join receives the vertex where the halves are joined.
+  std::vector<VertexId> meetingPath(VertexId y, VertexId& join);
+  // Lazy: checks the not-yet-known edges of path in order; false at the first invalid one.
+  bool validatePath(const std::vector<VertexId>& path, SearchResult& result);
+  void acceptMeeting(std::vector<VertexId> path, VertexId join, SearchResult& result);
+  // Eager + persist: the directed edge tail -> head was in a tree of the previous run.
+  bool inPreviousTree(VertexId tail, VertexId head) const;
+  // Lazy: what the search or the graph knows about the edge tail -> head.
+  std::optional<bool> knownValidity(VertexId tail, VertexId head);
+  static std::uint64_t edgeKey(VertexId tail, VertexId head) {
+    return (static_cast<std::uint64_t>(tail) << 32) | head;
+  }
 
   SearchGraph& graph_;
   SearchOptions options_;
@@ -122,9 +177,15 @@ class BidirectionalSearch {
   std::uint64_t nextOrder_ = 0;
   bool prune_ = true;
   bool recordPruned_ = false;
+  bool lazy_ = false;
   std::vector<Arc> arcs_;
   static constexpr std::size_t kNotOnPath = static_cast<std::size_t>(-1);
   std::vector<std::size_t> positionInPath_;  // index in the forward half, while joining a path
+  Clock::duration hookTime_{};               // time inside policy hooks in this run()
+  // Persist: the parents of the previous run's trees (eager: each edge passed isValid).
+  std::array<std::vector<VertexId>, 2> previousParent_;
+  // Lazy: every validity result this search object learned (kept across runs with persist).
+  std::unordered_map<std::uint64_t, bool> learned_;
 };
 
 }  // namespace btit::btitstar
