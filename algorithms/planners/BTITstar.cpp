@@ -3,16 +3,18 @@
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalState.h>
-#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <sstream>
 
 #include "algorithms/btitstar/BidirectionalSearch.h"
 #include "algorithms/btitstar/TerminationPolicy.h"
 #include "algorithms/planners/MotionChecks.h"
 #include "algorithms/planners/PlannerCommon.h"
+#include "algorithms/planners/RandomGeometricGraph.h"
 #include "common/Error.h"
 
 namespace btit::planners {
@@ -24,42 +26,39 @@ using btitstar::VertexId;
 
 namespace {
 
-std::string joined(const std::vector<std::string>& names) {
+std::string joined(const std::vector<std::string>& names, const std::string& separator = ", ") {
   std::string text;
-  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
+  for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
   return text;
 }
 
-struct PairHash {
-  std::size_t operator()(const std::pair<const ob::State*, const ob::State*>& key) const {
-    const auto a = reinterpret_cast<std::uintptr_t>(key.first);
-    const auto b = reinterpret_cast<std::uintptr_t>(key.second);
-    return std::hash<std::uintptr_t>()(a * 0x9E3779B97F4A7C15ULL ^ b);
-  }
-};
+std::string number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
 
 }  // namespace
 
-// The random geometric graph of the current batch, seen by the search. Edge costs and
-// validity are cached per directed edge (keyed by the two states, which live until pruning);
-// neighbour sets are cached per vertex for the batch.
+// The search's view of the shared random geometric graph: BTIT*'s roots, its per-vertex
+// heuristics (h_F = c*(x, goal), h_B = c*(start, x)), directed arcs with costs cached per
+// ordered pair, and full (non-sparse) edge checks recorded per ordered pair.
 class BTITstar::Graph : public btitstar::SearchGraph {
  public:
   explicit Graph(BTITstar& planner) : planner_(planner) {}
 
   VertexId root(Direction d) const override { return d == Direction::Forward ? 0 : 1; }
-  std::size_t vertexCount() const override { return planner_.vertices_.size(); }
+  std::size_t vertexCount() const override { return planner_.rgg_->vertexCount(); }
   double heuristic(Direction d, VertexId v) const override {
-    const Vertex& vertex = planner_.vertices_[v];
-    return d == Direction::Forward ? vertex.costToGoal : vertex.costFromStart;
+    return d == Direction::Forward ? planner_.costToGoal_[v] : planner_.costFromStart_[v];
   }
 
   void neighbours(Direction d, VertexId v, std::vector<Arc>& out) override {
     out.clear();
-    const std::vector<VertexId>& near = near_[v].computed ? near_[v].ids : computeNear(v);
-    for (VertexId y : near) {
-      const bool forward = d == Direction::Forward;
-      out.push_back({y, cost(forward ? v : y, forward ? y : v)});
+    RandomGeometricGraph& rgg = *planner_.rgg_;
+    const bool forward = d == Direction::Forward;
+    for (VertexId y : rgg.neighbours(v)) {
+      out.push_back({y, rgg.trueCost(forward ? v : y, forward ? y : v)});
     }
     // Most promising successor first (smallest c + h): the search checks the edges it would
     // improve in generation order, so a direct edge to the other root (h = 0, and by the
@@ -73,85 +72,16 @@ class BTITstar::Graph : public btitstar::SearchGraph {
 
   bool isValid(Direction d, VertexId v, VertexId y) override {
     const bool forward = d == Direction::Forward;
-    const ob::State* from = planner_.vertices_[forward ? v : y].state;
-    const ob::State* to = planner_.vertices_[forward ? y : v].state;
-    const auto key = std::make_pair(from, to);
-    const auto found = validity_.find(key);
-    if (found != validity_.end()) return found->second;
-    ++planner_.collisionChecks_;
-    const int states = static_cast<int>(planner_.collisionStates_);
-    const bool valid = planner_.checks_->check(from, to, 0, states) == states;
-    validity_.emplace(key, valid);
-    return valid;
+    return planner_.rgg_->checkFully(forward ? v : y, forward ? y : v);
   }
 
-  // A new batch: neighbour sets change with n and the radius.
-  void startBatch(double radius, unsigned int k) {
-    radius_ = radius;
-    k_ = k;
-    near_.assign(planner_.vertices_.size(), {});
-  }
-
-  // Drops cached edges that touch a state about to be freed.
-  void forget(std::vector<const ob::State*> removed) {
-    std::sort(removed.begin(), removed.end());
-    const auto gone = [&](const ob::State* s) {
-      return std::binary_search(removed.begin(), removed.end(), s);
-    };
-    for (auto it = costs_.begin(); it != costs_.end();) {
-      it = gone(it->first.first) || gone(it->first.second) ? costs_.erase(it) : std::next(it);
-    }
-    for (auto it = validity_.begin(); it != validity_.end();) {
-      it = gone(it->first.first) || gone(it->first.second) ? validity_.erase(it) : std::next(it);
-    }
-  }
-
-  void clear() {
-    costs_.clear();
-    validity_.clear();
-    near_.clear();
+  std::optional<bool> knownValidity(Direction d, VertexId v, VertexId y) override {
+    const bool forward = d == Direction::Forward;
+    return planner_.rgg_->knownValidity(forward ? v : y, forward ? y : v);
   }
 
  private:
-  struct Near {
-    bool computed = false;
-    std::vector<VertexId> ids;
-  };
-
-  double cost(VertexId from, VertexId to) {
-    const ob::State* a = planner_.vertices_[from].state;
-    const ob::State* b = planner_.vertices_[to].state;
-    const auto key = std::make_pair(a, b);
-    const auto found = costs_.find(key);
-    if (found != costs_.end()) return found->second;
-    ++planner_.steeringEvaluations_;
-    const double value = planner_.opt_->motionCost(a, b).value();
-    costs_.emplace(key, value);
-    return value;
-  }
-
-  const std::vector<VertexId>& computeNear(VertexId v) {
-    std::vector<VertexId> found;
-    if (planner_.useKNearest_) {
-      planner_.nearest_->nearestK(v, k_ + 1, found);
-    } else {
-      planner_.nearest_->nearestR(v, radius_, found);
-    }
-    Near& entry = near_[v];
-    entry.computed = true;
-    entry.ids.clear();
-    for (VertexId y : found) {
-      if (y != v) entry.ids.push_back(y);
-    }
-    return entry.ids;
-  }
-
   BTITstar& planner_;
-  double radius_ = 0.0;
-  unsigned int k_ = 0;
-  std::vector<Near> near_;
-  std::unordered_map<std::pair<const ob::State*, const ob::State*>, double, PairHash> costs_;
-  std::unordered_map<std::pair<const ob::State*, const ob::State*>, bool, PairHash> validity_;
 };
 
 BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
@@ -163,13 +93,26 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
   specs_.approximateSolutions = false;
   specs_.canReportIntermediateSolutions = true;
 
+  // String parameters carry their allowed values as the range suggestion (--list-params).
   declareParam<std::string>("termination", this, &BTITstar::setTermination,
-                            &BTITstar::getTermination);
+                            &BTITstar::getTermination,
+                            joined(btitstar::terminationPolicyNames(), ","));
   declareParam<std::string>("heuristic_update", this, &BTITstar::setHeuristicUpdate,
-                            &BTITstar::getHeuristicUpdate);
-  declareParam<std::string>("sampling", this, &BTITstar::setSampling, &BTITstar::getSampling);
+                            &BTITstar::getHeuristicUpdate, "on,off");
+  declareParam<std::string>("sampling", this, &BTITstar::setSampling, &BTITstar::getSampling,
+                            "informed,uniform");
   declareParam<std::string>("connection", this, &BTITstar::setConnection,
-                            &BTITstar::getConnection);
+                            &BTITstar::getConnection, "r-disc,k-nearest");
+  declareParam<std::string>("tree_reuse", this, &BTITstar::setTreeReuse, &BTITstar::getTreeReuse,
+                            joined(btitstar::treeReuseNames(), ","));
+  declareParam<std::string>("edge_evaluation", this, &BTITstar::setEdgeEvaluation,
+                            &BTITstar::getEdgeEvaluation,
+                            joined(btitstar::edgeEvaluationNames(), ","));
+  declareParam<double>("inflation", this, &BTITstar::setInflation, &BTITstar::getInflation,
+                       "1.0:0.1:1000000.0");
+  declareParam<double>("inflation_factor_parameter", this,
+                       &BTITstar::setInflationFactorParameter,
+                       &BTITstar::getInflationFactorParameter, "0.0:1.0:1000000.0");
   declareParam<unsigned int>("samples_per_batch", this, &BTITstar::setSamplesPerBatch,
                              &BTITstar::getSamplesPerBatch, "1:1:1000000");
   declareParam<double>("rewire_factor", this, &BTITstar::setRewireFactor,
@@ -186,12 +129,19 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
   addPlannerProgressProperty("best cost DOUBLE", [this] { return std::to_string(bestCost_); });
   addPlannerProgressProperty("iterations INTEGER", count(iterations_));
   addPlannerProgressProperty("batches INTEGER", count(batches_));
-  addPlannerProgressProperty("samples INTEGER", count(samples_));
+  addPlannerProgressProperty("samples INTEGER",
+                             [this] { return std::to_string(rgg_ ? rgg_->samples() : 0); });
   addPlannerProgressProperty("vertex expansions INTEGER", count(expansions_));
   addPlannerProgressProperty("edges evaluated INTEGER", count(edgesEvaluated_));
-  addPlannerProgressProperty("collision checks INTEGER", count(collisionChecks_));
-  addPlannerProgressProperty("steering evaluations INTEGER", count(steeringEvaluations_));
+  addPlannerProgressProperty("collision checks INTEGER",
+                             [this] { return std::to_string(rgg_ ? rgg_->edgeChecks() : 0); });
+  addPlannerProgressProperty("steering evaluations INTEGER", [this] {
+    return std::to_string(rgg_ ? rgg_->steeringEvaluations() : 0);
+  });
   addPlannerProgressProperty("termination checks INTEGER", count(terminationChecks_));
+  addPlannerProgressProperty("termination seconds DOUBLE",
+                             [this] { return std::to_string(terminationSeconds_); });
+  addPlannerProgressProperty("lazy repairs INTEGER", count(lazyRepairs_));
 }
 
 BTITstar::~BTITstar() { clear(); }
@@ -203,6 +153,7 @@ void BTITstar::setTermination(const std::string& name) {
                      joined(names) + ")");
   }
   termination_ = name;
+  search_.reset();
 }
 
 void BTITstar::setHeuristicUpdate(const std::string& value) {
@@ -210,6 +161,7 @@ void BTITstar::setHeuristicUpdate(const std::string& value) {
     throw InputError("btitstar: heuristic_update: must be 'on' or 'off', got '" + value + "'");
   }
   heuristicUpdate_ = value == "on";
+  search_.reset();
 }
 
 void BTITstar::setSampling(const std::string& value) {
@@ -225,6 +177,54 @@ void BTITstar::setConnection(const std::string& value) {
                      "'");
   }
   useKNearest_ = value == "k-nearest";
+  if (rgg_) rgg_->setUseKNearest(useKNearest_);
+}
+
+void BTITstar::setTreeReuse(const std::string& value) {
+  const auto names = btitstar::treeReuseNames();
+  if (std::find(names.begin(), names.end(), value) == names.end()) {
+    throw InputError("btitstar: tree_reuse: must be one of " + joined(names) + ", got '" + value +
+                     "'");
+  }
+  treeReuse_ = btitstar::treeReuseFromString(value);
+  search_.reset();
+}
+
+std::string BTITstar::getTreeReuse() const { return btitstar::toString(treeReuse_); }
+
+void BTITstar::setEdgeEvaluation(const std::string& value) {
+  const auto names = btitstar::edgeEvaluationNames();
+  if (std::find(names.begin(), names.end(), value) == names.end()) {
+    throw InputError("btitstar: edge_evaluation: must be one of " + joined(names) + ", got '" +
+                     value + "'");
+  }
+  edgeEvaluation_ = btitstar::edgeEvaluationFromString(value);
+  search_.reset();
+}
+
+std::string BTITstar::getEdgeEvaluation() const { return btitstar::toString(edgeEvaluation_); }
+
+void BTITstar::setInflation(double factor) {
+  if (!(factor >= 1.0) || !std::isfinite(factor)) {
+    throw InputError("btitstar: inflation: must be a finite number >= 1, got " + number(factor));
+  }
+  inflation_ = factor;
+}
+
+void BTITstar::setInflationFactorParameter(double parameter) {
+  if (!(parameter >= 0.0) || !std::isfinite(parameter)) {
+    throw InputError("btitstar: inflation_factor_parameter: must be a finite number >= 0, got " +
+                     number(parameter));
+  }
+  inflationParameter_ = parameter;
+}
+
+double BTITstar::batchInflation() const {
+  // ABIT*'s policy: the factor of a search on q samples is 1 + p / q, here capped by the
+  // initial factor; p = 0 keeps the initial factor for every batch.
+  if (inflationParameter_ == 0.0 || !rgg_) return inflation_;
+  const double q = static_cast<double>(std::max<std::size_t>(rgg_->liveCount(), 1));
+  return std::max(1.0, std::min(inflation_, 1.0 + inflationParameter_ / q));
 }
 
 void BTITstar::setSamplesPerBatch(unsigned int samples) {
@@ -238,6 +238,7 @@ void BTITstar::setRewireFactor(double factor) {
                      std::to_string(factor));
   }
   rewireFactor_ = factor;
+  if (rgg_) rgg_->setRewireFactor(rewireFactor_);
 }
 
 void BTITstar::setCollisionStates(unsigned int states) {
@@ -245,11 +246,23 @@ void BTITstar::setCollisionStates(unsigned int states) {
     throw InputError("btitstar: collision_states: must be >= 1 (states checked per edge), got 0");
   }
   collisionStates_ = states;
-  // Edges checked at another resolution are not the same checks: start the caches afresh.
+  // Edges checked at another resolution are not the same checks: the graph forgets them.
   if (checks_) {
     checks_ = std::make_unique<MotionChecks>(si_, static_cast<int>(collisionStates_));
-    if (graph_) graph_->clear();
+    if (rgg_) rgg_->setChecks(checks_.get());
   }
+}
+
+std::size_t BTITstar::vertexCount() const { return rgg_ ? rgg_->vertexCount() : 0; }
+
+std::size_t BTITstar::liveVertexCount() const { return rgg_ ? rgg_->liveCount() : 0; }
+
+const ob::State* BTITstar::vertexState(std::size_t i) const {
+  return rgg_->state(static_cast<VertexId>(i));
+}
+
+std::vector<VertexId> BTITstar::neighboursOf(std::size_t i) const {
+  return rgg_->neighbours(static_cast<VertexId>(i));
 }
 
 void BTITstar::setup() {
@@ -266,49 +279,48 @@ void BTITstar::setup() {
     setup_ = false;
     return;
   }
-  nearest_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<VertexId>>();
-  nearest_->setDistanceFunction([this](const VertexId& a, const VertexId& b) {
-    return si_->distance(vertices_[a].state, vertices_[b].state);
-  });
-  if (informedSampling_) {
-    informedSampler_ = opt_->allocInformedStateSampler(pdef_, 100u);
-  }
-  uniformSampler_ = si_->allocStateSampler();
-  graph_ = std::make_unique<Graph>(*this);
+  clear();
   checks_ = std::make_unique<MotionChecks>(si_, static_cast<int>(collisionStates_));
+  rgg_ = std::make_unique<RandomGeometricGraph>(si_, opt_, pdef_, informedSampling_);
+  rgg_->setRewireFactor(rewireFactor_);
+  rgg_->setUseKNearest(useKNearest_);
+  rgg_->setChecks(checks_.get());
+  graph_ = std::make_unique<Graph>(*this);
 }
 
 void BTITstar::clear() {
   ob::Planner::clear();
-  for (Vertex& v : vertices_) si_->freeState(v.state);
-  vertices_.clear();
+  search_.reset();
+  if (rgg_) rgg_->clear();
+  costToGoal_.clear();
+  costFromStart_.clear();
   for (ob::State* s : bestPath_) si_->freeState(s);
   bestPath_.clear();
-  if (nearest_) nearest_->clear();
-  if (graph_) graph_->clear();
   bestCost_ = prunedAt_ = std::numeric_limits<double>::infinity();
   rootsSearched_ = false;
-  iterations_ = batches_ = samples_ = expansions_ = edgesEvaluated_ = collisionChecks_ = 0;
-  steeringEvaluations_ = terminationChecks_ = 0;
+  iterations_ = batches_ = expansions_ = edgesEvaluated_ = 0;
+  terminationChecks_ = lazyRepairs_ = 0;
+  terminationSeconds_ = 0.0;
+}
+
+void BTITstar::addHeuristics() {
+  // h_F(x) = c*(x, goal), h_B(x) = c*(start, x) of every vertex added since the last call.
+  const ob::State* start = rgg_->state(0);
+  const ob::State* goal = rgg_->state(1);
+  for (std::size_t v = costToGoal_.size(); v < rgg_->vertexCount(); ++v) {
+    const ob::State* s = rgg_->state(static_cast<VertexId>(v));
+    costToGoal_.push_back(opt_->motionCostHeuristic(s, goal).value());
+    costFromStart_.push_back(opt_->motionCostHeuristic(start, s).value());
+  }
 }
 
 ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
-  if (!setup_) return ob::PlannerStatus::ABORT;
-  if (vertices_.empty()) {
-    const ob::State* start = pdef_->getStartState(0);
-    const ob::State* goal = pdef_->getGoal()->as<ob::GoalState>()->getState();
-    for (const ob::State* s : {start, goal}) {
-      Vertex v;
-      v.state = si_->cloneState(s);
-      vertices_.push_back(v);
-    }
-    for (Vertex& v : vertices_) {
-      v.costToGoal = opt_->motionCostHeuristic(v.state, vertices_[1].state).value();
-      v.costFromStart = opt_->motionCostHeuristic(vertices_[0].state, v.state).value();
-    }
-    nearest_->add(0u);
-    nearest_->add(1u);
+  if (!setup_ || !rgg_) return ob::PlannerStatus::ABORT;
+  if (rgg_->vertexCount() == 0) {
+    rgg_->addRoot(si_->cloneState(pdef_->getStartState(0)));
+    rgg_->addRoot(si_->cloneState(pdef_->getGoal()->as<ob::GoalState>()->getState()));
+    addHeuristics();
   }
 
   // Before the first batch, search the complete graph of the two roots: a valid direct
@@ -316,141 +328,103 @@ ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   // radius of the first batch would be.
   if (!rootsSearched_) {
     rootsSearched_ = true;
-    search(ptc, /*complete=*/true);
+    rgg_->useCompleteGraph();
+    search(ptc);
   }
   while (!ptc() && (maxBatches_ == 0 || batches_ < maxBatches_)) {
     if (prune_ && bestCost_ < prunedAt_) prune();
-    addBatch(ptc);
-    if (ptc()) break;
+    if (!addBatch(ptc)) break;
     ++batches_;
-    search(ptc, /*complete=*/false);
+    search(ptc);
   }
   return std::isfinite(bestCost_) ? ob::PlannerStatus::EXACT_SOLUTION
                                   : ob::PlannerStatus::TIMEOUT;
 }
 
-void BTITstar::search(const ob::PlannerTerminationCondition& ptc, bool complete) {
+void BTITstar::search(const ob::PlannerTerminationCondition& ptc) {
   // Alg. 1 l. 7-13 on the current graph, from the incumbent: only cheaper paths are reported.
-  lastRadius_ = complete ? std::numeric_limits<double>::infinity() : neighbourhoodRadius();
-  lastK_ = complete ? static_cast<unsigned int>(vertices_.size()) : neighbourhoodK();
-  graph_->startBatch(lastRadius_, lastK_);
-  btitstar::SearchOptions options;
-  options.termination = termination_;
-  options.heuristicUpdate = heuristicUpdate_;
-  options.initialIncumbent = bestCost_;
-  options.abort = [&ptc] { return ptc(); };
-  options.onImprovement = [this](double cost, const std::vector<VertexId>& path) {
-    recordImprovement(cost, path);
-  };
-  btitstar::BidirectionalSearch search(*graph_, options);
-  const btitstar::SearchResult result = search.run();
+  // Restart: a new search object per batch. Persist: one object for the whole run, which
+  // warm-starts from its trees of the previous batch.
+  if (!search_ || treeReuse_ == btitstar::TreeReuse::Restart) {
+    btitstar::SearchOptions options;
+    options.termination = termination_;
+    options.heuristicUpdate = heuristicUpdate_;
+    options.treeReuse = treeReuse_;
+    options.edgeEvaluation = edgeEvaluation_;
+    // The search object may outlive this solve() (persist): it reads the current condition.
+    options.abort = [this] { return currentPtc_ != nullptr && (*currentPtc_)(); };
+    options.onImprovement = [this](double cost, const std::vector<VertexId>& path) {
+      recordImprovement(cost, path);
+    };
+    search_ = std::make_unique<btitstar::BidirectionalSearch>(*graph_, options);
+  }
+  currentPtc_ = &ptc;
+  search_->setInitialIncumbent(bestCost_);
+  search_->setInflation(batchInflation());
+  const btitstar::SearchResult result = search_->run();
   iterations_ += result.totalExpansions();
   expansions_ += result.totalExpansions();
   edgesEvaluated_ += result.edgesEvaluated;
   terminationChecks_ += result.terminationChecks;
+  terminationSeconds_ += result.terminationSeconds;
+  lazyRepairs_ += result.lazyRepairs;
+  currentPtc_ = nullptr;
 }
 
 void BTITstar::recordImprovement(double cost, const std::vector<VertexId>& path) {
   if (!(cost < bestCost_)) return;
+  // Only a path whose every edge was checked valid is reported (lazy evaluation checks a
+  // candidate's edges before it is accepted; this makes it a guarantee of the planner).
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const auto known = rgg_->knownValidity(path[i], path[i + 1]);
+    if (known == std::optional<bool>(true)) continue;
+    OMPL_ERROR("%s: the search reported a path with an edge that was not checked valid",
+               getName().c_str());
+    return;
+  }
   bestCost_ = cost;
   std::vector<const ob::State*> states;
-  for (VertexId v : path) states.push_back(vertices_[v].state);
+  for (VertexId v : path) states.push_back(rgg_->state(v));
   registerSolution(*this, opt_, states, cost, bestPath_);
 }
 
-void BTITstar::addBatch(const ob::PlannerTerminationCondition& ptc) {
-  // Alg. 1 l. 5: m informed samples; each draw is bounded (the sampler gives up), so a batch
-  // ends after at most 10 m draws even when the informed set is nearly empty.
-  const ob::Cost maxCost(bestCost_);
-  ob::State* state = si_->allocState();
-  unsigned int added = 0;
-  for (unsigned int attempt = 0; attempt < 10 * samplesPerBatch_ && added < samplesPerBatch_;
-       ++attempt) {
-    if ((attempt & 15u) == 0 && ptc()) break;
-    bool drawn = true;
-    if (informedSampling_ && informedSampler_) {
-      drawn = informedSampler_->sampleUniform(state, maxCost);
-    } else {
-      uniformSampler_->sampleUniform(state);
-    }
-    if (!drawn || !si_->isValid(state)) continue;
-    Vertex v;
-    v.state = si_->cloneState(state);
-    v.costToGoal = opt_->motionCostHeuristic(v.state, vertices_[1].state).value();
-    v.costFromStart = opt_->motionCostHeuristic(vertices_[0].state, v.state).value();
-    if (informedSampling_ && !(v.costFromStart + v.costToGoal < bestCost_)) {
-      si_->freeState(v.state);
-      continue;
-    }
-    vertices_.push_back(v);
-    nearest_->add(static_cast<VertexId>(vertices_.size() - 1));
-    ++added;
-    ++samples_;
-  }
-  si_->freeState(state);
+bool BTITstar::addBatch(const ob::PlannerTerminationCondition& ptc) {
+  // Alg. 1 l. 5: m informed samples (or uniform ones), each draw bounded by the sampler.
+  // Informed: a sample must be able to improve the incumbent, h_B + h_F < C (the informed
+  // sampler draws from that set; the test is exact against the cached heuristics' values).
+  const ob::State* start = rgg_->state(0);
+  const ob::State* goal = rgg_->state(1);
+  const double best = bestCost_;
+  const auto admit = [&](const ob::State* s) {
+    if (!informedSampling_) return true;
+    return opt_->motionCostHeuristic(start, s).value() + opt_->motionCostHeuristic(s, goal).value() <
+           best;
+  };
+  if (!rgg_->sampleBatch(samplesPerBatch_, best, ptc, admit)) return false;
+  rgg_->commitBatch(best);
+  addHeuristics();
+  return true;
 }
 
 void BTITstar::prune() {
   // Alg. 1 Prune: samples whose admissible start-x-goal cost reaches the incumbent cannot
-  // improve it. Ids are renumbered; cached edges keyed by surviving states stay valid.
-  std::vector<Vertex> kept;
-  std::vector<ob::State*> removed;
-  kept.reserve(vertices_.size());
-  for (std::size_t i = 0; i < vertices_.size(); ++i) {
-    const Vertex& v = vertices_[i];
-    if (i < 2 || v.costFromStart + v.costToGoal < bestCost_) {
-      kept.push_back(v);
-    } else {
-      removed.push_back(v.state);
-    }
-  }
-  graph_->forget(std::vector<const ob::State*>(removed.begin(), removed.end()));
-  for (ob::State* s : removed) si_->freeState(s);
-  vertices_ = std::move(kept);
-  nearest_->clear();
-  std::vector<VertexId> ids(vertices_.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<VertexId>(i);
-  nearest_->add(ids);
+  // improve it. They become tombstones of the graph: ids stay stable (a persistent search keeps
+  // per-vertex data by id), and pruned vertices leave every neighbour set.
+  rgg_->prune([this](VertexId v) { return !(costFromStart_[v] + costToGoal_[v] < bestCost_); });
   prunedAt_ = bestCost_;
-}
-
-double BTITstar::neighbourhoodRadius() const {
-  // PRM*'s radius (Karaman and Frazzoli 2011), as OMPL's BIT* uses it:
-  // r = eta 2 [(1 + 1/d) (lambda / zeta_d) (log n / n)]^(1/d), lambda the measure of the
-  // informed set once there is an incumbent. The authors' code puts the factor 2 inside the
-  // root (BTIT_REFERENCE.md), a radius 2^(1 - 1/d) times smaller (1.68x in 4D) than the one
-  // that guarantees asymptotic optimality, and than BIT*'s in the same comparison.
-  double measure = si_->getSpaceMeasure();
-  if (informedSampling_ && informedSampler_ && std::isfinite(bestCost_)) {
-    measure = std::min(measure, informedSampler_->getInformedMeasure(ob::Cost(bestCost_)));
-  }
-  return rdiscRadius(rewireFactor_, si_->getStateDimension(), measure, densityCount());
-}
-
-unsigned int BTITstar::neighbourhoodK() const {
-  // k = ceil(eta (e + e / d) log n).
-  return kNearest(rewireFactor_, si_->getStateDimension(), densityCount());
-}
-
-double BTITstar::densityCount() const {
-  // The n that goes with the measure. Informed: the kept samples, all inside the informed set
-  // whose measure is used. Uniform: every sample drawn so far (plus the two roots), pruned ones
-  // included, because the measure is the whole space's: the kept samples are exactly the draws
-  // of one uniform process that fall in the informed set, so counting only them would
-  // understate the density and inflate the radius after each pruning.
-  return informedSampling_ ? static_cast<double>(vertices_.size())
-                           : static_cast<double>(samples_ + 2);
 }
 
 void BTITstar::getPlannerData(ob::PlannerData& data) const {
   ob::Planner::getPlannerData(data);
-  for (std::size_t i = 0; i < vertices_.size(); ++i) {
+  for (std::size_t i = 0; rgg_ && i < rgg_->vertexCount(); ++i) {
+    const ob::State* s = rgg_->state(static_cast<VertexId>(i));
+    if (s == nullptr) continue;
     if (i == 0) {
-      data.addStartVertex(ob::PlannerDataVertex(vertices_[i].state));
+      data.addStartVertex(ob::PlannerDataVertex(s));
     } else if (i == 1) {
-      data.addGoalVertex(ob::PlannerDataVertex(vertices_[i].state));
+      data.addGoalVertex(ob::PlannerDataVertex(s));
     } else {
-      data.addVertex(ob::PlannerDataVertex(vertices_[i].state));
+      data.addVertex(ob::PlannerDataVertex(s));
     }
   }
   for (std::size_t i = 0; i + 1 < bestPath_.size(); ++i) {

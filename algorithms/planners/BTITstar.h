@@ -3,7 +3,6 @@
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/samplers/InformedStateSampler.h>
-#include <ompl/datastructures/NearestNeighbors.h>
 
 #include <cstdint>
 #include <memory>
@@ -11,24 +10,30 @@
 #include <unordered_map>
 #include <vector>
 
+#include "algorithms/btitstar/BidirectionalSearch.h"
 #include "algorithms/btitstar/SearchGraph.h"
+#include "algorithms/btitstar/SearchModes.h"
+#include "algorithms/planners/RandomGeometricGraph.h"
 
 namespace btit::planners {
 
 class MotionChecks;
 
 /// BTIT* (paper, Alg. 1 and 2): batches of informed samples define an implicit random geometric
-/// graph; on each batch a bidirectional heuristic search (btitstar::BidirectionalSearch, one loop
-/// parameterised by direction) runs over it with non-lazy edge checks, the on-the-fly heuristic
-/// update (C1), a pluggable termination policy (C2) and informed sampling (C3).
+/// graph (planners::RandomGeometricGraph, shared with EIT*); on each batch a bidirectional
+/// heuristic search (btitstar::BidirectionalSearch, one loop parameterised by direction) runs
+/// over it with the on-the-fly heuristic update (C1), a pluggable termination policy (C2) and
+/// informed sampling (C3).
 ///
-/// Departures from the authors' code (shared/reference/BTIT_REFERENCE.md): edges are directed
-/// (forward c*(x, n), backward c*(n, x)) with validity and cost cached per directed edge; a
-/// found solution is never discarded (each batch's search starts from the incumbent and only
-/// looks for cheaper paths); the returned path has no repeated state. Each batch runs its search
-/// from the roots over the whole current graph instead of re-walking persistent trees: with
-/// every edge result cached this reaches the same optimum on the graph without re-checking an
-/// edge, and makes Theorem 1 testable against a Dijkstra oracle on the same graph.
+/// Departures from the authors' code (docs/BTIT_REFERENCE.md): edges are directed (forward
+/// c*(x, n), backward c*(n, x)) with costs and checks recorded per directed edge; a found
+/// solution is never discarded (each batch's search starts from the incumbent and only looks
+/// for cheaper paths); the returned path has no repeated state; k-nearest neighbour sets are
+/// symmetrised, so both searches see one graph. tree_reuse = persist (the paper's, the
+/// default) keeps one search whose trees carry over from batch to batch; restart searches each
+/// batch's graph from the roots (with every edge result cached, the same optimum). Edges are
+/// checked eagerly (the paper's) or lazily (only on a candidate solution); the planner reports
+/// only paths whose every edge was checked valid.
 ///
 /// Every component is an OMPL parameter (declareParam), so descriptors and `--set` reach it.
 class BTITstar : public ompl::base::Planner {
@@ -58,6 +63,23 @@ class BTITstar : public ompl::base::Planner {
   /// Neighbours: "r-disc" or "k-nearest".
   void setConnection(const std::string& value);
   std::string getConnection() const { return useKNearest_ ? "k-nearest" : "r-disc"; }
+  /// Tree reuse across batches: "persist" (the paper's) or "restart".
+  void setTreeReuse(const std::string& value);
+  std::string getTreeReuse() const;
+  /// Edge evaluation: "eager" (the paper's: an edge is checked when it would improve g) or
+  /// "lazy" (the edges of a candidate solution are checked when it would be accepted).
+  void setEdgeEvaluation(const std::string& value);
+  std::string getEdgeEvaluation() const;
+  /// Initial heuristic inflation factor e >= 1 of the search keys (1: none). A batch's search
+  /// with a sound policy then returns at most e times the batch's optimum.
+  void setInflation(double factor);
+  double getInflation() const { return inflation_; }
+  /// ABIT*'s inflation factor parameter p >= 0: when p > 0 the search on q samples uses the
+  /// factor min(inflation, 1 + p / q), relaxed batch by batch towards 1; 0 keeps inflation.
+  void setInflationFactorParameter(double parameter);
+  double getInflationFactorParameter() const { return inflationParameter_; }
+  /// The inflation factor the next batch's search uses.
+  double batchInflation() const;
   /// Samples added per batch (>= 1).
   void setSamplesPerBatch(unsigned int samples);
   unsigned int getSamplesPerBatch() const { return samplesPerBatch_; }
@@ -77,31 +99,28 @@ class BTITstar : public ompl::base::Planner {
   void setMaxBatches(unsigned int batches) { maxBatches_ = batches; }
   unsigned int getMaxBatches() const { return maxBatches_; }
   /// Neighbourhood radius (r-disc) and k (k-nearest) of the last batch's graph.
-  double lastRadius() const { return lastRadius_; }
-  unsigned int lastK() const { return lastK_; }
-  /// Number of graph vertices (start, goal and samples).
-  std::size_t vertexCount() const { return vertices_.size(); }
-  /// State of graph vertex i (0: start, 1: goal).
-  const ompl::base::State* vertexState(std::size_t i) const { return vertices_[i].state; }
+  double lastRadius() const { return rgg_ ? rgg_->radius() : 0.0; }
+  unsigned int lastK() const { return rgg_ ? rgg_->k() : 0; }
+  /// Number of vertex ids handed out (start 0, goal 1, samples; pruned ones included).
+  std::size_t vertexCount() const;
+  /// Number of live (unpruned) vertices.
+  std::size_t liveVertexCount() const;
+  /// State of graph vertex i (0: start, 1: goal); nullptr when pruned.
+  const ompl::base::State* vertexState(std::size_t i) const;
+  /// The current graph's neighbours of vertex i (symmetric), for oracles in tests.
+  std::vector<btitstar::VertexId> neighboursOf(std::size_t i) const;
 
   /// Incumbent cost (infinity before the first solution).
   double bestCost() const { return bestCost_; }
 
  private:
   class Graph;
-  struct Vertex {
-    ompl::base::State* state = nullptr;
-    double costToGoal = 0.0;    // h_F = c*(x, goal)
-    double costFromStart = 0.0; // h_B = c*(start, x)
-  };
 
-  void addBatch(const ompl::base::PlannerTerminationCondition& ptc);
-  // One search over the current graph; complete: every pair of vertices is an edge.
-  void search(const ompl::base::PlannerTerminationCondition& ptc, bool complete);
+  bool addBatch(const ompl::base::PlannerTerminationCondition& ptc);
+  void addHeuristics();
+  // One search over the current graph (from the incumbent).
+  void search(const ompl::base::PlannerTerminationCondition& ptc);
   void prune();
-  double neighbourhoodRadius() const;
-  unsigned int neighbourhoodK() const;
-  double densityCount() const;
   void recordImprovement(double cost, const std::vector<btitstar::VertexId>& path);
 
   // Parameters (with the paper's defaults).
@@ -109,23 +128,26 @@ class BTITstar : public ompl::base::Planner {
   bool heuristicUpdate_ = true;
   bool informedSampling_ = true;
   bool useKNearest_ = false;
+  btitstar::TreeReuse treeReuse_ = btitstar::TreeReuse::Restart;
+  btitstar::EdgeEvaluation edgeEvaluation_ = btitstar::EdgeEvaluation::Eager;
+  double inflation_ = 1.0;
+  double inflationParameter_ = 0.0;
   unsigned int samplesPerBatch_ = 100;
   double rewireFactor_ = 1.001;
   bool prune_ = true;
   unsigned int collisionStates_ = 200;
   unsigned int maxBatches_ = 0;
   bool rootsSearched_ = false;
-  double lastRadius_ = 0.0;
-  unsigned int lastK_ = 0;
 
   ompl::base::OptimizationObjectivePtr opt_;
-  // The graph: vertices[0] is the start, vertices[1] the goal.
-  std::vector<Vertex> vertices_;
-  std::shared_ptr<ompl::NearestNeighbors<btitstar::VertexId>> nearest_;
-  ompl::base::InformedSamplerPtr informedSampler_;
-  ompl::base::StateSamplerPtr uniformSampler_;
+  // The graph (vertex 0 the start, 1 the goal) and BTIT*'s heuristics per vertex id.
+  std::unique_ptr<RandomGeometricGraph> rgg_;
+  std::vector<double> costToGoal_;     // h_F = c*(x, goal)
+  std::vector<double> costFromStart_;  // h_B = c*(start, x)
   std::unique_ptr<Graph> graph_;
   std::unique_ptr<MotionChecks> checks_;  // made in setup() (needs si's motion validator)
+  std::unique_ptr<btitstar::BidirectionalSearch> search_;  // kept across batches (persist)
+  const ompl::base::PlannerTerminationCondition* currentPtc_ = nullptr;
 
   double bestCost_;
   double prunedAt_;
@@ -134,12 +156,11 @@ class BTITstar : public ompl::base::Planner {
   // Progress counters.
   std::uint64_t iterations_ = 0;
   std::uint64_t batches_ = 0;
-  std::uint64_t samples_ = 0;
   std::uint64_t expansions_ = 0;
   std::uint64_t edgesEvaluated_ = 0;
-  std::uint64_t collisionChecks_ = 0;
-  std::uint64_t steeringEvaluations_ = 0;
   std::uint64_t terminationChecks_ = 0;
+  std::uint64_t lazyRepairs_ = 0;
+  double terminationSeconds_ = 0.0;
 };
 
 }  // namespace btit::planners

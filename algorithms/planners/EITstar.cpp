@@ -4,17 +4,15 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 #include <ompl/geometric/PathGeometric.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <unordered_map>
 
-#include "algorithms/kinodynamic/KinodynamicObjective.h"
 #include "algorithms/planners/PlannerCommon.h"
+#include "algorithms/planners/RandomGeometricGraph.h"
 #include "common/Error.h"
 
 namespace btit::planners {
@@ -34,138 +32,34 @@ std::string number(double value) {
 
 }  // namespace
 
-// The random geometric graph of the current batch, seen by the searches. Costs are cached per
-// ordered pair of vertex ids (ids are never reused); neighbour sets per vertex and graph tag.
+// The searches' view of the shared random geometric graph: EIT*'s starts and goals, the
+// symmetric neighbour sets, costs per ordered pair, and sparse checks by rank.
 class EITstar::Graph : public eitstar::EffortGraph {
  public:
   explicit Graph(EITstar& planner) : planner_(planner) {}
 
-  std::size_t vertexCount() const override { return planner_.vertices_.size(); }
+  std::size_t vertexCount() const override { return planner_.rgg_->vertexCount(); }
   const std::vector<VertexId>& starts() const override { return planner_.starts_; }
   const std::vector<VertexId>& goals() const override { return planner_.goals_; }
-
   const std::vector<VertexId>& neighbours(VertexId v) override {
-    const std::size_t count = planner_.vertices_.size();
-    if (near_.size() < count) near_.resize(count);
-    Near& entry = near_[v];
-    if (entry.tag == tag_) return entry.ids;
-    if (complete_) {
-      // Before the first batch: every pair of starts and goals (the direct edge is tried first).
-      entry.ids.clear();
-      for (VertexId y = 0; y < count; ++y) {
-        if (y != v && planner_.vertices_[y].state != nullptr) entry.ids.push_back(y);
-      }
-      entry.radius = kInfinity;
-    } else if (entry.tag != 0 && entry.radius >= planner_.radius_) {
-      // The set of an earlier graph with a radius at least as large holds every old neighbour
-      // within the new radius; the rest can only be vertices added since. Same set as a query
-      // (r-disc is symmetric by itself), for a few distance evaluations.
-      const auto within = [&](VertexId y) {
-        return planner_.vertices_[y].state != nullptr &&
-               planner_.si_->distance(state(v), state(y)) <= planner_.radius_;
-      };
-      entry.ids.erase(std::remove_if(entry.ids.begin(), entry.ids.end(),
-                                     [&](VertexId y) { return !within(y); }),
-                      entry.ids.end());
-      for (auto y = static_cast<VertexId>(entry.limit); y < count; ++y) {
-        if (y != v && within(y)) entry.ids.push_back(y);
-      }
-      entry.radius = planner_.radius_;
-    } else {
-      ++planner_.nearestCalls_;
-      planner_.nearest_->nearestR(v, planner_.radius_, entry.ids);
-      entry.ids.erase(std::remove(entry.ids.begin(), entry.ids.end(), v), entry.ids.end());
-      entry.radius = planner_.radius_;
-    }
-    entry.tag = tag_;
-    entry.limit = count;
-    return entry.ids;
+    return planner_.rgg_->neighbours(v);
   }
-
-  // A new graph: complete (starts and goals only) or the batch's r-disc / k-nearest RGG.
-  void newTag(bool complete) {
-    ++tag_;
-    complete_ = complete;
-    if (complete || !planner_.useKNearest_) return;
-    // k-nearest is not symmetric: y is a neighbour of x when either is among the other's k
-    // nearest (EIT_SPEC Sec. 3.4 item 6), so the reverse search runs on the forward graph's
-    // exact transpose.
-    near_.assign(planner_.vertices_.size(), {});
-    std::vector<VertexId> found;
-    for (VertexId v = 0; v < planner_.vertices_.size(); ++v) {
-      near_[v].tag = tag_;
-      near_[v].radius = -1.0;  // never reused as an r-disc set
-      if (planner_.vertices_[v].state == nullptr) continue;
-      ++planner_.nearestCalls_;
-      planner_.nearest_->nearestK(v, planner_.k_ + 1, found);
-      for (VertexId y : found) {
-        if (y == v) continue;
-        near_[v].ids.push_back(y);
-        near_[y].ids.push_back(v);
-      }
-    }
-    for (Near& entry : near_) {
-      std::sort(entry.ids.begin(), entry.ids.end());
-      entry.ids.erase(std::unique(entry.ids.begin(), entry.ids.end()), entry.ids.end());
-    }
-  }
-
   double heuristicCost(VertexId a, VertexId b) override {
-    Costs& costs = costsOf(a, b);
-    if (std::isnan(costs.heuristic)) {
-      ++planner_.steeringEvaluations_;
-      costs.heuristic = planner_.opt_->motionCostHeuristic(state(a), state(b)).value();
-    }
-    return costs.heuristic;
+    return planner_.rgg_->heuristicCost(a, b);
   }
-
   double estimatedCost(VertexId a, VertexId b) override {
-    return planner_.estimate_ ? planner_.estimate_(state(a), state(b)) : heuristicCost(a, b);
+    RandomGeometricGraph& rgg = *planner_.rgg_;
+    return planner_.estimate_ ? planner_.estimate_(rgg.state(a), rgg.state(b))
+                              : rgg.heuristicCost(a, b);
   }
-
-  double trueCost(VertexId a, VertexId b) override {
-    // The kinodynamic objective in Steering mode: h^ is c* itself, one solve serves both.
-    if (planner_.heuristicIsCost_) return heuristicCost(a, b);
-    Costs& costs = costsOf(a, b);
-    if (std::isnan(costs.cost)) {
-      ++planner_.steeringEvaluations_;
-      costs.cost = planner_.opt_->motionCost(state(a), state(b)).value();
-    }
-    return costs.cost;
-  }
-
+  double trueCost(VertexId a, VertexId b) override { return planner_.rgg_->trueCost(a, b); }
   int fullChecks(VertexId, VertexId) override { return planner_.checks_->statesPerEdge(); }
-
   int check(VertexId a, VertexId b, int begin, int end) override {
-    return planner_.checks_->check(state(a), state(b), begin, end);
-  }
-
-  void clear() {
-    near_.clear();
-    costs_.clear();
-    tag_ = 1;
+    return planner_.rgg_->checkRanks(a, b, begin, end);
   }
 
  private:
-  struct Near {
-    std::uint64_t tag = 0;   // graph the set belongs to (0: none yet)
-    double radius = -1.0;    // its r-disc radius (infinity: complete graph; < 0: k-nearest)
-    std::size_t limit = 0;   // vertex ids below this existed when it was computed
-    std::vector<VertexId> ids;
-  };
-  struct Costs {
-    double heuristic = std::numeric_limits<double>::quiet_NaN();
-    double cost = std::numeric_limits<double>::quiet_NaN();
-  };
-
-  const ob::State* state(VertexId v) const { return planner_.vertices_[v].state; }
-  Costs& costsOf(VertexId a, VertexId b) { return costs_[eitstar::pairKey(a, b)]; }
-
   EITstar& planner_;
-  std::uint64_t tag_ = 1;
-  bool complete_ = true;
-  std::vector<Near> near_;
-  std::unordered_map<std::uint64_t, Costs> costs_;
 };
 
 EITstar::EITstar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "EITstar") {
@@ -206,8 +100,10 @@ EITstar::EITstar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "EITstar")
   });
   addPlannerProgressProperty("iterations INTEGER", count(iterations_));
   addPlannerProgressProperty("batches INTEGER", count(batches_));
-  addPlannerProgressProperty("samples INTEGER", count(samples_));
-  addPlannerProgressProperty("state collision checks INTEGER", count(stateChecks_));
+  addPlannerProgressProperty("samples INTEGER",
+                             [this] { return std::to_string(rgg_ ? rgg_->samples() : 0); });
+  addPlannerProgressProperty("state collision checks INTEGER",
+                             [this] { return std::to_string(rgg_ ? rgg_->draws() : 0); });
   addPlannerProgressProperty("edge collision checks INTEGER", [this] {
     return std::to_string(search_ ? search_->counters().edgesWhitelisted : 0);
   });
@@ -217,8 +113,11 @@ EITstar::EITstar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "EITstar")
   addPlannerProgressProperty("reverse search restarts INTEGER", [this] {
     return std::to_string(search_ ? search_->restarts().size() : 0);
   });
-  addPlannerProgressProperty("nearest neighbour calls INTEGER", count(nearestCalls_));
-  addPlannerProgressProperty("steering evaluations INTEGER", count(steeringEvaluations_));
+  addPlannerProgressProperty("nearest neighbour calls INTEGER",
+                             [this] { return std::to_string(rgg_ ? rgg_->nearestCalls() : 0); });
+  addPlannerProgressProperty("steering evaluations INTEGER", [this] {
+    return std::to_string(rgg_ ? rgg_->steeringEvaluations() : 0);
+  });
 }
 
 EITstar::~EITstar() { clear(); }
@@ -235,6 +134,7 @@ void EITstar::setRewireFactor(double factor) {
     throw InputError("eitstar: rewire_factor: must be in [1, 3], got " + number(factor));
   }
   rewireFactor_ = factor;
+  if (rgg_) rgg_->setRewireFactor(factor);
 }
 
 void EITstar::setMaxNumberOfGoals(unsigned int goals) {
@@ -268,25 +168,18 @@ void EITstar::setup() {
     pdef_->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si_));
   }
   opt_ = pdef_->getOptimizationObjective();
-  const auto* kinodynamic =
-      dynamic_cast<const algorithms::kinodynamic::KinodynamicObjective*>(opt_.get());
-  heuristicIsCost_ = kinodynamic != nullptr &&
-                     kinodynamic->heuristicMode() == algorithms::kinodynamic::HeuristicMode::Steering;
   if (!pdef_->getGoal() || !pdef_->getGoal()->hasType(ob::GOAL_SAMPLEABLE_REGION)) {
     OMPL_ERROR("%s: the goal must be a GoalSampleableRegion", getName().c_str());
     setup_ = false;
     return;
   }
-  nearest_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<VertexId>>();
-  nearest_->setDistanceFunction([this](const VertexId& a, const VertexId& b) {
-    return si_->distance(vertices_[a].state, vertices_[b].state);
-  });
-  for (VertexId v = 0; v < vertices_.size(); ++v) {
-    if (vertices_[v].state != nullptr) nearest_->add(v);
-  }
-  // A bounded sampler: each call gives up after at most 100 draws (EIT_SPEC Sec. 5, #1195).
-  sampler_ = opt_->allocInformedStateSampler(pdef_, 100u);
+  // The graph's informed sampler is bounded: each call gives up after at most 100 draws
+  // (EIT_SPEC Sec. 5, #1195).
+  if (!rgg_) rgg_ = std::make_unique<RandomGeometricGraph>(si_, opt_, pdef_, true);
+  rgg_->setRewireFactor(rewireFactor_);
+  rgg_->setUseKNearest(useKNearest_);
   checks_ = std::make_unique<MotionChecks>(si_, MotionChecks::statesPerEdgeOf(si_, 200));
+  rgg_->setChecks(checks_.get());
   if (!graph_) graph_ = std::make_unique<Graph>(*this);
   if (!search_) createSearch();
 }
@@ -303,38 +196,31 @@ void EITstar::createSearch() {
 
 void EITstar::clear() {
   ob::Planner::clear();
-  for (Vertex& v : vertices_) {
-    if (v.state != nullptr) si_->freeState(v.state);
-  }
+  if (rgg_) rgg_->clear();
   vertices_.clear();
   starts_.clear();
   goals_.clear();
-  for (ob::State* s : pending_) si_->freeState(s);
-  pending_.clear();
   for (ob::State* s : bestPath_) si_->freeState(s);
   bestPath_.clear();
-  if (nearest_) nearest_->clear();
-  if (graph_) graph_->clear();
   search_.reset();
   started_ = false;
-  prunedAt_ = radius_ = minStartGoal_ = kInfinity;
-  k_ = 0;
-  iterations_ = batches_ = samples_ = stateChecks_ = nearestCalls_ = steeringEvaluations_ = 0;
+  prunedAt_ = minStartGoal_ = kInfinity;
+  iterations_ = batches_ = 0;
 }
 
-VertexId EITstar::addVertex(ob::State* state, bool start, bool goal) {
-  const auto id = static_cast<VertexId>(vertices_.size());
-  vertices_.push_back({state, start, goal});
+VertexId EITstar::addRoot(ob::State* state, bool start, bool goal) {
+  const VertexId id = rgg_->addRoot(state);
+  vertices_.resize(rgg_->vertexCount());
+  vertices_[id] = {start, goal};
   if (start) starts_.push_back(id);
   if (goal) goals_.push_back(id);
-  nearest_->add(id);
   return id;
 }
 
 bool EITstar::addStartsAndGoals(const ob::PlannerTerminationCondition& ptc) {
   bool added = false;
   while (const ob::State* s = pis_.nextStart()) {
-    addVertex(si_->cloneState(s), true, false);
+    addRoot(si_->cloneState(s), true, false);
     added = true;
   }
   // The first goal waits under the solve's condition (EIT_SPEC Sec. 5, #994); more come only
@@ -342,12 +228,12 @@ bool EITstar::addStartsAndGoals(const ob::PlannerTerminationCondition& ptc) {
   while (goals_.size() < maxGoals_ && pis_.haveMoreGoalStates()) {
     const ob::State* g = goals_.empty() ? pis_.nextGoal(ptc) : pis_.nextGoal();
     if (g == nullptr) break;
-    addVertex(si_->cloneState(g), false, true);
+    addRoot(si_->cloneState(g), false, true);
     added = true;
   }
   if (goals_.empty() && !ptc()) {
     if (const ob::State* g = pis_.nextGoal(ptc)) {
-      addVertex(si_->cloneState(g), false, true);
+      addRoot(si_->cloneState(g), false, true);
       added = true;
     }
   }
@@ -356,7 +242,7 @@ bool EITstar::addStartsAndGoals(const ob::PlannerTerminationCondition& ptc) {
     for (VertexId s : starts_) {
       for (VertexId g : goals_) {
         minStartGoal_ = std::min(
-            minStartGoal_, opt_->motionCostHeuristic(vertices_[s].state, vertices_[g].state).value());
+            minStartGoal_, opt_->motionCostHeuristic(rgg_->state(s), rgg_->state(g)).value());
       }
     }
   }
@@ -380,9 +266,7 @@ ob::PlannerStatus EITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   if (!started_) {
     // Before any sampling: the complete graph of starts and goals.
     started_ = true;
-    radius_ = kInfinity;
-    k_ = static_cast<unsigned int>(vertices_.size());
-    graph_->newTag(/*complete=*/true);
+    rgg_->useCompleteGraph();
     search_->startBatch();
   }
   while (continueSolving(ptc)) {
@@ -395,37 +279,26 @@ ob::PlannerStatus EITstar::solve(const ob::PlannerTerminationCondition& ptc) {
 }
 
 bool EITstar::improveApproximation(const ob::PlannerTerminationCondition& ptc) {
-  if (pending_.empty()) {
+  if (rgg_->pendingCount() == 0) {
     pruneGraph();
     addStartsAndGoals(ob::plannerAlwaysTerminatingCondition());
   }
-  // m informed samples, each draw bounded (the sampler gives up after 100 tries), at most 10 m
-  // draws per batch; the condition is checked before every draw. Samples drawn when the
-  // condition fires carry over to the next solve().
+  // m informed samples (at most 10 m draws per batch; the condition is checked before every
+  // draw). Samples drawn when the condition fires carry over to the next solve(). With an
+  // incumbent, a sample must be able to beat it through some start and goal.
   const double best = bestCost();
-  ob::State* state = si_->allocState();
-  for (unsigned int attempt = 0; pending_.size() < batchSize_ && attempt < 10 * batchSize_;
-       ++attempt) {
-    if (ptc()) {
-      si_->freeState(state);
-      return false;
+  const auto admit = [&](const ob::State* state) {
+    if (!std::isfinite(best)) return true;
+    double hs = kInfinity, hg = kInfinity;
+    for (VertexId s : starts_) {
+      hs = std::min(hs, opt_->motionCostHeuristic(rgg_->state(s), state).value());
     }
-    if (!sampler_->sampleUniform(state, ob::Cost(best))) continue;
-    ++stateChecks_;
-    if (!si_->isValid(state)) continue;
-    if (std::isfinite(best)) {
-      double hs = kInfinity, hg = kInfinity;
-      for (VertexId s : starts_) {
-        hs = std::min(hs, opt_->motionCostHeuristic(vertices_[s].state, state).value());
-      }
-      for (VertexId g : goals_) {
-        hg = std::min(hg, opt_->motionCostHeuristic(state, vertices_[g].state).value());
-      }
-      if (hs + hg > best) continue;
+    for (VertexId g : goals_) {
+      hg = std::min(hg, opt_->motionCostHeuristic(state, rgg_->state(g)).value());
     }
-    pending_.push_back(si_->cloneState(state));
-  }
-  si_->freeState(state);
+    return !(hs + hg > best);
+  };
+  if (!rgg_->sampleBatch(batchSize_, best, ptc, admit)) return false;
   commitBatch();
   return true;
 }
@@ -434,46 +307,30 @@ void EITstar::pruneGraph() {
   const double best = bestCost();
   if (!prune_ || !std::isfinite(best) || !(best < prunedAt_)) return;
   prunedAt_ = best;
-  const std::vector<VertexId> removed = search_->prune();
-  if (removed.empty()) return;
-  for (VertexId v : removed) {
-    si_->freeState(vertices_[v].state);
-    vertices_[v].state = nullptr;
-  }
-  nearest_->clear();
-  std::vector<VertexId> alive;
-  for (VertexId v = 0; v < vertices_.size(); ++v) {
-    if (vertices_[v].state != nullptr) alive.push_back(v);
-  }
-  nearest_->add(alive);
+  rgg_->remove(search_->prune());
 }
 
 void EITstar::commitBatch() {
+  // The radius from the informed measure and n = states kept after pruning plus the batch; k
+  // from n; k-nearest sets symmetrised (EIT_SPEC Sec. 3.4 item 6), so the reverse search runs
+  // on the forward graph's exact transpose.
+  const std::vector<VertexId> added = rgg_->commitBatch(bestCost());
+  vertices_.resize(rgg_->vertexCount());
   const auto& goal = pdef_->getGoal();
-  for (ob::State* s : pending_) {
+  for (VertexId v : added) {
     // A sample that satisfies the goal becomes a goal (not limited by set_max_num_goals).
-    addVertex(s, false, goal->isSatisfied(s));
-    ++samples_;
+    if (goal->isSatisfied(rgg_->state(v))) {
+      vertices_[v].goal = true;
+      goals_.push_back(v);
+    }
   }
-  pending_.clear();
   ++batches_;
-  // n = states kept after pruning plus the batch.
-  const double n = static_cast<double>(nearest_->size());
-  const double best = bestCost();
-  double measure = si_->getSpaceMeasure();
-  if (std::isfinite(best) && sampler_->hasInformedMeasure()) {
-    measure = std::min(measure, sampler_->getInformedMeasure(ob::Cost(best)));
-  }
-  radius_ = rdiscRadius(rewireFactor_, si_->getStateDimension(), measure, n);
-  // The constant e + e/d stays a float (EIT_SPEC Sec. 5: upstream truncates it).
-  k_ = kNearest(rewireFactor_, si_->getStateDimension(), n);
-  graph_->newTag(/*complete=*/false);
   search_->startBatch();
 }
 
 void EITstar::recordImprovement(double cost, const std::vector<VertexId>& path) {
   std::vector<const ob::State*> states;
-  for (VertexId v : path) states.push_back(vertices_[v].state);
+  for (VertexId v : path) states.push_back(rgg_->state(v));
   registerSolution(*this, opt_, states, cost, bestPath_);
 }
 
@@ -488,8 +345,8 @@ ob::PlannerStatus EITstar::finish() {
   // The tree vertex closest to a goal by h_g (EIT_SPEC Sec. 3.4 item 8: no true costs).
   VertexId closest = kNoVertex;
   double gap = kInfinity;
-  for (VertexId v = 0; v < vertices_.size(); ++v) {
-    if (vertices_[v].state == nullptr || v >= search_->vertexCount() ||
+  for (VertexId v = 0; v < rgg_->vertexCount(); ++v) {
+    if (rgg_->state(v) == nullptr || v >= search_->vertexCount() ||
         !std::isfinite(search_->costToCome(v))) {
       continue;
     }
@@ -503,7 +360,7 @@ ob::PlannerStatus EITstar::finish() {
   std::vector<VertexId> path;
   for (VertexId x = closest; x != kNoVertex; x = search_->forwardParent(x)) path.push_back(x);
   auto geometric = std::make_shared<ompl::geometric::PathGeometric>(si_);
-  for (auto it = path.rbegin(); it != path.rend(); ++it) geometric->append(vertices_[*it].state);
+  for (auto it = path.rbegin(); it != path.rend(); ++it) geometric->append(rgg_->state(*it));
   ob::PlannerSolution solution(geometric);
   solution.setPlannerName(getName());
   solution.setApproximate(gap);
@@ -511,29 +368,39 @@ ob::PlannerStatus EITstar::finish() {
   return ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
 
+std::size_t EITstar::vertexCount() const { return rgg_ ? rgg_->vertexCount() : 0; }
+
+const ob::State* EITstar::vertexState(std::size_t i) const {
+  return rgg_->state(static_cast<VertexId>(i));
+}
+
+double EITstar::lastRadius() const { return rgg_ ? rgg_->radius() : kInfinity; }
+
+unsigned int EITstar::lastK() const { return rgg_ ? rgg_->k() : 0; }
+
 std::vector<VertexId> EITstar::neighboursOf(std::size_t i) const {
-  return graph_->neighbours(static_cast<VertexId>(i));
+  return rgg_->neighbours(static_cast<VertexId>(i));
 }
 
 void EITstar::getPlannerData(ob::PlannerData& data) const {
   ob::Planner::getPlannerData(data);
-  for (const Vertex& v : vertices_) {
-    if (v.state == nullptr) continue;
-    if (v.start) {
-      data.addStartVertex(ob::PlannerDataVertex(v.state));
-    } else if (v.goal) {
-      data.addGoalVertex(ob::PlannerDataVertex(v.state));
+  for (VertexId v = 0; rgg_ && v < rgg_->vertexCount(); ++v) {
+    const ob::State* s = rgg_->state(v);
+    if (s == nullptr) continue;
+    if (vertices_[v].start) {
+      data.addStartVertex(ob::PlannerDataVertex(s));
+    } else if (vertices_[v].goal) {
+      data.addGoalVertex(ob::PlannerDataVertex(s));
     } else {
-      data.addVertex(ob::PlannerDataVertex(v.state));
+      data.addVertex(ob::PlannerDataVertex(s));
     }
   }
   if (!search_) return;
   // Only validated directed edges: the forward tree.
   for (VertexId v = 0; v < search_->vertexCount(); ++v) {
-    const VertexId parent = vertices_[v].state != nullptr ? search_->forwardParent(v) : kNoVertex;
+    const VertexId parent = rgg_->state(v) != nullptr ? search_->forwardParent(v) : kNoVertex;
     if (parent == kNoVertex) continue;
-    data.addEdge(ob::PlannerDataVertex(vertices_[parent].state),
-                 ob::PlannerDataVertex(vertices_[v].state));
+    data.addEdge(ob::PlannerDataVertex(rgg_->state(parent)), ob::PlannerDataVertex(rgg_->state(v)));
   }
 }
 

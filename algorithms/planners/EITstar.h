@@ -1,10 +1,8 @@
 // EIT*: Effort Informed Trees (Strub and Gammell, IJRR 2022), as btit's own OMPL planner, with
-// directed edges (../shared/reference/EIT_SPEC.md).
+// directed edges (docs/EIT_SPEC.md).
 #pragma once
 
 #include <ompl/base/Planner.h>
-#include <ompl/base/samplers/InformedStateSampler.h>
-#include <ompl/datastructures/NearestNeighbors.h>
 
 #include <cstdint>
 #include <functional>
@@ -14,6 +12,7 @@
 
 #include "algorithms/eitstar/EffortSearch.h"
 #include "algorithms/planners/MotionChecks.h"
+#include "algorithms/planners/RandomGeometricGraph.h"
 
 namespace btit::planners {
 
@@ -22,8 +21,9 @@ namespace btit::planners {
 /// cost-to-go, best-estimate cost-to-go and effort-to-go, which a forward search (starts ->
 /// goals, full checks, true costs) uses to find a first solution by least effort (epsilon =
 /// infinity) and then to converge cost-ordered (epsilon = 1). The searches are
-/// eitstar::EffortSearch; this class owns the samples, the batches, the neighbours and the
-/// per-directed-edge caches, and binds them to OMPL.
+/// eitstar::EffortSearch; the samples, batches, neighbours and per-directed-edge records are the
+/// shared planners::RandomGeometricGraph; this class owns starts, goals and the search and binds
+/// them to OMPL.
 ///
 /// Departures from upstream (EIT_SPEC Sec. 3.4 and 5): every record (cost, validity, checks
 /// done) is per ordered pair; the reverse search runs on the exact transpose of the forward
@@ -61,7 +61,10 @@ class EITstar : public ompl::base::Planner {
   void setRewireFactor(double factor);
   double getRewireFactor() const { return rewireFactor_; }
   /// k-nearest (symmetrised) neighbours instead of r-disc.
-  void setUseKNearest(bool useKNearest) { useKNearest_ = useKNearest; }
+  void setUseKNearest(bool useKNearest) {
+    useKNearest_ = useKNearest;
+    if (rgg_) rgg_->setUseKNearest(useKNearest);
+  }
   bool getUseKNearest() const { return useKNearest_; }
   /// Prune states that cannot beat the incumbent before each batch.
   void setUseGraphPruning(bool prune) { prune_ = prune; }
@@ -87,9 +90,9 @@ class EITstar : public ompl::base::Planner {
   }
 
   /// Number of vertex ids handed out (pruned ones included).
-  std::size_t vertexCount() const { return vertices_.size(); }
+  std::size_t vertexCount() const;
   /// State of vertex i, nullptr when pruned.
-  const ompl::base::State* vertexState(std::size_t i) const { return vertices_[i].state; }
+  const ompl::base::State* vertexState(std::size_t i) const;
   /// Whether vertex i is a start or a goal.
   bool isStart(std::size_t i) const { return vertices_[i].start; }
   bool isGoal(std::size_t i) const { return vertices_[i].goal; }
@@ -98,8 +101,8 @@ class EITstar : public ompl::base::Planner {
   /// Incumbent cost (infinity before the first solution).
   double bestCost() const { return search_ ? search_->bestCost() : eitstar::kInfinity; }
   /// Radius (r-disc) and k (k-nearest) of the current batch's graph.
-  double lastRadius() const { return radius_; }
-  unsigned int lastK() const { return k_; }
+  double lastRadius() const;
+  unsigned int lastK() const;
   /// The searches (for tests): epsilon, sparse level, restarts, records.
   const eitstar::EffortSearch& search() const { return *search_; }
   /// Batches committed.
@@ -110,7 +113,6 @@ class EITstar : public ompl::base::Planner {
  private:
   class Graph;
   struct Vertex {
-    ompl::base::State* state = nullptr;
     bool start = false;
     bool goal = false;
   };
@@ -118,7 +120,7 @@ class EITstar : public ompl::base::Planner {
   void createSearch();
   bool continueSolving(const ompl::base::PlannerTerminationCondition& ptc) const;
   bool addStartsAndGoals(const ompl::base::PlannerTerminationCondition& ptc);
-  eitstar::VertexId addVertex(ompl::base::State* state, bool start, bool goal);
+  eitstar::VertexId addRoot(ompl::base::State* state, bool start, bool goal);
   bool improveApproximation(const ompl::base::PlannerTerminationCondition& ptc);
   void pruneGraph();
   void commitBatch();
@@ -138,19 +140,16 @@ class EITstar : public ompl::base::Planner {
   std::function<double(const ompl::base::State*, const ompl::base::State*)> estimate_;
 
   ompl::base::OptimizationObjectivePtr opt_;
-  bool heuristicIsCost_ = false;  // motionCostHeuristic is motionCost (kinodynamic, Steering)
+  // The graph (samples, batches, neighbours, costs and checks per ordered pair), and EIT*'s
+  // own marks per vertex id: which vertices are starts and goals.
+  std::unique_ptr<RandomGeometricGraph> rgg_;
   std::vector<Vertex> vertices_;
   std::vector<eitstar::VertexId> starts_, goals_;
-  std::vector<ompl::base::State*> pending_;  // samples of the batch being drawn
-  std::shared_ptr<ompl::NearestNeighbors<eitstar::VertexId>> nearest_;
-  ompl::base::InformedSamplerPtr sampler_;
   std::unique_ptr<MotionChecks> checks_;
   std::unique_ptr<Graph> graph_;
   std::unique_ptr<eitstar::EffortSearch> search_;
   bool started_ = false;
   double prunedAt_ = eitstar::kInfinity;
-  double radius_ = eitstar::kInfinity;
-  unsigned int k_ = 0;
   double minStartGoal_ = eitstar::kInfinity;
   std::vector<ompl::base::State*> bestPath_;
 
@@ -159,10 +158,6 @@ class EITstar : public ompl::base::Planner {
   mutable std::string bestCostText_;
   std::uint64_t iterations_ = 0;
   std::uint64_t batches_ = 0;
-  std::uint64_t samples_ = 0;
-  std::uint64_t stateChecks_ = 0;
-  std::uint64_t nearestCalls_ = 0;
-  std::uint64_t steeringEvaluations_ = 0;
 };
 
 }  // namespace btit::planners

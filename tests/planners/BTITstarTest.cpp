@@ -217,7 +217,7 @@ TEST(BTITstarAnytime, IncumbentNeverIncreasesAndEveryNewInformedSampleCanImprove
     const ob::State* goalState = planner->vertexState(1);
     for (std::size_t i = 2; i < planner->vertexCount(); ++i) {
       const ob::State* s = planner->vertexState(i);
-      if (known.count(s) != 0) continue;
+      if (s == nullptr || known.count(s) != 0) continue;  // pruned, or not new
       const double through = objective->motionCostHeuristic(start, s).value() +
                              objective->motionCostHeuristic(s, goalState).value();
       EXPECT_LT(through, previous) << "batch " << batch << " added a sample that cannot improve";
@@ -310,7 +310,7 @@ TEST(BTITstarSampling, UniformRadiusCountsEveryDrawnSampleNotOnlyThePrunedSet) {
   ASSERT_TRUE(std::isfinite(planner->bestCost()));
   const double drawn =
       std::stod(planner->getPlannerProgressProperties().at("samples INTEGER")()) + 2.0;
-  ASSERT_LT(static_cast<double>(planner->vertexCount()), drawn) << "no pruning happened";
+  ASSERT_LT(static_cast<double>(planner->liveVertexCount()), drawn) << "no pruning happened";
   const auto& si = setup.spaceInformation();
   // The last batch's graph had every sample of the last batch too: the radius of n = drawn.
   EXPECT_DOUBLE_EQ(planner->lastRadius(),

@@ -1,0 +1,319 @@
+#include "algorithms/planners/RandomGeometricGraph.h"
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "algorithms/kinodynamic/KinodynamicObjective.h"
+#include "algorithms/planners/MotionChecks.h"
+#include "algorithms/planners/PlannerCommon.h"
+
+namespace btit::planners {
+
+namespace ob = ompl::base;
+
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}
+
+RandomGeometricGraph::RandomGeometricGraph(ob::SpaceInformationPtr si,
+                                           ob::OptimizationObjectivePtr objective,
+                                           const ob::ProblemDefinitionPtr& problem,
+                                           bool informedSampling)
+    : si_(std::move(si)), objective_(std::move(objective)), informedSampling_(informedSampling) {
+  // The kinodynamic objective in Steering mode: h^ is c* itself, one solve serves both.
+  const auto* kinodynamic =
+      dynamic_cast<const algorithms::kinodynamic::KinodynamicObjective*>(objective_.get());
+  heuristicIsCost_ = kinodynamic != nullptr &&
+                     kinodynamic->heuristicMode() == algorithms::kinodynamic::HeuristicMode::Steering;
+  // Bounded draws: each call of the informed sampler gives up after at most 100 tries.
+  if (informedSampling_) informedSampler_ = objective_->allocInformedStateSampler(problem, 100u);
+  uniformSampler_ = si_->allocStateSampler();
+  nearest_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<VertexId>>();
+  nearest_->setDistanceFunction([this](const VertexId& a, const VertexId& b) {
+    return si_->distance(states_[a], states_[b]);
+  });
+}
+
+RandomGeometricGraph::~RandomGeometricGraph() { clear(); }
+
+void RandomGeometricGraph::setChecks(MotionChecks* checks) {
+  checks_ = checks;
+  // Checks at another resolution are other checks: what was known about validity is void.
+  for (auto& [pair, entry] : records_) {
+    entry.validRanks = 0;
+    entry.invalid = false;
+  }
+}
+
+RandomGeometricGraph::VertexId RandomGeometricGraph::addVertex(ob::State* state, bool root) {
+  const auto id = static_cast<VertexId>(states_.size());
+  states_.push_back(state);
+  roots_.push_back(root);
+  ++live_;
+  nearest_->add(id);
+  return id;
+}
+
+RandomGeometricGraph::VertexId RandomGeometricGraph::addRoot(ob::State* state) {
+  ++rootCount_;
+  return addVertex(state, true);
+}
+
+bool RandomGeometricGraph::sampleBatch(unsigned int m, double bestCost,
+                                       const ob::PlannerTerminationCondition& ptc,
+                                       const std::function<bool(const ob::State*)>& admit) {
+  const ob::Cost maxCost(bestCost);
+  ob::State* state = si_->allocState();
+  bool interrupted = false;
+  for (unsigned int attempt = 0; pending_.size() < m && attempt < 10 * m; ++attempt) {
+    if (ptc()) {
+      interrupted = true;
+      break;
+    }
+    if (informedSampler_) {
+      if (!informedSampler_->sampleUniform(state, maxCost)) continue;
+    } else {
+      uniformSampler_->sampleUniform(state);
+    }
+    ++draws_;
+    if (!si_->isValid(state)) continue;
+    if (admit && !admit(state)) continue;
+    pending_.push_back(si_->cloneState(state));
+  }
+  si_->freeState(state);
+  return !interrupted;
+}
+
+std::vector<RandomGeometricGraph::VertexId> RandomGeometricGraph::commitBatch(double bestCost) {
+  std::vector<VertexId> added;
+  added.reserve(pending_.size());
+  for (ob::State* s : pending_) added.push_back(addVertex(s, false));
+  samples_ += pending_.size();
+  pending_.clear();
+  ++batches_;
+  double measure = si_->getSpaceMeasure();
+  if (informedSampler_ && std::isfinite(bestCost) && informedSampler_->hasInformedMeasure()) {
+    measure = std::min(measure, informedSampler_->getInformedMeasure(ob::Cost(bestCost)));
+  }
+  const double n = densityCount();
+  radius_ = rdiscRadius(rewireFactor_, si_->getStateDimension(), measure, n);
+  // The constant e + e/d stays a float (OMPL truncates it).
+  k_ = kNearest(rewireFactor_, si_->getStateDimension(), n);
+  ++generation_;
+  complete_ = false;
+  if (useKNearest_) symmetriseKNearest();
+  return added;
+}
+
+void RandomGeometricGraph::useCompleteGraph() {
+  ++generation_;
+  complete_ = true;
+  radius_ = kInfinity;
+  k_ = static_cast<unsigned int>(states_.size());
+}
+
+double RandomGeometricGraph::densityCount() const {
+  return informedSampling_ ? static_cast<double>(live_)
+                           : static_cast<double>(samples_ + rootCount_);
+}
+
+void RandomGeometricGraph::symmetriseKNearest() {
+  // k-nearest is not symmetric: y is a neighbour of x when either is among the other's k
+  // nearest, so a forward search (arcs x -> y) and a backward search (arcs y -> x) over the
+  // batch see one graph, and a reverse search runs on the forward graph's exact transpose.
+  near_.assign(states_.size(), {});
+  std::vector<VertexId> found;
+  for (VertexId v = 0; v < states_.size(); ++v) {
+    near_[v].generation = generation_;
+    near_[v].radius = -1.0;  // never reused as an r-disc set
+    near_[v].limit = states_.size();
+    if (states_[v] == nullptr) continue;
+    ++nearestCalls_;
+    nearest_->nearestK(v, k_ + 1, found);
+    for (VertexId y : found) {
+      if (y == v) continue;
+      near_[v].ids.push_back(y);
+      near_[y].ids.push_back(v);
+    }
+  }
+  for (Near& entry : near_) {
+    std::sort(entry.ids.begin(), entry.ids.end());
+    entry.ids.erase(std::unique(entry.ids.begin(), entry.ids.end()), entry.ids.end());
+  }
+}
+
+const std::vector<RandomGeometricGraph::VertexId>& RandomGeometricGraph::neighbours(VertexId v) {
+  const std::size_t count = states_.size();
+  if (near_.size() < count) near_.resize(count);
+  Near& entry = near_[v];
+  if (entry.generation == generation_) return entry.ids;
+  if (!complete_ && useKNearest_) {
+    // Added after this batch's symmetrisation (a root between batches): in no k-nearest set.
+    entry.ids.clear();
+    entry.radius = -1.0;
+  } else if (complete_) {
+    entry.ids.clear();
+    for (VertexId y = 0; y < count; ++y) {
+      if (y != v && states_[y] != nullptr) entry.ids.push_back(y);
+    }
+    entry.radius = kInfinity;
+  } else if (entry.generation != 0 && entry.radius >= radius_) {
+    // A set of an earlier graph with a radius at least as large holds every old neighbour
+    // within the new radius; the rest can only be vertices added since. The same set as a
+    // query (r-disc is symmetric by itself), for a few distance evaluations.
+    const auto within = [&](VertexId y) {
+      return states_[y] != nullptr && si_->distance(states_[v], states_[y]) <= radius_;
+    };
+    entry.ids.erase(std::remove_if(entry.ids.begin(), entry.ids.end(),
+                                   [&](VertexId y) { return !within(y); }),
+                    entry.ids.end());
+    for (auto y = static_cast<VertexId>(entry.limit); y < count; ++y) {
+      if (y != v && within(y)) entry.ids.push_back(y);
+    }
+    entry.radius = radius_;
+  } else {
+    ++nearestCalls_;
+    nearest_->nearestR(v, radius_, entry.ids);
+    entry.ids.erase(std::remove(entry.ids.begin(), entry.ids.end(), v), entry.ids.end());
+    entry.radius = radius_;
+  }
+  entry.generation = generation_;
+  entry.limit = count;
+  return entry.ids;
+}
+
+std::vector<RandomGeometricGraph::VertexId> RandomGeometricGraph::prune(
+    const std::function<bool(VertexId)>& pruned) {
+  std::vector<VertexId> removed;
+  for (VertexId v = 0; v < states_.size(); ++v) {
+    if (states_[v] != nullptr && !roots_[v] && pruned(v)) removed.push_back(v);
+  }
+  remove(removed);
+  return removed;
+}
+
+void RandomGeometricGraph::remove(const std::vector<VertexId>& vertices) {
+  std::vector<VertexId> removed;
+  for (VertexId v : vertices) {
+    if (v >= states_.size() || states_[v] == nullptr || roots_[v]) continue;
+    si_->freeState(states_[v]);
+    states_[v] = nullptr;
+    --live_;
+    removed.push_back(v);
+  }
+  if (removed.empty()) return;
+  forget();
+  rebuildNearest();
+}
+
+void RandomGeometricGraph::forget() {
+  // Tombstones leave the cached neighbour sets at once (a search may still ask before the
+  // next commit) and their records go (ids are never reused, so this only frees memory).
+  for (Near& entry : near_) {
+    entry.ids.erase(std::remove_if(entry.ids.begin(), entry.ids.end(),
+                                   [&](VertexId y) { return states_[y] == nullptr; }),
+                    entry.ids.end());
+  }
+  for (auto it = records_.begin(); it != records_.end();) {
+    const auto a = static_cast<VertexId>(it->first >> 32);
+    const auto b = static_cast<VertexId>(it->first & 0xffffffffu);
+    it = states_[a] == nullptr || states_[b] == nullptr ? records_.erase(it) : std::next(it);
+  }
+}
+
+void RandomGeometricGraph::rebuildNearest() {
+  nearest_->clear();
+  std::vector<VertexId> alive;
+  alive.reserve(live_);
+  for (VertexId v = 0; v < states_.size(); ++v) {
+    if (states_[v] != nullptr) alive.push_back(v);
+  }
+  nearest_->add(alive);
+}
+
+const RandomGeometricGraph::EdgeRecord* RandomGeometricGraph::findRecord(VertexId a,
+                                                                          VertexId b) const {
+  const auto found = records_.find(key(a, b));
+  return found == records_.end() ? nullptr : &found->second;
+}
+
+double RandomGeometricGraph::heuristicCost(VertexId a, VertexId b) {
+  EdgeRecord& entry = record(a, b);
+  if (std::isnan(entry.heuristic)) {
+    ++steeringEvaluations_;
+    entry.heuristic = objective_->motionCostHeuristic(states_[a], states_[b]).value();
+  }
+  return entry.heuristic;
+}
+
+double RandomGeometricGraph::trueCost(VertexId a, VertexId b) {
+  if (heuristicIsCost_) return heuristicCost(a, b);
+  EdgeRecord& entry = record(a, b);
+  if (std::isnan(entry.cost)) {
+    ++steeringEvaluations_;
+    entry.cost = objective_->motionCost(states_[a], states_[b]).value();
+  }
+  return entry.cost;
+}
+
+int RandomGeometricGraph::checkRanks(VertexId a, VertexId b, int begin, int end) {
+  const int first = checks_->check(states_[a], states_[b], begin, end);
+  EdgeRecord& entry = record(a, b);
+  if (!entry.invalid && begin <= entry.validRanks) {
+    if (first < std::min(end, checks_->statesPerEdge())) {
+      entry.invalid = true;
+      entry.validRanks = std::max(entry.validRanks, first);
+    } else {
+      entry.validRanks = std::max(entry.validRanks, first);
+    }
+  }
+  return first;
+}
+
+bool RandomGeometricGraph::checkFully(VertexId a, VertexId b) {
+  EdgeRecord& entry = record(a, b);
+  const int n = checks_->statesPerEdge();
+  if (entry.invalid) return false;
+  if (entry.validRanks >= n) return true;
+  ++edgeChecks_;
+  const int first = checks_->check(states_[a], states_[b], entry.validRanks, n);
+  if (first < n) {
+    entry.invalid = true;
+    entry.validRanks = first;
+    return false;
+  }
+  entry.validRanks = n;
+  return true;
+}
+
+std::optional<bool> RandomGeometricGraph::knownValidity(VertexId a, VertexId b) const {
+  const EdgeRecord* entry = findRecord(a, b);
+  if (entry == nullptr) return std::nullopt;
+  if (entry->invalid) return false;
+  if (checks_ != nullptr && entry->validRanks >= checks_->statesPerEdge()) return true;
+  return std::nullopt;
+}
+
+void RandomGeometricGraph::clear() {
+  for (ob::State* s : states_) {
+    if (s != nullptr) si_->freeState(s);
+  }
+  for (ob::State* s : pending_) si_->freeState(s);
+  states_.clear();
+  roots_.clear();
+  pending_.clear();
+  near_.clear();
+  records_.clear();
+  if (nearest_) nearest_->clear();
+  live_ = rootCount_ = 0;
+  generation_ = 1;
+  complete_ = true;
+  radius_ = kInfinity;
+  k_ = 0;
+  batches_ = samples_ = draws_ = steeringEvaluations_ = edgeChecks_ = nearestCalls_ = 0;
+}
+
+}  // namespace btit::planners
