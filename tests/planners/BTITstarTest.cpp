@@ -178,9 +178,12 @@ TEST_P(BTITstarBudget, SolvesTheDetourWithinTwentyBatchesAndPassesRecheck) {
     const auto check = algorithms::testing::recheckSolution(problem, outcome.waypoints, 1000);
     EXPECT_TRUE(check.ok) << check.failure;
     EXPECT_NEAR(check.cost, planner->bestCost(), 1e-6 * check.cost);
-    // Anytime: the reported incumbent never increases.
-    for (std::size_t i = 1; i < outcome.improvements.size(); ++i) {
-      EXPECT_LT(outcome.improvements[i].cost, outcome.improvements[i - 1].cost);
+    // Anytime: no cost the planner reported is above the one before (on what it reported, not
+    // on PlanningRun's running minimum, which decreases by construction; `reported` holds the
+    // callback's costs and the polled "best cost" property, which repeats them, hence <=).
+    ASSERT_FALSE(outcome.reported.empty());
+    for (std::size_t i = 1; i < outcome.reported.size(); ++i) {
+      EXPECT_LE(outcome.reported[i].cost, outcome.reported[i - 1].cost);
     }
   }
 }

@@ -2,6 +2,7 @@
 # edge checks they share.
 add_executable(test_planners
   BTITstarTest.cpp
+  BTITstarBatchOracleTest.cpp
   EITstarTest.cpp
   MotionChecksTest.cpp
   PlannerTestSupport.cpp

@@ -187,8 +187,12 @@ TEST_P(EITstarBudget, SolvesWithinTheBatchBudgetAndEverySolutionPassesRecheck) {
   const auto check = algorithms::testing::recheckSolution(problem, outcome.waypoints, 1000);
   EXPECT_TRUE(check.ok) << check.failure;
   EXPECT_NEAR(check.cost, planner->bestCost(), 1e-6 * check.cost);
-  for (std::size_t i = 1; i < outcome.improvements.size(); ++i) {
-    EXPECT_LT(outcome.improvements[i].cost, outcome.improvements[i - 1].cost);
+  // No cost the planner reported is above the one before (on what it reported, not on
+  // PlanningRun's running minimum, which decreases by construction; `reported` holds the
+  // callback's costs and the polled "best cost" property, which repeats them, hence <=).
+  ASSERT_FALSE(outcome.reported.empty());
+  for (std::size_t i = 1; i < outcome.reported.size(); ++i) {
+    EXPECT_LE(outcome.reported[i].cost, outcome.reported[i - 1].cost);
   }
   std::printf("%s: %zu improvements, final %.4f after %lu batches\n", param.name.c_str(),
               outcome.improvements.size(), planner->bestCost(),
