@@ -128,7 +128,7 @@ class BTITstar : public ompl::base::Planner {
   bool heuristicUpdate_ = true;
   bool informedSampling_ = true;
   bool useKNearest_ = false;
-  btitstar::TreeReuse treeReuse_ = btitstar::TreeReuse::Restart;
+  btitstar::TreeReuse treeReuse_ = btitstar::TreeReuse::Persist;
   btitstar::EdgeEvaluation edgeEvaluation_ = btitstar::EdgeEvaluation::Eager;
   double inflation_ = 1.0;
   double inflationParameter_ = 0.0;

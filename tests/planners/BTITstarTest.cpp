@@ -277,6 +277,79 @@ TEST(BTITstarParameters, BadValuesNameTheParameterAndTheAllowedValues) {
   expectRefused("samples_per_batch", "0", "samples_per_batch: must be >= 1");
   expectRefused("rewire_factor", "0.5", "rewire_factor: must be a finite number >= 1");
   expectRefused("collision_states", "0", "collision_states: must be >= 1");
+  expectRefused("tree_reuse", "keep", "tree_reuse: must be one of restart, persist, got 'keep'");
+  expectRefused("edge_evaluation", "lazier",
+                "edge_evaluation: must be one of eager, lazy, got 'lazier'");
+  expectRefused("inflation", "0.5", "inflation: must be a finite number >= 1, got 0.5");
+  EXPECT_THROW(planner.setInflation(std::numeric_limits<double>::infinity()), InputError);
+  expectRefused("inflation_factor_parameter", "-1",
+                "inflation_factor_parameter: must be a finite number >= 0, got -1");
+}
+
+TEST(BTITstarParameters, StringParametersListTheirAllowedValues) {
+  // --list-params prints the range suggestion: for a string parameter its allowed values.
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kWallGapDi));
+  KinodynamicSetup setup(problem, AdapterOptions{});
+  BTITstar planner(setup.spaceInformation());
+  const auto& params = planner.params().getParams();
+  EXPECT_EQ(params.at("tree_reuse")->getRangeSuggestion(), "restart,persist");
+  EXPECT_EQ(params.at("edge_evaluation")->getRangeSuggestion(), "eager,lazy");
+  EXPECT_EQ(params.at("sampling")->getRangeSuggestion(), "informed,uniform");
+  EXPECT_EQ(params.at("connection")->getRangeSuggestion(), "r-disc,k-nearest");
+  EXPECT_EQ(params.at("heuristic_update")->getRangeSuggestion(), "on,off");
+  std::string policies;
+  for (const auto& name : btitstar::terminationPolicyNames()) {
+    policies += (policies.empty() ? "" : ",") + name;
+  }
+  EXPECT_EQ(params.at("termination")->getRangeSuggestion(), policies);
+}
+
+TEST(BTITstarInflation, ABatchCostsAtMostTheFactorTimesItsOptimumAndDecaysLikeABITstar) {
+  // With inflation e and a sound policy, each batch's incumbent is at most e times the best of
+  // the previous incumbent and the batch graph's optimum, and never below that optimum.
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kDetourDi));
+  int inflatedBatches = 0;
+  for (const std::uint32_t seed : {1u, 2u, 3u}) {
+    for (const char* policy : {"exhaustive", "mm"}) {
+      AdapterOptions options;
+      options.sampler.seed = seed;
+      KinodynamicSetup setup(problem, options);
+      const double e = 1.5;
+      const auto planner = makeBtit(setup, {{"termination", policy},
+                                            {"inflation", "1.5"},
+                                            {"samples_per_batch", "60"}});
+      const auto si = setup.spaceInformation();
+      double previous = std::numeric_limits<double>::infinity();
+      for (unsigned int batch = 1; batch <= 4; ++batch) {
+        planner->setMaxBatches(batch);
+        planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+        const double oracle = dijkstraOnPlannerGraph(*planner, si, setup.objective());
+        const double cost = planner->bestCost();
+        SCOPED_TRACE(std::string(policy) + " seed " + std::to_string(seed) + " batch " +
+                     std::to_string(batch));
+        const double best = std::min(previous, oracle);
+        if (std::isfinite(best)) {
+          EXPECT_LE(cost, std::min(previous, e * oracle) * (1 + 1e-9));
+          EXPECT_GE(cost, best * (1 - 1e-9));
+          if (cost > best * (1 + 1e-9)) ++inflatedBatches;
+        }
+        previous = std::min(previous, cost);
+      }
+    }
+  }
+  std::printf("inflation 1.5: %d batches above the optimum (within the bound)\n", inflatedBatches);
+  // The decay: with p > 0 the factor of a search on q samples is min(e, 1 + p / q).
+  const auto setupProblem = algorithms::loadProblem(algorithms::testing::sourcePath(kDetourDi));
+  AdapterOptions options;
+  options.sampler.seed = 1;
+  KinodynamicSetup setup(setupProblem, options);
+  const auto planner = makeBtit(setup, {{"inflation", "3"},
+                                        {"inflation_factor_parameter", "100"},
+                                        {"samples_per_batch", "50"},
+                                        {"max_batches", "2"}});
+  planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+  const double q = static_cast<double>(planner->liveVertexCount());
+  EXPECT_DOUBLE_EQ(planner->batchInflation(), std::min(3.0, 1.0 + 100.0 / q));
 }
 
 TEST(BTITstarParameters, CollisionStatesIsTheNumberOfStatesCheckedPerEdge) {
@@ -333,11 +406,17 @@ TEST(BTITstarParameters, ComponentsAreParametersWithThePaperDefaults) {
   EXPECT_EQ(values.at("samples_per_batch"), "100");
   EXPECT_EQ(values.at("prune"), "1");
   EXPECT_EQ(values.at("collision_states"), "200");
+  // The paper's algorithm (issue 10, item 8): persistent trees, eager checks, no inflation.
+  EXPECT_EQ(values.at("tree_reuse"), "persist");
+  EXPECT_EQ(values.at("edge_evaluation"), "eager");
+  EXPECT_EQ(values.at("inflation"), "1");
+  EXPECT_EQ(values.at("inflation_factor_parameter"), "0");
   const auto& progress = planner.getPlannerProgressProperties();
   for (const char* property :
        {"best cost DOUBLE", "iterations INTEGER", "batches INTEGER", "samples INTEGER",
         "vertex expansions INTEGER", "edges evaluated INTEGER", "collision checks INTEGER",
-        "steering evaluations INTEGER", "termination checks INTEGER"}) {
+        "steering evaluations INTEGER", "termination checks INTEGER",
+        "termination seconds DOUBLE", "lazy repairs INTEGER"}) {
     EXPECT_NE(progress.find(property), progress.end()) << property;
   }
 }
