@@ -5,6 +5,7 @@
 #include <ompl/base/goals/GoalState.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -54,20 +55,29 @@ class BTITstar::Graph : public btitstar::SearchGraph {
   }
 
   void neighbours(Direction d, VertexId v, std::vector<Arc>& out) override {
-    out.clear();
+    // Cached per direction and vertex until the graph changes: a lazy search re-runs over the
+    // same batch graph, and a persistent one re-walks its trees, asking for the same arcs.
     RandomGeometricGraph& rgg = *planner_.rgg_;
-    const bool forward = d == Direction::Forward;
-    for (VertexId y : rgg.neighbours(v)) {
-      out.push_back({y, rgg.trueCost(forward ? v : y, forward ? y : v)});
+    std::vector<Cached>& cache = arcs_[btitstar::index(d)];
+    if (cache.size() < rgg.vertexCount()) cache.resize(rgg.vertexCount());
+    Cached& entry = cache[v];
+    if (entry.version != rgg.version()) {
+      entry.version = rgg.version();
+      entry.arcs.clear();
+      const bool forward = d == Direction::Forward;
+      for (VertexId y : rgg.neighbours(v)) {
+        entry.arcs.push_back({y, rgg.trueCost(forward ? v : y, forward ? y : v)});
+      }
+      // Most promising successor first (smallest c + h): the search checks the edges it would
+      // improve in generation order, so a direct edge to the other root (h = 0, and by the
+      // triangle inequality no detour is cheaper) is validated first instead of after every
+      // other neighbour, which matters for first-intersection stops and in 10D, where the
+      // r-disc neighbourhood holds most samples.
+      std::sort(entry.arcs.begin(), entry.arcs.end(), [&](const Arc& a, const Arc& b) {
+        return a.cost + heuristic(d, a.target) < b.cost + heuristic(d, b.target);
+      });
     }
-    // Most promising successor first (smallest c + h): the search checks the edges it would
-    // improve in generation order, so a direct edge to the other root (h = 0, and by the
-    // triangle inequality no detour is cheaper) is validated first instead of after every
-    // other neighbour, which matters for first-intersection stops and in 10D, where the
-    // r-disc neighbourhood holds most samples.
-    std::sort(out.begin(), out.end(), [&](const Arc& a, const Arc& b) {
-      return a.cost + heuristic(d, a.target) < b.cost + heuristic(d, b.target);
-    });
+    out = entry.arcs;
   }
 
   bool isValid(Direction d, VertexId v, VertexId y) override {
@@ -81,7 +91,12 @@ class BTITstar::Graph : public btitstar::SearchGraph {
   }
 
  private:
+  struct Cached {
+    std::uint64_t version = 0;  // RandomGeometricGraph::version() the arcs belong to (0: none)
+    std::vector<Arc> arcs;
+  };
   BTITstar& planner_;
+  std::array<std::vector<Cached>, 2> arcs_;
 };
 
 BTITstar::BTITstar(const ob::SpaceInformationPtr& si)

@@ -103,6 +103,7 @@ std::vector<RandomGeometricGraph::VertexId> RandomGeometricGraph::commitBatch(do
   // The constant e + e/d stays a float (OMPL truncates it).
   k_ = kNearest(rewireFactor_, si_->getStateDimension(), n);
   ++generation_;
+  ++version_;
   complete_ = false;
   if (useKNearest_) symmetriseKNearest();
   return added;
@@ -110,6 +111,7 @@ std::vector<RandomGeometricGraph::VertexId> RandomGeometricGraph::commitBatch(do
 
 void RandomGeometricGraph::useCompleteGraph() {
   ++generation_;
+  ++version_;
   complete_ = true;
   radius_ = kInfinity;
   k_ = static_cast<unsigned int>(states_.size());
@@ -205,6 +207,7 @@ void RandomGeometricGraph::remove(const std::vector<VertexId>& vertices) {
     removed.push_back(v);
   }
   if (removed.empty()) return;
+  ++version_;
   forget();
   rebuildNearest();
 }
@@ -310,6 +313,7 @@ void RandomGeometricGraph::clear() {
   if (nearest_) nearest_->clear();
   live_ = rootCount_ = 0;
   generation_ = 1;
+  ++version_;
   complete_ = true;
   radius_ = kInfinity;
   k_ = 0;

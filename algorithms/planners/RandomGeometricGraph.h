@@ -123,6 +123,9 @@ class RandomGeometricGraph {
   /// one uniform process that fall in the informed set, so counting only them would understate
   /// the density and inflate the radius after each pruning.
   double densityCount() const;
+  /// Changes whenever a neighbour set may have changed (commit, complete graph, removal): a
+  /// caller may cache what it derives from neighbours() under this version.
+  std::uint64_t version() const { return version_; }
   /// Committed batches.
   std::uint64_t batches() const { return batches_; }
   /// Samples committed so far (pruned ones included).
@@ -192,6 +195,7 @@ class RandomGeometricGraph {
   std::vector<ompl::base::State*> pending_;
   std::vector<Near> near_;
   std::uint64_t generation_ = 1;
+  std::uint64_t version_ = 1;
   bool complete_ = true;
   double radius_ = std::numeric_limits<double>::infinity();
   unsigned int k_ = 0;

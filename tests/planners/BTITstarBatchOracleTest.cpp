@@ -114,7 +114,7 @@ struct Tally {
   int improvedWithIncumbent = 0;  // a batch that beat an existing incumbent
   int deepOptima = 0;             // a batch whose new optimum has >= 3 edges
   int setsSolved = 0;
-  int prunedSets = 0;             // sets whose graph lost vertices to pruning
+  int prunedSets = 0;             // (set, connection) runs whose graph lost vertices to pruning
   std::map<std::string, std::uint64_t> checks;  // collision checks per edge_evaluation
 };
 
@@ -230,7 +230,7 @@ TEST_P(BTITstarBatchOracle, EveryBatchEqualsDijkstraOnItsValidGraphInEveryMode) 
     if (solved) ++tally.setsSolved;
   }
   std::printf("%s: %zu sample sets, %d batches compared, %d improved an incumbent, %d new optima "
-              "with >= 3 edges, %d sets pruned; collision checks eager %llu, lazy %llu\n",
+              "with >= 3 edges, %d (set, connection) runs pruned; collision checks eager %llu, lazy %llu\n",
               group.name.c_str(), group.sets.size(), tally.batchesCompared,
               tally.improvedWithIncumbent, tally.deepOptima, tally.prunedSets,
               static_cast<unsigned long long>(tally.checks["eager"]),
