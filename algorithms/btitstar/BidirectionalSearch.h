@@ -80,12 +80,16 @@ struct SearchResult {
   StopReason stopReason = StopReason::QueuesEmpty;
   /// True when the abort predicate ended the search.
   bool aborted = false;
-  /// Wall time (steady clock) spent inside the termination policy's hooks, in seconds.
+  /// Wall time (steady clock) spent inside the termination policy's hooks, in seconds: every
+  /// 8th call of each hook is timed and scaled by that hook's calls (clock reads are costly).
   double terminationSeconds = 0.0;
   /// Lazy evaluation: candidate solutions rejected because one of their edges was invalid.
   std::size_t lazyRepairs = 0;
-  /// Lazy evaluation: searches run within this run() (1 + re-runs after a rejected candidate).
+  /// Searches run within this run(): 1, plus (lazy) one re-run per rejected candidate.
   std::size_t lazySearches = 0;
+  /// Lazy: expansions of the searches that ended in a rejected candidate (included in
+  /// expansions): the most that repairing the trees instead of re-running could save.
+  std::size_t reRunExpansions = 0;
   /// Persist: arcs re-walked without isValid because they were edges of a previous run's tree.
   std::size_t reWalkedEdges = 0;
   /// Every expansion in order, when SearchOptions::recordExpansions is set.
@@ -97,12 +101,14 @@ struct SearchResult {
 /// The one search loop of BTIT*, written once and parameterised by Direction.
 ///
 /// Loop (MEET_SPEC Sec. 2, Alg. 1 l. 7-13): take the tops of both queues (lazy deletion skips
-/// closed and stale entries); stop when both are empty; pick the side with the smaller top key,
-/// on a tie the top with the smaller g, then Forward (MEET_SPEC Sec. 1); ask the policy; expand.
+/// closed and stale entries); stop when both are empty, or one is while C = inf; pick the side
+/// with the smaller top key, on a tie the top with the smaller g, then Forward (MEET_SPEC
+/// Sec. 1); ask the policy; expand.
 /// Expansion (Alg. 2): close x; for each arc (x, y, c) with y open on D and g_D(x) + c < g_D(y):
 /// prune if C < inf and key(y) >= C unless y is an improving meeting; validate the edge
-/// (Alg. 2 l. 9); set g and parent (l. 11-13); if g_Dbar(y) < inf test the meeting
-/// g_F(y) + g_B(y) < C (l. 14-17); queue y. No reopening: heuristics are consistent.
+/// (Alg. 2 l. 9; eager only, and not for a re-walked tree edge with persist); set g and parent
+/// (l. 11-13); if g_Dbar(y) < inf test the meeting g_F(y) + g_B(y) < C (l. 14-17; lazy checks
+/// the candidate's edges first); queue y. No reopening: heuristics are consistent.
 class BidirectionalSearch {
  public:
   /// A search over graph with the given options; builds the named policy (InputError for an
@@ -140,17 +146,46 @@ class BidirectionalSearch {
   // How one expansion ended: go on, first intersection, or (lazy) a rejected candidate.
   enum class ExpansionEnd { Continue, FirstIntersection, CandidateRejected };
   using Clock = std::chrono::steady_clock;
-  // Adds the wall time of its scope to the policy's account (SearchResult::terminationSeconds).
-  struct HookTimer {
-    explicit HookTimer(Clock::duration& account) : account_(account), start_(Clock::now()) {}
-    ~HookTimer() { account_ += Clock::now() - start_; }
+  // The policy hooks, each timed on its own sample of calls.
+  enum Hook { kBegin, kQueued, kBefore, kStart, kSuccessor, kMeeting, kAfter, kHooks };
+  // A clock read costs ~30 ns of CPU here (60-80 ns wall on a loaded machine; README), often
+  // more than a policy hook,
+  // so every call is counted but only one in kHookSamplePeriod of each hook is timed;
+  // terminationSeconds scales each hook's timed share by its calls (an unbiased estimate).
+  static constexpr std::uint32_t kHookSamplePeriod = 8;
+  struct HookClock {
+    std::array<std::uint64_t, kHooks> calls{};
+    std::array<std::uint64_t, kHooks> timed{};
+    std::array<Clock::duration, kHooks> time{};
+    double estimateSeconds() const;
+  };
+  // Times the scope when this call of the hook falls in the sample.
+  class HookTimer {
+   public:
+    HookTimer(HookClock& clock, Hook hook)
+        : clock_(clock), hook_(hook), on_(clock.calls[hook]++ % kHookSamplePeriod == 0) {
+      if (on_) {
+        start_ = Clock::now();
+      }
+    }
+    ~HookTimer() {
+      if (on_) {
+        clock_.time[hook_] += Clock::now() - start_;
+        ++clock_.timed[hook_];
+      }
+    }
     HookTimer(const HookTimer&) = delete;
     HookTimer& operator=(const HookTimer&) = delete;
-    Clock::duration& account_;
-    Clock::time_point start_;
+
+   private:
+    HookClock& clock_;
+    Hook hook_;
+    bool on_;
+    Clock::time_point start_{};
   };
 
-  // One search from empty trees with incumbent C (lazy: re-run until no candidate is rejected).
+  // One search from empty trees with incumbent C; false when (lazy) a candidate was rejected
+  // and the search must be re-run with what it learned.
   bool search(double incumbent, SearchResult& result);
   void queue(Direction d, VertexId v);
   const QueueEntry* top(Direction d);
@@ -181,7 +216,7 @@ class BidirectionalSearch {
   std::vector<Arc> arcs_;
   static constexpr std::size_t kNotOnPath = static_cast<std::size_t>(-1);
   std::vector<std::size_t> positionInPath_;  // index in the forward half, while joining a path
-  Clock::duration hookTime_{};               // time inside policy hooks in this run()
+  HookClock hookClock_;                      // time inside policy hooks in this run()
   // Persist: the parents of the previous run's trees (eager: each edge passed isValid).
   std::array<std::vector<VertexId>, 2> previousParent_;
   // Lazy: every validity result this search object learned (kept across runs with persist).
