@@ -1,0 +1,157 @@
+// The random geometric graph BTIT* and EIT* share: stable ids with tombstones, symmetric
+// neighbour sets in both modes (r-disc equal to a distance scan), pruned vertices gone from
+// every set, and check records that check each rank of an edge once.
+#include <gtest/gtest.h>
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/goals/GoalState.h>
+
+#include <algorithm>
+#include <set>
+
+#include "algorithms/Problem.h"
+#include "algorithms/kinodynamic/KinodynamicSetup.h"
+#include "algorithms/planners/MotionChecks.h"
+#include "algorithms/planners/RandomGeometricGraph.h"
+#include "tests/algorithms/TestSupport.h"
+#include "tests/planners/PlannerTestSupport.h"
+
+namespace btit::planners {
+namespace {
+
+namespace ob = ompl::base;
+using algorithms::kinodynamic::AdapterOptions;
+using algorithms::kinodynamic::KinodynamicSetup;
+using VertexId = RandomGeometricGraph::VertexId;
+
+const ob::PlannerTerminationCondition kNever([] { return false; });
+
+struct Fixture {
+  explicit Fixture(bool kNearest)
+      : setup(algorithms::loadProblem(algorithms::testing::sourcePath(testing::kDetourDi)),
+              [] {
+                AdapterOptions options;
+                options.sampler.seed = 11;
+                return options;
+              }()),
+        checks(setup.spaceInformation(), 200),
+        graph(setup.spaceInformation(), setup.objective(), setup.problemDefinition(), true) {
+    graph.setUseKNearest(kNearest);
+    graph.setChecks(&checks);
+    const auto pdef = setup.problemDefinition();
+    const auto si = setup.spaceInformation();
+    graph.addRoot(si->cloneState(pdef->getStartState(0)));
+    graph.addRoot(si->cloneState(pdef->getGoal()->as<ob::GoalState>()->getState()));
+  }
+  KinodynamicSetup setup;
+  MotionChecks checks;
+  RandomGeometricGraph graph;
+};
+
+void expectSymmetric(RandomGeometricGraph& graph) {
+  int pairs = 0;
+  for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+    if (graph.state(v) == nullptr) continue;
+    const std::vector<VertexId> near = graph.neighbours(v);
+    EXPECT_EQ(std::count(near.begin(), near.end(), v), 0);
+    for (VertexId y : near) {
+      ASSERT_NE(graph.state(y), nullptr) << "tombstone " << y << " is a neighbour of " << v;
+      const auto& back = graph.neighbours(y);
+      EXPECT_NE(std::find(back.begin(), back.end(), v), back.end()) << v << " -> " << y;
+      ++pairs;
+    }
+  }
+  EXPECT_GT(pairs, 0);
+}
+
+TEST(RandomGeometricGraph, IdsAreStablePrunedVerticesVanishAndNeighboursAreSymmetric) {
+  for (const bool kNearest : {false, true}) {
+    SCOPED_TRACE(kNearest ? "k-nearest" : "r-disc");
+    Fixture f(kNearest);
+    RandomGeometricGraph& graph = f.graph;
+    ASSERT_TRUE(graph.sampleBatch(80, std::numeric_limits<double>::infinity(), kNever));
+    const auto first = graph.commitBatch(std::numeric_limits<double>::infinity());
+    ASSERT_EQ(first.size(), 80u);
+    EXPECT_EQ(first.front(), 2u);
+    expectSymmetric(graph);
+    const auto si = f.setup.spaceInformation();
+    if (!kNearest) {
+      // r-disc: exactly the vertices within the radius.
+      for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+        std::set<VertexId> scan;
+        for (VertexId y = 0; y < graph.vertexCount(); ++y) {
+          if (y != v && si->distance(graph.state(v), graph.state(y)) <= graph.radius()) {
+            scan.insert(y);
+          }
+        }
+        const auto& near = graph.neighbours(v);
+        EXPECT_EQ(std::set<VertexId>(near.begin(), near.end()), scan) << v;
+      }
+    } else {
+      const auto scan = testing::symmetricKNearest(
+          graph.vertexCount(), [&](std::size_t i) { return graph.state(static_cast<VertexId>(i)); },
+          graph.k(), si);
+      for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+        const auto& near = graph.neighbours(v);
+        EXPECT_EQ(near.size(), static_cast<std::size_t>(
+                                   std::count(scan[v].begin(), scan[v].end(), true)));
+        for (VertexId y : near) EXPECT_TRUE(scan[v][y]);
+      }
+    }
+    // Prune the odd ids: they become tombstones, the others keep their ids and states.
+    std::vector<const ob::State*> before;
+    for (VertexId v = 0; v < graph.vertexCount(); ++v) before.push_back(graph.state(v));
+    const auto removed = graph.prune([](VertexId v) { return v % 2 == 1; });
+    EXPECT_EQ(removed.size(), 40u);  // ids 3, 5, ..., 81 (the goal, 1, is a root)
+    EXPECT_EQ(graph.liveCount(), 42u);
+    EXPECT_EQ(graph.vertexCount(), 82u);
+    for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+      if (v % 2 == 1 && v != 1) {
+        EXPECT_EQ(graph.state(v), nullptr);
+      } else {
+        EXPECT_EQ(graph.state(v), before[v]);
+      }
+    }
+    expectSymmetric(graph);  // no tombstone left in a cached set
+    ASSERT_TRUE(graph.sampleBatch(30, std::numeric_limits<double>::infinity(), kNever));
+    const auto second = graph.commitBatch(std::numeric_limits<double>::infinity());
+    EXPECT_EQ(second.front(), 82u) << "ids are never reused";
+    expectSymmetric(graph);
+  }
+}
+
+TEST(RandomGeometricGraph, CheckRecordsCheckEveryRankOfAnEdgeOnce) {
+  Fixture f(false);
+  RandomGeometricGraph& graph = f.graph;
+  ASSERT_TRUE(graph.sampleBatch(40, std::numeric_limits<double>::infinity(), kNever));
+  graph.commitBatch(std::numeric_limits<double>::infinity());
+  int validEdges = 0, invalidEdges = 0;
+  for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+    for (VertexId y : graph.neighbours(v)) {
+      EXPECT_FALSE(graph.knownValidity(v, y).has_value());
+      // A sparse prefix first, then the rest: together each of the N states exactly once.
+      const std::uint64_t before = f.checks.stateChecks();
+      const int first = graph.checkRanks(v, y, 0, 5);
+      const bool valid = first == 5 && graph.checkFully(v, y);
+      const std::uint64_t used = f.checks.stateChecks() - before;
+      EXPECT_LE(used, 200u);
+      if (valid) {
+        EXPECT_EQ(used, 200u);
+        ++validEdges;
+      } else {
+        ++invalidEdges;
+      }
+      EXPECT_EQ(graph.knownValidity(v, y), std::optional<bool>(valid));
+      EXPECT_EQ(valid, f.setup.spaceInformation()->checkMotion(graph.state(v), graph.state(y)));
+      // Known: no further state is checked.
+      const std::uint64_t again = f.checks.stateChecks();
+      EXPECT_EQ(graph.checkFully(v, y), valid);
+      EXPECT_EQ(f.checks.stateChecks(), again);
+    }
+  }
+  EXPECT_GT(validEdges, 0);
+  EXPECT_GT(invalidEdges, 0);
+}
+
+}  // namespace
+}  // namespace btit::planners
