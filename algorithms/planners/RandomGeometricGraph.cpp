@@ -28,13 +28,15 @@ RandomGeometricGraph::RandomGeometricGraph(ob::SpaceInformationPtr si,
       dynamic_cast<const algorithms::kinodynamic::KinodynamicObjective*>(objective_.get());
   heuristicIsCost_ = kinodynamic != nullptr &&
                      kinodynamic->heuristicMode() == algorithms::kinodynamic::HeuristicMode::Steering;
-  // Bounded draws: each call of the informed sampler gives up after at most 100 tries.
-  if (informedSampling_) informedSampler_ = objective_->allocInformedStateSampler(problem, 100u);
-  uniformSampler_ = si_->allocStateSampler();
+  // The nearest-neighbour structure first, then the sampler: each takes a seed from OMPL's
+  // seed sequence when it is made, and this order keeps the planners' runs identical to those
+  // before the graph was shared. The uniform sampler is made only when needed.
   nearest_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<VertexId>>();
   nearest_->setDistanceFunction([this](const VertexId& a, const VertexId& b) {
     return si_->distance(states_[a], states_[b]);
   });
+  // Bounded draws: each call of the informed sampler gives up after at most 100 tries.
+  if (informedSampling_) informedSampler_ = objective_->allocInformedStateSampler(problem, 100u);
 }
 
 RandomGeometricGraph::~RandomGeometricGraph() { clear(); }
@@ -76,6 +78,7 @@ bool RandomGeometricGraph::sampleBatch(unsigned int m, double bestCost,
     if (informedSampler_) {
       if (!informedSampler_->sampleUniform(state, maxCost)) continue;
     } else {
+      if (!uniformSampler_) uniformSampler_ = si_->allocStateSampler();
       uniformSampler_->sampleUniform(state);
     }
     ++draws_;
