@@ -57,7 +57,7 @@ class BTITstar : public ompl::base::Planner {
   /// Component C1: "on" (key max(f, 2g)) or "off" (key f).
   void setHeuristicUpdate(const std::string& value);
   std::string getHeuristicUpdate() const { return heuristicUpdate_ ? "on" : "off"; }
-  /// Component C3: "informed" or "uniform".
+  /// Component C3: "informed" or "uniform" (takes effect at the next setup()).
   void setSampling(const std::string& value);
   std::string getSampling() const { return informedSampling_ ? "informed" : "uniform"; }
   /// Neighbours: "r-disc" or "k-nearest".
