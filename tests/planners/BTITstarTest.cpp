@@ -114,6 +114,52 @@ INSTANTIATE_TEST_SUITE_P(WallGap, BTITstarOracle,
                                            // (Dijkstra: 8.37; uniform draws did not).
                                            OracleCase{kWallGapLq, 800, 1, true}));
 
+TEST(BTITstarKNearest, SoundPoliciesEqualDijkstraOnTheSymmetrisedKNearestGraph) {
+  // With connection = k-nearest both searches must see one graph: y is a neighbour of x when
+  // either is among the other's k nearest. The oracle builds that graph by a linear scan and
+  // runs a directed Dijkstra on it (plus the direct root edge, searched before any batch).
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kDetourDi));
+  int compared = 0, mismatches = 0;
+  for (const std::uint32_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    for (const char* policy : {"exhaustive", "meet-safe", "mm"}) {
+      AdapterOptions options;
+      options.sampler.seed = seed;
+      KinodynamicSetup setup(problem, options);
+      const auto planner = makeBtit(setup, {{"termination", policy},
+                                            {"connection", "k-nearest"},
+                                            {"samples_per_batch", "150"},
+                                            {"max_batches", "1"}});
+      planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+      const auto si = setup.spaceInformation();
+      const auto& objective = setup.objective();
+      const std::size_t n = planner->vertexCount();
+      const auto state = [&](std::size_t i) { return planner->vertexState(i); };
+      const auto near = testing::symmetricKNearest(n, state, planner->lastK(), si);
+      const double oracle =
+          testing::graphDijkstra(
+              n, state,
+              [&](std::size_t v, std::size_t y) { return (isRoot(v) && isRoot(y)) || near[v][y]; },
+              0, 1,
+              [&](std::size_t v, std::size_t y) {
+                return objective->motionCost(state(v), state(y)).value();
+              },
+              [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
+              .cost;
+      SCOPED_TRACE(std::string(policy) + " seed " + std::to_string(seed));
+      if (!std::isfinite(oracle)) {
+        EXPECT_FALSE(std::isfinite(planner->bestCost()));
+        continue;
+      }
+      ++compared;
+      EXPECT_NEAR(planner->bestCost(), oracle, 1e-9 * oracle) << "k = " << planner->lastK();
+      if (std::abs(planner->bestCost() - oracle) > 1e-9 * oracle) ++mismatches;
+    }
+  }
+  std::printf("k-nearest: %d solvable instances, %d differ from the symmetrised oracle\n", compared,
+              mismatches);
+  EXPECT_GE(compared, 12);
+}
+
 class BTITstarBudget : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BTITstarBudget, SolvesTheDetourWithinTwentyBatchesAndPassesRecheck) {
@@ -132,9 +178,12 @@ TEST_P(BTITstarBudget, SolvesTheDetourWithinTwentyBatchesAndPassesRecheck) {
     const auto check = algorithms::testing::recheckSolution(problem, outcome.waypoints, 1000);
     EXPECT_TRUE(check.ok) << check.failure;
     EXPECT_NEAR(check.cost, planner->bestCost(), 1e-6 * check.cost);
-    // Anytime: the reported incumbent never increases.
-    for (std::size_t i = 1; i < outcome.improvements.size(); ++i) {
-      EXPECT_LT(outcome.improvements[i].cost, outcome.improvements[i - 1].cost);
+    // Anytime: no cost the planner reported is above the one before (on what it reported, not
+    // on PlanningRun's running minimum, which decreases by construction; `reported` holds the
+    // callback's costs and the polled "best cost" property, which repeats them, hence <=).
+    ASSERT_FALSE(outcome.reported.empty());
+    for (std::size_t i = 1; i < outcome.reported.size(); ++i) {
+      EXPECT_LE(outcome.reported[i].cost, outcome.reported[i - 1].cost);
     }
   }
 }
@@ -171,7 +220,7 @@ TEST(BTITstarAnytime, IncumbentNeverIncreasesAndEveryNewInformedSampleCanImprove
     const ob::State* goalState = planner->vertexState(1);
     for (std::size_t i = 2; i < planner->vertexCount(); ++i) {
       const ob::State* s = planner->vertexState(i);
-      if (known.count(s) != 0) continue;
+      if (s == nullptr || known.count(s) != 0) continue;  // pruned, or not new
       const double through = objective->motionCostHeuristic(start, s).value() +
                              objective->motionCostHeuristic(s, goalState).value();
       EXPECT_LT(through, previous) << "batch " << batch << " added a sample that cannot improve";
@@ -228,6 +277,79 @@ TEST(BTITstarParameters, BadValuesNameTheParameterAndTheAllowedValues) {
   expectRefused("samples_per_batch", "0", "samples_per_batch: must be >= 1");
   expectRefused("rewire_factor", "0.5", "rewire_factor: must be a finite number >= 1");
   expectRefused("collision_states", "0", "collision_states: must be >= 1");
+  expectRefused("tree_reuse", "keep", "tree_reuse: must be one of restart, persist, got 'keep'");
+  expectRefused("edge_evaluation", "lazier",
+                "edge_evaluation: must be one of eager, lazy, got 'lazier'");
+  expectRefused("inflation", "0.5", "inflation: must be a finite number >= 1, got 0.5");
+  EXPECT_THROW(planner.setInflation(std::numeric_limits<double>::infinity()), InputError);
+  expectRefused("inflation_factor_parameter", "-1",
+                "inflation_factor_parameter: must be a finite number >= 0, got -1");
+}
+
+TEST(BTITstarParameters, StringParametersListTheirAllowedValues) {
+  // --list-params prints the range suggestion: for a string parameter its allowed values.
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kWallGapDi));
+  KinodynamicSetup setup(problem, AdapterOptions{});
+  BTITstar planner(setup.spaceInformation());
+  const auto& params = planner.params().getParams();
+  EXPECT_EQ(params.at("tree_reuse")->getRangeSuggestion(), "restart,persist");
+  EXPECT_EQ(params.at("edge_evaluation")->getRangeSuggestion(), "eager,lazy");
+  EXPECT_EQ(params.at("sampling")->getRangeSuggestion(), "informed,uniform");
+  EXPECT_EQ(params.at("connection")->getRangeSuggestion(), "r-disc,k-nearest");
+  EXPECT_EQ(params.at("heuristic_update")->getRangeSuggestion(), "on,off");
+  std::string policies;
+  for (const auto& name : btitstar::terminationPolicyNames()) {
+    policies += (policies.empty() ? "" : ",") + name;
+  }
+  EXPECT_EQ(params.at("termination")->getRangeSuggestion(), policies);
+}
+
+TEST(BTITstarInflation, ABatchCostsAtMostTheFactorTimesItsOptimumAndDecaysLikeABITstar) {
+  // With inflation e and a sound policy, each batch's incumbent is at most e times the best of
+  // the previous incumbent and the batch graph's optimum, and never below that optimum.
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kDetourDi));
+  int inflatedBatches = 0;
+  for (const std::uint32_t seed : {1u, 2u, 3u}) {
+    for (const char* policy : {"exhaustive", "mm"}) {
+      AdapterOptions options;
+      options.sampler.seed = seed;
+      KinodynamicSetup setup(problem, options);
+      const double e = 1.5;
+      const auto planner = makeBtit(setup, {{"termination", policy},
+                                            {"inflation", "1.5"},
+                                            {"samples_per_batch", "60"}});
+      const auto si = setup.spaceInformation();
+      double previous = std::numeric_limits<double>::infinity();
+      for (unsigned int batch = 1; batch <= 4; ++batch) {
+        planner->setMaxBatches(batch);
+        planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+        const double oracle = dijkstraOnPlannerGraph(*planner, si, setup.objective());
+        const double cost = planner->bestCost();
+        SCOPED_TRACE(std::string(policy) + " seed " + std::to_string(seed) + " batch " +
+                     std::to_string(batch));
+        const double best = std::min(previous, oracle);
+        if (std::isfinite(best)) {
+          EXPECT_LE(cost, std::min(previous, e * oracle) * (1 + 1e-9));
+          EXPECT_GE(cost, best * (1 - 1e-9));
+          if (cost > best * (1 + 1e-9)) ++inflatedBatches;
+        }
+        previous = std::min(previous, cost);
+      }
+    }
+  }
+  std::printf("inflation 1.5: %d batches above the optimum (within the bound)\n", inflatedBatches);
+  // The decay: with p > 0 the factor of a search on q samples is min(e, 1 + p / q).
+  const auto setupProblem = algorithms::loadProblem(algorithms::testing::sourcePath(kDetourDi));
+  AdapterOptions options;
+  options.sampler.seed = 1;
+  KinodynamicSetup setup(setupProblem, options);
+  const auto planner = makeBtit(setup, {{"inflation", "3"},
+                                        {"inflation_factor_parameter", "100"},
+                                        {"samples_per_batch", "50"},
+                                        {"max_batches", "2"}});
+  planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+  const double q = static_cast<double>(planner->liveVertexCount());
+  EXPECT_DOUBLE_EQ(planner->batchInflation(), std::min(3.0, 1.0 + 100.0 / q));
 }
 
 TEST(BTITstarParameters, CollisionStatesIsTheNumberOfStatesCheckedPerEdge) {
@@ -264,7 +386,7 @@ TEST(BTITstarSampling, UniformRadiusCountsEveryDrawnSampleNotOnlyThePrunedSet) {
   ASSERT_TRUE(std::isfinite(planner->bestCost()));
   const double drawn =
       std::stod(planner->getPlannerProgressProperties().at("samples INTEGER")()) + 2.0;
-  ASSERT_LT(static_cast<double>(planner->vertexCount()), drawn) << "no pruning happened";
+  ASSERT_LT(static_cast<double>(planner->liveVertexCount()), drawn) << "no pruning happened";
   const auto& si = setup.spaceInformation();
   // The last batch's graph had every sample of the last batch too: the radius of n = drawn.
   EXPECT_DOUBLE_EQ(planner->lastRadius(),
@@ -284,11 +406,17 @@ TEST(BTITstarParameters, ComponentsAreParametersWithThePaperDefaults) {
   EXPECT_EQ(values.at("samples_per_batch"), "100");
   EXPECT_EQ(values.at("prune"), "1");
   EXPECT_EQ(values.at("collision_states"), "200");
+  // The paper's algorithm (issue 10, item 8): persistent trees, eager checks, no inflation.
+  EXPECT_EQ(values.at("tree_reuse"), "persist");
+  EXPECT_EQ(values.at("edge_evaluation"), "eager");
+  EXPECT_EQ(values.at("inflation"), "1");
+  EXPECT_EQ(values.at("inflation_factor_parameter"), "0");
   const auto& progress = planner.getPlannerProgressProperties();
   for (const char* property :
        {"best cost DOUBLE", "iterations INTEGER", "batches INTEGER", "samples INTEGER",
         "vertex expansions INTEGER", "edges evaluated INTEGER", "collision checks INTEGER",
-        "steering evaluations INTEGER", "termination checks INTEGER"}) {
+        "steering evaluations INTEGER", "termination checks INTEGER",
+        "termination seconds DOUBLE", "lazy repairs INTEGER"}) {
     EXPECT_NE(progress.find(property), progress.end()) << property;
   }
 }
