@@ -49,6 +49,7 @@ class SearchState {
 
  private:
   friend class BidirectionalSearch;
+  friend class SearchStateEditor;  // experiments/bench: builds open lists for benchmarks
 
   std::array<VertexId, 2> roots_;
   std::array<std::vector<double>, 2> g_;

@@ -5,3 +5,21 @@ set_target_properties(bench_steering PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJE
 add_executable(bench_collision bench_collision.cpp)
 target_link_libraries(bench_collision PRIVATE btit_environments benchmark::benchmark)
 set_target_properties(bench_collision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# The batch graph of BTIT* on a real lab, shared by the search benchmarks and the recorder.
+add_library(btit_benchgraph STATIC LabGraph.cpp)
+target_link_libraries(btit_benchgraph PUBLIC btit_planners btit_algorithms btit_search)
+target_include_directories(btit_benchgraph PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(btit_benchgraph PRIVATE BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Records open lists and successor keys of real BTIT* searches (experiments/bench/data/).
+add_executable(bench_record bench_record.cpp)
+target_link_libraries(bench_record PRIVATE btit_benchgraph nlohmann_json::nlohmann_json)
+set_target_properties(bench_record PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Termination checks, expansions, neighbour queries and BTIT*'s time per batch.
+add_executable(bench_search bench_search.cpp TerminationBench.cpp)
+target_link_libraries(bench_search PRIVATE btit_benchgraph nlohmann_json::nlohmann_json
+                      benchmark::benchmark)
+target_compile_definitions(bench_search PRIVATE BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,496 @@
+#!/usr/bin/env -S /usr/bin/python3
+"""Write btit's benchmark report (experiments/bench/README.md) from Google Benchmark runs.
+
+Either runs the suite (--run: build/bin/bench_search, bench_steering, bench_collision, each with
+--benchmark_out in JSON; the combined run is saved with --save) or reads saved runs (Google
+Benchmark JSON files, or a combined file written by --save). Writes a Markdown report: the
+machine (CPU model, cores, load), the btit version (git describe), the termination-check table
+per policy and open-list size with the fitted log-log slope, the targets of issue 11 beside the
+measurements, expansions and their parts, neighbour queries per structure, BTIT*'s time per
+batch with the fitted exponent, steering and collision checks; and a log-log plot (PNG) of check
+cost against open-list size per policy.
+
+Examples:
+    /usr/bin/python3 analysis/bench_report.py --run --save experiments/bench/data/run.json \
+        -o experiments/bench/README.md
+    /usr/bin/python3 analysis/bench_report.py experiments/bench/data/run.json \
+        -o experiments/bench/README.md
+"""
+
+import argparse
+import json
+import math
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+UNIT_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+POLICIES = ["first-intersection", "meet", "meet-tc2", "meet-safe", "mm", "mm-naive",
+            "first-intersection-then-meet", "exhaustive"]
+SUITE = ["bench_search", "bench_steering", "bench_collision"]
+
+
+class ReportError(Exception):
+    """Bad input: the message names the file and what is wrong."""
+
+
+# --------------------------------------------------------------------------------------------
+# Reading runs.
+
+def load_runs(paths):
+    """Google Benchmark runs from files: a run JSON or a combined {"runs": [...]} file."""
+    runs = []
+    for path in paths:
+        try:
+            with open(path, encoding="utf-8") as f:
+                data = json.load(f)
+        except OSError as e:
+            raise ReportError(f"{path}: cannot read: {e.strerror}") from e
+        except json.JSONDecodeError as e:
+            raise ReportError(f"{path}: malformed JSON: {e}") from e
+        items = data.get("runs", [data]) if isinstance(data, dict) else None
+        if not items:
+            raise ReportError(f"{path}: expected a Google Benchmark run or {{\"runs\": [...]}}")
+        for run in items:
+            if not isinstance(run, dict) or "benchmarks" not in run or "context" not in run:
+                raise ReportError(f"{path}: a run without \"context\" and \"benchmarks\"")
+            runs.append(run)
+    return runs
+
+
+def benchmark_times(runs):
+    """name -> dict(cpu_ns, real_ns, counters) with the median over repetitions when present."""
+    grouped = {}
+    medians = {}
+    for run in runs:
+        for b in run["benchmarks"]:
+            if b.get("error_occurred"):
+                continue
+            scale = UNIT_NS.get(b.get("time_unit", "ns"), 1.0)
+            entry = {"cpu_ns": b["cpu_time"] * scale, "real_ns": b["real_time"] * scale,
+                     "iterations": b.get("iterations", 0),
+                     "counters": {k: v for k, v in b.items() if isinstance(v, (int, float))}}
+            if b.get("run_type") == "aggregate":
+                if b.get("aggregate_name") == "median":
+                    medians[b["run_name"]] = entry
+                continue
+            grouped.setdefault(b.get("run_name", b["name"]), []).append(entry)
+    result = {}
+    for name, entries in grouped.items():
+        entries.sort(key=lambda e: e["cpu_ns"])
+        result[name] = entries[len(entries) // 2]
+    result.update(medians)
+    return result
+
+
+def fit_loglog(points):
+    """Least-squares slope and intercept of log(y) on log(x); None with fewer than 2 points."""
+    pts = [(math.log(x), math.log(y)) for x, y in points if x > 0 and y > 0]
+    if len(pts) < 2:
+        return None
+    mx = sum(p[0] for p in pts) / len(pts)
+    my = sum(p[1] for p in pts) / len(pts)
+    sxx = sum((p[0] - mx) ** 2 for p in pts)
+    if sxx == 0:
+        return None
+    slope = sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx
+    return slope, my - slope * mx
+
+
+def family(times, prefix):
+    """{(middle, size): entry} for names prefix/<middle>/<size> with an integer size."""
+    out = {}
+    for name, entry in times.items():
+        if not name.startswith(prefix + "/"):
+            continue
+        rest = name[len(prefix) + 1:]
+        middle, _, size = rest.rpartition("/")
+        if size.isdigit():
+            out[(middle, int(size))] = entry
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Formatting.
+
+def fmt_ns(ns):
+    """A duration in ns with a readable unit."""
+    if ns is None:
+        return "-"
+    if ns < 1e3:
+        return f"{ns:.3g} ns"
+    if ns < 1e6:
+        return f"{ns / 1e3:.3g} us"
+    if ns < 1e9:
+        return f"{ns / 1e6:.3g} ms"
+    return f"{ns / 1e9:.3g} s"
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def size_label(n):
+    exponent = math.log10(n)
+    return f"1e{int(round(exponent))}" if abs(exponent - round(exponent)) < 1e-9 else str(n)
+
+
+# --------------------------------------------------------------------------------------------
+# Sections.
+
+def machine_section(runs):
+    ctx = runs[0]["context"]
+    model = ctx.get("cpu_model") or "unknown (not recorded in the run)"
+    lines = ["## Machine and version", ""]
+    rows = [("CPU", model),
+            ("cores (Google Benchmark's num_cpus)", ctx.get("num_cpus", "?")),
+            ("MHz per CPU", ctx.get("mhz_per_cpu", "?")),
+            ("load average at the start of each run",
+             "; ".join(", ".join(f"{x:.2f}" for x in r["context"].get("load_avg", []))
+                       for r in runs) or "?"),
+            ("date", ctx.get("date", "?")),
+            ("host", ctx.get("host_name", "?")),
+            ("btit version (git describe)", ctx.get("btit_version", "unknown")),
+            ("Google Benchmark build", ctx.get("library_build_type", "?"))]
+    lines.append(table(["", ""], rows))
+    return "\n".join(lines)
+
+
+def termination_section(times, prefix, title, plot_name):
+    data = family(times, prefix)
+    if not data:
+        return "", {}
+    sizes = sorted({size for (_, size) in data})
+    policies = [p for p in POLICIES if any((p, s) in data for s in sizes)]
+    rows = []
+    slopes = {}
+    for p in policies:
+        pts = [(s, data[(p, s)]["cpu_ns"]) for s in sizes if (p, s) in data]
+        fit = fit_loglog(pts)
+        slopes[p] = fit[0] if fit else None
+        rows.append([f"`{p}`"] + [fmt_ns(data[(p, s)]["cpu_ns"]) if (p, s) in data else "-"
+                                  for s in sizes]
+                    + [f"{fit[0]:.2f}" if fit else "-"])
+    text = [f"### {title}", "",
+            "CPU time of one search-loop iteration's termination work (the check before the "
+            "expansion, the hooks during it, the check after it; two checks), per open-list "
+            "size (both directions together). `exhaustive` is the harness alone (no-op hooks): "
+            "subtract it for a policy's own cost. Slope: least-squares exponent of time "
+            "against size (0 = constant, 1 = linear).", "",
+            table(["policy"] + [size_label(s) for s in sizes] + ["log-log slope"], rows)]
+    if plot_name:
+        text += ["", f"![check cost against open-list size]({plot_name})"]
+    return "\n".join(text), data
+
+
+def targets_section(times, term):
+    rows = []
+
+    def verdict(ok):
+        return "met" if ok else "**not met**"
+
+    for p in ["first-intersection", "meet", "meet-safe"]:
+        values = [e["cpu_ns"] for (q, _), e in term.items() if q == p]
+        if values:
+            worst = max(values)
+            rows.append([f"`{p}` <= 20 ns per check at every size",
+                         f"worst {fmt_ns(worst / 2)} per check ({fmt_ns(worst)} per iteration)",
+                         verdict(worst / 2 <= 20)])
+    mm = sorted((s, e["cpu_ns"]) for (q, s), e in term.items() if q == "mm")
+    if len(mm) >= 2:
+        growth = mm[-1][1] / mm[0][1]
+        decades = math.log10(mm[-1][0] / mm[0][0])
+        rows.append(["`mm` logarithmic in the open-list size",
+                     f"{fmt_ns(mm[0][1])} at {size_label(mm[0][0])} to {fmt_ns(mm[-1][1])} at "
+                     f"{size_label(mm[-1][0])} (x{growth:.1f} over {decades:.0f} decades)",
+                     "see slope" if growth > 1 else "flat"])
+    if ("mm-naive", 10000) in term and ("meet", 10000) in term:
+        ratio = term[("mm-naive", 10000)]["cpu_ns"] / term[("meet", 10000)]["cpu_ns"]
+        rows.append(["`mm-naive` at 1e4 >= 100x `meet`", f"{ratio:.0f}x", verdict(ratio >= 100)])
+    for name, label, limit in [("BM_SteerCostAndTau/double_integrator_2d", "DI", 300),
+                               ("BM_SteerCostAndTau/linearized_quadrotor", "LQ", 1500)]:
+        if name in times:
+            ns = times[name]["cpu_ns"]
+            rows.append([f"steering <= {limit / 1000:g} us per pair ({label})", fmt_ns(ns),
+                         verdict(ns <= limit)])
+    collision = [(n, e["cpu_ns"]) for n, e in times.items()
+                 if n.startswith("isValid/") and n.endswith("/fast")]
+    if collision:
+        rows.append(["collision check of one state <= 100 ns (fast path)",
+                     "; ".join(f"{n.split('/')[1]} {fmt_ns(ns)}" for n, ns in sorted(collision)),
+                     verdict(max(ns for _, ns in collision) <= 100)])
+    if not rows:
+        return ""
+    return "\n".join(["## Targets (issue 11)", "",
+                      table(["target", "measured", "verdict"], rows)])
+
+
+def expansion_section(times):
+    data = {}
+    parts = ["neighbours-rdisc", "neighbours-knn", "steering", "validation", "queue"]
+    for name, entry in times.items():
+        if not name.startswith("Expansion/"):
+            continue
+        fields = name.split("/")[1:]
+        if len(fields) == 2:
+            data[("whole",) + (fields[0], int(fields[1]))] = entry
+        elif len(fields) == 3 and fields[2].isdigit():
+            data[(fields[0], fields[1], int(fields[2]))] = entry
+    if not data:
+        return ""
+    rows = []
+    for system in sorted({k[1] for k in data}):
+        for n in sorted({k[2] for k in data if k[1] == system}):
+            whole = data.get(("whole", system, n))
+            arcs = whole["counters"].get("arcs") if whole else None
+            row = [system, n, f"{arcs:.0f}" if arcs is not None else "-",
+                   fmt_ns(whole["cpu_ns"]) if whole else "-"]
+            for part in parts:
+                e = data.get((part, system, n))
+                row.append(fmt_ns(e["cpu_ns"]) if e else "-")
+            per_arc = [data.get((p, system, n)) for p in ("steering", "validation")]
+            row += [fmt_ns(e["counters"].get("per_arc", 0) * 1e9) if e else "-" for e in per_arc]
+            rows.append(row)
+    return "\n".join([
+        "## One vertex expansion", "",
+        "A vertex of a fresh search on the lab's first batch (uniform valid samples, PRM* "
+        "r-disc radius over OMPL's GNAT, as BTIT* builds it), every arc improving g: the "
+        "neighbour query, the steering cost of every arc, the validation of every arc (200 "
+        "trajectory states) and the queue pushes of the valid successors. Each part alone on "
+        "the same vertices; CPU time per expansion, and per arc for steering and validation.",
+        "",
+        table(["system", "samples", "arcs", "expansion"] + parts
+              + ["steering per arc", "validation per arc"], rows)])
+
+
+def neighbours_section(times):
+    data = {}
+    for name, entry in times.items():
+        fields = name.split("/")
+        if fields[0] == "Neighbours" and len(fields) == 5 and fields[4].isdigit():
+            data[(fields[1], fields[2], fields[3], int(fields[4]))] = entry
+    if not data:
+        return ""
+    sizes = sorted({k[3] for k in data})
+    rows = []
+    for system in sorted({k[2] for k in data}):
+        for query in ["rdisc", "knn"]:
+            for structure in ["gnat", "gnat-safe", "sqrt-approx", "linear"]:
+                cells = [data.get((structure, query, system, n)) for n in sizes]
+                if not any(cells):
+                    continue
+                found = [c["counters"].get("found") for c in cells if c]
+                rows.append([system, query, f"`{structure}`"]
+                            + [fmt_ns(c["cpu_ns"]) if c else "-" for c in cells]
+                            + [f"{found[-1]:.0f}" if found else "-"])
+    return "\n".join([
+        "## Neighbour queries", "",
+        "One query from a graph vertex: r-disc with the batch's PRM* radius, k-nearest with "
+        "its k (BTIT*'s settings at that size). `gnat` is what btit uses "
+        "(NearestNeighborsGNATNoThreadSafety); `gnat-safe` OMPL's thread-safe GNAT; "
+        "`sqrt-approx` is approximate. CPU time per query; `found` at the largest size.", "",
+        table(["system", "query", "structure"] + [size_label(n) for n in sizes]
+              + ["found"], rows)])
+
+
+def scaling_section(times):
+    data = family(times, "Scaling")
+    if not data:
+        return ""
+    sizes = sorted({s for (_, s) in data})
+    systems = sorted({m for (m, _) in data})
+    rows = []
+    for n in sizes:
+        row = [n]
+        for system in systems:
+            e = data.get((system, n))
+            row += [fmt_ns(e["cpu_ns"]) if e else "-",
+                    f"{e['counters'].get('expansions', 0):.0f}" if e else "-"]
+        rows.append(row)
+    fits = []
+    for system in systems:
+        fit = fit_loglog([(n, data[(system, n)]["cpu_ns"]) for n in sizes if (system, n) in data])
+        fits.append(f"{system}: {fit[0]:.2f}" if fit else f"{system}: -")
+    header = ["samples"]
+    for system in systems:
+        header += [f"{system} time per batch", f"{system} expansions"]
+    return "\n".join([
+        "## Time per batch (scaling)", "",
+        "BTIT* (the paper's defaults) with one batch of that many samples (`samples_per_batch`, "
+        "`max_batches` 1, sampler seed 1): CPU time of solve(), i.e. the direct start-goal "
+        "search and one batch (sampling, the search with its steering and edge checks).", "",
+        table(header, rows), "",
+        "Fitted exponent of time against samples (log-log least squares; n log n is about 1.1 "
+        "over this range): " + ", ".join(fits) + "."])
+
+
+def steering_collision_section(times):
+    rows = []
+    for name, entry in sorted(times.items()):
+        if name.startswith("BM_") or name.startswith("isValid/"):
+            rows.append([f"`{name}`", fmt_ns(entry["cpu_ns"])])
+    if not rows:
+        return ""
+    return "\n".join(["## Steering and collision checks (bench_steering, bench_collision)", "",
+                      table(["benchmark", "CPU time per call"], rows)])
+
+
+def plot_termination(path, families):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    styles = {"Termination": "-", "TerminationLq": "--"}
+    for prefix, data in families.items():
+        policies = [p for p in POLICIES if any(q == p for (q, _) in data)]
+        for i, p in enumerate(policies):
+            pts = sorted((s, e["cpu_ns"]) for (q, s), e in data.items() if q == p)
+            label = p if prefix == "Termination" else None
+            ax.plot([s for s, _ in pts], [t for _, t in pts], styles.get(prefix, "-"),
+                    marker="o", color=f"C{i}", label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("open-list size (both directions)")
+    ax.set_ylabel("CPU time per loop iteration (ns)")
+    ax.set_title("Termination check cost (solid: lab_dir data, dashed: lab_lq)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    os.chmod(path, 0o644)
+    plt.close(fig)
+
+
+def render(runs, plot_path=None, notes=None, command=None):
+    """The report's Markdown text; writes the plot to plot_path when given."""
+    times = benchmark_times(runs)
+    plot_name = os.path.basename(plot_path) if plot_path else None
+    dir_text, dir_data = termination_section(times, "Termination", "From lab_dir's open lists",
+                                             plot_name)
+    lq_text, lq_data = termination_section(times, "TerminationLq", "From lab_lq's open lists",
+                                           None)
+    if plot_path and (dir_data or lq_data):
+        plot_termination(plot_path, {k: v for k, v in
+                                     (("Termination", dir_data), ("TerminationLq", lq_data))
+                                     if v})
+    parts = ["# btit benchmarks", "",
+             "Generated by `analysis/bench_report.py`; do not edit by hand (notes come from "
+             "`experiments/bench/NOTES.md`). The benchmarks are described in "
+             "`experiments/bench/bench_search.cpp`; the termination workload in "
+             "`experiments/bench/TerminationBench.h`."]
+    if command:
+        parts += ["", f"Command: `{command}`"]
+    parts += ["", machine_section(runs)]
+    targets = targets_section(times, dir_data)
+    if targets:
+        parts += ["", targets]
+    if dir_text or lq_text:
+        parts += ["", "## Termination checks"]
+        parts += [t for t in ("", dir_text, "", lq_text) if t is not None]
+    for section in (expansion_section(times), neighbours_section(times), scaling_section(times),
+                    steering_collision_section(times)):
+        if section:
+            parts += ["", section]
+    if notes:
+        parts += ["", notes.strip()]
+    return "\n".join(parts).rstrip() + "\n"
+
+
+# --------------------------------------------------------------------------------------------
+# Running the suite.
+
+def cpu_model():
+    try:
+        out = subprocess.run(["lscpu"], capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError):
+        return platform.processor() or "unknown"
+    fields = dict(line.split(":", 1) for line in out.splitlines() if ":" in line)
+    model = fields.get("Model name", "unknown").strip()
+    cores = fields.get("CPU(s)", "?").strip()
+    return f"{model}, {cores} CPUs"
+
+
+def btit_version():
+    try:
+        return subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty", "--tags"],
+                              capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def run_suite(bin_dir, min_time, bench_filter):
+    runs = []
+    context = f"cpu_model={cpu_model().replace(',', ';')},btit_version={btit_version()}"
+    for name in SUITE:
+        binary = os.path.join(bin_dir, name)
+        if not os.access(binary, os.X_OK):
+            raise ReportError(f"--run: {binary}: not an executable (build it first)")
+        with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as tmp:
+            out = tmp.name
+        command = [binary, f"--benchmark_out={out}", "--benchmark_out_format=json",
+                   f"--benchmark_context={context}", f"--benchmark_min_time={min_time}"]
+        if bench_filter and name == "bench_search":
+            command.append(f"--benchmark_filter={bench_filter}")
+        print("running:", " ".join(command), file=sys.stderr)
+        subprocess.run(command, check=True, stdout=sys.stderr)
+        runs += load_runs([out])
+        os.unlink(out)
+    return runs
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("runs", nargs="*", help="saved Google Benchmark JSON files")
+    parser.add_argument("--run", action="store_true", help="run the suite first")
+    parser.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"),
+                        help="where the benchmarks are (default build/bin)")
+    parser.add_argument("--min-time", default="0.2", help="--benchmark_min_time for --run")
+    parser.add_argument("--filter", default="", help="--benchmark_filter for bench_search")
+    parser.add_argument("--save", help="write the combined run (JSON) here")
+    parser.add_argument("-o", "--output", required=True, help="the report (Markdown)")
+    parser.add_argument("--plot", help="the plot (PNG); default: termination.png beside -o")
+    parser.add_argument("--notes", help="Markdown appended verbatim (default: NOTES.md beside "
+                        "-o when it exists)")
+    args = parser.parse_args(argv)
+    try:
+        if not args.run and not args.runs:
+            raise ReportError("give saved runs or --run")
+        runs = run_suite(args.bin, args.min_time, args.filter) if args.run else []
+        runs += load_runs(args.runs)
+        if args.save:
+            with open(args.save, "w", encoding="utf-8") as f:
+                json.dump({"runs": runs}, f, indent=1)
+                f.write("\n")
+        out_dir = os.path.dirname(os.path.abspath(args.output))
+        plot = args.plot or os.path.join(out_dir, "termination.png")
+        notes_path = args.notes or os.path.join(out_dir, "NOTES.md")
+        notes = None
+        if os.path.exists(notes_path):
+            with open(notes_path, encoding="utf-8") as f:
+                notes = f.read()
+        elif args.notes:
+            raise ReportError(f"--notes: {args.notes}: no such file")
+        shown = ["analysis/bench_report.py"] + (["--run"] if args.run else []) + \
+            [os.path.relpath(p, ROOT) if os.path.isabs(p) else p for p in args.runs] + \
+            ["-o", os.path.relpath(os.path.abspath(args.output), ROOT)]
+        text = render(runs, plot, notes, " ".join(shown))
+        with open(args.output, "w", encoding="utf-8") as f:
+            f.write(text)
+    except ReportError as e:
+        print(f"bench_report: error: {e}", file=sys.stderr)
+        return 2
+    except subprocess.CalledProcessError as e:
+        print(f"bench_report: error: {e.cmd[0]} exited with {e.returncode}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,373 @@
+#include "experiments/bench/TerminationBench.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <fstream>
+#include <numeric>
+#include <queue>
+#include <random>
+
+#include "algorithms/btitstar/SearchGraph.h"
+#include "common/Error.h"
+
+namespace btit::btitstar {
+
+/// Writes a SearchState for the benchmarks (SearchState befriends it): the tables a search
+/// would have filled, and the incumbent.
+class SearchStateEditor {
+ public:
+  /// g, parent and closed tables of both directions, and the incumbent cost.
+  static void assign(SearchState& state, const std::array<std::vector<double>, 2>& g,
+                     const std::array<std::vector<VertexId>, 2>& parent,
+                     const std::array<std::vector<char>, 2>& closed, double incumbent) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      std::copy(g[i].begin(), g[i].end(), state.g_[i].begin());
+      std::copy(parent[i].begin(), parent[i].end(), state.parent_[i].begin());
+      std::copy(closed[i].begin(), closed[i].end(), state.closed_[i].begin());
+    }
+    state.incumbentCost_ = incumbent;
+    state.incumbentVertex_ = kNoVertex;
+  }
+  /// The search's own writes when it expands x on d (Alg. 2 l. 1).
+  static void close(SearchState& state, Direction d, VertexId x) { state.closed_[index(d)][x] = 1; }
+  /// The search's own writes when an arc improves g_d(y) (Alg. 2 l. 11-13).
+  static void improve(SearchState& state, Direction d, VertexId x, VertexId y, double g) {
+    state.g_[index(d)][y] = g;
+    state.parent_[index(d)][y] = x;
+  }
+};
+
+}  // namespace btit::btitstar
+
+namespace btit::bench {
+
+using btitstar::Direction;
+using btitstar::index;
+using btitstar::kInfinity;
+using btitstar::kNoVertex;
+using btitstar::SearchState;
+using btitstar::SearchStateEditor;
+using btitstar::StopReason;
+using btitstar::VertexId;
+using nlohmann::json;
+
+namespace {
+
+std::vector<std::pair<double, double>> readPairs(const json& value, const std::string& path,
+                                                 const std::string& field) {
+  if (!value.is_array() || value.empty()) {
+    throw InputError(path + ": " + field + ": expected a non-empty array of [a, b] pairs");
+  }
+  std::vector<std::pair<double, double>> pairs;
+  for (const json& item : value) {
+    if (!item.is_array() || item.size() != 2 || !item[0].is_number() || !item[1].is_number()) {
+      throw InputError(path + ": " + field + ": expected [a, b] number pairs, got " + item.dump());
+    }
+    pairs.emplace_back(item[0].get<double>(), item[1].get<double>());
+  }
+  return pairs;
+}
+
+/// MM's rule by scanning the open lists: the bookkeeping is an unordered open list per
+/// direction (append when queued, swap-remove when expanded), the check three minima over it.
+class MmNaiveTermination : public btitstar::TerminationPolicy {
+ public:
+  std::string name() const override { return "mm-naive"; }
+  bool permitsPruning() const override { return false; }
+  void begin(const SearchState& state) override {
+    epsilon_ = state.minimumArcCost();
+    for (std::size_t i = 0; i < 2; ++i) {
+      open_[i].clear();
+      position_[i].assign(state.vertexCount(), kAbsent);
+    }
+  }
+  void onQueued(const SearchState& state, Direction d, VertexId v) override {
+    const std::size_t i = index(d);
+    const Entry entry{state.costToCome(d, v), state.heuristic(d, v), v};
+    if (position_[i][v] == kAbsent) {
+      position_[i][v] = static_cast<std::uint32_t>(open_[i].size());
+      open_[i].push_back(entry);
+    } else {
+      open_[i][position_[i][v]] = entry;  // re-keyed: its g improved
+    }
+  }
+  void onExpansionStart(const SearchState&, Direction d, VertexId x) override {
+    const std::size_t i = index(d);
+    const std::uint32_t at = position_[i][x];
+    if (at == kAbsent) return;
+    open_[i][at] = open_[i].back();
+    position_[i][open_[i][at].vertex] = at;
+    open_[i].pop_back();
+    position_[i][x] = kAbsent;
+  }
+  std::optional<StopReason> beforeExpansion(const SearchState& state,
+                                            const btitstar::SideChoice&) override {
+    const double U = state.incumbentCost();
+    if (!(U < kInfinity)) return std::nullopt;
+    std::array<double, 2> pr{kInfinity, kInfinity}, f{kInfinity, kInfinity},
+        g{kInfinity, kInfinity};
+    for (std::size_t i = 0; i < 2; ++i) {
+      for (const Entry& e : open_[i]) {
+        const double fe = e.g + e.h;
+        pr[i] = std::min(pr[i], std::max(fe, 2.0 * e.g));
+        f[i] = std::min(f[i], fe);
+        g[i] = std::min(g[i], e.g);
+      }
+    }
+    const double bound =
+        std::max({std::min(pr[0], pr[1]), f[0], f[1], g[0] + g[1] + epsilon_});
+    if (U <= bound) return StopReason::MmBound;
+    return std::nullopt;
+  }
+
+ private:
+  struct Entry {
+    double g;
+    double h;
+    VertexId vertex;
+  };
+  static constexpr std::uint32_t kAbsent = 0xffffffffu;
+  double epsilon_ = 0.0;
+  std::array<std::vector<Entry>, 2> open_;
+  std::array<std::vector<std::uint32_t>, 2> position_;
+};
+
+}  // namespace
+
+/// The vertex table of the workload as a SearchGraph, read once by SearchState's constructor.
+class TerminationWorkload::Table : public btitstar::SearchGraph {
+ public:
+  std::array<std::vector<double>, 2> h;
+  VertexId root(Direction d) const override { return d == Direction::Forward ? 0 : 1; }
+  std::size_t vertexCount() const override { return h[0].size(); }
+  double heuristic(Direction d, VertexId v) const override { return h[index(d)][v]; }
+  void neighbours(Direction, VertexId, std::vector<btitstar::Arc>& out) override { out.clear(); }
+  bool isValid(Direction, VertexId, VertexId) override { return true; }
+};
+
+RecordedSearch loadRecordedSearch(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw InputError(path + ": cannot open the recorded search");
+  json record;
+  try {
+    record = json::parse(file);
+  } catch (const json::exception& e) {
+    throw InputError(path + ": malformed JSON: " + e.what());
+  }
+  RecordedSearch data;
+  if (!record.contains("incumbent") || !record["incumbent"].is_number()) {
+    throw InputError(path + ": incumbent: expected a number");
+  }
+  data.problem = record.value("problem", std::string());
+  data.incumbent = record["incumbent"].get<double>();
+  for (const char* side : {"forward", "backward"}) {
+    const std::size_t i = std::string(side) == "forward" ? 0 : 1;
+    data.open[i] = readPairs(record["open"][side], path, std::string("open.") + side);
+    data.arcs[i] = readPairs(record["arcs"][side], path, std::string("arcs.") + side);
+  }
+  if (!record["queued_per_expansion"].is_array() || record["queued_per_expansion"].empty()) {
+    throw InputError(path + ": queued_per_expansion: expected a non-empty array");
+  }
+  data.queuedPerExpansion = record["queued_per_expansion"].get<std::vector<int>>();
+  return data;
+}
+
+std::unique_ptr<btitstar::TerminationPolicy> makeBenchPolicy(const std::string& name) {
+  if (name == "mm-naive") return std::make_unique<MmNaiveTermination>();
+  return btitstar::makeTerminationPolicy(name);
+}
+
+TerminationWorkload::TerminationWorkload(const RecordedSearch& data, std::size_t openSize,
+                                         std::uint64_t seed)
+    : graph_(std::make_unique<Table>()) {
+  std::mt19937_64 random(seed);
+  const auto pick = [&random](std::size_t size) {
+    return std::uniform_int_distribution<std::size_t>(0, size - 1)(random);
+  };
+  // Ties are broken by the search's order rules; a tiny jitter keeps resampled values distinct
+  // so that "g changed" (the lazy-deletion test of the queues and of mm's heaps) stays exact.
+  std::uniform_real_distribution<double> jitter(1.0, 1.0 + 1e-9);
+  const double shareForward =
+      static_cast<double>(data.open[0].size()) /
+      static_cast<double>(data.open[0].size() + data.open[1].size());
+  openCount_[0] = std::clamp<std::size_t>(
+      static_cast<std::size_t>(std::llround(shareForward * static_cast<double>(openSize))), 1,
+      openSize - 1);
+  openCount_[1] = openSize - openCount_[0];
+  const std::size_t stepCount = std::max<std::size_t>(8192, openSize / 8);
+  const std::size_t vertices = 2 + openSize + stepCount;
+
+  // Vertex ids in random order: 0 and 1 are the roots, then the open vertices, then one new
+  // vertex per step.
+  std::vector<VertexId> ids(vertices - 2);
+  std::iota(ids.begin(), ids.end(), VertexId{2});
+  std::shuffle(ids.begin(), ids.end(), random);
+  std::array<std::vector<double>, 2> g;
+  std::array<std::vector<VertexId>, 2> parent;
+  std::array<std::vector<char>, 2> closed;
+  for (std::size_t i = 0; i < 2; ++i) {
+    g[i].assign(vertices, kInfinity);
+    parent[i].assign(vertices, kNoVertex);
+    closed[i].assign(vertices, 0);
+    graph_->h[i].assign(vertices, 0.0);
+  }
+  // Every vertex's h on each side from that side's recorded open lists (overwritten below
+  // where a recorded pair or arc gives it).
+  for (std::size_t v = 2; v < vertices; ++v) {
+    for (std::size_t i = 0; i < 2; ++i) graph_->h[i][v] = data.open[i][pick(data.open[i].size())].second;
+  }
+  const double rootH = data.incumbent / 2.0;
+  graph_->h[0][0] = rootH;  // start: h_F = an estimate of c*(start, goal), h_B = 0
+  graph_->h[1][1] = rootH;
+  graph_->h[1][0] = graph_->h[0][1] = 0.0;
+  g[0][0] = g[1][1] = 0.0;
+  closed[0][0] = closed[1][1] = 1;
+
+  struct Entry {
+    double key;
+    double g;
+    VertexId v;
+    bool operator>(const Entry& o) const { return key != o.key ? key > o.key : g > o.g; }
+  };
+  using Queue = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
+  std::array<Queue, 2> queues;
+  std::array<std::vector<VertexId>, 2> openIds;
+  std::array<std::vector<std::size_t>, 2> openPosition;
+  for (std::size_t i = 0; i < 2; ++i) openPosition[i].assign(vertices, SIZE_MAX);
+  const auto keyOf = [&](std::size_t i, VertexId v, double gv) {
+    return gv + std::max(graph_->h[i][v], gv);  // heuristic update on: max(f, 2g)
+  };
+  double maxKey = 0.0;
+  const auto queue = [&](std::size_t i, VertexId v) {
+    const double k = keyOf(i, v, g[i][v]);
+    maxKey = std::max(maxKey, k);
+    queues[i].push({k, g[i][v], v});
+    if (openPosition[i][v] == SIZE_MAX) {
+      openPosition[i][v] = openIds[i].size();
+      openIds[i].push_back(v);
+    }
+  };
+  const auto unopen = [&](std::size_t i, VertexId v) {
+    const std::size_t at = openPosition[i][v];
+    openIds[i][at] = openIds[i].back();
+    openPosition[i][openIds[i][at]] = at;
+    openIds[i].pop_back();
+    openPosition[i][v] = SIZE_MAX;
+  };
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    for (std::size_t n = 0; n < openCount_[i]; ++n) {
+      const VertexId v = ids[next++];
+      const auto [gv, hv] = data.open[i][pick(data.open[i].size())];
+      g[i][v] = gv * jitter(random);
+      graph_->h[i][v] = hv;
+      parent[i][v] = static_cast<VertexId>(i);  // the root of that side
+      queue(i, v);
+      initialOpen_[i].push_back(v);
+    }
+  }
+  const VertexId meetingVertex = ids[openSize];
+  double meetingCost = 0.0;
+
+  for (std::size_t t = 0; t < stepCount; ++t) {
+    Step step;
+    for (std::size_t i = 0; i < 2; ++i) {
+      Queue& q = queues[i];
+      while (!q.empty() && (closed[i][q.top().v] || q.top().g != g[i][q.top().v])) q.pop();
+      if (!q.empty()) {
+        step.choice.top[i] = q.top().v;
+        step.choice.topKey[i] = q.top().key;
+      }
+    }
+    const auto topG = [&](std::size_t i) {
+      return step.choice.top[i] == kNoVertex ? kInfinity : g[i][step.choice.top[i]];
+    };
+    const bool forward =
+        step.choice.top[1] == kNoVertex ||
+        (step.choice.top[0] != kNoVertex &&
+         (step.choice.topKey[0] < step.choice.topKey[1] ||
+          (step.choice.topKey[0] == step.choice.topKey[1] && topG(0) <= topG(1))));
+    step.choice.side = forward ? Direction::Forward : Direction::Backward;
+    const std::size_t i = index(step.choice.side);
+    const VertexId x = step.choice.top[i];
+    step.x = x;
+    if (t == 0) {
+      // The meeting of the first step: its new vertex is already in the other tree. The state
+      // before this step is the one every replay starts from.
+      const std::size_t o = 1 - i;
+      g[o][meetingVertex] = data.open[o][pick(data.open[o].size())].first;
+      parent[o][meetingVertex] = static_cast<VertexId>(o);
+      closed[o][meetingVertex] = 1;
+      initialG_ = g;
+      initialParent_ = parent;
+      initialClosed_ = closed;
+    }
+    closed[i][x] = 1;
+    queues[i].pop();
+    unopen(i, x);
+    step.begin = static_cast<std::uint32_t>(successors_.size());
+    // One new vertex keeps the open list at its size; the recorded count says how many more
+    // successors this expansion queued, each an open vertex whose g improves.
+    const int queued = std::max(1, data.queuedPerExpansion[pick(data.queuedPerExpansion.size())]);
+    for (int s = 0; s < queued; ++s) {
+      const auto [dg, dh] = data.arcs[i][pick(data.arcs[i].size())];
+      const double gy = (g[i][x] + std::max(dg, 1e-9)) * jitter(random);
+      VertexId y = kNoVertex;
+      if (s == 0) {
+        y = ids[openSize + t];
+        graph_->h[i][y] = std::max(0.0, graph_->h[i][x] + dh);
+        if (t == 0) meetingCost = gy + g[1 - i][y];
+      } else {
+        const VertexId z = openIds[i][pick(openIds[i].size())];
+        if (!(gy < g[i][z])) continue;  // this arc does not improve z
+        y = z;
+      }
+      g[i][y] = gy;
+      parent[i][y] = x;
+      queue(i, y);
+      successors_.push_back({y, gy, s == 0 && t == 0, meetingCost});
+    }
+    step.end = static_cast<std::uint32_t>(successors_.size());
+    steps_.push_back(step);
+  }
+  // C above every key: the search goes on and every condition is evaluated (a running search
+  // has queued nothing with k >= C anyway: pruning).
+  incumbent_ = 1.001 * std::max(maxKey, meetingCost);
+  state_ = std::make_unique<SearchState>(*graph_, /*heuristicUpdate=*/true, incumbent_);
+}
+
+TerminationWorkload::~TerminationWorkload() = default;
+
+void TerminationWorkload::reset(btitstar::TerminationPolicy& policy) {
+  SearchStateEditor::assign(*state_, initialG_, initialParent_, initialClosed_, incumbent_);
+  policy.begin(*state_);
+  for (Direction d : btitstar::kDirections) {
+    for (VertexId v : initialOpen_[index(d)]) policy.onQueued(*state_, d, v);
+  }
+}
+
+int TerminationWorkload::step(btitstar::TerminationPolicy& policy, std::size_t t) {
+  const Step& s = steps_[t];
+  const Direction d = s.choice.side;
+  SearchState& state = *state_;
+  int stops = 0;
+  if (policy.beforeExpansion(state, s.choice)) ++stops;
+  SearchStateEditor::close(state, d, s.x);
+  policy.onExpansionStart(state, d, s.x);
+  for (std::uint32_t k = s.begin; k < s.end; ++k) {
+    const Successor& y = successors_[k];
+    SearchStateEditor::improve(state, d, s.x, y.vertex, y.g);
+    policy.onQueued(state, d, y.vertex);
+    policy.onSuccessor(state, d, s.x, y.vertex, true);
+    if (y.meeting) policy.onMeeting(state, d, s.x, y.vertex, y.meetingCost, true);
+  }
+  if (policy.afterExpansion(state, d, s.x)) ++stops;
+  return stops;
+}
+
+double TerminationWorkload::successorsPerStep() const {
+  return static_cast<double>(successors_.size()) / static_cast<double>(steps_.size());
+}
+
+}  // namespace btit::bench
