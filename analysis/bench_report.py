@@ -62,6 +62,11 @@ def load_runs(paths):
     return runs
 
 
+def base_name(name):
+    """A benchmark's name without Google Benchmark's option suffixes (/iterations:1, ...)."""
+    return re.sub(r"(/[a-z_]+:[^/]+)+$", "", name)
+
+
 def benchmark_times(runs):
     """name -> dict(cpu_ns, real_ns, counters) with the median over repetitions when present."""
     grouped = {}
@@ -76,9 +81,9 @@ def benchmark_times(runs):
                      "counters": {k: v for k, v in b.items() if isinstance(v, (int, float))}}
             if b.get("run_type") == "aggregate":
                 if b.get("aggregate_name") == "median":
-                    medians[b["run_name"]] = entry
+                    medians[base_name(b["run_name"])] = entry
                 continue
-            grouped.setdefault(b.get("run_name", b["name"]), []).append(entry)
+            grouped.setdefault(base_name(b.get("run_name", b["name"])), []).append(entry)
     result = {}
     for name, entries in grouped.items():
         entries.sort(key=lambda e: e["cpu_ns"])
@@ -205,11 +210,12 @@ def targets_section(times, term):
     mm = sorted((s, e["cpu_ns"]) for (q, s), e in term.items() if q == "mm")
     if len(mm) >= 2:
         growth = mm[-1][1] / mm[0][1]
-        decades = math.log10(mm[-1][0] / mm[0][0])
-        rows.append(["`mm` logarithmic in the open-list size",
+        log_growth = math.log(mm[-1][0]) / math.log(mm[0][0])
+        rows.append(["`mm` logarithmic in the open-list size (time grows at most 2x as fast "
+                     "as log n)",
                      f"{fmt_ns(mm[0][1])} at {size_label(mm[0][0])} to {fmt_ns(mm[-1][1])} at "
-                     f"{size_label(mm[-1][0])} (x{growth:.1f} over {decades:.0f} decades)",
-                     "see slope" if growth > 1 else "flat"])
+                     f"{size_label(mm[-1][0])}: x{growth:.1f}, log n x{log_growth:.1f}",
+                     verdict(growth <= 2 * log_growth)])
     if ("mm-naive", 10000) in term and ("meet", 10000) in term:
         ratio = term[("mm-naive", 10000)]["cpu_ns"] / term[("meet", 10000)]["cpu_ns"]
         rows.append(["`mm-naive` at 1e4 >= 100x `meet`", f"{ratio:.0f}x", verdict(ratio >= 100)])
@@ -445,6 +451,12 @@ def run_suite(bin_dir, min_time, bench_filter):
     return runs
 
 
+def shown_path(path):
+    """path relative to the repository when inside it, else as given."""
+    relative = os.path.relpath(os.path.abspath(path), ROOT)
+    return path if relative.startswith("..") else relative
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("runs", nargs="*", help="saved Google Benchmark JSON files")
@@ -469,6 +481,8 @@ def main(argv=None):
                 json.dump({"runs": runs}, f, indent=1)
                 f.write("\n")
         out_dir = os.path.dirname(os.path.abspath(args.output))
+        if not os.path.isdir(out_dir):
+            raise ReportError(f"-o: {args.output}: its folder does not exist")
         plot = args.plot or os.path.join(out_dir, "termination.png")
         notes_path = args.notes or os.path.join(out_dir, "NOTES.md")
         notes = None
@@ -477,9 +491,12 @@ def main(argv=None):
                 notes = f.read()
         elif args.notes:
             raise ReportError(f"--notes: {args.notes}: no such file")
-        shown = ["analysis/bench_report.py"] + (["--run"] if args.run else []) + \
-            [os.path.relpath(p, ROOT) if os.path.isabs(p) else p for p in args.runs] + \
-            ["-o", os.path.relpath(os.path.abspath(args.output), ROOT)]
+        shown = ["/usr/bin/python3 analysis/bench_report.py"] + \
+            (["--run", "--min-time", args.min_time] if args.run else []) + \
+            ([f"--filter '{args.filter}'"] if args.run and args.filter else []) + \
+            [shown_path(p) for p in args.runs] + \
+            (["--save", shown_path(args.save)] if args.save else []) + \
+            ["-o", shown_path(args.output)]
         text = render(runs, plot, notes, " ".join(shown))
         with open(args.output, "w", encoding="utf-8") as f:
             f.write(text)

@@ -1,0 +1,117 @@
+"""Tests of analysis/bench_report.py on a small saved run (tests/analysis/data/bench_small.json,
+a real bench_search/bench_steering/bench_collision run with --benchmark_min_time=0.001) and on
+hand-made runs whose numbers are known.
+
+Run: /usr/bin/python3 -m unittest discover -s tests/analysis
+"""
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+SCRIPT = os.path.join(ROOT, "analysis", "bench_report.py")
+SMALL = os.path.join(ROOT, "tests", "analysis", "data", "bench_small.json")
+sys.path.insert(0, os.path.join(ROOT, "analysis"))
+import bench_report as br  # noqa: E402
+
+
+def run_of(benchmarks, **context):
+    """A Google Benchmark run with the given (name, cpu time in ns, counters) entries."""
+    ctx = {"num_cpus": 2, "mhz_per_cpu": 2000, "load_avg": [0.5, 0.5, 0.5],
+           "date": "2026-01-01", "host_name": "test", "library_build_type": "release"}
+    ctx.update(context)
+    return {"context": ctx, "benchmarks": [
+        dict({"name": n, "run_name": n, "run_type": "iteration", "iterations": 100,
+              "real_time": t, "cpu_time": t, "time_unit": "ns"}, **c) for n, t, c in benchmarks]}
+
+
+class Fit(unittest.TestCase):
+    def test_an_exact_power_law_gives_its_exponent(self):
+        slope, _ = br.fit_loglog([(n, 3.0 * n ** 1.5) for n in (10, 100, 1000, 10000)])
+        self.assertAlmostEqual(slope, 1.5, places=9)
+
+    def test_a_constant_has_slope_zero_and_one_point_has_no_fit(self):
+        self.assertAlmostEqual(br.fit_loglog([(10, 5.0), (1000, 5.0)])[0], 0.0, places=12)
+        self.assertIsNone(br.fit_loglog([(10, 5.0)]))
+
+    def test_option_suffixes_are_dropped_from_names(self):
+        self.assertEqual(br.base_name("Scaling/di/100/iterations:1"), "Scaling/di/100")
+        self.assertEqual(br.base_name("Termination/mm/100"), "Termination/mm/100")
+
+
+class Report(unittest.TestCase):
+    def render(self, runs, plotted=True):
+        with tempfile.TemporaryDirectory() as tmp:
+            plot = os.path.join(tmp, "t.png")
+            text = br.render(runs, plot)
+            self.assertEqual(os.path.exists(plot), plotted)  # only with termination results
+            if plotted:
+                self.assertTrue(os.path.getsize(plot) > 1000)
+        return text
+
+    def test_termination_table_slopes_and_targets_from_known_numbers(self):
+        sizes = [100, 1000, 10000]
+        rows = []
+        for n in sizes:
+            rows.append((f"Termination/meet/{n}", 30.0, {}))           # constant, 15 ns/check
+            rows.append((f"Termination/mm-naive/{n}", 1.0 * n, {}))     # linear
+        rows.append(("BM_SteerCostAndTau/double_integrator_2d", 400.0, {}))
+        text = self.render([run_of(rows, cpu_model="Test CPU", btit_version="v1-2-gabc")])
+        self.assertIn("Test CPU", text)
+        self.assertIn("v1-2-gabc", text)
+        self.assertRegex(text, r"\| `meet` \| 30 ns \| 30 ns \| 30 ns \| 0\.00 \|")
+        self.assertRegex(text, r"\| `mm-naive` \| 100 ns \| 1 us \| 10 us \| 1\.00 \|")
+        # meet: worst 15 ns per check (met); mm-naive at 1e4 = 10 us = 333x meet (met);
+        # steering 0.4 us > 0.3 us (not met).
+        self.assertRegex(text, r"`meet` <= 20 ns per check at every size \| worst 15 ns .*\| met")
+        self.assertIn("| 333x | met |", text)
+        self.assertRegex(text, r"steering <= 0.3 us per pair \(DI\) \| 400 ns \| \*\*not met\*\*")
+
+    def test_scaling_exponent_is_fitted_per_system(self):
+        rows = [(f"Scaling/di/{n}/iterations:1", 1e3 * n ** 1.2, {"expansions": n})
+                for n in (100, 1000, 10000)]
+        rows += [(f"Scaling/lq/{n}/iterations:1", 1e3 * n ** 2, {"expansions": n})
+                 for n in (100, 1000)]
+        text = self.render([run_of(rows)], plotted=False)
+        self.assertIn("di: 1.20, lq: 2.00", text)
+
+    def test_median_of_repetitions_is_used(self):
+        run = run_of([("Termination/meet/100", t, {}) for t in (10.0, 50.0, 20.0)])
+        self.assertEqual(br.benchmark_times([run])["Termination/meet/100"]["cpu_ns"], 20.0)
+
+
+class CommandLine(unittest.TestCase):
+    def test_the_saved_small_run_makes_a_report_with_every_section_and_a_plot(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "README.md")
+            result = subprocess.run([sys.executable, SCRIPT, SMALL, "-o", out],
+                                    capture_output=True, text=True)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            with open(out, encoding="utf-8") as f:
+                text = f.read()
+            self.assertTrue(os.path.getsize(os.path.join(tmp, "termination.png")) > 1000)
+        for heading in ["## Machine and version", "## Targets (issue 11)",
+                        "## Termination checks", "## One vertex expansion",
+                        "## Neighbour queries", "## Time per batch (scaling)",
+                        "## Steering and collision checks"]:
+            self.assertIn(heading, text)
+        for policy in ["meet", "meet-safe", "mm", "mm-naive"]:
+            self.assertIn(f"| `{policy}` |", text)
+
+    def test_bad_input_is_an_error_naming_the_file(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            bad = os.path.join(tmp, "bad.json")
+            with open(bad, "w", encoding="utf-8") as f:
+                json.dump({"benchmarks": []}, f)
+            result = subprocess.run([sys.executable, SCRIPT, bad, "-o",
+                                     os.path.join(tmp, "R.md")], capture_output=True, text=True)
+            self.assertEqual(result.returncode, 2)
+            self.assertIn("bad.json", result.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
