@@ -200,13 +200,20 @@ def targets_section(times, term):
     def verdict(ok):
         return "met" if ok else "**not met**"
 
+    harness = {s: e["cpu_ns"] for (q, s), e in term.items() if q == "exhaustive"}
     for p in ["first-intersection", "meet", "meet-safe"]:
-        values = [e["cpu_ns"] for (q, _), e in term.items() if q == p]
-        if values:
-            worst = max(values)
-            rows.append([f"`{p}` <= 20 ns per check at every size",
-                         f"worst {fmt_ns(worst / 2)} per check ({fmt_ns(worst)} per iteration)",
-                         verdict(worst / 2 <= 20)])
+        cells = sorted((s, e["cpu_ns"]) for (q, s), e in term.items() if q == p)
+        if not cells:
+            continue
+        # Two checks per iteration; the policy's own cost is net of the harness (exhaustive).
+        net = [(s, (t - harness[s]) / 2) for s, t in cells if s in harness]
+        worst_gross = max(cells, key=lambda c: c[1])
+        text = (f"per check, net of the harness: worst {fmt_ns(max(n for _, n in net))} "
+                if net else "")
+        text += (f"(gross, harness included: worst {fmt_ns(worst_gross[1] / 2)} at "
+                 f"{size_label(worst_gross[0])})")
+        ok = max(n for _, n in net) <= 20 if net else worst_gross[1] / 2 <= 20
+        rows.append([f"`{p}` <= 20 ns per check at every size", text, verdict(ok)])
     mm = sorted((s, e["cpu_ns"]) for (q, s), e in term.items() if q == "mm")
     if len(mm) >= 2:
         growth = mm[-1][1] / mm[0][1]
@@ -225,12 +232,12 @@ def targets_section(times, term):
             ns = times[name]["cpu_ns"]
             rows.append([f"steering <= {limit / 1000:g} us per pair ({label})", fmt_ns(ns),
                          verdict(ns <= limit)])
-    collision = [(n, e["cpu_ns"]) for n, e in times.items()
-                 if n.startswith("isValid/") and n.endswith("/fast")]
-    if collision:
-        rows.append(["collision check of one state <= 100 ns (fast path)",
-                     "; ".join(f"{n.split('/')[1]} {fmt_ns(ns)}" for n, ns in sorted(collision)),
-                     verdict(max(ns for _, ns in collision) <= 100)])
+    for backend in ("fast", "fcl"):
+        name = f"isValid/lab_dir/{backend}"
+        if name in times:
+            ns = times[name]["cpu_ns"]
+            rows.append([f"collision check of one state in lab_dir <= 100 ns ({backend})",
+                         fmt_ns(ns), verdict(ns <= 100)])
     if not rows:
         return ""
     return "\n".join(["## Targets (issue 11)", "",

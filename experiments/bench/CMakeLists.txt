@@ -4,6 +4,7 @@ set_target_properties(bench_steering PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJE
 
 add_executable(bench_collision bench_collision.cpp)
 target_link_libraries(bench_collision PRIVATE btit_environments benchmark::benchmark)
+target_compile_definitions(bench_collision PRIVATE BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_collision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 # The batch graph of BTIT* on a real lab, shared by the search benchmarks and the recorder.

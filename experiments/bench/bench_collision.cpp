@@ -1,5 +1,6 @@
 // Cost of one state validity check (bounds + obstacles) for FCL and the fast path, on random
-// positions in the empty, one-wall and 40-box worlds, 2D and 3D. Run:
+// positions in the empty, one-wall and 40-box worlds, 2D and 3D, and in the paper's labs
+// (environments/worlds/lab_dir.json, lab_lq.json). Run:
 //   build/bin/bench_collision --benchmark_min_time=0.5 --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
 
@@ -9,6 +10,7 @@
 
 #include "environments/CollisionChecker.h"
 #include "environments/SyntheticWorlds.h"
+#include "environments/World.h"
 
 namespace {
 
@@ -55,9 +57,11 @@ void benchIsValid(benchmark::State& state, const World& world, CollisionBackend 
 
 int main(int argc, char** argv) {
   for (int dimension : {2, 3}) {
-    const std::vector<World> worlds = {btit::environments::emptyWorld(dimension),
-                                       btit::environments::oneWallWorld(dimension),
-                                       btit::environments::clutteredWorld(dimension, 40, 1)};
+    const std::vector<World> worlds = {
+        btit::environments::emptyWorld(dimension), btit::environments::oneWallWorld(dimension),
+        btit::environments::clutteredWorld(dimension, 40, 1),
+        btit::environments::loadWorld(std::string(BTIT_SOURCE_DIR) + "/environments/worlds/" +
+                                      (dimension == 2 ? "lab_dir.json" : "lab_lq.json"))};
     for (const World& world : worlds) {
       for (CollisionBackend backend : {CollisionBackend::Fcl, CollisionBackend::Fast}) {
         const std::string name =

@@ -57,7 +57,8 @@ class Report(unittest.TestCase):
         sizes = [100, 1000, 10000]
         rows = []
         for n in sizes:
-            rows.append((f"Termination/meet/{n}", 30.0, {}))           # constant, 15 ns/check
+            rows.append((f"Termination/meet/{n}", 30.0, {}))           # constant
+            rows.append((f"Termination/exhaustive/{n}", 10.0, {}))     # the harness
             rows.append((f"Termination/mm-naive/{n}", 1.0 * n, {}))     # linear
         rows.append(("BM_SteerCostAndTau/double_integrator_2d", 400.0, {}))
         text = self.render([run_of(rows, cpu_model="Test CPU", btit_version="v1-2-gabc")])
@@ -65,9 +66,11 @@ class Report(unittest.TestCase):
         self.assertIn("v1-2-gabc", text)
         self.assertRegex(text, r"\| `meet` \| 30 ns \| 30 ns \| 30 ns \| 0\.00 \|")
         self.assertRegex(text, r"\| `mm-naive` \| 100 ns \| 1 us \| 10 us \| 1\.00 \|")
-        # meet: worst 15 ns per check (met); mm-naive at 1e4 = 10 us = 333x meet (met);
-        # steering 0.4 us > 0.3 us (not met).
-        self.assertRegex(text, r"`meet` <= 20 ns per check at every size \| worst 15 ns .*\| met")
+        # meet: (30 - 10) / 2 = 10 ns per check net of the harness (met); mm-naive at 1e4 =
+        # 10 us = 333x meet (met); steering 0.4 us > 0.3 us (not met).
+        self.assertRegex(text, r"`meet` <= 20 ns per check at every size \| per check, net of "
+                               r"the harness: worst 10 ns \(gross, harness included: worst 15 ns "
+                               r"at 1e2\) \| met")
         self.assertIn("| 333x | met |", text)
         self.assertRegex(text, r"steering <= 0.3 us per pair \(DI\) \| 400 ns \| \*\*not met\*\*")
 
