@@ -238,6 +238,14 @@ def targets_section(times, term):
             ns = times[name]["cpu_ns"]
             rows.append([f"collision check of one state in lab_dir <= 100 ns ({backend})",
                          fmt_ns(ns), verdict(ns <= 100)])
+    shares = [(n, e["counters"].get("hook_share")) for n, e in times.items()
+              if n.startswith("InSitu/") and n.split("/")[2] in ("meet", "meet-safe",
+                                                                 "first-intersection-then-meet")]
+    shares = [(n, v) for n, v in shares if v is not None]
+    if shares:
+        worst = max(shares, key=lambda x: x[1])
+        rows.append(["termination checks < 1% of a search's time (MEET-style policies, in situ)",
+                     f"worst {100 * worst[1]:.3f}% (`{worst[0]}`)", verdict(worst[1] < 0.01)])
     if not rows:
         return ""
     return "\n".join(["## Targets (issue 11)", "",
@@ -310,6 +318,31 @@ def neighbours_section(times):
         "`sqrt-approx` is approximate. CPU time per query; `found` at the largest size.", "",
         table(["system", "query", "structure"] + [size_label(n) for n in sizes]
               + ["found"], rows)])
+
+
+def insitu_section(times):
+    rows = []
+    for name, e in sorted(times.items()):
+        fields = name.split("/")
+        if fields[0] != "InSitu" or len(fields) != 4:
+            continue
+        c = e["counters"]
+        rows.append([fields[1], f"`{fields[2]}`", fields[3], fmt_ns(e["cpu_ns"]),
+                     f"{c.get('expansions', 0):.0f}", f"{c.get('checks_per_expansion', 0):.2f}",
+                     fmt_ns(c.get("hook_seconds", 0) * 1e9),
+                     f"{100 * c.get('hook_share', 0):.3f}%"])
+    if not rows:
+        return ""
+    return "\n".join([
+        "## Termination checks inside a search (in situ)", "",
+        "A later batch's search as the planner runs it: C0 from a `meet-safe` search over half "
+        "the samples, then a search over all of them with cold edge caches (every steering "
+        "cost and edge check paid) and the policy's hooks timed with steady_clock around each "
+        "call (clock reads included: an upper bound). Share = time in the hooks / wall time of "
+        "the search. The trial-record version of this table is "
+        "`analysis/termination_overhead.py` (needs BTIT*'s `termination seconds` property).", "",
+        table(["system", "policy", "samples", "search (CPU)", "expansions",
+               "checks per expansion", "time in hooks", "share of the search"], rows)])
 
 
 def scaling_section(times):
@@ -407,7 +440,8 @@ def render(runs, plot_path=None, notes=None, command=None):
     if dir_text or lq_text:
         parts += ["", "## Termination checks"]
         parts += [t for t in ("", dir_text, "", lq_text) if t is not None]
-    for section in (expansion_section(times), neighbours_section(times), scaling_section(times),
+    for section in (insitu_section(times), expansion_section(times), neighbours_section(times),
+                    scaling_section(times),
                     steering_collision_section(times)):
         if section:
             parts += ["", section]

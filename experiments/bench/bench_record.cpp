@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "algorithms/btitstar/BidirectionalSearch.h"
@@ -184,6 +185,9 @@ int main(int argc, char** argv) {
     return run(argc, argv);
   } catch (const btit::InputError& e) {
     std::cerr << "bench_record: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::logic_error& e) {  // std::stoul on a value that is not a number
+    std::cerr << "bench_record: error: a numeric option has a bad value (" << e.what() << ")\n";
     return 2;
   }
 }

@@ -9,6 +9,7 @@
 //                                          validation, queue
 //   Neighbours/<structure>/<query>/<system>/<samples>   structure: gnat (btit's), gnat-safe,
 //                                          sqrt-approx, linear; query: rdisc, knn
+//   InSitu/<system>/<policy>/<samples>     a later batch's search, the policy's hooks timed
 //   Scaling/<system>/<samples>             one BTIT* batch of that many samples (ms)
 // system: di = environments/worlds/lab_dir.problem.json, lq = lab_lq.problem.json.
 // Run: build/bin/bench_search [--benchmark_filter=^Termination/] [--benchmark_min_time=0.5]
@@ -22,7 +23,9 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <chrono>
 #include <map>
+#include <optional>
 #include <memory>
 #include <queue>
 #include <random>
@@ -33,6 +36,7 @@
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/Problem.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
+#include "algorithms/btitstar/BidirectionalSearch.h"
 #include "experiments/bench/LabGraph.h"
 #include "experiments/bench/TerminationBench.h"
 
@@ -276,6 +280,101 @@ void benchNeighbours(benchmark::State& state, std::string structure, bool knn, s
 }
 
 // ---------------------------------------------------------------------------------------------
+// In-situ: the policy's hooks timed inside a real search.
+
+/// Forwards every hook to a policy and adds the time spent in it (steady_clock around each
+/// call, as BTIT*'s own in-situ measurement does; the clock reads are included, so the share
+/// is an upper bound).
+class TimedPolicy : public btit::btitstar::TerminationPolicy {
+ public:
+  explicit TimedPolicy(std::unique_ptr<btit::btitstar::TerminationPolicy> inner)
+      : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  bool permitsPruning() const override { return inner_->permitsPruning(); }
+  bool recordsPrunedSuccessors() const override { return inner_->recordsPrunedSuccessors(); }
+  void begin(const btit::btitstar::SearchState& s) override {
+    timed([&] { inner_->begin(s); });
+  }
+  void onQueued(const btit::btitstar::SearchState& s, Direction d, VertexId v) override {
+    timed([&] { inner_->onQueued(s, d, v); });
+  }
+  std::optional<btit::btitstar::StopReason> beforeExpansion(
+      const btit::btitstar::SearchState& s, const btit::btitstar::SideChoice& c) override {
+    std::optional<btit::btitstar::StopReason> r;
+    timed([&] { r = inner_->beforeExpansion(s, c); });
+    return r;
+  }
+  void onExpansionStart(const btit::btitstar::SearchState& s, Direction d, VertexId x) override {
+    timed([&] { inner_->onExpansionStart(s, d, x); });
+  }
+  void onSuccessor(const btit::btitstar::SearchState& s, Direction d, VertexId x, VertexId y,
+                   bool queued) override {
+    timed([&] { inner_->onSuccessor(s, d, x, y, queued); });
+  }
+  bool onMeeting(const btit::btitstar::SearchState& s, Direction d, VertexId x, VertexId y,
+                 double cost, bool improving) override {
+    bool r = false;
+    timed([&] { r = inner_->onMeeting(s, d, x, y, cost, improving); });
+    return r;
+  }
+  std::optional<btit::btitstar::StopReason> afterExpansion(const btit::btitstar::SearchState& s,
+                                                           Direction d, VertexId x) override {
+    std::optional<btit::btitstar::StopReason> r;
+    timed([&] { r = inner_->afterExpansion(s, d, x); });
+    return r;
+  }
+  /// Seconds spent in the hooks so far.
+  double seconds() const { return seconds_; }
+
+ private:
+  template <typename F>
+  void timed(F&& call) {
+    const auto start = std::chrono::steady_clock::now();
+    call();
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  std::unique_ptr<btit::btitstar::TerminationPolicy> inner_;
+  double seconds_ = 0.0;
+};
+
+/// One BTIT* batch search as the planner runs a later batch: C0 from a search over half the
+/// samples, then a search over all of them with cold edge caches (every steering cost and edge
+/// check is paid, as when the planner first sees those edges), the policy's hooks timed.
+void benchInSitu(benchmark::State& state, std::string system, std::string policyName,
+                 unsigned int samples) {
+  LabGraph& half = labGraph(system, samples / 2);
+  LabGraph& graph = labGraph(system, samples);
+  btit::btitstar::SearchOptions options;
+  half.clearCaches();
+  options.termination = "meet-safe";
+  const double c0 = btit::btitstar::BidirectionalSearch(half, options).run().cost;
+  options.initialIncumbent = c0;
+  double hooks = 0.0;
+  double search = 0.0;
+  std::size_t checks = 0;
+  std::size_t expansions = 0;
+  for (auto _ : state) {
+    graph.clearCaches();
+    auto timedPolicy = std::make_unique<TimedPolicy>(btit::bench::makeBenchPolicy(policyName));
+    TimedPolicy* timer = timedPolicy.get();
+    btit::btitstar::BidirectionalSearch run(graph, options, std::move(timedPolicy));
+    const auto start = std::chrono::steady_clock::now();
+    const auto result = run.run();
+    search += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    hooks += timer->seconds();
+    checks += result.terminationChecks;
+    expansions += result.totalExpansions();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["c0"] = c0;
+  state.counters["hook_share"] = search > 0.0 ? hooks / search : 0.0;
+  state.counters["hook_seconds"] = hooks / n;
+  state.counters["checks_per_expansion"] =
+      expansions > 0 ? static_cast<double>(checks) / static_cast<double>(expansions) : 0.0;
+  state.counters["expansions"] = static_cast<double>(expansions) / n;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Time per batch.
 
 void benchScaling(benchmark::State& state, std::string system, unsigned int samples) {
@@ -350,6 +449,17 @@ void registerAll() {
               ->Unit(benchmark::kMicrosecond);
         }
       }
+    }
+  }
+  for (const auto& [system, samples] :
+       std::vector<std::pair<std::string, unsigned int>>{{"di", 2000}, {"lq", 1000}}) {
+    for (const char* policy : {"first-intersection", "meet", "meet-safe", "mm", "mm-naive",
+                               "first-intersection-then-meet"}) {
+      const std::string name =
+          "InSitu/" + system + "/" + policy + "/" + std::to_string(samples);
+      benchmark::RegisterBenchmark(name.c_str(), benchInSitu, system, policy, samples)
+          ->Iterations(2)
+          ->Unit(benchmark::kMillisecond);
     }
   }
   for (const char* system : {"di", "lq"}) {
