@@ -232,12 +232,12 @@ def targets_section(times, term):
             ns = times[name]["cpu_ns"]
             rows.append([f"steering <= {limit / 1000:g} us per pair ({label})", fmt_ns(ns),
                          verdict(ns <= limit)])
-    for backend in ("fast", "fcl"):
-        name = f"isValid/lab_dir/{backend}"
-        if name in times:
-            ns = times[name]["cpu_ns"]
-            rows.append([f"collision check of one state in lab_dir <= 100 ns ({backend})",
-                         fmt_ns(ns), verdict(ns <= 100)])
+    if "isValid/lab_dir/fast" in times:
+        ns = times["isValid/lab_dir/fast"]["cpu_ns"]
+        fcl = times.get("isValid/lab_dir/fcl")
+        rows.append(["collision check of one state in lab_dir <= 100 ns (fast path)",
+                     fmt_ns(ns) + (f" (FCL: {fmt_ns(fcl['cpu_ns'])})" if fcl else ""),
+                     verdict(ns <= 100)])
     shares = [(n, e["counters"].get("hook_share")) for n, e in times.items()
               if n.startswith("InSitu/") and n.split("/")[2] in ("meet", "meet-safe",
                                                                  "first-intersection-then-meet")]

@@ -181,6 +181,10 @@ std::unique_ptr<btitstar::TerminationPolicy> makeBenchPolicy(const std::string& 
 TerminationWorkload::TerminationWorkload(const RecordedSearch& data, std::size_t openSize,
                                          std::uint64_t seed)
     : graph_(std::make_unique<Table>()) {
+  if (openSize < 2) {
+    throw InputError("termination workload: open size must be >= 2 (one open vertex per side), "
+                     "got " + std::to_string(openSize));
+  }
   std::mt19937_64 random(seed);
   const auto pick = [&random](std::size_t size) {
     return std::uniform_int_distribution<std::size_t>(0, size - 1)(random);
@@ -215,7 +219,9 @@ TerminationWorkload::TerminationWorkload(const RecordedSearch& data, std::size_t
   // Every vertex's h on each side from that side's recorded open lists (overwritten below
   // where a recorded pair or arc gives it).
   for (std::size_t v = 2; v < vertices; ++v) {
-    for (std::size_t i = 0; i < 2; ++i) graph_->h[i][v] = data.open[i][pick(data.open[i].size())].second;
+    for (std::size_t i = 0; i < 2; ++i) {
+      graph_->h[i][v] = data.open[i][pick(data.open[i].size())].second;
+    }
   }
   const double rootH = data.incumbent / 2.0;
   graph_->h[0][0] = rootH;  // start: h_F = an estimate of c*(start, goal), h_B = 0

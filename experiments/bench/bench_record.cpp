@@ -117,18 +117,31 @@ int run(int argc, char** argv) {
   std::string out;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    if (i + 1 >= argc) throw btit::InputError("bench_record: " + flag + ": missing value");
+    if (i + 1 >= argc) throw btit::InputError(flag + ": missing value");
     const std::string value = argv[++i];
+    const auto count = [&flag, &value] {
+      std::size_t used = 0;
+      unsigned long parsed = 0;
+      try {
+        parsed = std::stoul(value, &used);
+      } catch (const std::logic_error&) {
+        used = 0;
+      }
+      if (used != value.size() || value.empty() || value[0] == '-') {
+        throw btit::InputError(flag + ": expected a non-negative integer, got \"" + value + "\"");
+      }
+      return parsed;
+    };
     if (flag == "--problem") {
       options.problem = value;
     } else if (flag == "--samples") {
-      options.samples = static_cast<unsigned int>(std::stoul(value));
+      options.samples = static_cast<unsigned int>(count());
     } else if (flag == "--seed") {
-      options.seed = static_cast<std::uint32_t>(std::stoul(value));
+      options.seed = static_cast<std::uint32_t>(count());
     } else if (flag == "--out") {
       out = value;
     } else {
-      throw btit::InputError("bench_record: unknown option " + flag);
+      throw btit::InputError("unknown option " + flag);
     }
   }
   // Batch 1 (half the samples, no incumbent) gives C0, batch 2 looks for improvements.
@@ -151,7 +164,8 @@ int run(int argc, char** argv) {
       {"seed", options.seed},
       {"policy", "meet-safe"},
       {"radius", graph.radius()},
-      {"first_batch", {{"samples", half.samples}, {"cost", r1.cost}, {"expansions", r1.totalExpansions()}}},
+      {"first_batch",
+       {{"samples", half.samples}, {"cost", r1.cost}, {"expansions", r1.totalExpansions()}}},
       {"initial_incumbent", rounded(r1.cost)},
       {"incumbent", rounded(std::isfinite(r2.cost) ? r2.cost : r1.cost)},
       {"stop_reason", btit::btitstar::toString(r2.stopReason)},
@@ -161,7 +175,7 @@ int run(int argc, char** argv) {
       {"queued_per_expansion", recorder->queuedPerExpansion},
   };
   if (!std::isfinite(r1.cost)) {
-    throw btit::InputError("bench_record: " + options.problem + ": the first batch of " +
+    throw btit::InputError(options.problem + ": the first batch of " +
                            std::to_string(half.samples) + " samples found no solution");
   }
   if (out.empty()) {
@@ -169,7 +183,7 @@ int run(int argc, char** argv) {
   } else {
     std::ofstream file(out);
     file << record.dump() << "\n";
-    if (!file) throw btit::InputError("bench_record: cannot write " + out);
+    if (!file) throw btit::InputError("--out: cannot write " + out);
   }
   std::cerr << options.problem << ": C0 " << r1.cost << ", C " << r2.cost << ", stop "
             << btit::btitstar::toString(r2.stopReason) << ", expansions " << r2.totalExpansions()
@@ -185,9 +199,6 @@ int main(int argc, char** argv) {
     return run(argc, argv);
   } catch (const btit::InputError& e) {
     std::cerr << "bench_record: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::logic_error& e) {  // std::stoul on a value that is not a number
-    std::cerr << "bench_record: error: a numeric option has a bad value (" << e.what() << ")\n";
     return 2;
   }
 }
