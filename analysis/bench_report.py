@@ -238,6 +238,17 @@ def targets_section(times, term):
         rows.append(["collision check of one state in lab_dir <= 100 ns (fast path)",
                      fmt_ns(ns) + (f" (FCL: {fmt_ns(fcl['cpu_ns'])})" if fcl else ""),
                      verdict(ns <= 100)])
+    scaling = family(times, "Scaling")
+    for system in sorted({m for (m, _) in scaling}):
+        pts = sorted((n, e["cpu_ns"]) for (m, n), e in scaling.items() if m == system)
+        fit = fit_loglog(pts)
+        if fit:
+            # n log n over [a, b] has the log-log slope 1 + (ln ln b - ln ln a) / (ln b - ln a).
+            a, b = pts[0][0], pts[-1][0]
+            nlogn = 1 + (math.log(math.log(b)) - math.log(math.log(a))) / math.log(b / a)
+            rows.append([f"time per batch grows no faster than n log n ({system})",
+                         f"fitted exponent {fit[0]:.2f} (n log n: {nlogn:.2f})",
+                         verdict(fit[0] <= nlogn)])
     shares = [(n, e["counters"].get("hook_share")) for n, e in times.items()
               if n.startswith("InSitu/") and n.split("/")[2] in ("meet", "meet-safe",
                                                                  "first-intersection-then-meet")]
@@ -315,7 +326,9 @@ def neighbours_section(times):
         "One query from a graph vertex: r-disc with the batch's PRM* radius, k-nearest with "
         "its k (BTIT*'s settings at that size). `gnat` is what btit uses "
         "(NearestNeighborsGNATNoThreadSafety); `gnat-safe` OMPL's thread-safe GNAT; "
-        "`sqrt-approx` is approximate. CPU time per query; `found` at the largest size.", "",
+        "`sqrt-approx` is approximate. CPU time per query; `found`: neighbours per query at the "
+        "largest size, averaged over the queries that structure made (the structures made "
+        "different numbers of queries from the same list, so it differs a little).", "",
         table(["system", "query", "structure"] + [size_label(n) for n in sizes]
               + ["found"], rows)])
 
@@ -356,8 +369,11 @@ def scaling_section(times):
         row = [n]
         for system in systems:
             e = data.get((system, n))
+            cost = e["counters"].get("cost") if e else None
             row += [fmt_ns(e["cpu_ns"]) if e else "-",
-                    f"{e['counters'].get('expansions', 0):.0f}" if e else "-"]
+                    f"{e['counters'].get('expansions', 0):.0f}" if e else "-",
+                    ("none" if cost is None or not math.isfinite(cost) else f"{cost:.2f}")
+                    if e else "-"]
         rows.append(row)
     fits = []
     for system in systems:
@@ -365,14 +381,14 @@ def scaling_section(times):
         fits.append(f"{system}: {fit[0]:.2f}" if fit else f"{system}: -")
     header = ["samples"]
     for system in systems:
-        header += [f"{system} time per batch", f"{system} expansions"]
+        header += [f"{system} time per batch", f"{system} expansions", f"{system} solution"]
     return "\n".join([
         "## Time per batch (scaling)", "",
         "BTIT* (the paper's defaults) with one batch of that many samples (`samples_per_batch`, "
         "`max_batches` 1, sampler seed 1): CPU time of solve(), i.e. the direct start-goal "
         "search and one batch (sampling, the search with its steering and edge checks).", "",
         table(header, rows), "",
-        "Fitted exponent of time against samples (log-log least squares; n log n is about 1.1 "
+        "Fitted exponent of time against samples (log-log least squares; n log n has about 1.15 "
         "over this range): " + ", ".join(fits) + "."])
 
 
