@@ -164,6 +164,12 @@ def machine_section(runs):
             ("btit version (git describe)", ctx.get("btit_version", "unknown")),
             ("Google Benchmark build", ctx.get("library_build_type", "?"))]
     lines.append(table(["", ""], rows))
+    loads = [r["context"].get("load_avg", [0])[0] for r in runs if r["context"].get("load_avg")]
+    cpus = ctx.get("num_cpus") or 1
+    if loads and max(loads) > 0.5 * cpus:
+        lines += ["", f"**The machine was busy during this run** (load average up to "
+                      f"{max(loads):.1f} on {cpus} CPUs): other jobs shared its cores and "
+                      "caches, so the figures are upper bounds; re-run on an idle machine."]
     return "\n".join(lines)
 
 
