@@ -197,13 +197,13 @@ TEST(Descriptor, BadProblemNamesTheProblemFile) {
   EXPECT_NE(message.find("no_such.problem.json"), std::string::npos) << message;
 }
 
-// Every descriptor of experiments/paper, experiments/baselines and experiments/ablations
+// Every descriptor of experiments/paper, baselines, ablations, components and headline
 // resolves, names only registered planners, and each of its configurations builds.
 TEST(Descriptor, PaperBaselineAndAblationDescriptorsAreValid) {
   namespace fs = std::filesystem;
   const auto names = algorithms::plannerNames();
   int checked = 0;
-  for (const char* folder : {"paper", "baselines", "ablations"}) {
+  for (const char* folder : {"paper", "baselines", "ablations", "components", "headline"}) {
     const fs::path root = fs::path(BTIT_SOURCE_DIR) / "experiments" / folder;
     for (const auto& entry : fs::directory_iterator(root)) {
       if (entry.path().extension() != ".json") continue;
@@ -220,7 +220,7 @@ TEST(Descriptor, PaperBaselineAndAblationDescriptorsAreValid) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 12);
+  EXPECT_GE(checked, 30);  // 33 descriptors when written: a missing folder must not pass
 }
 
 }  // namespace
