@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(btit VERSION 0.1.0 DESCRIPTION "Bidirectional Tight Informed Trees and baselines for kinodynamic planning" LANGUAGES CXX)
+project(btit VERSION 0.2.0 DESCRIPTION "Bidirectional Tight Informed Trees and baselines for kinodynamic planning" LANGUAGES CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -25,10 +25,34 @@ find_package(benchmark REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
 
-# OMPL 1.5.2 ships no imported target: wrap its variables once.
+# OMPL 1.5.2 ships no imported target: wrap its variables once. Only in the build tree: the
+# installed package fills btit::btit_ompl from the consumer's own find_package(ompl)
+# (cmake/btitConfig.cmake.in), so no path of this machine's OMPL is baked into the export.
 add_library(btit_ompl INTERFACE)
-target_include_directories(btit_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(btit_ompl INTERFACE ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
+target_include_directories(btit_ompl SYSTEM INTERFACE "$<BUILD_INTERFACE:${OMPL_INCLUDE_DIRS}>")
+target_link_libraries(btit_ompl INTERFACE
+  "$<BUILD_INTERFACE:${OMPL_LIBRARIES};Boost::serialization;Boost::filesystem;Boost::system>")
+
+# Installation (README "btit in your own OMPL program"): libraries into lib/, headers into
+# include/btit/ with their repository paths (btit's own includes such as
+# "algorithms/planners/BTITstar.h" resolve against include/btit, which btit::btit puts on the
+# include path beside include/ for <btit/btit.h>), the CMake package into lib/cmake/btit.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(BTIT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/btit)
+set(BTIT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/btit)
+install(TARGETS btit_ompl EXPORT btitTargets)
+
+# Installs the headers of the calling directory (and of the relative subdirectories given)
+# under include/btit/, at their path relative to the repository root.
+function(btit_install_headers)
+  file(RELATIVE_PATH here ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  foreach(sub . ${ARGN})
+    file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/*.h)
+    cmake_path(NORMAL_PATH sub)
+    install(FILES ${headers} DESTINATION ${BTIT_INSTALL_INCLUDEDIR}/${here}/${sub})
+  endforeach()
+endfunction()
 
 enable_testing()
 
@@ -39,5 +63,28 @@ add_subdirectory(algorithms/btitstar)
 add_subdirectory(algorithms/eitstar)
 add_subdirectory(algorithms)
 add_subdirectory(algorithms/planners)
+
+# btit::btit, the one target another project links: every btit library and the umbrella
+# header <btit/btit.h> (include/btit/btit.h).
+file(STRINGS include/btit/btit.h BTIT_HEADER_VERSION REGEX "kPackageVersion = ")
+if(NOT BTIT_HEADER_VERSION MATCHES "\"${PROJECT_VERSION}\"")
+  message(FATAL_ERROR "include/btit/btit.h: kPackageVersion must be \"${PROJECT_VERSION}\"")
+endif()
+add_library(btit_btit INTERFACE)
+set_target_properties(btit_btit PROPERTIES EXPORT_NAME btit)
+target_include_directories(btit_btit INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(btit_btit INTERFACE btit_algorithms btit_steering_verifier)
+add_library(btit::btit ALIAS btit_btit)
+install(TARGETS btit_btit EXPORT btitTargets)
+install(FILES include/btit/btit.h DESTINATION ${BTIT_INSTALL_INCLUDEDIR})
+install(EXPORT btitTargets NAMESPACE btit:: DESTINATION ${BTIT_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/btitConfig.cmake.in ${PROJECT_BINARY_DIR}/btitConfig.cmake
+                              INSTALL_DESTINATION ${BTIT_INSTALL_CMAKEDIR})
+# 0.x: a new minor version may change the interface, so only 0.2.* satisfies find_package(btit 0.2).
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/btitConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/btitConfig.cmake ${PROJECT_BINARY_DIR}/btitConfigVersion.cmake
+        DESTINATION ${BTIT_INSTALL_CMAKEDIR})
 add_subdirectory(experiments)
 add_subdirectory(tests)

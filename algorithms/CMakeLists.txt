@@ -13,6 +13,8 @@ add_library(btit_kinodynamic
 target_link_libraries(btit_kinodynamic
   PUBLIC btit_common btit_dynamics btit_environments btit_ompl Eigen3::Eigen
          nlohmann_json::nlohmann_json)
+install(TARGETS btit_kinodynamic EXPORT btitTargets)
+btit_install_headers(kinodynamic)
 
 # algorithms library: the planner registry and planner runs (and, through its links, the
 # adapter and btit's planners).
@@ -20,3 +22,4 @@ add_library(btit_algorithms
   PlannerRegistry.cpp
   PlanningRun.cpp)
 target_link_libraries(btit_algorithms PUBLIC btit_kinodynamic btit_planners)
+install(TARGETS btit_algorithms EXPORT btitTargets)

@@ -6,3 +6,5 @@ add_library(btit_environments
 target_link_libraries(btit_environments
   PUBLIC btit_common Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE fcl)
+install(TARGETS btit_environments EXPORT btitTargets)
+btit_install_headers()

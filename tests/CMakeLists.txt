@@ -12,6 +12,7 @@ add_subdirectory(eitstar)
 add_subdirectory(planners)
 add_subdirectory(experiments)
 add_subdirectory(runner)
+add_subdirectory(package)
 
 # The Python analysis tools (render.py, worldcheck.py) with Debian's interpreter and packages.
 add_test(NAME analysis.python

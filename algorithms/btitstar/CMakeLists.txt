@@ -8,6 +8,8 @@ add_library(btit_search
   MmTermination.cpp
   BidirectionalSearch.cpp)
 target_link_libraries(btit_search PUBLIC btit_common)
+install(TARGETS btit_search EXPORT btitTargets)
+btit_install_headers()
 
 # Theorem 1 of the paper, measured on random kinodynamic RGGs.
 add_executable(btit_theorem1 tools/theorem1.cpp)

@@ -2,3 +2,5 @@
 # their queues and edge records, provable against Dijkstra on explicit graphs.
 add_library(btit_eit Queues.cpp EffortSearch.cpp ExplicitEffortGraph.cpp)
 target_link_libraries(btit_eit PUBLIC btit_common)
+install(TARGETS btit_eit EXPORT btitTargets)
+btit_install_headers()

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "algorithms/btitstar/BidirectionalSearch.h"
@@ -79,7 +80,8 @@ class BTITstar::Graph : public btitstar::SearchGraph {
     const auto found = validity_.find(key);
     if (found != validity_.end()) return found->second;
     ++planner_.collisionChecks_;
-    const int states = static_cast<int>(planner_.collisionStates_);
+    // collision_states with btit's validator; the space's resolution otherwise (MotionChecks).
+    const int states = planner_.checks_->statesPerEdge(from, to);
     const bool valid = planner_.checks_->check(from, to, 0, states) == states;
     validity_.emplace(key, valid);
     return valid;
@@ -161,6 +163,7 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
   specs_.optimizingPaths = true;
   specs_.directed = true;
   specs_.approximateSolutions = false;
+  specs_.recognizedGoal = ob::GOAL_STATE;
   specs_.canReportIntermediateSolutions = true;
 
   declareParam<std::string>("termination", this, &BTITstar::setTermination,
@@ -255,27 +258,36 @@ void BTITstar::setCollisionStates(unsigned int states) {
 void BTITstar::setup() {
   ob::Planner::setup();
   if (!pdef_) return;
-  if (!pdef_->hasOptimizationObjective()) {
-    OMPL_ERROR("%s: the problem has no optimisation objective", getName().c_str());
-    setup_ = false;
-    return;
-  }
-  opt_ = pdef_->getOptimizationObjective();
-  if (pdef_->getStartStateCount() != 1 || !pdef_->getGoal()->hasType(ob::GOAL_STATE)) {
+  // A problem BTIT* cannot handle fails here with OMPL_ERROR; solve() then returns a status.
+  setup_ = false;
+  if (pdef_->getStartStateCount() != 1 || !pdef_->getGoal() ||
+      !pdef_->getGoal()->hasType(ob::GOAL_STATE)) {
     OMPL_ERROR("%s: needs exactly one start state and a GoalState goal", getName().c_str());
-    setup_ = false;
     return;
   }
+  opt_ = plannableObjective(*this);
+  if (!opt_) return;
   nearest_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<VertexId>>();
   nearest_->setDistanceFunction([this](const VertexId& a, const VertexId& b) {
     return si_->distance(vertices_[a].state, vertices_[b].state);
   });
+  informedSampler_.reset();
   if (informedSampling_) {
-    informedSampler_ = opt_->allocInformedStateSampler(pdef_, 100u);
+    informedSampler_ = informedSamplerOf(*this, opt_, 100u);
+    if (!informedSampler_) {
+      OMPL_ERROR("%s: no informed sampler (sampling=uniform plans without one)", getName().c_str());
+      return;
+    }
   }
-  uniformSampler_ = si_->allocStateSampler();
+  try {
+    uniformSampler_ = si_->allocStateSampler();
+  } catch (const std::exception& error) {
+    OMPL_ERROR("%s: the state space gives no sampler: %s", getName().c_str(), error.what());
+    return;
+  }
   graph_ = std::make_unique<Graph>(*this);
   checks_ = std::make_unique<MotionChecks>(si_, static_cast<int>(collisionStates_));
+  setup_ = true;
 }
 
 void BTITstar::clear() {
@@ -294,10 +306,22 @@ void BTITstar::clear() {
 
 ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
-  if (!setup_) return ob::PlannerStatus::ABORT;
+  if (!setup_) {
+    const bool goalState = pdef_->getGoal()->hasType(ob::GOAL_STATE);
+    return goalState ? ob::PlannerStatus::ABORT : ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
   if (vertices_.empty()) {
     const ob::State* start = pdef_->getStartState(0);
     const ob::State* goal = pdef_->getGoal()->as<ob::GoalState>()->getState();
+    // As OMPL's planners do (PlannerInputStates): the roots must be valid states in the bounds.
+    if (!si_->satisfiesBounds(start) || !si_->isValid(start)) {
+      OMPL_ERROR("%s: the start state is invalid or outside the bounds", getName().c_str());
+      return ob::PlannerStatus::INVALID_START;
+    }
+    if (!si_->satisfiesBounds(goal) || !si_->isValid(goal)) {
+      OMPL_ERROR("%s: the goal state is invalid or outside the bounds", getName().c_str());
+      return ob::PlannerStatus::INVALID_GOAL;
+    }
     for (const ob::State* s : {start, goal}) {
       Vertex v;
       v.state = si_->cloneState(s);
@@ -318,7 +342,13 @@ ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
     rootsSearched_ = true;
     search(ptc, /*complete=*/true);
   }
-  while (!ptc() && (maxBatches_ == 0 || batches_ < maxBatches_)) {
+  // As OMPL's optimizing planners: stop when the objective is satisfied, or when nothing can
+  // beat the incumbent (it costs the heuristic start-goal cost).
+  const auto improvable = [this] {
+    return !opt_->isSatisfied(ob::Cost(bestCost_)) &&
+           !(bestCost_ <= vertices_[0].costToGoal);
+  };
+  while (!ptc() && improvable() && (maxBatches_ == 0 || batches_ < maxBatches_)) {
     if (prune_ && bestCost_ < prunedAt_) prune();
     addBatch(ptc);
     if (ptc()) break;

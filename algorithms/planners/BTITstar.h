@@ -65,7 +65,9 @@ class BTITstar : public ompl::base::Planner {
   void setRewireFactor(double factor);
   double getRewireFactor() const { return rewireFactor_; }
   /// States checked along each edge's trajectory (>= 1; the paper: 200), in bisection order
-  /// through planners::MotionChecks.
+  /// through planners::MotionChecks, on btit's kinodynamic adapter. On any other space the
+  /// space's validity-checking resolution decides (validSegmentCount per edge, as OMPL's
+  /// DiscreteMotionValidator) and this value is not used.
   void setCollisionStates(unsigned int states);
   unsigned int getCollisionStates() const { return collisionStates_; }
   /// Prune samples that cannot improve the incumbent when it improves.

@@ -2,3 +2,5 @@
 # (on the core in algorithms/eitstar); MotionChecks, the shared nested edge checks.
 add_library(btit_planners BTITstar.cpp EITstar.cpp MotionChecks.cpp PlannerCommon.cpp)
 target_link_libraries(btit_planners PUBLIC btit_search btit_eit btit_kinodynamic btit_ompl btit_common)
+install(TARGETS btit_planners EXPORT btitTargets)
+btit_install_headers()

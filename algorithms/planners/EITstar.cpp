@@ -3,7 +3,6 @@
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 #include <ompl/geometric/PathGeometric.h>
 
@@ -134,7 +133,9 @@ class EITstar::Graph : public eitstar::EffortGraph {
     return costs.cost;
   }
 
-  int fullChecks(VertexId, VertexId) override { return planner_.checks_->statesPerEdge(); }
+  int fullChecks(VertexId a, VertexId b) override {
+    return planner_.checks_->statesPerEdge(state(a), state(b));
+  }
 
   int check(VertexId a, VertexId b, int begin, int end) override {
     return planner_.checks_->check(state(a), state(b), begin, end);
@@ -263,20 +264,21 @@ void EITstar::setSuboptimalityFactor(double epsilon) {
 void EITstar::setup() {
   ob::Planner::setup();
   if (!pdef_) return;
-  if (!pdef_->hasOptimizationObjective()) {
-    OMPL_WARN("%s: no optimisation objective; using path length", getName().c_str());
-    pdef_->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si_));
+  // A problem EIT* cannot handle fails here with OMPL_ERROR; solve() then returns a status.
+  setup_ = false;
+  if (!pdef_->getGoal() || !pdef_->getGoal()->hasType(ob::GOAL_SAMPLEABLE_REGION)) {
+    OMPL_ERROR("%s: the goal must be a GoalSampleableRegion", getName().c_str());
+    return;
   }
-  opt_ = pdef_->getOptimizationObjective();
+  opt_ = plannableObjective(*this);
+  if (!opt_) return;
   const auto* kinodynamic =
       dynamic_cast<const algorithms::kinodynamic::KinodynamicObjective*>(opt_.get());
   heuristicIsCost_ = kinodynamic != nullptr &&
                      kinodynamic->heuristicMode() == algorithms::kinodynamic::HeuristicMode::Steering;
-  if (!pdef_->getGoal() || !pdef_->getGoal()->hasType(ob::GOAL_SAMPLEABLE_REGION)) {
-    OMPL_ERROR("%s: the goal must be a GoalSampleableRegion", getName().c_str());
-    setup_ = false;
-    return;
-  }
+  // A bounded sampler: each call gives up after at most 100 draws (EIT_SPEC Sec. 5, #1195).
+  sampler_ = informedSamplerOf(*this, opt_, 100u);
+  if (!sampler_) return;
   nearest_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<VertexId>>();
   nearest_->setDistanceFunction([this](const VertexId& a, const VertexId& b) {
     return si_->distance(vertices_[a].state, vertices_[b].state);
@@ -284,11 +286,10 @@ void EITstar::setup() {
   for (VertexId v = 0; v < vertices_.size(); ++v) {
     if (vertices_[v].state != nullptr) nearest_->add(v);
   }
-  // A bounded sampler: each call gives up after at most 100 draws (EIT_SPEC Sec. 5, #1195).
-  sampler_ = opt_->allocInformedStateSampler(pdef_, 100u);
   checks_ = std::make_unique<MotionChecks>(si_, MotionChecks::statesPerEdgeOf(si_, 200));
   if (!graph_) graph_ = std::make_unique<Graph>(*this);
   if (!search_) createSearch();
+  setup_ = true;
 }
 
 void EITstar::createSearch() {
@@ -372,7 +373,10 @@ bool EITstar::continueSolving(const ob::PlannerTerminationCondition& ptc) const 
 
 ob::PlannerStatus EITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
-  if (!setup_ || !graph_) return ob::PlannerStatus::ABORT;
+  if (!setup_ || !graph_) {
+    const bool sampleable = pdef_->getGoal()->hasType(ob::GOAL_SAMPLEABLE_REGION);
+    return sampleable ? ob::PlannerStatus::ABORT : ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
   if (!search_) createSearch();  // after clear()
   addStartsAndGoals(ptc);
   if (starts_.empty()) return ob::PlannerStatus::INVALID_START;

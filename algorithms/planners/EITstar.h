@@ -66,7 +66,8 @@ class EITstar : public ompl::base::Planner {
   /// Prune states that cannot beat the incumbent before each batch.
   void setUseGraphPruning(bool prune) { prune_ = prune; }
   bool getUseGraphPruning() const { return prune_; }
-  /// Report an approximate solution (the tree vertex of least h_g) when no exact one exists.
+  /// Report an approximate solution (the tree vertex of least h_g) when no exact one exists
+  /// (find_approximate_solutions; off by default).
   void setTrackApproximateSolutions(bool track) { trackApproximate_ = track; }
   bool getTrackApproximateSolutions() const { return trackApproximate_; }
   /// Goals taken from the goal's sampler (1..1000).
@@ -104,7 +105,7 @@ class EITstar : public ompl::base::Planner {
   const eitstar::EffortSearch& search() const { return *search_; }
   /// Batches committed.
   std::uint64_t batches() const { return batches_; }
-  /// States per edge N of the edge checks.
+  /// States per edge N of the edge checks (0: the space's resolution decides N per edge).
   int statesPerEdge() const { return checks_ ? checks_->statesPerEdge() : 0; }
 
  private:
@@ -130,7 +131,7 @@ class EITstar : public ompl::base::Planner {
   double rewireFactor_ = 1.001;
   bool useKNearest_ = true;
   bool prune_ = true;
-  bool trackApproximate_ = true;
+  bool trackApproximate_ = false;  // approximate solutions only when asked
   unsigned int maxGoals_ = 1;
   unsigned int maxBatches_ = 0;
   int initialSparse_ = 1;

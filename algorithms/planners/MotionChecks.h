@@ -5,6 +5,7 @@
 #include <ompl/base/SpaceInformation.h>
 
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace btit::algorithms::kinodynamic {
@@ -19,24 +20,33 @@ namespace btit::planners {
 /// order. A planner that checks [0, n1), then [n1, n2), ... up to N has evaluated each of the N
 /// states exactly once, and the first n ranks are always the coarsest n-point cover of the edge.
 ///
-/// With the btit adapter (si's motion validator is a TrajectoryMotionValidator) the states are
-/// those of the optimal steering trajectory, one steering solve serves one call, and when N is
-/// the validator's own an edge whose N ranks are valid is exactly an edge that si->checkMotion
-/// accepts (another N checks the same trajectory at t_k = k / N instead). In any other
-/// OMPL program it falls back to si->getStateSpace()->interpolate(from, to, t) and si->isValid,
-/// which for the kinodynamic space is the same trajectory and for a geometric space the straight
-/// line that OMPL's DiscreteMotionValidator would check (on its own grid).
+/// N per edge. With the btit adapter (si's motion validator is a TrajectoryMotionValidator) N is
+/// fixed, the constructor's (the paper checks 200 states whatever the edge's length); the states
+/// are those of the optimal steering trajectory, one steering solve serves one call, and when N
+/// is the validator's own an edge whose N ranks are valid is exactly an edge that
+/// si->checkMotion accepts (another N checks the same trajectory at t_k = k / N instead).
+/// In any other OMPL program N follows the space's validity-checking resolution the way OMPL's
+/// DiscreteMotionValidator does, N(from, to) = si->getStateSpace()->validSegmentCount(from, to)
+/// (at least 1), so setStateValidityCheckingResolution changes what is checked; the states are
+/// si->getStateSpace()->interpolate(from, to, k / N) checked by si->isValid: for a geometric
+/// space exactly the states DiscreteMotionValidator::checkMotion checks. When si's motion
+/// validator is a user's own (neither of the two), an edge whose N ranks are valid is also put
+/// to si->checkMotion, so that validator's verdict is honoured.
 class MotionChecks {
  public:
-  /// Checks for si with N = statesPerEdge states per edge (N >= 1); uses the adapter's fast path
-  /// when si's motion validator is a TrajectoryMotionValidator (and allowFastPath).
+  /// Checks for si. With the adapter's TrajectoryMotionValidator (and allowFastPath) N is
+  /// statesPerEdge (>= 1) for every edge and checks take the validator's fast path; without the
+  /// fast path but on a TrajectoryMotionValidator, N is statesPerEdge too and the states come
+  /// from interpolate; otherwise N is the space's validSegmentCount per edge.
   MotionChecks(ompl::base::SpaceInformationPtr si, int statesPerEdge, bool allowFastPath = true);
   ~MotionChecks();
   MotionChecks(const MotionChecks&) = delete;
   MotionChecks& operator=(const MotionChecks&) = delete;
 
-  /// States per edge, N: the rank after the last.
+  /// The fixed N of every edge, or 0 when N follows the space's resolution per edge.
   int statesPerEdge() const { return statesPerEdge_; }
+  /// N of the edge from -> to: the rank after its last.
+  int statesPerEdge(const ompl::base::State* from, const ompl::base::State* to) const;
   /// Whether checks go through the adapter's TrajectoryMotionValidator.
   bool usesTrajectoryValidator() const { return validator_ != nullptr; }
   /// Checks ranks [begin, end) (clamped to [0, N]) of from -> to; returns the rank of the first
@@ -47,12 +57,18 @@ class MotionChecks {
 
   /// The N of si's motion validator when it is a TrajectoryMotionValidator, else fallback.
   static int statesPerEdgeOf(const ompl::base::SpaceInformationPtr& si, int fallback);
+  /// N of the edge from -> to as MotionChecks(si, statesPerEdgeOf(si, ...)) checks it: the N of
+  /// si's TrajectoryMotionValidator, else the space's validSegmentCount(from, to) (at least 1).
+  static int statesPerEdgeOf(const ompl::base::SpaceInformationPtr& si,
+                             const ompl::base::State* from, const ompl::base::State* to);
 
  private:
   ompl::base::SpaceInformationPtr si_;
   int statesPerEdge_;
   const algorithms::kinodynamic::TrajectoryMotionValidator* validator_ = nullptr;
-  std::vector<int> order_;
+  std::vector<int> order_;                          // the fixed N's order (fixed N only)
+  std::unordered_map<int, std::vector<int>> orders_;  // per-edge N -> its order
+  bool userValidator_ = false;  // si's motion validator is a user's: also ask checkMotion
   ompl::base::State* scratch_ = nullptr;
   std::uint64_t stateChecks_ = 0;
 };

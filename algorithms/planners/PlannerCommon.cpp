@@ -2,11 +2,14 @@
 
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/GeometricEquations.h>
 
 #include <boost/math/constants/constants.hpp>
 #include <cmath>
+#include <limits>
+#include <exception>
 
 namespace btit::planners {
 
@@ -45,6 +48,53 @@ void registerSolution(const ob::Planner& planner, const ob::OptimizationObjectiv
   pdef->addSolutionPath(solution);
   if (const auto& callback = pdef->getIntermediateSolutionCallback()) {
     callback(&planner, copied, ob::Cost(cost));
+  }
+}
+
+ob::OptimizationObjectivePtr plannableObjective(const ob::Planner& planner) {
+  const char* name = planner.getName().c_str();
+  const auto& pdef = planner.getProblemDefinition();
+  const auto& si = planner.getSpaceInformation();
+  if (!pdef->hasOptimizationObjective()) {
+    OMPL_WARN("%s: the problem has no optimization objective; optimizing path length", name);
+    pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  }
+  ob::OptimizationObjectivePtr objective = pdef->getOptimizationObjective();
+  const ob::Cost one(1.0), two(2.0);
+  if (objective->identityCost().value() != 0.0 ||
+      objective->combineCosts(one, two).value() != 3.0 ||
+      !objective->isCostBetterThan(one, two) ||
+      !(objective->infiniteCost().value() == std::numeric_limits<double>::infinity())) {
+    OMPL_ERROR("%s: the objective '%s' is not a sum of motion costs to minimise (identity 0, "
+               "combineCosts a + b, smaller better, infinite cost +inf): not supported",
+               name, objective->getDescription().c_str());
+    return nullptr;
+  }
+  const double measure = si->getSpaceMeasure();
+  if (!(std::isfinite(measure) && measure > 0.0)) {
+    OMPL_ERROR("%s: the state space '%s' has measure %g; the planner needs a finite positive "
+               "measure (set the space's bounds)",
+               name, si->getStateSpace()->getName().c_str(), measure);
+    return nullptr;
+  }
+  return objective;
+}
+
+ob::InformedSamplerPtr informedSamplerOf(const ob::Planner& planner,
+                                         const ob::OptimizationObjectivePtr& objective,
+                                         unsigned int maxCalls) {
+  try {
+    ob::InformedSamplerPtr sampler =
+        objective->allocInformedStateSampler(planner.getProblemDefinition(), maxCalls);
+    if (!sampler) {
+      OMPL_ERROR("%s: the objective '%s' gives no informed sampler", planner.getName().c_str(),
+                 objective->getDescription().c_str());
+    }
+    return sampler;
+  } catch (const std::exception& error) {
+    OMPL_ERROR("%s: the objective '%s' cannot sample this problem: %s", planner.getName().c_str(),
+               objective->getDescription().c_str(), error.what());
+    return nullptr;
   }
 }
 

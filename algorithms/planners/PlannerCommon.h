@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ompl/base/Planner.h>
+#include <ompl/base/samplers/InformedStateSampler.h>
 
 #include <vector>
 
@@ -24,5 +25,22 @@ void registerSolution(const ompl::base::Planner& planner,
                       const ompl::base::OptimizationObjectivePtr& objective,
                       const std::vector<const ompl::base::State*>& states, double cost,
                       std::vector<ompl::base::State*>& copies);
+
+/// What btit's planners need of a problem before planning, checked in setup() so that a problem
+/// they cannot handle fails there with OMPL_ERROR (setup_ stays false and solve() returns
+/// ABORT) instead of crashing later. No objective: OMPL_WARN and the path length objective, as
+/// OMPL's BIT*, AIT* and EIT* do. The objective must be additive with zero identity and smaller
+/// costs better (btit's searches add doubles); the space must have a finite positive measure
+/// (r-disc radii, and uniform samples inside its bounds: a RealVectorStateSpace without bounds
+/// has measure 0, one with infinite bounds infinity). Returns the objective or nullptr after
+/// logging why not.
+ompl::base::OptimizationObjectivePtr plannableObjective(const ompl::base::Planner& planner);
+
+/// The objective's informed sampler with maxCalls draws per call, or nullptr after OMPL_ERROR
+/// when the objective cannot make one for this problem (OMPL's samplers throw, e.g. the path
+/// length's direct sampler on a space it does not support).
+ompl::base::InformedSamplerPtr informedSamplerOf(const ompl::base::Planner& planner,
+                                                 const ompl::base::OptimizationObjectivePtr& objective,
+                                                 unsigned int maxCalls);
 
 }  // namespace btit::planners

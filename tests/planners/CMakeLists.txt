@@ -3,6 +3,7 @@
 add_executable(test_planners
   BTITstarTest.cpp
   EITstarTest.cpp
+  GeometricTest.cpp
   MotionChecksTest.cpp
   PlannerTestSupport.cpp
   ${PROJECT_SOURCE_DIR}/tests/algorithms/TestSupport.cpp)

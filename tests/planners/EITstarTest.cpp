@@ -351,7 +351,8 @@ TEST(EITstarApproximate, WithoutAnExactSolutionTheTreeVertexNearestTheGoalIsRepo
 
 TEST(EITstarGeometric, RunsInAPlainOmplProgramThroughTheInterpolationFallback) {
   // R^2 with a disc obstacle between start and goal, OMPL's own motion validator and the path
-  // length objective: EIT* checks edges by interpolate + isValid at k / 200.
+  // length objective: EIT* checks edges by interpolate + isValid at k / N, N the space's
+  // validSegmentCount of the edge (GeometricTest.cpp checks the resolution itself).
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   space->setBounds(0.0, 1.0);
   auto si = std::make_shared<ob::SpaceInformation>(space);
@@ -374,15 +375,17 @@ TEST(EITstarGeometric, RunsInAPlainOmplProgramThroughTheInterpolationFallback) {
   planner->setMaxBatches(5);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  EXPECT_EQ(planner->statesPerEdge(), 200);
+  EXPECT_EQ(planner->statesPerEdge(), 0);  // per edge, from the space's resolution
   EXPECT_EQ(planner->solve(kNever), ob::PlannerStatus::EXACT_SOLUTION);
   const auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
   double length = 0.0;
   ob::State* x = si->allocState();
   for (std::size_t i = 1; i < path->getStateCount(); ++i) {
     length += si->distance(path->getState(i - 1), path->getState(i));
-    for (int k = 1; k <= 200; ++k) {
-      space->interpolate(path->getState(i - 1), path->getState(i), k / 200.0, x);
+    EXPECT_TRUE(si->checkMotion(path->getState(i - 1), path->getState(i))) << "segment " << i;
+    const int n = static_cast<int>(space->validSegmentCount(path->getState(i - 1), path->getState(i)));
+    for (int k = 1; k <= n; ++k) {
+      space->interpolate(path->getState(i - 1), path->getState(i), static_cast<double>(k) / n, x);
       EXPECT_TRUE(free(x)) << "segment " << i << " state " << k;
     }
   }
@@ -497,7 +500,7 @@ TEST(EITstarParameters, DeclaredWithTheSpecDefaultsAndTheRegistryUsesRdisc) {
   EXPECT_EQ(values.at("rewire_factor"), "1.001");
   EXPECT_EQ(values.at("use_k_nearest"), "1");
   EXPECT_EQ(values.at("use_graph_pruning"), "1");
-  EXPECT_EQ(values.at("find_approximate_solutions"), "1");
+  EXPECT_EQ(values.at("find_approximate_solutions"), "0");
   EXPECT_EQ(values.at("set_max_num_goals"), "1");
   EXPECT_EQ(values.at("max_batches"), "0");
   EXPECT_TRUE(planner.getSpecs().directed);

@@ -1,0 +1,77 @@
+// A plain OMPL program with btit's planners: BTIT* through SimpleSetup on R^2 (a wall with a
+// gap, path length), then ompl::tools::Benchmark with BTIT*, EIT* and OMPL's BIT*, ABIT*, AIT*,
+// whose log ompl_benchmark_statistics reads.
+//   ompl_program [LOG] [--time SECONDS] [--runs N]      (defaults: ompl_program.log, 1, 10)
+// Exit status 0 when BTIT* found a valid path and the log was written.
+#include <btit/btit.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/ABITstar.h>
+#include <ompl/geometric/planners/informedtrees/AITstar.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+
+#include <iostream>
+#include <string>
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+int main(int argc, char** argv) {
+  std::string log = "ompl_program.log";
+  double seconds = 1.0;
+  unsigned int runs = 10;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--time" && i + 1 < argc) {
+      seconds = std::stod(argv[++i]);
+    } else if (arg == "--runs" && i + 1 < argc) {
+      runs = static_cast<unsigned int>(std::stoul(argv[++i]));
+    } else {
+      log = arg;
+    }
+  }
+  ompl::RNG::setSeed(1);
+
+  // The unit square with a wall at x in [0.45, 0.55], open only for y in [0.45, 0.55].
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 1.0);
+  og::SimpleSetup ss(space);
+  ss.setStateValidityChecker([](const ob::State* state) {
+    const double* x = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    return !(x[0] > 0.45 && x[0] < 0.55 && (x[1] < 0.45 || x[1] > 0.55));
+  });
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(0.005);
+  ob::ScopedState<> start(space), goal(space);
+  start[0] = 0.1, start[1] = 0.1;
+  goal[0] = 0.9, goal[1] = 0.1;
+  ss.setStartAndGoalStates(start, goal);
+  const auto si = ss.getSpaceInformation();
+  const auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  ss.setOptimizationObjective(objective);
+
+  // BTIT* like any OMPL planner.
+  ss.setPlanner(std::make_shared<btit::planners::BTITstar>(si));
+  const ob::PlannerStatus status = ss.solve(seconds);
+  const bool valid = status == ob::PlannerStatus::EXACT_SOLUTION && ss.getSolutionPath().check();
+  std::cout << "BTIT*: " << status.asString() << ", cost "
+            << ss.getSolutionPath().cost(objective).value() << ", "
+            << ss.getSolutionPath().getStateCount() << " states, path "
+            << (valid ? "valid" : "INVALID") << "\n";
+  if (!valid) return 1;
+
+  // Side by side with OMPL's informed trees.
+  ompl::tools::Benchmark benchmark(ss, "btit example: R^2, a wall with a gap");
+  benchmark.addPlanner(std::make_shared<btit::planners::BTITstar>(si));
+  benchmark.addPlanner(std::make_shared<btit::planners::EITstar>(si));
+  benchmark.addPlanner(std::make_shared<og::BITstar>(si));
+  benchmark.addPlanner(std::make_shared<og::ABITstar>(si));
+  benchmark.addPlanner(std::make_shared<og::AITstar>(si));
+  ompl::tools::Benchmark::Request request(seconds, 4096.0, runs);
+  request.displayProgress = false;
+  benchmark.benchmark(request);
+  if (!benchmark.saveResultsToFile(log.c_str())) return 1;
+  std::cout << "benchmark log: " << log << " (btit " << btit::kPackageVersion << ")\n";
+  return 0;
+}

@@ -1,0 +1,15 @@
+# The installed package end to end: install into a temporary prefix, check find_package's
+# version handling, configure and build examples/ompl_program against the prefix, run it, and
+# read its benchmark log with ompl_benchmark_statistics into a SQLite database.
+find_program(BTIT_OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics)
+add_test(NAME package.install_example_benchmark
+         COMMAND ${CMAKE_COMMAND}
+                 -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
+                 -DVERSION=${PROJECT_VERSION}
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -DSTATISTICS=${BTIT_OMPL_BENCHMARK_STATISTICS}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/PackageTest.cmake)
+set_tests_properties(package.install_example_benchmark PROPERTIES TIMEOUT 600 LABELS package)

@@ -1,0 +1,85 @@
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DVERSION=0.2.0 -DGENERATOR=...
+#       [-DLAUNCHER=ccache] -DSTATISTICS=/usr/bin/ompl_benchmark_statistics -P PackageTest.cmake
+# Fails (FATAL_ERROR) at the first step that does not do what the package promises.
+
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${status}):\n${out}\n${err}")
+  endif()
+  set(output "${out}${err}" PARENT_SCOPE)
+endfunction()
+
+set(prefix ${WORK_DIR}/prefix)
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+set(configure_args -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+if(LAUNCHER)
+  list(APPEND configure_args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
+endif()
+
+# 1. Install.
+run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+foreach(file include/btit/btit.h include/btit/algorithms/planners/BTITstar.h
+             include/btit/algorithms/kinodynamic/KinodynamicSetup.h include/btit/common/Error.h
+             lib/cmake/btit/btitConfig.cmake lib/cmake/btit/btitConfigVersion.cmake
+             lib/cmake/btit/btitTargets.cmake)
+  if(NOT EXISTS ${prefix}/${file})
+    message(FATAL_ERROR "not installed: ${prefix}/${file}")
+  endif()
+endforeach()
+file(READ ${prefix}/lib/cmake/btit/btitTargets.cmake targets)
+foreach(leak ${SOURCE_DIR} ${BUILD_DIR} ompl-1.5)
+  string(FIND "${targets}" "${leak}" at)
+  if(NOT at EQUAL -1)
+    message(FATAL_ERROR "btitTargets.cmake names ${leak}: the export is not relocatable")
+  endif()
+endforeach()
+
+# 2. Versions: the installed one is found, a newer minor version is refused with CMake's message.
+set(probe ${WORK_DIR}/version)
+file(WRITE ${probe}/CMakeLists.txt
+     "cmake_minimum_required(VERSION 3.22)\nproject(probe LANGUAGES CXX)\n"
+     "find_package(btit \${REQUESTED} CONFIG REQUIRED)\n"
+     "if(NOT TARGET btit::btit)\n  message(FATAL_ERROR \"no btit::btit\")\nendif()\n"
+     "message(STATUS \"found btit \${btit_VERSION}\")\n")
+run("find_package(btit 0.2)" ${CMAKE_COMMAND} -S ${probe} -B ${probe}/ok ${configure_args}
+    -DREQUESTED=0.2)
+if(NOT output MATCHES "found btit ${VERSION}")
+  message(FATAL_ERROR "find_package(btit 0.2) did not report ${VERSION}:\n${output}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${probe} -B ${probe}/newer ${configure_args}
+                -DREQUESTED=0.3
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(status EQUAL 0 OR NOT err MATCHES "compatible with requested version \"0.3\"")
+  message(FATAL_ERROR "find_package(btit 0.3) was not refused cleanly (${status}):\n${out}\n${err}")
+endif()
+
+# 3. The example, against the prefix only.
+set(example ${WORK_DIR}/example)
+run("configure the example" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/ompl_program -B ${example}
+    ${configure_args})
+run("build the example" ${CMAKE_COMMAND} --build ${example})
+set(log ${WORK_DIR}/benchmark.log)
+run("run the example" ${example}/ompl_program ${log} --time 0.2 --runs 2)
+message(STATUS "${output}")
+if(NOT output MATCHES "BTIT\\*: Exact solution, cost [0-9.]+, [0-9]+ states, path valid")
+  message(FATAL_ERROR "the example's BTIT* path is not reported valid:\n${output}")
+endif()
+
+# 4. The log, read by OMPL's own tool into a database with the five planners and their runs.
+if(NOT STATISTICS)
+  message(FATAL_ERROR "ompl_benchmark_statistics not found")
+endif()
+set(db ${WORK_DIR}/benchmark.db)
+run("ompl_benchmark_statistics" ${STATISTICS} ${log} -d ${db})
+run("read the database" /usr/bin/python3 -c
+    "import sqlite3, sys\n\
+db = sqlite3.connect(sys.argv[1])\n\
+rows = db.execute('SELECT plannerConfigs.name, COUNT(*), SUM(runs.solved) FROM runs JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id GROUP BY plannerConfigs.name').fetchall()\n\
+print(rows)\n\
+names = sorted(name.split('_', 1)[-1] for name, _, _ in rows)\n\
+assert names == sorted(['BTITstar', 'EITstar', 'BITstar', 'ABITstar', 'AITstar']), names\n\
+assert all(count == 2 for _, count, _ in rows), rows\n\
+assert all(solved == 2 for name, _, solved in rows if name.endswith(('BTITstar', 'EITstar'))), rows\n" ${db})
+message(STATUS "database: ${output}")
