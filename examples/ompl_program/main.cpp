@@ -65,8 +65,13 @@ int main(int argc, char** argv) {
   ompl::tools::Benchmark benchmark(ss, "btit example: R^2, a wall with a gap");
   benchmark.addPlanner(std::make_shared<btit::planners::BTITstar>(si));
   benchmark.addPlanner(std::make_shared<btit::planners::EITstar>(si));
-  benchmark.addPlanner(std::make_shared<og::BITstar>(si));
-  benchmark.addPlanner(std::make_shared<og::ABITstar>(si));
+  // BIT* and ABIT* with r-disc neighbours, as in their papers (OMPL 1.5.2 defaults to k-nearest).
+  auto bitstar = std::make_shared<og::BITstar>(si);
+  bitstar->setUseKNearest(false);
+  benchmark.addPlanner(bitstar);
+  auto abitstar = std::make_shared<og::ABITstar>(si);
+  abitstar->setUseKNearest(false);
+  benchmark.addPlanner(abitstar);
   benchmark.addPlanner(std::make_shared<og::AITstar>(si));
   ompl::tools::Benchmark::Request request(seconds, 4096.0, runs);
   request.displayProgress = false;

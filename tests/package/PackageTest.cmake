@@ -51,7 +51,7 @@ endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${probe} -B ${probe}/newer ${configure_args}
                 -DREQUESTED=0.3
                 RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(status EQUAL 0 OR NOT err MATCHES "compatible with requested version \"0.3\"")
+if(status EQUAL 0 OR NOT err MATCHES "compatible[ \t\r\n]+with requested version \"0.3\"")
   message(FATAL_ERROR "find_package(btit 0.3) was not refused cleanly (${status}):\n${out}\n${err}")
 endif()
 
