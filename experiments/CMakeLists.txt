@@ -12,3 +12,5 @@ target_link_libraries(btit PRIVATE btit_runner btit_algorithms btit_dynamics bti
 set_target_properties(btit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_subdirectory(bench)
+
+add_subdirectory(geometric)

@@ -39,6 +39,8 @@ class BTITstar : public ompl::base::Planner {
 
   /// Runs batches until ptc; reports every improvement to the problem definition.
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  /// OMPL's other overloads (solve(seconds), solve(condition, period)) on this type too.
+  using ompl::base::Planner::solve;
   /// Forgets samples, caches and the incumbent.
   void clear() override;
   /// Checks the problem (one start, a GoalState goal) and allocates samplers.

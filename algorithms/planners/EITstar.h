@@ -44,6 +44,8 @@ class EITstar : public ompl::base::Planner {
   /// Runs EIT* until ptc, the objective is satisfied, or (max_batches) the batch budget is used;
   /// resumes where the last call stopped.
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  /// OMPL's other overloads (solve(seconds), solve(condition, period)) on this type too.
+  using ompl::base::Planner::solve;
   /// Forgets samples, trees, caches, the incumbent; epsilon back to infinity, sparse level to
   /// its initial value.
   void clear() override;

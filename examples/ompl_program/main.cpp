@@ -1,8 +1,11 @@
 // A plain OMPL program with btit's planners: BTIT* through SimpleSetup on R^2 (a wall with a
 // gap, path length), then ompl::tools::Benchmark with BTIT*, EIT* and OMPL's BIT*, ABIT*, AIT*,
 // whose log ompl_benchmark_statistics reads.
-//   ompl_program [LOG] [--time SECONDS] [--runs N]      (defaults: ompl_program.log, 1, 10)
-// Exit status 0 when BTIT* found a valid path and the log was written.
+// With --problem, BTIT* also plans on a btit problem file (a kinodynamic system in a world)
+// through btit::loadSetup, the loader of the package.
+//   ompl_program [LOG] [--time SECONDS] [--runs N] [--problem FILE.problem.json]
+//   (defaults: ompl_program.log, 1 s, 10 runs)
+// Exit status 0 when BTIT* found valid paths and the log was written.
 #include <btit/btit.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -22,10 +25,13 @@ int main(int argc, char** argv) {
   std::string log = "ompl_program.log";
   double seconds = 1.0;
   unsigned int runs = 10;
+  std::string problemFile;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--time" && i + 1 < argc) {
       seconds = std::stod(argv[++i]);
+    } else if (arg == "--problem" && i + 1 < argc) {
+      problemFile = argv[++i];
     } else if (arg == "--runs" && i + 1 < argc) {
       runs = static_cast<unsigned int>(std::stoul(argv[++i]));
     } else {
@@ -60,6 +66,22 @@ int main(int argc, char** argv) {
             << ss.getSolutionPath().getStateCount() << " states, path "
             << (valid ? "valid" : "INVALID") << "\n";
   if (!valid) return 1;
+
+  // A btit problem file: OMPL's SpaceInformation and ProblemDefinition with btit's steering,
+  // validity checking and objective.
+  if (!problemFile.empty()) {
+    const auto setup = btit::loadSetup(problemFile);
+    auto planner = std::make_shared<btit::planners::BTITstar>(setup->spaceInformation());
+    planner->setProblemDefinition(setup->problemDefinition());
+    const ob::PlannerStatus solved = planner->solve(seconds);
+    const auto& pdef = setup->problemDefinition();
+    const bool ok = solved == ob::PlannerStatus::EXACT_SOLUTION &&
+                    pdef->getSolutionPath()->as<og::PathGeometric>()->check();
+    std::cout << problemFile << ": " << solved.asString() << ", cost "
+              << (ok ? pdef->getSolutionPath()->cost(pdef->getOptimizationObjective()).value() : 0.0)
+              << ", path " << (ok ? "valid" : "INVALID") << "\n";
+    if (!ok) return 1;
+  }
 
   // Side by side with OMPL's informed trees.
   ompl::tools::Benchmark benchmark(ss, "btit example: R^2, a wall with a gap");

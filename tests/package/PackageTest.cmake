@@ -61,10 +61,14 @@ run("configure the example" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/ompl_prog
     ${configure_args})
 run("build the example" ${CMAKE_COMMAND} --build ${example})
 set(log ${WORK_DIR}/benchmark.log)
-run("run the example" ${example}/ompl_program ${log} --time 0.2 --runs 2)
+set(problem ${SOURCE_DIR}/environments/worlds/wall_gap_di.problem.json)
+run("run the example" ${example}/ompl_program ${log} --time 0.2 --runs 2 --problem ${problem})
 message(STATUS "${output}")
 if(NOT output MATCHES "BTIT\\*: Exact solution, cost [0-9.]+, [0-9]+ states, path valid")
   message(FATAL_ERROR "the example's BTIT* path is not reported valid:\n${output}")
+endif()
+if(NOT output MATCHES "wall_gap_di.problem.json: Exact solution, cost [0-9.]+, path valid")
+  message(FATAL_ERROR "the example's kinodynamic BTIT* path is not reported valid:\n${output}")
 endif()
 
 # 4. The log, read by OMPL's own tool into a database with the five planners and their runs.

@@ -1,0 +1,114 @@
+// BTIT*, EIT* and OMPL's BIT*, ABIT*, AIT* on geometric problems through ompl::tools::Benchmark:
+// the unit hypercube [0, 1]^d with random axis-aligned boxes (a fixed world per seed), start at
+// 0.1 and goal at 0.9 in every coordinate, path length, r-disc neighbours for every planner.
+//   btit_geometric_bench --dimension D [--boxes B] [--trials N] [--time S] [--world-seed K] LOG
+// The log is OMPL's benchmark format (ompl_benchmark_statistics LOG -d DB); the progress
+// properties are sampled every 2 ms, so the first solution time is known to that resolution.
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/ABITstar.h>
+#include <ompl/geometric/planners/informedtrees/AITstar.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "algorithms/planners/BTITstar.h"
+#include "algorithms/planners/EITstar.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+struct Box {
+  std::vector<double> low, high;
+};
+
+bool inside(const Box& box, const double* x) {
+  for (std::size_t i = 0; i < box.low.size(); ++i) {
+    if (x[i] < box.low[i] || x[i] > box.high[i]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  unsigned int dimension = 4, boxes = 0, trials = 50, worldSeed = 1;
+  double seconds = 0.3;
+  std::string log;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool value = i + 1 < argc;
+    if (arg == "--dimension" && value) dimension = static_cast<unsigned int>(std::stoul(argv[++i]));
+    else if (arg == "--boxes" && value) boxes = static_cast<unsigned int>(std::stoul(argv[++i]));
+    else if (arg == "--trials" && value) trials = static_cast<unsigned int>(std::stoul(argv[++i]));
+    else if (arg == "--time" && value) seconds = std::stod(argv[++i]);
+    else if (arg == "--world-seed" && value) worldSeed = static_cast<unsigned int>(std::stoul(argv[++i]));
+    else if (!arg.empty() && arg[0] != '-') log = arg;
+    else {
+      std::cerr << "btit_geometric_bench: error: unknown or incomplete option '" << arg << "'\n";
+      return 2;
+    }
+  }
+  if (log.empty() || dimension < 2 || trials == 0 || !(seconds > 0.0)) {
+    std::cerr << "usage: btit_geometric_bench --dimension D [--boxes B] [--trials N] [--time S] "
+                 "[--world-seed K] LOG\n";
+    return 2;
+  }
+  if (boxes == 0) boxes = 4 * dimension;
+
+  // The world: boxes with sides uniform in [0.1, 0.3], none containing the start or the goal.
+  ompl::RNG world(worldSeed);
+  std::vector<Box> obstacles;
+  const std::vector<double> start(dimension, 0.1), goal(dimension, 0.9);
+  while (obstacles.size() < boxes) {
+    Box box;
+    for (unsigned int i = 0; i < dimension; ++i) {
+      const double side = world.uniformReal(0.1, 0.3);
+      const double low = world.uniformReal(0.0, 1.0 - side);
+      box.low.push_back(low);
+      box.high.push_back(low + side);
+    }
+    if (!inside(box, start.data()) && !inside(box, goal.data())) obstacles.push_back(box);
+  }
+
+  auto space = std::make_shared<ob::RealVectorStateSpace>(dimension);
+  space->setBounds(0.0, 1.0);
+  og::SimpleSetup ss(space);
+  ss.setStateValidityChecker([obstacles](const ob::State* state) {
+    const double* x = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (const Box& box : obstacles) {
+      if (inside(box, x)) return false;
+    }
+    return true;
+  });
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(0.005);
+  ob::ScopedState<> from(space), to(space);
+  for (unsigned int i = 0; i < dimension; ++i) from[i] = start[i], to[i] = goal[i];
+  ss.setStartAndGoalStates(from, to);
+  const auto si = ss.getSpaceInformation();
+  ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+
+  ompl::tools::Benchmark benchmark(ss, "R^" + std::to_string(dimension) + " hypercube, " +
+                                           std::to_string(boxes) + " random boxes (world seed " +
+                                           std::to_string(worldSeed) + ")");
+  const std::vector<ob::PlannerPtr> planners = {
+      std::make_shared<btit::planners::BTITstar>(si), std::make_shared<btit::planners::EITstar>(si),
+      std::make_shared<og::BITstar>(si), std::make_shared<og::ABITstar>(si),
+      std::make_shared<og::AITstar>(si)};
+  for (const auto& planner : planners) {
+    if (planner->params().hasParam("use_k_nearest")) planner->params().setParam("use_k_nearest", "0");
+    benchmark.addPlanner(planner);
+  }
+  ompl::tools::Benchmark::Request request(seconds, 4096.0, trials);
+  request.displayProgress = false;
+  request.timeBetweenUpdates = 0.002;
+  benchmark.benchmark(request);
+  return benchmark.saveResultsToFile(log.c_str()) ? 0 : 1;
+}
