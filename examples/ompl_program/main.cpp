@@ -21,6 +21,18 @@
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
+// OMPL 1.5.2's BIT* and ABIT* count their graph for two progress properties by walking
+// nearest-neighbour structures that are not thread-safe, while Benchmark reads the properties
+// from a thread of its own during solve(): it can crash (seen with BIT*). Without those two
+// properties the benchmark reads only counters and the best cost.
+template <typename Planner>
+struct WithoutGraphCounts : Planner {
+  explicit WithoutGraphCounts(const ompl::base::SpaceInformationPtr& si) : Planner(si) {
+    this->plannerProgressProperties_.erase("current free states INTEGER");
+    this->plannerProgressProperties_.erase("current graph vertices INTEGER");
+  }
+};
+
 int main(int argc, char** argv) {
   std::string log = "ompl_program.log";
   double seconds = 1.0;
@@ -88,10 +100,10 @@ int main(int argc, char** argv) {
   benchmark.addPlanner(std::make_shared<btit::planners::BTITstar>(si));
   benchmark.addPlanner(std::make_shared<btit::planners::EITstar>(si));
   // BIT* and ABIT* with r-disc neighbours, as in their papers (OMPL 1.5.2 defaults to k-nearest).
-  auto bitstar = std::make_shared<og::BITstar>(si);
+  auto bitstar = std::make_shared<WithoutGraphCounts<og::BITstar>>(si);
   bitstar->setUseKNearest(false);
   benchmark.addPlanner(bitstar);
-  auto abitstar = std::make_shared<og::ABITstar>(si);
+  auto abitstar = std::make_shared<WithoutGraphCounts<og::ABITstar>>(si);
   abitstar->setUseKNearest(false);
   benchmark.addPlanner(abitstar);
   benchmark.addPlanner(std::make_shared<og::AITstar>(si));

@@ -1,6 +1,7 @@
 // BTIT*, EIT* and OMPL's BIT*, ABIT*, AIT* on geometric problems through ompl::tools::Benchmark:
-// the unit hypercube [0, 1]^d with random axis-aligned boxes (a fixed world per seed), start at
-// 0.1 and goal at 0.9 in every coordinate, path length, r-disc neighbours for every planner.
+// the unit hypercube [0, 1]^d with a central box across the diagonal and random axis-aligned
+// boxes (a fixed world per seed), start at 0.1 and goal at 0.9 in every coordinate, path length,
+// r-disc neighbours for every planner.
 //   btit_geometric_bench --dimension D [--boxes B] [--trials N] [--time S] [--world-seed K] LOG
 // The log is OMPL's benchmark format (ompl_benchmark_statistics LOG -d DB); the progress
 // properties are sampled every 2 ms, so the first solution time is known to that resolution.
@@ -24,6 +25,18 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 namespace {
+
+// OMPL 1.5.2's BIT* and ABIT* count their graph for two progress properties by walking
+// nearest-neighbour structures that are not thread-safe, while Benchmark reads the properties
+// from a thread of its own during solve(): it can crash (seen with BIT*). Without those two
+// properties the benchmark reads only counters and the best cost.
+template <typename Planner>
+struct WithoutGraphCounts : Planner {
+  explicit WithoutGraphCounts(const ompl::base::SpaceInformationPtr& si) : Planner(si) {
+    this->plannerProgressProperties_.erase("current free states INTEGER");
+    this->plannerProgressProperties_.erase("current graph vertices INTEGER");
+  }
+};
 
 struct Box {
   std::vector<double> low, high;
@@ -63,10 +76,16 @@ int main(int argc, char** argv) {
   }
   if (boxes == 0) boxes = 4 * dimension;
 
-  // The world: boxes with sides uniform in [0.1, 0.3], none containing the start or the goal.
+  // The world: a central box [0.3, 0.7]^2 x [0, 1]^(D - 2), which blocks the diagonal from start
+  // to goal in every dimension, and random boxes with sides uniform in [0.1, 0.3], none
+  // containing the start or the goal.
   ompl::RNG world(worldSeed);
-  std::vector<Box> obstacles;
   const std::vector<double> start(dimension, 0.1), goal(dimension, 0.9);
+  Box central{std::vector<double>(dimension, 0.0), std::vector<double>(dimension, 1.0)};
+  central.low[0] = central.low[1] = 0.3;
+  central.high[0] = central.high[1] = 0.7;
+  std::vector<Box> obstacles{central};
+  ++boxes;
   while (obstacles.size() < boxes) {
     Box box;
     for (unsigned int i = 0; i < dimension; ++i) {
@@ -95,12 +114,13 @@ int main(int argc, char** argv) {
   const auto si = ss.getSpaceInformation();
   ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
 
-  ompl::tools::Benchmark benchmark(ss, "R^" + std::to_string(dimension) + " hypercube, " +
-                                           std::to_string(boxes) + " random boxes (world seed " +
+  ompl::tools::Benchmark benchmark(ss, "R^" + std::to_string(dimension) + " hypercube, a central box and " +
+                                           std::to_string(boxes - 1) + " random boxes (world seed " +
                                            std::to_string(worldSeed) + ")");
   const std::vector<ob::PlannerPtr> planners = {
       std::make_shared<btit::planners::BTITstar>(si), std::make_shared<btit::planners::EITstar>(si),
-      std::make_shared<og::BITstar>(si), std::make_shared<og::ABITstar>(si),
+      std::make_shared<WithoutGraphCounts<og::BITstar>>(si),
+      std::make_shared<WithoutGraphCounts<og::ABITstar>>(si),
       std::make_shared<og::AITstar>(si)};
   for (const auto& planner : planners) {
     if (planner->params().hasParam("use_k_nearest")) planner->params().setParam("use_k_nearest", "0");

@@ -5,7 +5,8 @@ database (ompl_benchmark_statistics LOG -d DB), as a Markdown table.
     summarize_geometric.py DB [DB ...]
 
 First-solution time: the first progress sample with a finite best cost (sampled every 2 ms by
-btit_geometric_bench); an unsolved run counts as infinite time. Final cost: the run's best cost,
+btit_geometric_bench), or the run's time when it returned solved before the first sample; an
+unsolved run counts as infinite time. Final cost: the run's best cost,
 over the solved runs only. Success: exact solutions / runs.
 """
 import math
@@ -20,10 +21,10 @@ def summarize(path):
     rows = []
     for planner_id, name in db.execute("SELECT id, name FROM plannerConfigs ORDER BY id"):
         runs = db.execute(
-            "SELECT id, solved, approximate_solution, best_cost FROM runs WHERE plannerid = ?",
-            (planner_id,)).fetchall()
+            "SELECT id, solved, approximate_solution, best_cost, time FROM runs"
+            " WHERE plannerid = ?", (planner_id,)).fetchall()
         firsts, finals, solved = [], [], 0
-        for run_id, ok, approximate, best in runs:
+        for run_id, ok, approximate, best, total in runs:
             exact = bool(ok) and not approximate and best is not None and math.isfinite(best)
             first = db.execute(
                 "SELECT MIN(time) FROM progress WHERE runid = ? AND best_cost < 1e300",
@@ -31,7 +32,9 @@ def summarize(path):
             if exact:
                 solved += 1
                 finals.append(best)
-            firsts.append(first if exact and first is not None else math.inf)
+            if exact and first is None:
+                first = total  # solved and returned before the first progress sample
+            firsts.append(first if exact else math.inf)
         median_first = statistics.median(firsts) if firsts else math.inf
         rows.append((name.replace("geometric_", ""), len(runs), solved, median_first,
                      statistics.median(finals) if finals else math.nan))
