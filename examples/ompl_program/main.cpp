@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
   }
 
   // Side by side with OMPL's informed trees.
-  ompl::tools::Benchmark benchmark(ss, "btit example: R^2, a wall with a gap");
+  ompl::tools::Benchmark benchmark(ss, "btit_example_R2_wall_with_a_gap");  // no spaces: see the log reader
   benchmark.addPlanner(std::make_shared<btit::planners::BTITstar>(si));
   benchmark.addPlanner(std::make_shared<btit::planners::EITstar>(si));
   // BIT* and ABIT* with r-disc neighbours, as in their papers (OMPL 1.5.2 defaults to k-nearest).

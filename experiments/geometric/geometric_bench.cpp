@@ -2,7 +2,10 @@
 // the unit hypercube [0, 1]^d with a central box across the diagonal and random axis-aligned
 // boxes (a fixed world per seed), start at 0.1 and goal at 0.9 in every coordinate, path length,
 // r-disc neighbours for every planner.
-//   btit_geometric_bench --dimension D [--boxes B] [--trials N] [--time S] [--world-seed K] LOG
+//   btit_geometric_bench --dimension D [--boxes B] [--trials N] [--time S] [--world-seed K]
+//                        [--seed S] LOG
+// --seed fixes OMPL's global seed (the planners' samples); without it OMPL picks one, which the
+// log records.
 // The log is OMPL's benchmark format (ompl_benchmark_statistics LOG -d DB); the progress
 // properties are sampled every 2 ms, so the first solution time is known to that resolution.
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -52,7 +55,7 @@ bool inside(const Box& box, const double* x) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  unsigned int dimension = 4, boxes = 0, trials = 50, worldSeed = 1;
+  unsigned int dimension = 4, boxes = 0, trials = 50, worldSeed = 1, seed = 0;
   double seconds = 0.3;
   std::string log;
   for (int i = 1; i < argc; ++i) {
@@ -62,6 +65,7 @@ int main(int argc, char** argv) {
     else if (arg == "--boxes" && value) boxes = static_cast<unsigned int>(std::stoul(argv[++i]));
     else if (arg == "--trials" && value) trials = static_cast<unsigned int>(std::stoul(argv[++i]));
     else if (arg == "--time" && value) seconds = std::stod(argv[++i]);
+    else if (arg == "--seed" && value) seed = static_cast<unsigned int>(std::stoul(argv[++i]));
     else if (arg == "--world-seed" && value) worldSeed = static_cast<unsigned int>(std::stoul(argv[++i]));
     else if (!arg.empty() && arg[0] != '-') log = arg;
     else {
@@ -71,10 +75,11 @@ int main(int argc, char** argv) {
   }
   if (log.empty() || dimension < 2 || trials == 0 || !(seconds > 0.0)) {
     std::cerr << "usage: btit_geometric_bench --dimension D [--boxes B] [--trials N] [--time S] "
-                 "[--world-seed K] LOG\n";
+                 "[--world-seed K] [--seed S] LOG\n";
     return 2;
   }
   if (boxes == 0) boxes = 4 * dimension;
+  if (seed != 0) ompl::RNG::setSeed(seed);
 
   // The world: a central box [0.3, 0.7]^2 x [0, 1]^(D - 2), which blocks the diagonal from start
   // to goal in every dimension, and random boxes with sides uniform in [0.1, 0.3], none
@@ -114,9 +119,10 @@ int main(int argc, char** argv) {
   const auto si = ss.getSpaceInformation();
   ss.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
 
-  ompl::tools::Benchmark benchmark(ss, "R^" + std::to_string(dimension) + " hypercube, a central box and " +
-                                           std::to_string(boxes - 1) + " random boxes (world seed " +
-                                           std::to_string(worldSeed) + ")");
+  // ompl_benchmark_statistics keeps the experiment name's last word only: no spaces.
+  ompl::tools::Benchmark benchmark(ss, "hypercube_R" + std::to_string(dimension) + "_central_box_" +
+                                           std::to_string(boxes - 1) + "_random_boxes_world_seed_" +
+                                           std::to_string(worldSeed));
   const std::vector<ob::PlannerPtr> planners = {
       std::make_shared<btit::planners::BTITstar>(si), std::make_shared<btit::planners::EITstar>(si),
       std::make_shared<WithoutGraphCounts<og::BITstar>>(si),
