@@ -25,11 +25,30 @@ BidirectionalSearch::BidirectionalSearch(SearchGraph& graph, const SearchOptions
 
 BidirectionalSearch::BidirectionalSearch(SearchGraph& graph, SearchOptions options,
                                          std::unique_ptr<TerminationPolicy> policy)
-    : graph_(graph), options_(std::move(options)), policy_(std::move(policy)) {}
+    : graph_(graph), options_(std::move(options)), policy_(std::move(policy)) {
+  checkInflation(options_.inflation);
+}
+
+void BidirectionalSearch::setInflation(double e) {
+  checkInflation(e);
+  options_.inflation = e;
+}
+
+double BidirectionalSearch::HookClock::estimateSeconds() const {
+  double seconds = 0.0;
+  for (std::size_t h = 0; h < kHooks; ++h) {
+    if (timed[h] > 0) {
+      seconds += std::chrono::duration<double>(time[h]).count() * static_cast<double>(calls[h]) /
+                 static_cast<double>(timed[h]);
+    }
+  }
+  return seconds;
+}
 
 void BidirectionalSearch::queue(Direction d, VertexId v) {
   const SearchState& s = *state_;
   queues_[index(d)].push({s.key(d, v), s.costToCome(d, v), s.heuristic(d, v), nextOrder_++, v});
+  HookTimer timer(hookClock_, kQueued);
   policy_->onQueued(s, d, v);
 }
 
@@ -46,8 +65,8 @@ const BidirectionalSearch::QueueEntry* BidirectionalSearch::top(Direction d) {
   return nullptr;
 }
 
-void BidirectionalSearch::recordMeeting(VertexId y, SearchResult& result) {
-  SearchState& s = *state_;
+std::vector<VertexId> BidirectionalSearch::meetingPath(VertexId y, VertexId& join) {
+  const SearchState& s = *state_;
   // The forward half start .. y and the backward half y .. goal, both along tree parents.
   std::vector<VertexId> forwardHalf;
   for (VertexId v = y; v != kNoVertex; v = s.parent(Direction::Forward, v)) {
@@ -76,9 +95,48 @@ void BidirectionalSearch::recordMeeting(VertexId y, SearchResult& result) {
   for (VertexId v : forwardHalf) {
     positionInPath_[v] = kNotOnPath;
   }
-  const VertexId join = backwardHalf[joinB];
+  join = backwardHalf[joinB];
   std::vector<VertexId> path(forwardHalf.begin(), forwardHalf.begin() + joinF + 1);
   path.insert(path.end(), backwardHalf.begin() + joinB + 1, backwardHalf.end());
+  return path;
+}
+
+std::optional<bool> BidirectionalSearch::knownValidity(VertexId tail, VertexId head) {
+  const auto it = learned_.find(edgeKey(tail, head));
+  if (it != learned_.end()) {
+    return it->second;
+  }
+  return graph_.knownValidity(Direction::Forward, tail, head);
+}
+
+bool BidirectionalSearch::validatePath(const std::vector<VertexId>& path, SearchResult& result) {
+  // LazySP's "forward" edge selector: check the unknown edges from the start, stop at the
+  // first invalid one (it alone forces the re-run).
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const VertexId tail = path[k];
+    const VertexId head = path[k + 1];
+    const std::optional<bool> known = knownValidity(tail, head);
+    if (known && *known) {
+      continue;
+    }
+    bool valid = false;
+    if (!known) {
+      ++result.edgesEvaluated;
+      valid = graph_.isValid(Direction::Forward, tail, head);
+      learned_[edgeKey(tail, head)] = valid;
+    }
+    if (!valid) {
+      invalidTail_ = tail;
+      invalidHead_ = head;
+      return false;
+    }
+  }
+  return true;
+}
+
+void BidirectionalSearch::acceptMeeting(std::vector<VertexId> path, VertexId join,
+                                        SearchResult& result) {
+  SearchState& s = *state_;
   s.incumbentCost_ =
       s.costToCome(Direction::Forward, join) + s.costToCome(Direction::Backward, join);
   s.incumbentVertex_ = join;
@@ -90,10 +148,140 @@ void BidirectionalSearch::recordMeeting(VertexId y, SearchResult& result) {
   }
 }
 
-bool BidirectionalSearch::expand(Direction d, SearchResult& result) {
+void BidirectionalSearch::resetSubtree(Direction d, std::vector<VertexId>& changed) {
+  SearchState& s = *state_;
+  const std::size_t i = index(d);
+  // Forward tree edge tail -> head: parent_F(head) = tail; backward: parent_B(tail) = head.
+  const VertexId top = d == Direction::Forward ? invalidHead_ : invalidTail_;
+  const VertexId above = d == Direction::Forward ? invalidTail_ : invalidHead_;
+  if (s.parent(d, top) != above) {
+    return;
+  }
+  const std::size_t n = s.vertexCount();
+  subtreeMark_.assign(n, 0);
+  subtreeMark_[top] = 1;
+  for (VertexId v = 0; v < n; ++v) {
+    if (subtreeMark_[v] != 0 || !(s.costToCome(d, v) < kInfinity)) {
+      continue;
+    }
+    chain_.clear();
+    VertexId w = v;
+    while (w != kNoVertex && subtreeMark_[w] == 0) {
+      chain_.push_back(w);
+      w = s.parent(d, w);
+    }
+    const char mark = w == kNoVertex ? 2 : subtreeMark_[w];
+    for (VertexId c : chain_) {
+      subtreeMark_[c] = mark;
+    }
+  }
+  for (VertexId v = 0; v < n; ++v) {
+    if (subtreeMark_[v] == 1) {
+      s.g_[i][v] = kInfinity;
+      s.parent_[i][v] = kNoVertex;
+      s.closed_[i][v] = 0;  // reopened: its g came through the invalid edge
+      changed.push_back(v);
+    }
+  }
+}
+
+void BidirectionalSearch::rederive(Direction d, VertexId v) {
+  SearchState& s = *state_;
+  const std::size_t i = index(d);
+  const bool forward = d == Direction::Forward;
+  double best = kInfinity;
+  VertexId bestParent = kNoVertex;
+  graph_.neighbours(opposite(d), v, repairArcs_);  // the arcs into v on side d
+  for (const Arc& arc : repairArcs_) {
+    const VertexId u = arc.target;
+    if (!s.isClosed(d, u) || !(s.costToCome(d, u) + arc.cost < best)) {
+      continue;
+    }
+    const std::optional<bool> known = forward ? knownValidity(u, v) : knownValidity(v, u);
+    if (known && !*known) {
+      continue;
+    }
+    best = s.costToCome(d, u) + arc.cost;
+    bestParent = u;
+  }
+  if (bestParent == kNoVertex) {
+    return;
+  }
+  const double gOther = s.costToCome(opposite(d), v);
+  const double C = s.incumbentCost();
+  const bool improvingMeeting = gOther < kInfinity && best + gOther < C;
+  const bool pruned =
+      prune_ && C < kInfinity && !(s.keyFor(d, v, best) < C) && !improvingMeeting;
+  if (pruned && !recordPruned_) {
+    return;
+  }
+  s.g_[i][v] = best;
+  s.parent_[i][v] = bestParent;
+  if (!pruned) {
+    queue(d, v);
+  }
+}
+
+BidirectionalSearch::ExpansionEnd BidirectionalSearch::repair(SearchResult& result) {
+  SearchState& s = *state_;
+  // Work list of (side, vertex) whose g changed and whose meeting must be re-tested, as an
+  // expansion tests the meeting of every g it sets.
+  std::vector<std::pair<Direction, VertexId>> retest;
+  auto resetAndRederive = [&] {
+    for (Direction d : kDirections) {
+      std::vector<VertexId> changed;
+      resetSubtree(d, changed);
+      result.repairedVertices += changed.size();
+      for (VertexId v : changed) {
+        rederive(d, v);  // closed predecessors are all outside the subtree, so order is free
+      }
+      for (VertexId v : changed) {
+        retest.emplace_back(d, v);
+      }
+    }
+  };
+  resetAndRederive();
+  while (!retest.empty()) {
+    const auto [d, v] = retest.back();
+    retest.pop_back();
+    const double g = s.costToCome(d, v);
+    const double gOther = s.costToCome(opposite(d), v);
+    if (!(g < kInfinity && gOther < kInfinity && g + gOther < s.incumbentCost())) {
+      continue;
+    }
+    VertexId join = kNoVertex;
+    std::vector<VertexId> path = meetingPath(v, join);
+    if (!validatePath(path, result)) {
+      ++result.lazyRepairs;
+      resetAndRederive();  // v's path used the new invalid edge, so v is re-tested too
+      continue;
+    }
+    acceptMeeting(std::move(path), join, result);
+    bool stop = false;
+    {
+      HookTimer timer(hookClock_, kMeeting);
+      stop = policy_->onMeeting(s, d, s.parent(d, v), v, g + gOther, true);
+    }
+    if (stop) {
+      return ExpansionEnd::FirstIntersection;
+    }
+  }
+  return ExpansionEnd::Continue;
+}
+
+bool BidirectionalSearch::inPreviousTree(VertexId tail, VertexId head) const {
+  // Forward tree: parent_F(head) = tail; backward tree: parent_B(tail) = head (the backward
+  // parent is the next vertex towards the goal). Vertices added since have no entry.
+  const auto& pF = previousParent_[index(Direction::Forward)];
+  const auto& pB = previousParent_[index(Direction::Backward)];
+  return (head < pF.size() && pF[head] == tail) || (tail < pB.size() && pB[tail] == head);
+}
+
+BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, SearchResult& result) {
   SearchState& s = *state_;
   const Direction other = opposite(d);
   const std::size_t i = index(d);
+  const bool forward = d == Direction::Forward;
   const VertexId x = top(d)->vertex;
   queues_[i].pop();
   s.closed_[i][x] = 1;  // Alg. 2 l. 1: x joins the tree of d for good (no reopening)
@@ -101,7 +289,10 @@ bool BidirectionalSearch::expand(Direction d, SearchResult& result) {
   if (options_.recordExpansions) {
     result.expanded.push_back({d, x, s.costToCome(d, x)});
   }
-  policy_->onExpansionStart(s, d, x);
+  {
+    HookTimer timer(hookClock_, kStart);
+    policy_->onExpansionStart(s, d, x);
+  }
 
   const double gx = s.costToCome(d, x);
   graph_.neighbours(d, x, arcs_);
@@ -124,32 +315,65 @@ bool BidirectionalSearch::expand(Direction d, SearchResult& result) {
     if (pruned && !recordPruned_) {
       continue;
     }
-    ++result.edgesEvaluated;
-    if (!graph_.isValid(d, x, y)) {
-      continue;  // Alg. 2 l. 9-10: non-lazy, before g is set
+    const VertexId tail = forward ? x : y;  // the directed edge the arc stands for
+    const VertexId head = forward ? y : x;
+    if (lazy_) {
+      // Lazy: an edge of unknown validity is taken as valid; only a known-invalid one is
+      // skipped. The edges are checked when a path through them would become the incumbent.
+      const std::optional<bool> known = knownValidity(tail, head);
+      if (known && !*known) {
+        continue;
+      }
+    } else if (inPreviousTree(tail, head)) {
+      ++result.reWalkedEdges;  // persist: re-walked without a collision check (Alg. 2 l. 5-7)
+    } else {
+      ++result.edgesEvaluated;
+      if (!graph_.isValid(d, x, y)) {
+        continue;  // Alg. 2 l. 9-10: non-lazy, before g is set
+      }
     }
     s.g_[i][y] = gy;  // Alg. 2 l. 11-13
     s.parent_[i][y] = x;
     if (!pruned) {
       queue(d, y);  // Alg. 2 l. 21-22
     }
-    policy_->onSuccessor(s, d, x, y, !pruned);
+    {
+      HookTimer timer(hookClock_, kSuccessor);
+      policy_->onSuccessor(s, d, x, y, !pruned);
+    }
     if (gOther < kInfinity && gy + gOther <= C) {  // Alg. 2 l. 14: y is in the other tree
       if (improvingMeeting) {
-        recordMeeting(y, result);  // Alg. 2 l. 17
+        VertexId join = kNoVertex;
+        std::vector<VertexId> path = meetingPath(y, join);
+        if (lazy_ && !validatePath(path, result)) {
+          ++result.lazyRepairs;  // the candidate had an invalid edge
+          if (options_.lazyRecovery == LazyRecovery::Rerun) {
+            return ExpansionEnd::CandidateRejected;  // LazySP: search again with what we know
+          }
+          const ExpansionEnd end = repair(result);
+          if (end != ExpansionEnd::Continue || !s.isClosed(d, x)) {
+            return end;  // x itself hung below the invalid edge: it is open again
+          }
+          continue;
+        }
+        acceptMeeting(std::move(path), join, result);  // Alg. 2 l. 17
       }
-      if (policy_->onMeeting(s, d, x, y, gy + gOther, improvingMeeting) && improvingMeeting) {
-        return true;  // Alg. 2 l. 18-19: first intersection ends this search
+      bool stop = false;
+      {
+        HookTimer timer(hookClock_, kMeeting);
+        stop = policy_->onMeeting(s, d, x, y, gy + gOther, improvingMeeting);
+      }
+      if (stop && improvingMeeting) {
+        return ExpansionEnd::FirstIntersection;  // Alg. 2 l. 18-19
       }
     }
   }
-  return false;
+  return ExpansionEnd::Continue;
 }
 
-SearchResult BidirectionalSearch::run() {
-  SearchResult result;
-  state_ =
-      std::make_unique<SearchState>(graph_, options_.heuristicUpdate, options_.initialIncumbent);
+bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
+  state_ = std::make_unique<SearchState>(graph_, options_.heuristicUpdate, incumbent,
+                                         options_.inflation);
   SearchState& s = *state_;
   for (Queue& q : queues_) {
     q = Queue();
@@ -161,20 +385,23 @@ SearchResult BidirectionalSearch::run() {
   for (Direction d : kDirections) {  // Alg. 1 l. 6: Q_F <- {start}, Q_B <- {goal}
     s.g_[index(d)][s.root(d)] = 0.0;
   }
-  policy_->begin(s);
+  {
+    HookTimer timer(hookClock_, kBegin);
+    policy_->begin(s);
+  }
   recordPruned_ = policy_->recordsPrunedSuccessors();
   for (Direction d : kDirections) {
     queue(d, s.root(d));
   }
   if (s.root(Direction::Forward) == s.root(Direction::Backward) && 0.0 < s.incumbentCost()) {
-    recordMeeting(s.root(Direction::Forward), result);  // start = goal: the empty motion
+    acceptMeeting({s.root(Direction::Forward)}, s.root(Direction::Forward), result);
   }
 
   while (true) {
     if (options_.abort && options_.abort()) {
       result.stopReason = StopReason::Aborted;
       result.aborted = true;
-      break;
+      return true;
     }
     SideChoice choice;
     for (Direction d : kDirections) {
@@ -184,8 +411,16 @@ SearchResult BidirectionalSearch::run() {
       }
     }
     if (choice.top[0] == kNoVertex && choice.top[1] == kNoVertex) {
-      result.stopReason = StopReason::QueuesEmpty;  // MEET_SPEC Sec. 1: both empty, not either
-      break;
+      result.stopReason = StopReason::QueuesEmpty;
+      return true;
+    }
+    if (!(s.incumbentCost() < kInfinity) &&
+        (choice.top[0] == kNoVertex || choice.top[1] == kNoVertex)) {
+      // No incumbent and no pruning yet: the empty side closed everything it reaches without
+      // meeting the other tree (which holds the other root), so this graph has no path
+      // (Alg. 1 l. 4 samples the next batch here). With C < inf pruning may have emptied it.
+      result.stopReason = StopReason::OneQueueEmpty;
+      return true;
     }
     // MEET_SPEC Sec. 1 "Choosing the side": smaller top key; tie: smaller g; then Forward.
     const auto topG = [&](Direction d) {
@@ -199,20 +434,65 @@ SearchResult BidirectionalSearch::run() {
     choice.side = forward ? Direction::Forward : Direction::Backward;
 
     ++result.terminationChecks;
-    if (auto reason = policy_->beforeExpansion(s, choice)) {
-      result.stopReason = *reason;
-      break;
+    std::optional<StopReason> reason;
+    {
+      HookTimer timer(hookClock_, kBefore);
+      reason = policy_->beforeExpansion(s, choice);
     }
-    if (expand(choice.side, result)) {
+    if (reason) {
+      result.stopReason = *reason;
+      return true;
+    }
+    const ExpansionEnd end = expand(choice.side, result);
+    if (end == ExpansionEnd::CandidateRejected) {
+      return false;
+    }
+    if (end == ExpansionEnd::FirstIntersection) {
       result.stopReason = StopReason::FirstIntersection;
-      break;
+      return true;
     }
     ++result.terminationChecks;
-    if (auto reason = policy_->afterExpansion(s, choice.side, choice.top[index(choice.side)])) {
+    {
+      HookTimer timer(hookClock_, kAfter);
+      reason = policy_->afterExpansion(s, choice.side, choice.top[index(choice.side)]);
+    }
+    if (reason) {
       result.stopReason = *reason;
-      break;
+      return true;
     }
   }
+}
+
+SearchResult BidirectionalSearch::run() {
+  SearchResult result;
+  hookClock_ = HookClock();
+  lazy_ = options_.edgeEvaluation == EdgeEvaluation::Lazy;
+  const bool persist = options_.treeReuse == TreeReuse::Persist;
+  if (!persist) {
+    previousParent_[0].clear();
+    previousParent_[1].clear();
+    learned_.clear();
+  }
+  // Lazy: each rejected candidate adds a known-invalid edge, so the re-runs end. A re-run
+  // starts from the best accepted (fully checked) path, so callbacks keep decreasing.
+  double incumbent = options_.initialIncumbent;
+  while (true) {
+    ++result.lazySearches;
+    const std::size_t before = result.totalExpansions();
+    if (search(incumbent, result)) {
+      break;
+    }
+    result.reRunExpansions += result.totalExpansions() - before;
+    incumbent = std::min(incumbent, result.cost);
+  }
+  if (persist && !lazy_) {
+    // Eager: every parent edge passed isValid (or was itself re-walked), so both trees can be
+    // re-walked next time. Lazy keeps learned_ instead, which holds every checked edge.
+    for (Direction d : kDirections) {
+      previousParent_[index(d)] = state_->parent_[index(d)];
+    }
+  }
+  result.terminationSeconds = hookClock_.estimateSeconds();
   return result;
 }
 

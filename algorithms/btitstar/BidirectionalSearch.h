@@ -4,14 +4,19 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <queue>
+#include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "algorithms/btitstar/SearchGraph.h"
+#include "algorithms/btitstar/SearchModes.h"
 #include "algorithms/btitstar/SearchState.h"
 #include "algorithms/btitstar/TerminationPolicy.h"
 
@@ -37,6 +42,18 @@ struct SearchOptions {
   std::function<void(double, const std::vector<VertexId>&)> onImprovement;
   /// Record every expansion in SearchResult::expanded (for tests and analysis).
   bool recordExpansions = false;
+  /// What one search object keeps between run()s: nothing (restart) or its trees (persist:
+  /// the previous run's tree edges that are still arcs are re-walked without isValid).
+  TreeReuse treeReuse = TreeReuse::Restart;
+  /// When edges are checked: before g is set (eager, the paper's) or only on a candidate
+  /// solution about to become the incumbent (lazy).
+  EdgeEvaluation edgeEvaluation = EdgeEvaluation::Eager;
+  /// Heuristic inflation e >= 1 in the queue keys (ABIT*-style): with the update on the key is
+  /// g + max(e h, g), off g + e h; a sound policy then returns at most e times the optimum.
+  /// InputError when below 1 or not finite.
+  double inflation = 1.0;
+  /// Lazy: repair the trees after a rejected candidate (default, measured cheaper) or re-run.
+  LazyRecovery lazyRecovery = LazyRecovery::Repair;
 };
 
 /// One expansion: the side, the vertex and its g when it was expanded.
@@ -65,6 +82,21 @@ struct SearchResult {
   StopReason stopReason = StopReason::QueuesEmpty;
   /// True when the abort predicate ended the search.
   bool aborted = false;
+  /// Wall time (steady clock) spent inside the termination policy's hooks, in seconds: every
+  /// 8th call of each hook is timed and scaled by that hook's calls (clock reads are costly).
+  double terminationSeconds = 0.0;
+  /// Lazy evaluation: candidate solutions rejected because one of their edges was invalid (each
+  /// one repaired or re-run, see SearchOptions::lazyRecovery).
+  std::size_t lazyRepairs = 0;
+  /// Searches run within this run(): 1, plus one per rejected candidate with LazyRecovery::Rerun.
+  std::size_t lazySearches = 0;
+  /// Lazy re-run: expansions of the searches that ended in a rejected candidate (included in
+  /// expansions).
+  std::size_t reRunExpansions = 0;
+  /// Lazy repair: vertices whose g was reset because their tree path used an invalid edge.
+  std::size_t repairedVertices = 0;
+  /// Persist: arcs re-walked without isValid because they were edges of a previous run's tree.
+  std::size_t reWalkedEdges = 0;
   /// Every expansion in order, when SearchOptions::recordExpansions is set.
   std::vector<ExpansionRecord> expanded;
   /// Total expansions over both directions.
@@ -74,12 +106,14 @@ struct SearchResult {
 /// The one search loop of BTIT*, written once and parameterised by Direction.
 ///
 /// Loop (MEET_SPEC Sec. 2, Alg. 1 l. 7-13): take the tops of both queues (lazy deletion skips
-/// closed and stale entries); stop when both are empty; pick the side with the smaller top key,
-/// on a tie the top with the smaller g, then Forward (MEET_SPEC Sec. 1); ask the policy; expand.
+/// closed and stale entries); stop when both are empty, or one is while C = inf; pick the side
+/// with the smaller top key, on a tie the top with the smaller g, then Forward (MEET_SPEC
+/// Sec. 1); ask the policy; expand.
 /// Expansion (Alg. 2): close x; for each arc (x, y, c) with y open on D and g_D(x) + c < g_D(y):
 /// prune if C < inf and key(y) >= C unless y is an improving meeting; validate the edge
-/// (Alg. 2 l. 9); set g and parent (l. 11-13); if g_Dbar(y) < inf test the meeting
-/// g_F(y) + g_B(y) < C (l. 14-17); queue y. No reopening: heuristics are consistent.
+/// (Alg. 2 l. 9; eager only, and not for a re-walked tree edge with persist); set g and parent
+/// (l. 11-13); if g_Dbar(y) < inf test the meeting g_F(y) + g_B(y) < C (l. 14-17; lazy checks
+/// the candidate's edges first); queue y. No reopening: heuristics are consistent.
 class BidirectionalSearch {
  public:
   /// A search over graph with the given options; builds the named policy (InputError for an
@@ -88,9 +122,15 @@ class BidirectionalSearch {
   /// A search with a policy object supplied by the caller (options.termination is ignored).
   BidirectionalSearch(SearchGraph& graph, SearchOptions options,
                       std::unique_ptr<TerminationPolicy> policy);
-  /// Runs one search from scratch and returns its result; may be called again (for example
-  /// after the graph grew), each run starting from empty trees and the initial incumbent.
+  /// Runs the search of one batch and returns its result. May be called again after the graph
+  /// grew (vertexCount() larger, ids stable, arcs added or gone): with TreeReuse::Restart each
+  /// run starts from empty trees; with TreeReuse::Persist it re-queues the roots and re-walks
+  /// the previous run's tree edges that are still arcs without calling isValid.
   SearchResult run();
+  /// Sets the initial incumbent C0 of the next run() (per batch: the planner's best cost).
+  void setInitialIncumbent(double c0) { options_.initialIncumbent = c0; }
+  /// Sets the inflation factor of the next run() (per batch); InputError if < 1 or not finite.
+  void setInflation(double e);
   /// The policy in use.
   const TerminationPolicy& policy() const { return *policy_; }
   /// The options in use.
@@ -108,11 +148,77 @@ class BidirectionalSearch {
     bool operator()(const QueueEntry& a, const QueueEntry& b) const;
   };
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, LaterEntry>;
+  // How one expansion ended: go on, first intersection, or (lazy) a rejected candidate.
+  enum class ExpansionEnd { Continue, FirstIntersection, CandidateRejected };
+  using Clock = std::chrono::steady_clock;
+  // The policy hooks, each timed on its own sample of calls.
+  enum Hook { kBegin, kQueued, kBefore, kStart, kSuccessor, kMeeting, kAfter, kHooks };
+  // A clock read costs ~30 ns of CPU here (60-80 ns wall on a loaded machine; README), often
+  // more than a policy hook,
+  // so every call is counted but only one in kHookSamplePeriod of each hook is timed;
+  // terminationSeconds scales each hook's timed share by its calls (an unbiased estimate).
+  static constexpr std::uint32_t kHookSamplePeriod = 8;
+  struct HookClock {
+    std::array<std::uint64_t, kHooks> calls{};
+    std::array<std::uint64_t, kHooks> timed{};
+    std::array<Clock::duration, kHooks> time{};
+    double estimateSeconds() const;
+  };
+  // Times the scope when this call of the hook falls in the sample.
+  class HookTimer {
+   public:
+    HookTimer(HookClock& clock, Hook hook)
+        : clock_(clock), hook_(hook), on_(clock.calls[hook]++ % kHookSamplePeriod == 0) {
+      if (on_) {
+        start_ = Clock::now();
+      }
+    }
+    ~HookTimer() {
+      if (on_) {
+        clock_.time[hook_] += Clock::now() - start_;
+        ++clock_.timed[hook_];
+      }
+    }
+    HookTimer(const HookTimer&) = delete;
+    HookTimer& operator=(const HookTimer&) = delete;
 
+   private:
+    HookClock& clock_;
+    Hook hook_;
+    bool on_;
+    Clock::time_point start_{};
+  };
+
+  // One search from empty trees with incumbent C; false when (lazy) a candidate was rejected
+  // and the search must be re-run with what it learned.
+  bool search(double incumbent, SearchResult& result);
   void queue(Direction d, VertexId v);
   const QueueEntry* top(Direction d);
-  bool expand(Direction d, SearchResult& result);
-  void recordMeeting(VertexId y, SearchResult& result);
+  ExpansionEnd expand(Direction d, SearchResult& result);
+  // The path start .. goal through meeting vertex y along both parent chains, joined at the
+  // shared vertex nearest the goal; join receives the vertex where the halves are joined.
+  std::vector<VertexId> meetingPath(VertexId y, VertexId& join);
+  // Lazy: checks the not-yet-known edges of path in order; false at the first invalid one,
+  // which is left in invalidTail_ -> invalidHead_.
+  bool validatePath(const std::vector<VertexId>& path, SearchResult& result);
+  // Lazy repair after the edge invalidTail_ -> invalidHead_ was found invalid: resets the
+  // subtrees below it, re-derives their g, and re-tests their meetings (which may find more
+  // invalid edges). Returns FirstIntersection if an accepted meeting ends the search.
+  ExpansionEnd repair(SearchResult& result);
+  // Resets the subtree of side d's tree hanging below the invalid edge (if it is a tree edge
+  // there) and appends its vertices to changed.
+  void resetSubtree(Direction d, std::vector<VertexId>& changed);
+  // Gives v the best g over its closed predecessors on d (as their expansions would have),
+  // with the same pruning rule as an expansion; queues it.
+  void rederive(Direction d, VertexId v);
+  void acceptMeeting(std::vector<VertexId> path, VertexId join, SearchResult& result);
+  // Eager + persist: the directed edge tail -> head was in a tree of the previous run.
+  bool inPreviousTree(VertexId tail, VertexId head) const;
+  // Lazy: what the search or the graph knows about the edge tail -> head.
+  std::optional<bool> knownValidity(VertexId tail, VertexId head);
+  static std::uint64_t edgeKey(VertexId tail, VertexId head) {
+    return (static_cast<std::uint64_t>(tail) << 32) | head;
+  }
 
   SearchGraph& graph_;
   SearchOptions options_;
@@ -122,9 +228,19 @@ class BidirectionalSearch {
   std::uint64_t nextOrder_ = 0;
   bool prune_ = true;
   bool recordPruned_ = false;
+  bool lazy_ = false;
   std::vector<Arc> arcs_;
   static constexpr std::size_t kNotOnPath = static_cast<std::size_t>(-1);
   std::vector<std::size_t> positionInPath_;  // index in the forward half, while joining a path
+  HookClock hookClock_;                      // time inside policy hooks in this run()
+  // Persist: the parents of the previous run's trees (eager: each edge passed isValid).
+  std::array<std::vector<VertexId>, 2> previousParent_;
+  // Lazy: every validity result this search object learned (kept across runs with persist).
+  std::unordered_map<std::uint64_t, bool> learned_;
+  VertexId invalidTail_ = kNoVertex, invalidHead_ = kNoVertex;
+  std::vector<Arc> repairArcs_;          // predecessor arcs while re-deriving (arcs_ is in use)
+  std::vector<char> subtreeMark_;        // 0 unknown, 1 below the invalid edge, 2 not
+  std::vector<VertexId> chain_;          // a parent chain being classified
 };
 
 }  // namespace btit::btitstar

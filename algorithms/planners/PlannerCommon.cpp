@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <exception>
+#include <stdexcept>
 
 namespace btit::planners {
 
@@ -80,22 +81,21 @@ ob::OptimizationObjectivePtr plannableObjective(const ob::Planner& planner) {
   return objective;
 }
 
-ob::InformedSamplerPtr informedSamplerOf(const ob::Planner& planner,
-                                         const ob::OptimizationObjectivePtr& objective,
+ob::InformedSamplerPtr informedSamplerOf(const ob::OptimizationObjectivePtr& objective,
+                                         const ob::ProblemDefinitionPtr& problem,
                                          unsigned int maxCalls) {
+  ob::InformedSamplerPtr sampler;
   try {
-    ob::InformedSamplerPtr sampler =
-        objective->allocInformedStateSampler(planner.getProblemDefinition(), maxCalls);
-    if (!sampler) {
-      OMPL_ERROR("%s: the objective '%s' gives no informed sampler", planner.getName().c_str(),
-                 objective->getDescription().c_str());
-    }
-    return sampler;
+    sampler = objective->allocInformedStateSampler(problem, maxCalls);
   } catch (const std::exception& error) {
-    OMPL_ERROR("%s: the objective '%s' cannot sample this problem: %s", planner.getName().c_str(),
-               objective->getDescription().c_str(), error.what());
-    return nullptr;
+    throw std::runtime_error("the objective '" + objective->getDescription() +
+                             "' cannot sample this problem: " + error.what());
   }
+  if (!sampler) {
+    throw std::runtime_error("the objective '" + objective->getDescription() +
+                             "' gives no informed sampler");
+  }
+  return sampler;
 }
 
 }  // namespace btit::planners

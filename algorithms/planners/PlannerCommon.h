@@ -36,11 +36,12 @@ void registerSolution(const ompl::base::Planner& planner,
 /// logging why not.
 ompl::base::OptimizationObjectivePtr plannableObjective(const ompl::base::Planner& planner);
 
-/// The objective's informed sampler with maxCalls draws per call, or nullptr after OMPL_ERROR
-/// when the objective cannot make one for this problem (OMPL's samplers throw, e.g. the path
-/// length's direct sampler on a space it does not support).
-ompl::base::InformedSamplerPtr informedSamplerOf(const ompl::base::Planner& planner,
-                                                 const ompl::base::OptimizationObjectivePtr& objective,
-                                                 unsigned int maxCalls);
+/// The objective's informed sampler for problem with maxCalls draws per call. Throws
+/// std::runtime_error, naming the objective and why, when the objective cannot make one for this
+/// problem (it returns none, or OMPL's sampler throws, e.g. the path length's direct sampler on
+/// a space it does not support); RandomGeometricGraph makes its sampler through this.
+ompl::base::InformedSamplerPtr informedSamplerOf(
+    const ompl::base::OptimizationObjectivePtr& objective,
+    const ompl::base::ProblemDefinitionPtr& problem, unsigned int maxCalls);
 
 }  // namespace btit::planners
