@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -106,6 +107,7 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
   specs_.optimizingPaths = true;
   specs_.directed = true;
   specs_.approximateSolutions = false;
+  specs_.recognizedGoal = ob::GOAL_STATE;
   specs_.canReportIntermediateSolutions = true;
 
   // String parameters carry their allowed values as the range suggestion (--list-params).
@@ -283,24 +285,31 @@ std::vector<VertexId> BTITstar::neighboursOf(std::size_t i) const {
 void BTITstar::setup() {
   ob::Planner::setup();
   if (!pdef_) return;
-  if (!pdef_->hasOptimizationObjective()) {
-    OMPL_ERROR("%s: the problem has no optimisation objective", getName().c_str());
-    setup_ = false;
-    return;
-  }
-  opt_ = pdef_->getOptimizationObjective();
-  if (pdef_->getStartStateCount() != 1 || !pdef_->getGoal()->hasType(ob::GOAL_STATE)) {
+  // A problem BTIT* cannot handle fails here with OMPL_ERROR; solve() then returns a status.
+  setup_ = false;
+  if (pdef_->getStartStateCount() != 1 || !pdef_->getGoal() ||
+      !pdef_->getGoal()->hasType(ob::GOAL_STATE)) {
     OMPL_ERROR("%s: needs exactly one start state and a GoalState goal", getName().c_str());
-    setup_ = false;
     return;
   }
+  opt_ = plannableObjective(*this);
+  if (!opt_) return;
   clear();
+  rgg_.reset();  // a graph of an earlier setup must not outlive the checks it points to
   checks_ = std::make_unique<MotionChecks>(si_, static_cast<int>(collisionStates_));
-  rgg_ = std::make_unique<RandomGeometricGraph>(si_, opt_, pdef_, informedSampling_);
+  // The graph makes the sampler (informed or uniform); one it cannot make refuses the problem.
+  try {
+    rgg_ = std::make_unique<RandomGeometricGraph>(si_, opt_, pdef_, informedSampling_);
+  } catch (const std::exception& error) {
+    OMPL_ERROR("%s: %s%s", getName().c_str(), error.what(),
+               informedSampling_ ? " (sampling=uniform plans without an informed sampler)" : "");
+    return;
+  }
   rgg_->setRewireFactor(rewireFactor_);
   rgg_->setUseKNearest(useKNearest_);
   rgg_->setChecks(checks_.get());
   graph_ = std::make_unique<Graph>(*this);
+  setup_ = true;
 }
 
 void BTITstar::clear() {
@@ -331,10 +340,24 @@ void BTITstar::addHeuristics() {
 
 ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
-  if (!setup_ || !rgg_) return ob::PlannerStatus::ABORT;
+  if (!setup_ || !rgg_) {
+    const bool goalState = pdef_->getGoal() && pdef_->getGoal()->hasType(ob::GOAL_STATE);
+    return goalState ? ob::PlannerStatus::ABORT : ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
   if (rgg_->vertexCount() == 0) {
-    rgg_->addRoot(si_->cloneState(pdef_->getStartState(0)));
-    rgg_->addRoot(si_->cloneState(pdef_->getGoal()->as<ob::GoalState>()->getState()));
+    const ob::State* start = pdef_->getStartState(0);
+    const ob::State* goal = pdef_->getGoal()->as<ob::GoalState>()->getState();
+    // As OMPL's planners do (PlannerInputStates): the roots must be valid states in the bounds.
+    if (!si_->satisfiesBounds(start) || !si_->isValid(start)) {
+      OMPL_ERROR("%s: the start state is invalid or outside the bounds", getName().c_str());
+      return ob::PlannerStatus::INVALID_START;
+    }
+    if (!si_->satisfiesBounds(goal) || !si_->isValid(goal)) {
+      OMPL_ERROR("%s: the goal state is invalid or outside the bounds", getName().c_str());
+      return ob::PlannerStatus::INVALID_GOAL;
+    }
+    rgg_->addRoot(si_->cloneState(start));
+    rgg_->addRoot(si_->cloneState(goal));
     addHeuristics();
   }
 
@@ -346,7 +369,13 @@ ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
     rgg_->useCompleteGraph();
     search(ptc);
   }
-  while (!ptc() && (maxBatches_ == 0 || batches_ < maxBatches_)) {
+  // As OMPL's optimizing planners: stop when the objective is satisfied, or when nothing can
+  // beat the incumbent (it costs the heuristic start-goal cost).
+  const auto improvable = [this] {
+    return !opt_->isSatisfied(ob::Cost(bestCost_)) &&
+           !(bestCost_ <= costToGoal_[0]);
+  };
+  while (!ptc() && improvable() && (maxBatches_ == 0 || batches_ < maxBatches_)) {
     if (prune_ && bestCost_ < prunedAt_) prune();
     if (!addBatch(ptc)) break;
     ++batches_;

@@ -3,11 +3,11 @@
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/geometric/PathGeometric.h>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 
@@ -53,7 +53,8 @@ class EITstar::Graph : public eitstar::EffortGraph {
                               : rgg.heuristicCost(a, b);
   }
   double trueCost(VertexId a, VertexId b) override { return planner_.rgg_->trueCost(a, b); }
-  int fullChecks(VertexId, VertexId) override { return planner_.checks_->statesPerEdge(); }
+  // N of the edge: fixed on btit's adapter, the space's resolution otherwise.
+  int fullChecks(VertexId a, VertexId b) override { return planner_.rgg_->statesPerEdge(a, b); }
   int check(VertexId a, VertexId b, int begin, int end) override {
     return planner_.rgg_->checkRanks(a, b, begin, end);
   }
@@ -163,25 +164,31 @@ void EITstar::setSuboptimalityFactor(double epsilon) {
 void EITstar::setup() {
   ob::Planner::setup();
   if (!pdef_) return;
-  if (!pdef_->hasOptimizationObjective()) {
-    OMPL_WARN("%s: no optimisation objective; using path length", getName().c_str());
-    pdef_->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si_));
-  }
-  opt_ = pdef_->getOptimizationObjective();
+  // A problem EIT* cannot handle fails here with OMPL_ERROR; solve() then returns a status.
+  setup_ = false;
   if (!pdef_->getGoal() || !pdef_->getGoal()->hasType(ob::GOAL_SAMPLEABLE_REGION)) {
     OMPL_ERROR("%s: the goal must be a GoalSampleableRegion", getName().c_str());
-    setup_ = false;
     return;
   }
-  // The graph's informed sampler is bounded: each call gives up after at most 100 draws
-  // (EIT_SPEC Sec. 5, #1195).
-  if (!rgg_) rgg_ = std::make_unique<RandomGeometricGraph>(si_, opt_, pdef_, true);
+  opt_ = plannableObjective(*this);
+  if (!opt_) return;
+  // The graph makes its informed sampler, bounded: each call gives up after at most 100 draws
+  // (EIT_SPEC Sec. 5, #1195); one it cannot make refuses the problem.
+  if (!rgg_) {
+    try {
+      rgg_ = std::make_unique<RandomGeometricGraph>(si_, opt_, pdef_, true);
+    } catch (const std::exception& error) {
+      OMPL_ERROR("%s: %s", getName().c_str(), error.what());
+      return;
+    }
+  }
   rgg_->setRewireFactor(rewireFactor_);
   rgg_->setUseKNearest(useKNearest_);
   checks_ = std::make_unique<MotionChecks>(si_, MotionChecks::statesPerEdgeOf(si_, 200));
   rgg_->setChecks(checks_.get());
   if (!graph_) graph_ = std::make_unique<Graph>(*this);
   if (!search_) createSearch();
+  setup_ = true;
 }
 
 void EITstar::createSearch() {
@@ -258,7 +265,11 @@ bool EITstar::continueSolving(const ob::PlannerTerminationCondition& ptc) const 
 
 ob::PlannerStatus EITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
-  if (!setup_ || !graph_) return ob::PlannerStatus::ABORT;
+  if (!setup_ || !graph_ || !rgg_) {
+    const bool sampleable =
+        pdef_->getGoal() && pdef_->getGoal()->hasType(ob::GOAL_SAMPLEABLE_REGION);
+    return sampleable ? ob::PlannerStatus::ABORT : ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
   if (!search_) createSearch();  // after clear()
   addStartsAndGoals(ptc);
   if (starts_.empty()) return ob::PlannerStatus::INVALID_START;

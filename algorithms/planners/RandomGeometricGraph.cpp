@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <stdexcept>
+#include <string>
 
 #include "algorithms/kinodynamic/KinodynamicObjective.h"
 #include "algorithms/planners/MotionChecks.h"
@@ -35,8 +38,18 @@ RandomGeometricGraph::RandomGeometricGraph(ob::SpaceInformationPtr si,
   nearest_->setDistanceFunction([this](const VertexId& a, const VertexId& b) {
     return si_->distance(states_[a], states_[b]);
   });
-  // Bounded draws: each call of the informed sampler gives up after at most 100 tries.
-  if (informedSampling_) informedSampler_ = objective_->allocInformedStateSampler(problem, 100u);
+  // Bounded draws: each call of the informed sampler gives up after at most 100 tries. A
+  // sampler that cannot be made is an error now (the planner's setup() reports it), not a
+  // crash at the first batch. The uniform sampler is made here only when it is the one used.
+  if (informedSampling_) {
+    informedSampler_ = informedSamplerOf(objective_, problem, 100u);
+  } else {
+    try {
+      uniformSampler_ = si_->allocStateSampler();
+    } catch (const std::exception& error) {
+      throw std::runtime_error(std::string("the state space gives no sampler: ") + error.what());
+    }
+  }
 }
 
 RandomGeometricGraph::~RandomGeometricGraph() { clear(); }
@@ -265,11 +278,16 @@ double RandomGeometricGraph::trueCost(VertexId a, VertexId b) {
   return entry.cost;
 }
 
+int RandomGeometricGraph::statesPerEdge(VertexId a, VertexId b) const {
+  // Fixed on btit's adapter, the space's resolution per edge otherwise (MotionChecks).
+  return checks_->statesPerEdge(states_[a], states_[b]);
+}
+
 int RandomGeometricGraph::checkRanks(VertexId a, VertexId b, int begin, int end) {
   const int first = checks_->check(states_[a], states_[b], begin, end);
   EdgeRecord& entry = record(a, b);
   if (!entry.invalid && begin <= entry.validRanks) {
-    if (first < std::min(end, checks_->statesPerEdge())) {
+    if (first < std::min(end, statesPerEdge(a, b))) {
       entry.invalid = true;
       entry.validRanks = std::max(entry.validRanks, first);
     } else {
@@ -281,8 +299,8 @@ int RandomGeometricGraph::checkRanks(VertexId a, VertexId b, int begin, int end)
 
 bool RandomGeometricGraph::checkFully(VertexId a, VertexId b) {
   EdgeRecord& entry = record(a, b);
-  const int n = checks_->statesPerEdge();
   if (entry.invalid) return false;
+  const int n = statesPerEdge(a, b);
   if (entry.validRanks >= n) return true;
   ++edgeChecks_;
   const int first = checks_->check(states_[a], states_[b], entry.validRanks, n);
@@ -299,7 +317,9 @@ std::optional<bool> RandomGeometricGraph::knownValidity(VertexId a, VertexId b) 
   const EdgeRecord* entry = findRecord(a, b);
   if (entry == nullptr) return std::nullopt;
   if (entry->invalid) return false;
-  if (checks_ != nullptr && entry->validRanks >= checks_->statesPerEdge()) return true;
+  if (checks_ != nullptr && entry->validRanks >= statesPerEdge(a, b)) {
+    return true;
+  }
   return std::nullopt;
 }
 

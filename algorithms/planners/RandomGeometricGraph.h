@@ -38,7 +38,10 @@ class MotionChecks;
 ///
 /// Per ordered pair (a, b), for the directed motion a -> b: the admissible cost estimate
 /// h^(a, b), the true cost c(a, b), and the check record (how many ranks of the edge's
-/// MotionChecks order are known valid, whether one was found invalid). Costs are computed once;
+/// MotionChecks order are known valid, whether one was found invalid). An edge's number of
+/// ranks N is MotionChecks::statesPerEdge(a, b): fixed on btit's kinodynamic adapter, the
+/// space's validity-checking resolution per edge in any other OMPL program; a record is
+/// complete when its valid ranks reach that edge's N. Costs are computed once;
 /// ranks are checked once. Records of pruned vertices are dropped.
 class RandomGeometricGraph {
  public:
@@ -57,7 +60,8 @@ class RandomGeometricGraph {
 
   /// A graph over si's space with objective's costs; edges checked by checks (may be null until
   /// setChecks). informedSampling: draw from the objective's informed sampler (else si's
-  /// uniform sampler).
+  /// uniform sampler). Throws std::runtime_error, saying why, when that sampler cannot be made
+  /// (informedSamplerOf; a space without a sampler).
   RandomGeometricGraph(ompl::base::SpaceInformationPtr si,
                        ompl::base::OptimizationObjectivePtr objective,
                        const ompl::base::ProblemDefinitionPtr& problem, bool informedSampling);
@@ -140,10 +144,13 @@ class RandomGeometricGraph {
   /// True cost c(a, b), computed once (objective->motionCost; when the objective's heuristic is
   /// its cost, the same value as heuristicCost).
   double trueCost(VertexId a, VertexId b);
+  /// N(a, b), the number of ranks of a -> b (MotionChecks::statesPerEdge(from, to)); needs
+  /// the checks set.
+  int statesPerEdge(VertexId a, VertexId b) const;
   /// Checks ranks [begin, end) of a -> b through the checks; extends the record when the range
   /// starts where the known-valid prefix ends. Returns the first invalid rank, or end.
   int checkRanks(VertexId a, VertexId b, int begin, int end);
-  /// Validity of a -> b over all N ranks, checking only ranks not yet known (each rank once).
+  /// Validity of a -> b over all N(a, b) ranks, checking only ranks not yet known (each rank once).
   bool checkFully(VertexId a, VertexId b);
   /// What is known about a -> b's validity without checking: true when every rank is known
   /// valid, false when one was invalid, nothing otherwise.

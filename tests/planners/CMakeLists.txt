@@ -4,6 +4,7 @@ add_executable(test_planners
   BTITstarTest.cpp
   BTITstarBatchOracleTest.cpp
   EITstarTest.cpp
+  GeometricTest.cpp
   MotionChecksTest.cpp
   RandomGeometricGraphTest.cpp
   PlannerTestSupport.cpp

@@ -5,8 +5,11 @@
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/goals/GoalState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "algorithms/Problem.h"
@@ -151,6 +154,61 @@ TEST(RandomGeometricGraph, CheckRecordsCheckEveryRankOfAnEdgeOnce) {
   }
   EXPECT_GT(validEdges, 0);
   EXPECT_GT(invalidEdges, 0);
+}
+
+TEST(RandomGeometricGraph, OnAGeometricSpaceARecordIsCompleteAtItsEdgesOwnNumberOfStates) {
+  // R^2 with a disc obstacle and OMPL's DiscreteMotionValidator: N(a, b) is the space's
+  // validSegmentCount of the edge, so edges of different lengths have different N, and an edge
+  // is known valid exactly when its own N states were checked (and OMPL's checkMotion agrees).
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 1.0);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([](const ob::State* s) {
+    const double* x = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    return std::hypot(x[0] - 0.5, x[1] - 0.5) > 0.2;
+  });
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(space), goal(space);
+  start[0] = 0.1, start[1] = 0.1, goal[0] = 0.9, goal[1] = 0.9;
+  pdef->setStartAndGoalStates(start, goal);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  MotionChecks checks(si, 200);
+  ASSERT_EQ(checks.statesPerEdge(), 0);  // per edge
+  RandomGeometricGraph graph(si, pdef->getOptimizationObjective(), pdef, true);
+  graph.setChecks(&checks);
+  graph.addRoot(si->cloneState(start.get()));
+  graph.addRoot(si->cloneState(goal.get()));
+  ASSERT_TRUE(graph.sampleBatch(40, std::numeric_limits<double>::infinity(), kNever));
+  graph.commitBatch(std::numeric_limits<double>::infinity());
+  int validEdges = 0, invalidEdges = 0;
+  std::set<int> sizes;
+  for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+    for (VertexId y : graph.neighbours(v)) {
+      const int n = static_cast<int>(space->validSegmentCount(graph.state(v), graph.state(y)));
+      EXPECT_EQ(graph.statesPerEdge(v, y), std::max(1, n));
+      sizes.insert(n);
+      const std::uint64_t before = checks.stateChecks();
+      const int first = graph.checkRanks(v, y, 0, 2);
+      const bool valid = first == std::min(2, n) && graph.checkFully(v, y);
+      const std::uint64_t used = checks.stateChecks() - before;
+      EXPECT_LE(used, static_cast<std::uint64_t>(n));
+      if (valid) {
+        EXPECT_EQ(used, static_cast<std::uint64_t>(n));
+        ++validEdges;
+      } else {
+        ++invalidEdges;
+      }
+      EXPECT_EQ(graph.knownValidity(v, y), std::optional<bool>(valid));
+      EXPECT_EQ(valid, si->checkMotion(graph.state(v), graph.state(y)));
+      const std::uint64_t again = checks.stateChecks();
+      EXPECT_EQ(graph.checkFully(v, y), valid);
+      EXPECT_EQ(checks.stateChecks(), again);
+    }
+  }
+  EXPECT_GT(validEdges, 0);
+  EXPECT_GT(invalidEdges, 0);
+  EXPECT_GT(sizes.size(), 5u);  // many different N
 }
 
 }  // namespace
