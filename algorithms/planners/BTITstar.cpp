@@ -159,6 +159,14 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
   addPlannerProgressProperty("termination seconds DOUBLE",
                              [this] { return std::to_string(terminationSeconds_); });
   addPlannerProgressProperty("lazy repairs INTEGER", count(lazyRepairs_));
+  // The counters at the first solution (0 until there is one): where a first solution's time
+  // goes, e.g. how many batches start and goal needed to connect.
+  addPlannerProgressProperty("first solution batches INTEGER", count(atFirstSolution_.batches));
+  addPlannerProgressProperty("first solution samples INTEGER", count(atFirstSolution_.samples));
+  addPlannerProgressProperty("first solution collision checks INTEGER",
+                             count(atFirstSolution_.collisionChecks));
+  addPlannerProgressProperty("first solution steering evaluations INTEGER",
+                             count(atFirstSolution_.steeringEvaluations));
 }
 
 BTITstar::~BTITstar() { clear(); }
@@ -323,6 +331,7 @@ void BTITstar::clear() {
   bestCost_ = prunedAt_ = std::numeric_limits<double>::infinity();
   rootsSearched_ = false;
   iterations_ = batches_ = expansions_ = edgesEvaluated_ = 0;
+  atFirstSolution_ = {};
   terminationChecks_ = lazyRepairs_ = 0;
   terminationSeconds_ = 0.0;
 }
@@ -425,6 +434,10 @@ void BTITstar::recordImprovement(double cost, const std::vector<VertexId>& path)
     OMPL_ERROR("%s: the search reported a path with an edge that was not checked valid",
                getName().c_str());
     return;
+  }
+  if (!std::isfinite(bestCost_)) {
+    atFirstSolution_ = {batches_, rgg_->samples(), rgg_->edgeChecks(),
+                        rgg_->steeringEvaluations()};
   }
   bestCost_ = cost;
   std::vector<const ob::State*> states;

@@ -164,6 +164,13 @@ class BTITstar : public ompl::base::Planner {
   std::uint64_t edgesEvaluated_ = 0;
   std::uint64_t terminationChecks_ = 0;
   std::uint64_t lazyRepairs_ = 0;
+  // Counters when the first solution was registered (batch 0: the direct root search).
+  struct FirstSolutionCounters {
+    std::uint64_t batches = 0;
+    std::uint64_t samples = 0;
+    std::uint64_t collisionChecks = 0;
+    std::uint64_t steeringEvaluations = 0;
+  } atFirstSolution_;
   double terminationSeconds_ = 0.0;
 };
 

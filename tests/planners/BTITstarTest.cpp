@@ -393,6 +393,51 @@ TEST(BTITstarSampling, UniformRadiusCountsEveryDrawnSampleNotOnlyThePrunedSet) {
                    rdiscRadius(1.001, si->getStateDimension(), si->getSpaceMeasure(), drawn));
 }
 
+// The "first solution ..." progress properties freeze the counters when the first solution is
+// registered: the batch they name is the first whose search connects start and goal (one batch
+// fewer finds nothing on the same samples), and its samples are exactly that run's samples.
+TEST(BTITstarProgress, FirstSolutionCountersNameTheBatchThatConnectedStartAndGoal) {
+  const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kLabDir));
+  const auto run = [&](std::uint32_t seed, unsigned int batches) {
+    AdapterOptions options;
+    options.sampler.seed = seed;
+    auto setup = std::make_unique<KinodynamicSetup>(problem, options);
+    auto planner = makeBtit(*setup, {{"samples_per_batch", "100"},
+                                     {"max_batches", std::to_string(batches)}});
+    planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+    return std::make_pair(std::move(setup), planner);
+  };
+  const auto counter = [](const BTITstar& planner, const std::string& name) {
+    return std::stoull(planner.getPlannerProgressProperties().at(name + " INTEGER")());
+  };
+  int connectedLater = 0;
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE(seed);
+    const auto [setup, planner] = run(seed, 30);
+    ASSERT_TRUE(std::isfinite(planner->bestCost()));
+    const auto batch = counter(*planner, "first solution batches");
+    ASSERT_GE(batch, 1u) << "the lab's direct edge is blocked: batch 0 cannot solve";
+    ASSERT_LE(batch, counter(*planner, "batches"));
+    EXPECT_LE(counter(*planner, "first solution collision checks"),
+              counter(*planner, "collision checks"));
+    EXPECT_LE(counter(*planner, "first solution steering evaluations"),
+              counter(*planner, "steering evaluations"));
+    const auto [setupAt, plannerAt] = run(seed, static_cast<unsigned int>(batch));
+    ASSERT_TRUE(std::isfinite(plannerAt->bestCost()));
+    EXPECT_EQ(counter(*plannerAt, "first solution batches"), batch);
+    EXPECT_EQ(counter(*plannerAt, "first solution samples"), counter(*plannerAt, "samples"));
+    EXPECT_EQ(counter(*plannerAt, "first solution samples"),
+              counter(*planner, "first solution samples"));
+    if (batch > 1) {
+      const auto [setupBefore, plannerBefore] = run(seed, static_cast<unsigned int>(batch - 1));
+      EXPECT_FALSE(std::isfinite(plannerBefore->bestCost()));
+      EXPECT_EQ(counter(*plannerBefore, "first solution batches"), 0u);
+      ++connectedLater;
+    }
+  }
+  EXPECT_GE(connectedLater, 3) << "too few seeds needed more than one batch to test anything";
+}
+
 TEST(BTITstarParameters, ComponentsAreParametersWithThePaperDefaults) {
   const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kWallGapDi));
   KinodynamicSetup setup(problem, AdapterOptions{});
