@@ -32,7 +32,6 @@ the output is written only when everything was read.
 """
 
 import argparse
-import gzip
 import json
 import math
 import os
@@ -97,27 +96,9 @@ def read_experiment(directory):
     if not isinstance(descriptor, dict) or not isinstance(descriptor.get("name"), str):
         raise InputError(f"{directory}/descriptor.json: field 'name': expected a string")
     plain = os.path.join(directory, "trials.jsonl")
-    packed = plain + ".gz"
-    if os.path.exists(plain) == os.path.exists(packed):
+    if os.path.exists(plain) == os.path.exists(plain + ".gz"):
         raise InputError(f"{directory}: expected exactly one of trials.jsonl and trials.jsonl.gz")
-    path = plain if os.path.exists(plain) else packed
-    opener = gzip.open if path.endswith(".gz") else open
-    trials = []
-    with opener(path, "rt", encoding="utf-8") as stream:
-        for number, line in enumerate(stream, 1):
-            if not line.strip():
-                continue
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError as error:
-                raise InputError(f"{path}:{number}: not JSON ({error})") from None
-            if not isinstance(record, dict) or not isinstance(record.get("label"), str):
-                raise InputError(f"{path}:{number}: field 'label': expected a string")
-            record["_source"] = f"{path}:{number}"
-            plot_results.validate(record)
-            trials.append(record)
-    if not trials:
-        raise InputError(f"{path}: no trials")
+    trials, _ = plot_results.load([directory])  # validated, each with its "file:line"
     version = optional_json(os.path.join(directory, "version.json"))
     machine = optional_json(os.path.join(directory, "machine.json"))
     return descriptor, trials, version, machine

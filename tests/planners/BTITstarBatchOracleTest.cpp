@@ -33,16 +33,6 @@ using algorithms::kinodynamic::KinodynamicSetup;
 
 const ob::PlannerTerminationCondition kNever([] { return false; });
 
-// Free 14 x 8 m space; the direct 12 m rest-to-rest edge breaks the velocity bound, so the
-// optimum needs intermediate states.
-algorithms::Problem freeSpace() {
-  Eigen::VectorXd start(4), goal(4);
-  start << 1.0, 4.0, 0.0, 0.0;
-  goal << 13.0, 4.0, 0.0, 0.0;
-  return algorithms::testing::makeProblem("double_integrator_2d",
-                                          algorithms::testing::emptyWorld2d(14.0, 8.0), start, goal);
-}
-
 // A 10 x 6 m room with a 1.5 x 3 m pillar between start and goal: around it above or below.
 algorithms::Problem pillar() {
   environments::World world = algorithms::testing::emptyWorld2d(10.0, 6.0, 0.1);
@@ -255,7 +245,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Group{"detour", [] { return load(testing::kDetourDi); },
               seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}, 40, 4), 20},
-        Group{"free_space", freeSpace, seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 30, 4), 20},
+        Group{"free_space", testing::freeSpaceDi, seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 30, 4), 20},
         Group{"pillar", pillar, seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 40, 4), 15}),
     [](const auto& info) { return info.param.name; });
 

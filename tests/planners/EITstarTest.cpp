@@ -44,16 +44,6 @@ algorithms::Problem load(const std::string& relative) {
   return algorithms::loadProblem(algorithms::testing::sourcePath(relative));
 }
 
-// Free 14 x 8 m space; the direct 12 m rest-to-rest edge peaks at 2.12 m/s > 2: invalid by the
-// state bounds, so even free space needs a graph search.
-algorithms::Problem freeSpace() {
-  Eigen::VectorXd start(4), goal(4);
-  start << 1.0, 4.0, 0.0, 0.0;
-  goal << 13.0, 4.0, 0.0, 0.0;
-  return algorithms::testing::makeProblem("double_integrator_2d",
-                                          algorithms::testing::emptyWorld2d(14.0, 8.0), start, goal);
-}
-
 std::shared_ptr<EITstar> makeEit(const KinodynamicSetup& setup,
                                  std::map<std::string, std::string> params) {
   params.try_emplace("use_k_nearest", "0");  // btit's registry default (r-disc)
@@ -109,7 +99,7 @@ TEST_P(EITstarOracle, FixedSampleSetRunToExhaustionEqualsDirectedDijkstra) {
 
 INSTANTIATE_TEST_SUITE_P(
     DoubleIntegrator, EITstarOracle,
-    ::testing::Values(OracleCase{"free_space", freeSpace, 150, 1, true},
+    ::testing::Values(OracleCase{"free_space", testing::freeSpaceDi, 150, 1, true},
                       OracleCase{"wall_gap_di", [] { return load(kWallGapDi); }, 150, 1, true},
                       OracleCase{"detour", [] { return load(kDetourDi); }, 300, 2, true},
                       OracleCase{"detour", [] { return load(kDetourDi); }, 500, 3, true},

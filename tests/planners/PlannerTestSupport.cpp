@@ -4,8 +4,17 @@
 #include <queue>
 
 #include "common/Error.h"
+#include "tests/algorithms/TestSupport.h"
 
 namespace btit::planners::testing {
+
+algorithms::Problem freeSpaceDi() {
+  Eigen::VectorXd start(4), goal(4);
+  start << 1.0, 4.0, 0.0, 0.0;
+  goal << 13.0, 4.0, 0.0, 0.0;
+  return algorithms::testing::makeProblem("double_integrator_2d",
+                                          algorithms::testing::emptyWorld2d(14.0, 8.0), start, goal);
+}
 
 ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::State*(std::size_t)>& state,
                          const std::function<bool(std::size_t)>& root, double radius,

@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "algorithms/Problem.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 
 namespace btit::planners::testing {
@@ -29,6 +30,10 @@ inline constexpr const char* kLabDir = "environments/worlds/lab_dir.problem.json
 inline constexpr const char* kWallGapLq = "environments/worlds/wall_gap_lq.problem.json";
 /// The goal inside a closed room: no path exists on any graph.
 inline constexpr const char* kWalledGoal = "tests/planners/data/walled_goal.problem.json";
+
+/// Free 14 x 8 m DI space, start (1, 4) and goal (13, 4) at rest: the direct 12 m rest-to-rest
+/// edge peaks at 2.12 m/s > 2, invalid by the state bounds, so even free space needs a search.
+algorithms::Problem freeSpaceDi();
 
 /// A shortest path found by rggDijkstra.
 struct ShortestPath {
