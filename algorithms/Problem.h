@@ -1,5 +1,5 @@
 // A kinodynamic planning problem: a system, a world, a start and a goal state, read from the
-// problem descriptor contract of DESIGN.md.
+// problem descriptor contract of docs/ARCHITECTURE.md.
 #pragma once
 
 #include <Eigen/Core>

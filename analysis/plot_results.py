@@ -6,7 +6,8 @@ Usage:
         [--confidence 0.95] [--resolution S] [--log-time] [--title T] [--labels A,B,...]
         [--csv FILE]
 
-Statistics follow DESIGN.md (Statistics, PDT's convention) and reuse analysis/summarize.py:
+Statistics follow docs/ARCHITECTURE.md (Statistics, PDT's convention) and reuse
+analysis/summarize.py:
 
 - top panel, per configuration label: on the grid r, 2r, ..., time limit (r the descriptor's
   `cost_resolution`, or --resolution), each trial's best cost so far (infinite before its

@@ -12,8 +12,8 @@ corners), translucent so that stacked obstacles look darker. --slice AXIS=VALUE 
 view: the exact cross-sections of the boxes with that plane (this shows windows in walls and
 holes in floors, which projections hide).
 
-With a solution file (DESIGN.md "Solution file"), the dense trajectory is drawn as a line and
-the waypoints as dots; the title gives planner, cost and duration.
+With a solution file (docs/ARCHITECTURE.md "Solution file"), the dense trajectory is drawn as a
+line and the waypoints as dots; the title gives planner, cost and duration.
 
 The output format follows each -o file's extension (.png, .svg, .pdf). Exit status 2 on bad
 input (missing file, bad JSON, missing field), naming the file and the field.

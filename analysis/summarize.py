@@ -6,8 +6,8 @@ per configuration label, a Markdown table (or JSON with --json):
 
 - success: solved trials / trials, with a Clopper-Pearson interval;
 - initial-solution time and cost, and final cost: medians with the confidence interval of
-  PDT's convention (DESIGN.md, Statistics): the median of n sorted values is at 0-based index
-  ceil(0.5 (n - 1)); its interval [x_l, x_u] is the narrowest symmetric widening [i - o, i + o]
+  PDT's convention (docs/ARCHITECTURE.md, Statistics): the median of n sorted values is at
+  0-based index ceil(0.5 (n - 1)); its interval [x_l, x_u] is the narrowest symmetric widening [i - o, i + o]
   whose binomial coverage F(u) - F(l), F the Binomial(n, 1/2) CDF, reaches the confidence.
   Unsolved trials count as infinite time and cost, so a median is infinite when half of the
   trials or more did not solve, exactly as in the cost-over-time plots.

@@ -26,14 +26,14 @@ import math
 import os
 import sys
 
-# state dimension and position dimension of each system (DESIGN.md "Systems")
+# state dimension and position dimension of each system (docs/ARCHITECTURE.md "Systems")
 SYSTEMS = {
     "double_integrator_2d": (4, 2),
     "double_integrator_3d": (6, 3),
     "linearized_quadrotor": (10, 3),
 }
 
-# default bounds of the non-position coordinates (DESIGN.md "Problem descriptor")
+# default bounds of the non-position coordinates (docs/ARCHITECTURE.md "Problem descriptor")
 SYSTEM_DEFAULT_BOUNDS = {
     "double_integrator_2d": ([-2.0, -2.0], [2.0, 2.0]),
     "double_integrator_3d": ([-2.0, -2.0, -2.0], [2.0, 2.0, 2.0]),
@@ -89,7 +89,7 @@ def _vector(path, obj, key, n=None, field=None):
 
 
 def validate_world(path, w, prefix=""):
-    """Validates a world object (DESIGN.md "World (JSON)"); returns it with floats."""
+    """Validates a world object (docs/ARCHITECTURE.md "World (JSON)"); returns it with floats."""
     p = prefix
     if not isinstance(w, dict):
         raise InputError(path, p.rstrip(".") or None, "world must be a JSON object")
@@ -199,7 +199,7 @@ def load_problem(path):
 
 
 def load_solution(path, problem=None):
-    """Loads and validates a solution file (DESIGN.md "Solution file")."""
+    """Loads and validates a solution file (docs/ARCHITECTURE.md "Solution file")."""
     sol = load_json(path, "solution file")
     if not isinstance(sol, dict):
         raise InputError(path, None, "solution must be a JSON object")

@@ -31,7 +31,7 @@ struct LtiSystem {
   void validate() const;
 };
 
-/// The built-in models of DESIGN.md, looked up by name: "double_integrator_2d",
+/// The built-in models of docs/ARCHITECTURE.md, looked up by name: "double_integrator_2d",
 /// "double_integrator_3d", "linearized_quadrotor". Throws InputError for an unknown name.
 LtiSystem makeSystem(const std::string& name);
 

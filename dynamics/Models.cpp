@@ -1,4 +1,4 @@
-// The built-in models of DESIGN.md ("Systems"), with the paper's state bounds.
+// The built-in models of docs/ARCHITECTURE.md ("Systems"), with the paper's state bounds.
 #include <functional>
 #include <map>
 

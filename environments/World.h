@@ -1,5 +1,5 @@
 // A planning world: workspace bounds, a sphere robot and box obstacles, read from the World
-// JSON contract of DESIGN.md.
+// JSON contract of docs/ARCHITECTURE.md.
 #pragma once
 
 #include <Eigen/Core>

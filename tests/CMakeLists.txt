@@ -1,8 +1,12 @@
 include(GoogleTest)
-# Shared paths for tests: the repository root (worlds, reference files under ../shared).
-set(BTIT_TEST_DEFINITIONS
-    BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BTIT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+# Under the sanitizers the test lists are read when CTest runs, not after each link: a build
+# then never runs an instrumented binary, and CTest's environment (scripts/test.sh --sanitize
+# sets the sanitizer options) applies to the listing too.
+if(BTIT_SANITIZE)
+  set(CMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE PRE_TEST)
+endif()
+# Paths for tests: the repository root (worlds, problems, test data).
+set(BTIT_TEST_DEFINITIONS BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(dynamics)
 add_subdirectory(environments)
@@ -17,3 +21,8 @@ add_subdirectory(runner)
 add_test(NAME analysis.python
          COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/analysis
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The repository stands alone: no file reads, links or cites a path outside it.
+add_test(NAME repository.standalone
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_standalone.py
+                 ${PROJECT_SOURCE_DIR})

@@ -22,7 +22,7 @@ class MotionChecks;
 /// parameterised by direction) runs over it with non-lazy edge checks, the on-the-fly heuristic
 /// update (C1), a pluggable termination policy (C2) and informed sampling (C3).
 ///
-/// Departures from the authors' code (shared/reference/BTIT_REFERENCE.md): edges are directed
+/// Departures from the authors' code (docs/BTIT_REFERENCE.md): edges are directed
 /// (forward c*(x, n), backward c*(n, x)) with validity and cost cached per directed edge; a
 /// found solution is never discarded (each batch's search starts from the incumbent and only
 /// looks for cheaper paths); the returned path has no repeated state. Each batch runs its search

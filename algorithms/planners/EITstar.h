@@ -1,5 +1,5 @@
 // EIT*: Effort Informed Trees (Strub and Gammell, IJRR 2022), as btit's own OMPL planner, with
-// directed edges (../shared/reference/EIT_SPEC.md).
+// directed edges (docs/EIT_SPEC.md).
 #pragma once
 
 #include <ompl/base/Planner.h>

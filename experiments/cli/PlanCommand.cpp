@@ -34,15 +34,15 @@ constexpr const char* kUsage =
     "       btit plan --list-planners\n"
     "  Runs one planner on a problem descriptor for at most --time seconds (default 2) and\n"
     "  prints the first and final solution cost and time. --out writes the solution file\n"
-    "  (DESIGN.md) with the seed and every planner parameter. --set sets a planner parameter\n"
-    "  by its OMPL name (see --list-params). --states-per-edge: collision-check states per edge\n"
-    "  (default 200). --no-state-bounds checks positions only. --no-steering-cache solves every\n"
-    "  steering request afresh (for measurements). Samples are uniform in the state bounds\n"
-    "  with probability --sampler-full-share, else the non-position coordinates are uniform in\n"
-    "  --sampler-rest-fraction of their ranges around rest (defaults: 0.1 and 0.2 for the\n"
-    "  quadrotor, 1 and 1, plain uniform, for the double integrators). --distance-weight scales\n"
-    "  the non-position coordinates in the neighbour distance (default 1). Exit status: 0 solved,\n"
-    "  1 no solution within the time limit, 2 bad input.\n";
+    "  (docs/ARCHITECTURE.md) with the seed and every planner parameter. --set sets a planner\n"
+    "  parameter by its OMPL name (see --list-params). --states-per-edge: collision-check states\n"
+    "  per edge (default 200). --no-state-bounds checks positions only. --no-steering-cache\n"
+    "  solves every steering request afresh (for measurements). Samples are uniform in the state\n"
+    "  bounds with probability --sampler-full-share, else the non-position coordinates are\n"
+    "  uniform in --sampler-rest-fraction of their ranges around rest (defaults: 0.1 and 0.2 for\n"
+    "  the quadrotor, 1 and 1, plain uniform, for the double integrators). --distance-weight\n"
+    "  scales the non-position coordinates in the neighbour distance (default 1). Exit status: 0\n"
+    "  solved, 1 no solution within the time limit, 2 bad input.\n";
 
 struct PlanOptions {
   std::string problemPath;

@@ -1,4 +1,4 @@
-// The solution file of `btit plan` (DESIGN.md, "Solution file"): waypoints, re-steered
+// The solution file of `btit plan` (docs/ARCHITECTURE.md, "Solution file"): waypoints, re-steered
 // segments and a dense trajectory.
 #pragma once
 

@@ -97,7 +97,8 @@ class CostOverTime(unittest.TestCase):
         trials = [trial("A", [(0.05, c + 50), (0.08, c)]) for c in costs]
         at95 = curves_at(trials, [0.1], 0.95)
         at99 = curves_at(trials, [0.1], 0.99)
-        # DESIGN.md: n = 100, 95% -> indices 40..60, 99% -> 37..63 of the sorted values.
+        # docs/ARCHITECTURE.md (Statistics): n = 100, 95% -> indices 40..60, 99% -> 37..63 of the
+        # sorted values.
         self.assertEqual((at95["median"][0], at95["lower"][0], at95["upper"][0]),
                          (150.0, 140.0, 160.0))
         self.assertEqual((at99["median"][0], at99["lower"][0], at99["upper"][0]),

@@ -26,7 +26,7 @@ def trial(label, time=None, cost=None, final=None):
 
 class MedianInterval(unittest.TestCase):
     def test_design_md_indices_for_100_values(self):
-        # DESIGN.md: n = 100, 95% -> indices 40..60, 99% -> 37..63.
+        # docs/ARCHITECTURE.md (Statistics): n = 100, 95% -> indices 40..60, 99% -> 37..63.
         self.assertEqual(sm.median_interval(list(range(100)), 0.95), (50, 40, 60))
         self.assertEqual(sm.median_interval(list(range(100)), 0.99), (50, 37, 63))
 

@@ -1,4 +1,5 @@
-// Steering against ../shared/reference/steering_pairs.json and hand-checked special cases.
+// Steering against the reference values of tests/dynamics/data/steering_pairs.json and
+// hand-checked special cases.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -11,8 +12,10 @@ namespace btit::dynamics {
 namespace {
 
 TEST(SteeringReference, MatchesReferencePairsToTwelveDigits) {
-  std::ifstream file(std::string(BTIT_SHARED_DIR) + "/reference/steering_pairs.json");
-  ASSERT_TRUE(file) << "missing " << BTIT_SHARED_DIR << "/reference/steering_pairs.json";
+  const std::string path =
+      std::string(BTIT_SOURCE_DIR) + "/tests/dynamics/data/steering_pairs.json";
+  std::ifstream file(path);
+  ASSERT_TRUE(file) << "missing " << path;
   const auto reference = nlohmann::json::parse(file);
   int checked = 0;
   for (const auto& pair : reference.at("pairs")) {

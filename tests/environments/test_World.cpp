@@ -1,4 +1,5 @@
-// The World JSON contract of DESIGN.md: loading, round trip, and one test per kind of bad input.
+// The World JSON contract of docs/ARCHITECTURE.md: loading, round trip, and one test per kind of
+// bad input.
 #include <gtest/gtest.h>
 
 #include <cmath>

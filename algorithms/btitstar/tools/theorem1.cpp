@@ -301,7 +301,7 @@ Instance makeInstance(const btit::dynamics::Steering& steering, const EdgeChecke
   return inst;
 }
 
-// Median at 0-based index ceil(0.5 (n - 1)) of the sorted values (DESIGN.md, PDT convention).
+// Median at 0-based index ceil(0.5 (n - 1)) of the sorted values (docs/ARCHITECTURE.md, PDT).
 double median(std::vector<double> values) {
   if (values.empty()) {
     return std::nan("");
