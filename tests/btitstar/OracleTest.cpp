@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <tuple>
 
 #include "DijkstraOracle.h"
 #include "RandomInstances.h"
@@ -25,10 +26,68 @@ bool sameCost(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
 }
 
+// The instance's graph seen through the SearchGraph interface, recording every isValid call
+// the search makes, independently of the search's own edgesEvaluated counter and of the
+// graph's validityChecks() (both count at that same call).
+class RecordingGraph : public SearchGraph {
+ public:
+  explicit RecordingGraph(ExplicitGraph& graph) : graph_(graph) {}
+  VertexId root(Direction d) const override { return graph_.root(d); }
+  std::size_t vertexCount() const override { return graph_.vertexCount(); }
+  double heuristic(Direction d, VertexId v) const override { return graph_.heuristic(d, v); }
+  void neighbours(Direction d, VertexId v, std::vector<Arc>& out) override {
+    graph_.neighbours(d, v, out);
+  }
+  bool isValid(Direction d, VertexId v, VertexId y) override {
+    checks.emplace_back(d, v, y);
+    const bool valid = graph_.isValid(d, v, y);
+    rejected += valid ? 0 : 1;
+    return valid;
+  }
+  double minimumArcCost() const override { return graph_.minimumArcCost(); }
+
+  std::vector<std::tuple<Direction, VertexId, VertexId>> checks;  ///< Every call, in order.
+  std::size_t rejected = 0;                                       ///< Calls that said invalid.
+
+ private:
+  ExplicitGraph& graph_;
+};
+
+// Every collision check the search reports is one it made, of a real arc out of a vertex it
+// expanded on that side, and no directed edge is checked twice in one search (closed sets are
+// per direction, nothing is reopened, so each arc is considered at most once).
+std::string checkEdgeEvaluations(const ExplicitGraph& graph, const RecordingGraph& recorded,
+                                 const SearchResult& result) {
+  if (result.edgesEvaluated != recorded.checks.size()) {
+    return "edgesEvaluated " + std::to_string(result.edgesEvaluated) + " but " +
+           std::to_string(recorded.checks.size()) + " isValid calls";
+  }
+  std::set<std::pair<Direction, VertexId>> expanded;
+  for (const ExpansionRecord& e : result.expanded) {
+    expanded.emplace(e.side, e.vertex);
+  }
+  std::set<std::tuple<Direction, VertexId, VertexId>> seen;
+  for (const auto& [d, v, y] : recorded.checks) {
+    const std::string edge =
+        std::string(toString(d)) + " " + std::to_string(v) + "-" + std::to_string(y);
+    const ExplicitArc* arc = d == Direction::Forward ? graph.findArc(v, y) : graph.findArc(y, v);
+    if (arc == nullptr) {
+      return "checked " + edge + ", which is not an arc";
+    }
+    if (expanded.count({d, v}) == 0) {
+      return "checked " + edge + " without expanding " + std::to_string(v) + " on that side";
+    }
+    if (!seen.emplace(d, v, y).second) {
+      return "checked " + edge + " twice";
+    }
+  }
+  return "";
+}
+
 // With an initial incumbent C0 a search reports only paths cheaper than C0: the optimum when
 // it is below C0, otherwise infinity and no path.
 TEST(Oracle, SoundPoliciesEqualDijkstraAndOthersReturnValidPathsNeverCheaper) {
-  std::size_t solvable = 0, unsolvable = 0, aboveOptimum = 0;
+  std::size_t solvable = 0, unsolvable = 0, aboveOptimum = 0, rejectedChecks = 0;
   for (std::uint32_t seed = 0; seed < kInstances; ++seed) {
     RandomInstance instance = makeRandomInstance(seed);
     ExplicitGraph& graph = instance.graph;
@@ -48,13 +107,16 @@ TEST(Oracle, SoundPoliciesEqualDijkstraAndOthersReturnValidPathsNeverCheaper) {
           options.heuristicUpdate = heuristicUpdate;
           options.prune = variant != 2;
           options.initialIncumbent = c0;
-          const std::size_t checksBefore = graph.validityChecks();
-          const SearchResult result = BidirectionalSearch(graph, options).run();
+          options.recordExpansions = true;
+          RecordingGraph recorded(graph);
+          const SearchResult result = BidirectionalSearch(recorded, options).run();
           const std::string where =
               instance.description + ", policy " + policy + ", heuristic update " +
               (heuristicUpdate ? "on" : "off") + ", C0 " + std::to_string(c0) + ", returned " +
               std::to_string(result.cost) + ", optimum " + std::to_string(optimum);
-          ASSERT_EQ(result.edgesEvaluated, graph.validityChecks() - checksBefore) << where;
+          const std::string evaluations = checkEdgeEvaluations(graph, recorded, result);
+          ASSERT_EQ(evaluations, "") << where;
+          rejectedChecks += recorded.rejected;
           const double expected = optimum < c0 ? optimum : kInfinity;
           // C0 = C* with real costs: summing the same path in another order may land one ulp
           // below C0, a legitimate (if negligible) improvement.
@@ -85,6 +147,7 @@ TEST(Oracle, SoundPoliciesEqualDijkstraAndOthersReturnValidPathsNeverCheaper) {
   }
   EXPECT_GT(solvable, kInstances / 2);
   EXPECT_GT(unsolvable, 20u);
+  EXPECT_GT(rejectedChecks, 1000u);  // invalid edges were met, so validity mattered
   RecordProperty("aboveOptimum", std::to_string(aboveOptimum));
 }
 
