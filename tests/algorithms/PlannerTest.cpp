@@ -8,10 +8,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 #include <utility>
 
@@ -221,33 +224,86 @@ TEST(PlannerRegistry, RequiredParameterCannotBeChanged) {
   }
 }
 
-// Re-checks `btit plan --out` solution files (paths separated by ':' in BTIT_RECHECK_SOLUTIONS,
-// problem paths inside them relative to the working directory) with the same independent
-// re-check as the planner tests: how the measurements in algorithms/README.md were verified.
-TEST(SolutionFiles, PassIndependentRecheckAtTheirCost) {
-  const char* list = std::getenv("BTIT_RECHECK_SOLUTIONS");
-  if (list == nullptr || *list == '\0') {
-    GTEST_SKIP() << "BTIT_RECHECK_SOLUTIONS not set";
+// A `btit plan --out` solution file: its problem (resolved against root when relative) and its
+// waypoints.
+struct SolutionFile {
+  nlohmann::json json;
+  Problem problem;
+  std::vector<Eigen::VectorXd> waypoints;
+};
+
+SolutionFile readSolutionFile(const std::string& path, const std::string& root) {
+  std::ifstream in(path);
+  if (!in) {
+    throw std::runtime_error(path + ": cannot open");
   }
-  std::stringstream paths(list);
-  std::string path;
-  while (std::getline(paths, path, ':')) {
-    std::ifstream in(path);
-    ASSERT_TRUE(in) << path;
-    const auto solution = nlohmann::json::parse(in);
-    const Problem problem = loadProblem(solution.at("problem").get<std::string>());
-    std::vector<Eigen::VectorXd> waypoints;
-    for (const auto& x : solution.at("waypoints")) {
-      const auto values = x.get<std::vector<double>>();
-      waypoints.emplace_back(Eigen::Map<const Eigen::VectorXd>(
-          values.data(), static_cast<Eigen::Index>(values.size())));
+  SolutionFile file;
+  file.json = nlohmann::json::parse(in);
+  std::string problem = file.json.at("problem").get<std::string>();
+  if (!root.empty() && !problem.empty() && problem.front() != '/') {
+    problem = root + "/" + problem;
+  }
+  file.problem = loadProblem(problem);
+  for (const auto& x : file.json.at("waypoints")) {
+    const auto values = x.get<std::vector<double>>();
+    file.waypoints.emplace_back(Eigen::Map<const Eigen::VectorXd>(
+        values.data(), static_cast<Eigen::Index>(values.size())));
+  }
+  return file;
+}
+
+// The committed solution files (tests/algorithms/data/solutions, written by `btit plan --out`
+// from the repository root on the detour problems) and any listed in BTIT_RECHECK_SOLUTIONS
+// (paths separated by ':', problem paths inside them relative to the working directory) pass
+// the planner tests' independent re-check at the cost they state: how the measurements in
+// algorithms/README.md were verified.
+TEST(SolutionFiles, PassIndependentRecheckAtTheirCost) {
+  std::vector<std::pair<std::string, std::string>> files;  // (path, root of its problem path)
+  for (const auto& entry : std::filesystem::directory_iterator(testing::dataPath("solutions"))) {
+    if (entry.path().extension() == ".json") {
+      files.emplace_back(entry.path().string(), BTIT_SOURCE_DIR);
     }
-    const auto check = testing::recheckSolution(problem, waypoints, 1000);
+  }
+  ASSERT_GE(files.size(), 3u) << "committed solution files missing";
+  if (const char* list = std::getenv("BTIT_RECHECK_SOLUTIONS"); list != nullptr) {
+    std::stringstream paths(list);
+    for (std::string path; std::getline(paths, path, ':');) {
+      if (!path.empty()) {
+        files.emplace_back(path, "");
+      }
+    }
+  }
+  std::set<std::string> systems;
+  for (const auto& [path, root] : files) {
+    const SolutionFile file = readSolutionFile(path, root);
+    ASSERT_GE(file.waypoints.size(), 3u) << path << ": a detour has intermediate waypoints";
+    const auto check = testing::recheckSolution(file.problem, file.waypoints, 1000);
     EXPECT_TRUE(check.ok) << path << ": " << check.failure;
-    const double cost = solution.at("cost").get<double>();
+    const double cost = file.json.at("cost").get<double>();
     EXPECT_NEAR(check.cost, cost, 1e-6 * cost) << path;
+    systems.insert(file.json.at("system").get<std::string>());
     std::cout << path << ": re-checked, cost " << check.cost << "\n";
   }
+  EXPECT_GE(systems.size(), 2u);  // a double integrator and the quadrotor
+}
+
+// The re-check above can fail on these files: without its intermediate waypoints each detour
+// solution runs into the wall it goes around.
+TEST(SolutionFiles, RecheckRejectsTheDetourCutShort) {
+  std::size_t rejected = 0, files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::dataPath("solutions"))) {
+    if (entry.path().extension() != ".json") {
+      continue;
+    }
+    ++files;
+    const SolutionFile file = readSolutionFile(entry.path().string(), BTIT_SOURCE_DIR);
+    const std::vector<Eigen::VectorXd> direct{file.waypoints.front(), file.waypoints.back()};
+    const auto check = testing::recheckSolution(file.problem, direct, 1000);
+    EXPECT_FALSE(check.ok) << entry.path() << ": the direct motion passed";
+    rejected += check.ok ? 0 : 1;
+  }
+  EXPECT_GE(files, 3u);
+  EXPECT_EQ(rejected, files);
 }
 
 }  // namespace

@@ -142,9 +142,8 @@ TEST(WorldRoundTrip, AxisAlignedBoxesGetNoRotationField) {
 TEST(WorldLoad, EveryShippedWorldLoads) {
   const std::filesystem::path dir =
       std::filesystem::path(BTIT_SOURCE_DIR) / "environments" / "worlds";
-  if (!std::filesystem::exists(dir)) {
-    GTEST_SKIP() << "no environments/worlds yet";
-  }
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  std::size_t worlds = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     // Problem descriptors (*.problem.json) live beside the worlds and are not worlds.
     const std::string file = entry.path().filename().string();
@@ -152,7 +151,11 @@ TEST(WorldLoad, EveryShippedWorldLoads) {
       continue;
     }
     EXPECT_NO_THROW(loadWorld(entry.path().string())) << entry.path();
+    ++worlds;
   }
+  // empty_2d, empty_3d, wall_gap_2d, wall_gap_3d, lab_dir, lab_lq: finding fewer means the
+  // listing went wrong, not that every world loads.
+  EXPECT_GE(worlds, 6u);
 }
 
 TEST(WorldErrors, FileNotFound) {
