@@ -153,17 +153,20 @@ TEST(Oracle, SoundPoliciesEqualDijkstraAndOthersReturnValidPathsNeverCheaper) {
 
 // MM-style keys (heuristic update on) meet in the middle: no expanded vertex has g > C*/2.
 TEST(Oracle, SoundAndMeetPoliciesExpandNoVertexPastHalfTheOptimum) {
+  std::size_t solvable = 0, expansions = 0;
   for (std::uint32_t seed = 0; seed < kInstances; ++seed) {
     RandomInstance instance = makeRandomInstance(seed);
     const double optimum = optimalCost(instance.graph);
     if (!std::isfinite(optimum)) {
       continue;
     }
+    ++solvable;
     for (const char* policy : {"mm", "meet-safe", "meet"}) {
       SearchOptions options;
       options.termination = policy;
       options.recordExpansions = true;
       const SearchResult result = BidirectionalSearch(instance.graph, options).run();
+      expansions += result.expanded.size();
       for (const ExpansionRecord& e : result.expanded) {
         ASSERT_LE(e.costToCome, optimum / 2 + 1e-9 * optimum)
             << instance.description << ", policy " << policy << ", " << toString(e.side)
@@ -171,6 +174,8 @@ TEST(Oracle, SoundAndMeetPoliciesExpandNoVertexPastHalfTheOptimum) {
       }
     }
   }
+  EXPECT_GT(solvable, kInstances / 2);
+  EXPECT_GT(expansions, 3 * solvable);  // the bound was checked on real searches
 }
 
 // MEET_SPEC Sec. 3: on unit-cost graphs MEET's conditions were found sound (about 10k

@@ -77,11 +77,13 @@ TEST(Contract, ImprovementCallbackReportsStrictlyDecreasingValidPaths) {
 }
 
 TEST(Contract, FirstIntersectionStopsAtTheFirstImprovingMeeting) {
+  std::size_t solvable = 0;
   for (std::uint32_t seed = 0; seed < 300; ++seed) {
     RandomInstance instance = makeRandomInstance(seed);
     if (std::isinf(optimalCost(instance.graph))) {
       continue;
     }
+    ++solvable;
     for (const char* policy : {"first-intersection", "first-intersection-then-meet"}) {
       SearchOptions options;
       options.termination = policy;
@@ -90,6 +92,7 @@ TEST(Contract, FirstIntersectionStopsAtTheFirstImprovingMeeting) {
       EXPECT_EQ(result.stopReason, StopReason::FirstIntersection) << instance.description;
     }
   }
+  EXPECT_GT(solvable, 150u);
 }
 
 TEST(Contract, AbortPredicateEndsTheSearchBeforeTheNextExpansion) {

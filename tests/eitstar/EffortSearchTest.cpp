@@ -467,6 +467,7 @@ TEST(EpsilonSwitch, FirstSolutionTakesTheCheapToCheckCorridorThenTheOptimalOne) 
 }
 
 TEST(Pruning, AfterASolutionEveryVertexThatCannotBeatItIsPrunedAndDetached) {
+  std::size_t solved = 0, pruned = 0;
   for (std::uint32_t seed = 500; seed < 520; ++seed) {
     Instance instance = randomInstance(seed, 40, 0.3, 0.1);
     ExplicitEffortGraph& graph = instance.graph;
@@ -477,6 +478,8 @@ TEST(Pruning, AfterASolutionEveryVertexThatCannotBeatItIsPrunedAndDetached) {
     const double best = search.bestCost();
     const auto removed = search.prune();
     const std::set<VertexId> gone(removed.begin(), removed.end());
+    ++solved;
+    pruned += gone.size();
     for (VertexId v = 2; v < graph.vertexCount(); ++v) {
       const bool hopeless = search.costFromStarts(v) + search.costToGoals(v) > best;
       EXPECT_EQ(gone.count(v) != 0, hopeless) << "vertex " << v;
@@ -490,6 +493,8 @@ TEST(Pruning, AfterASolutionEveryVertexThatCannotBeatItIsPrunedAndDetached) {
     EXPECT_TRUE(search.consistent(&why)) << why;
     EXPECT_EQ(search.bestCost(), best);  // pruning never loses the incumbent
   }
+  EXPECT_GE(solved, 10u);  // instances with a solution, where pruning has something to do
+  EXPECT_GT(pruned, 0u);
 }
 
 TEST(Bookkeeping, QueuesStayConsistentUnderArbitraryOperations) {
