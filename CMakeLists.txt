@@ -15,6 +15,20 @@ if(BTIT_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer (scripts/build.sh --sanitize, into
+# build-sanitize/). Every report is fatal: UBSan does not recover, ASan halts on the first error
+# (tests/sanitizer.env sets the runtime options). Under ASan Eigen stops assuming that malloc
+# aligns, so Eigen objects allocated in btit (instrumented) and freed inside Debian's libompl
+# (uninstrumented) would be reported as bad frees: EIGEN_MALLOC_ALREADY_ALIGNED=1 makes both
+# sides agree (docs/ARCHITECTURE.md, "Sanitizer builds"). -O1 (after Release's -O3, so it wins)
+# keeps the instrumented build and its stack traces affordable on a small machine.
+option(BTIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(BTIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -O1 -fno-omit-frame-pointer -g1 -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
 # Third-party headers are included as SYSTEM so that their warnings do not hide ours.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
