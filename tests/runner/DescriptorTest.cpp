@@ -125,7 +125,8 @@ TEST(Descriptor, SamplingDistributionIsBothOrNeitherAndInRange) {
   ScratchDirectory scratch;
   const std::string path = scratch / "descriptor.json";
   testing::writeText(path, descriptor.dump());
-  const auto& distribution = resolveDescriptor(path).configs.at(0).adapter.sampler.distribution;
+  const Experiment experiment = resolveDescriptor(path);  // owns what the reference reads
+  const auto& distribution = experiment.configs.at(0).adapter.sampler.distribution;
   ASSERT_TRUE(distribution);
   EXPECT_DOUBLE_EQ(distribution->restFraction, 0.2);
   // Left out: the problem's system decides (unset here, resolved by the setup).
