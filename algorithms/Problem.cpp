@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/Error.h"
+#include "common/JsonFile.h"
 #include "environments/CollisionChecker.h"
 
 namespace btit::algorithms {
@@ -184,16 +185,8 @@ Problem parseProblem(const nlohmann::json& descriptor, const std::string& source
 }
 
 Problem loadProblem(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw InputError(describeInput(path, "", "cannot open the problem file"));
-  }
-  nlohmann::json descriptor;
-  try {
-    descriptor = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw InputError(describeInput(path, "", std::string("malformed JSON: ") + error.what()));
-  }
+  const nlohmann::json descriptor =
+      readJsonFile(path, "cannot open the problem file", "malformed JSON");
   const auto base = std::filesystem::path(path).parent_path().string();
   return parseProblem(descriptor, path, base.empty() ? "." : base);
 }

@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "common/Error.h"
+#include "common/JsonFile.h"
 
 namespace btit::environments {
 
@@ -213,6 +214,13 @@ World parseWorld(const nlohmann::json& j, const std::string& source) {
                   "must be greater than bounds.lower[" + std::to_string(i) + "] = " +
                       formatNumber(world.lower[i]) + ", got " + formatNumber(world.upper[i]));
     }
+    // Samplers, measures and projections need a finite extent, not only finite ends.
+    if (!std::isfinite(world.upper[i] - world.lower[i])) {
+      reader.fail(indexField("bounds.upper", i),
+                  "the span from bounds.lower[" + std::to_string(i) + "] = " +
+                      formatNumber(world.lower[i]) + " is beyond double range, got " +
+                      formatNumber(world.upper[i]));
+    }
   }
 
   const json& robot = reader.member(j, "", "robot");
@@ -236,24 +244,7 @@ World parseWorld(const nlohmann::json& j, const std::string& source) {
 }
 
 World loadWorld(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) {
-    throw InputError(describeInput(path, "", "cannot open file"));
-  }
-  std::stringstream text;
-  text << file.rdbuf();
-  json j;
-  try {
-    j = json::parse(text.str());
-  } catch (const json::exception& e) {
-    // nlohmann's text already gives line, column and the offending token; drop its id prefix.
-    std::string what = e.what();
-    const auto prefixEnd = what.find("] ");
-    if (prefixEnd != std::string::npos) {
-      what = what.substr(prefixEnd + 2);
-    }
-    throw InputError(describeInput(path, "", "invalid JSON: " + what));
-  }
+  const json j = readJsonFile(path, "cannot open file", "invalid JSON");
   return parseWorld(j, path);
 }
 

@@ -4,7 +4,10 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <chrono>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -44,6 +47,28 @@ constexpr const char* kUsage =
     "  scales the non-position coordinates in the neighbour distance (default 1). Exit status: 0\n"
     "  solved, 1 no solution within the time limit, 2 bad input.\n";
 
+/// Longest --time accepted (s): about 11.6 days, far below the steady clock's range.
+constexpr double kMaxTimeLimit = 1e6;
+
+/// Refuses an --out path that cannot be written, before any planning time is spent.
+void checkWritable(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (fs::is_directory(path, error)) {
+    throw InputError(describeInput("--out", "", "'" + path + "' is a directory"));
+  }
+  const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".")
+                                                               : fs::path(path).parent_path();
+  if (!fs::is_directory(parent, error)) {
+    throw InputError(describeInput(
+        "--out", "", "'" + path + "': its folder '" + parent.string() + "' does not exist"));
+  }
+  const bool exists = fs::exists(path, error);
+  if (::access(exists ? path.c_str() : parent.c_str(), W_OK) != 0) {
+    throw InputError(describeInput("--out", "", "'" + path + "' is not writable"));
+  }
+}
+
 struct PlanOptions {
   std::string problemPath;
   std::string planner;
@@ -69,12 +94,15 @@ PlanOptions parseOptions(const Args& args) {
       options.planner = requireValue(args, k, flag);
     } else if (flag == "--time") {
       options.timeLimit = parseDouble(requireValue(args, k, flag), flag);
-      if (!(options.timeLimit > 0.0)) {
-        throw InputError(describeInput(flag, "", "must be positive, got " + args[k]));
+      // Above the bound the deadline (now + limit on the steady clock) would overflow.
+      if (!(options.timeLimit > 0.0 && options.timeLimit <= kMaxTimeLimit)) {
+        throw InputError(describeInput(
+            flag, "", "must be in (0, " + formatDouble(kMaxTimeLimit) + "] s, got " + args[k]));
       }
     } else if (flag == "--seed") {
+      // OMPL refuses seed 0 (it would silently use 1 and report another seed).
       options.seed = static_cast<std::uint32_t>(
-          parseInteger(requireValue(args, k, flag), flag, 0, 4294967295L));
+          parseInteger(requireValue(args, k, flag), flag, 1, 4294967295L));
     } else if (flag == "--out") {
       options.out = requireValue(args, k, flag);
     } else if (flag == "--set") {
@@ -164,6 +192,9 @@ int runPlan(const Args& args) {
     }
   }
   const PlanOptions options = parseOptions(args);
+  if (!options.out.empty()) {
+    checkWritable(options.out);
+  }
   if (!options.verbose) {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   }

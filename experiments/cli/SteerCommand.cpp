@@ -56,6 +56,18 @@ int runSteer(const Args& args) {
   const Eigen::VectorXd x0 = parseVector(from, "--from", steering.system().stateDimension());
   const Eigen::VectorXd x1 = parseVector(to, "--to", steering.system().stateDimension());
   const dynamics::SteerResult result = steering.solve(x0, x1);
+  // Far apart or very fast states can take tau* or c* beyond double range; states that differ
+  // below double resolution of the Gramian can come out as cost 0. Neither is an answer.
+  if (!std::isfinite(result.tau) || !std::isfinite(result.cost)) {
+    throw InputError("--from " + from + " --to " + to +
+                     ": the optimal cost is beyond double precision (tau = " +
+                     formatDouble(result.tau) + ", cost = " + formatDouble(result.cost) + ")");
+  }
+  if (x0 != x1 && !(result.cost > 0.0)) {
+    throw InputError("--from " + from + " --to " + to +
+                     ": the states differ by less than steering resolves (cost " +
+                     formatDouble(result.cost) + ")");
+  }
 
   std::ostringstream out;
   out << "{\"tau\": " << formatDouble(result.tau) << ", \"cost\": " << formatDouble(result.cost);

@@ -10,6 +10,7 @@
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/Problem.h"
 #include "common/Error.h"
+#include "common/JsonFile.h"
 
 namespace btit::runner {
 
@@ -27,15 +28,7 @@ std::string shown(const json& value) {
 }
 
 json readJsonFile(const std::string& path, const std::string& what) {
-  std::ifstream file(path);
-  if (!file) {
-    throw InputError(describeInput(path, "", "cannot read the " + what));
-  }
-  try {
-    return json::parse(file);
-  } catch (const json::parse_error& error) {
-    throw InputError(describeInput(path, "", std::string("malformed JSON: ") + error.what()));
-  }
+  return btit::readJsonFile(path, "cannot read the " + what, "malformed JSON");
 }
 
 std::set<std::string> keysOf(const json& object) {
@@ -90,6 +83,11 @@ long positiveInteger(const json& value, const std::string& source, const std::st
   }
   return value.get<long>();
 }
+
+/// Longest time per trial (s), as for `btit plan --time`.
+constexpr double kMaxTrialTime = 1e6;
+/// Most cost-over-time grid times per trial (time / cost_resolution).
+constexpr double kMaxCostGridPoints = 1e6;
 
 double positiveNumber(const json& value, const std::string& source, const std::string& field) {
   if (!value.is_number() || !std::isfinite(value.get<double>()) || !(value.get<double>() > 0.0)) {
@@ -331,8 +329,21 @@ Experiment experimentFromResolved(const json& resolved, const std::string& sourc
   experiment.trials =
       positiveInteger(required(resolved, "trials", source, ""), source, "trials", 100000000);
   experiment.time = positiveNumber(required(resolved, "time", source, ""), source, "time");
+  // A longer budget would overflow the trial's deadline on the steady clock.
+  if (experiment.time > kMaxTrialTime) {
+    throw InputError(describeInput(source, "time",
+                                   "must be at most " + shown(json(kMaxTrialTime)) + " s, got " +
+                                       shown(resolved.at("time"))));
+  }
   experiment.costResolution =
       positiveNumber(required(resolved, "cost_resolution", source, ""), source, "cost_resolution");
+  // The exports and plots walk the grid r, 2r, ..., time: bound its length.
+  if (experiment.time / experiment.costResolution > kMaxCostGridPoints) {
+    throw InputError(describeInput(
+        source, "cost_resolution",
+        "gives more than " + shown(json(kMaxCostGridPoints)) + " grid times over " +
+            shown(resolved.at("time")) + " s, got " + shown(resolved.at("cost_resolution"))));
+  }
   if (experiment.costResolution > experiment.time) {
     throw InputError(describeInput(source, "cost_resolution",
                                    "must not exceed the time per trial (" +
