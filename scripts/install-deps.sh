@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev
   python3 python3-numpy python3-scipy python3-matplotlib
   sqlite3 parallel
+  clang-format
 )
 
 missing=()

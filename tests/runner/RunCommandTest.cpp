@@ -227,8 +227,13 @@ TEST(RunCommand, DrawsAProgressBarInPlaceOnATerminal) {
 TEST(RunCommand, InterruptRecordsNoUnfinishedTrialAndResumes) {
   ScratchDirectory scratch;
   const std::string out = scratch / "out";
+  // The interrupt goes out once the first trial is recorded, so the runner's handler is in
+  // place (a background job of sh starts with SIGINT ignored) however slow its start-up, e.g.
+  // under the sanitizers; a fixed delay raced with it. 7 trials are then still to come.
   const auto run = shell(btit("run '" + kTiny + "' --out '" + out +
-                              "' --trials 4 --jobs 2 & sleep 0.6; kill -INT $!; wait $!"));
+                              "' --trials 4 --jobs 2 & pid=$!; i=0; while [ ! -s '" + out +
+                              "/trials.jsonl' ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); "
+                              "done; kill -INT $pid; wait $pid"));
   EXPECT_EQ(run.status, 130) << run.err;
   EXPECT_NE(run.err.find("interrupted"), std::string::npos) << run.err;
   const auto partial = testing::trialRecords(out);
