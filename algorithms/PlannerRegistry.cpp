@@ -1,6 +1,4 @@
 #include "algorithms/PlannerRegistry.h"
-#include "algorithms/planners/BTITstar.h"
-#include "algorithms/planners/EITstar.h"
 
 #include <ompl/geometric/planners/informedtrees/ABITstar.h>
 #include <ompl/geometric/planners/informedtrees/AITstar.h>
@@ -12,6 +10,8 @@
 
 #include <memory>
 
+#include "algorithms/planners/BTITstar.h"
+#include "algorithms/planners/EITstar.h"
 #include "common/Error.h"
 
 namespace btit::algorithms {
@@ -73,8 +73,11 @@ const std::vector<PlannerEntry>& plannerEntries() {
        factory<ompl::geometric::ABITstar>(std::string("kABITstar")), kRdisc},
       {"aitstar", "OMPL's Adaptively Informed Trees (AIT*)", HeuristicMode::SymmetricPositionBound,
        factory<ompl::geometric::AITstar>(), kRdiscExactOnly},
-      {"btitstar", "btit's Bidirectional Tight Informed Trees (BTIT*)", HeuristicMode::Steering,
-       factory<planners::BTITstar>(), {}},
+      {"btitstar",
+       "btit's Bidirectional Tight Informed Trees (BTIT*)",
+       HeuristicMode::Steering,
+       factory<planners::BTITstar>(),
+       {}},
       {"eitstar", "btit's Effort Informed Trees (EIT*)", HeuristicMode::Steering,
        factory<planners::EITstar>(), kRdiscExactOnly},
       {"rrtstar", "OMPL's RRT* (r-disc)", HeuristicMode::Steering,
@@ -82,8 +85,11 @@ const std::vector<PlannerEntry>& plannerEntries() {
       {"informedrrtstar", "OMPL's Informed RRT* (r-disc, btit's informed sampler)",
        HeuristicMode::Steering, factory<ompl::geometric::InformedRRTstar>(), kRdisc,
        kDirectedRewiring},
-      {"rrtconnect", "OMPL's RRT-Connect (feasibility only, not optimising)",
-       HeuristicMode::Steering, factory<ompl::geometric::RRTConnect>(false), {},
+      {"rrtconnect",
+       "OMPL's RRT-Connect (feasibility only, not optimising)",
+       HeuristicMode::Steering,
+       factory<ompl::geometric::RRTConnect>(false),
+       {},
        kNoIntermediateStates},
   };
   return entries;
@@ -128,10 +134,10 @@ ompl::base::PlannerPtr makePlanner(const std::string& name,
       if (declared.setParam(key, value) && declared.getParam(key)->getValue() == fixed->second) {
         continue;
       }
-      throw InputError(describeInput(
-          "--set " + key + "=" + value, "",
-          "planner '" + name + "' needs " + key + "=" + entry.required.at(key) +
-              " to stay correct with directed edges (see algorithms/README.md)"));
+      throw InputError(
+          describeInput("--set " + key + "=" + value, "",
+                        "planner '" + name + "' needs " + key + "=" + entry.required.at(key) +
+                            " to stay correct with directed edges (see algorithms/README.md)"));
     }
     const bool known = declared.hasParam(key);
     if (known && declared.setParam(key, value)) {

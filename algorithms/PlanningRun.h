@@ -15,8 +15,8 @@ namespace btit::algorithms {
 
 /// A solution cost reached at a time since the start of solve().
 struct CostEvent {
-  double time = 0.0;  ///< Seconds since solve() started.
-  double cost = 0.0;  ///< Cost the planner reported.
+  double time = 0.0;               ///< Seconds since solve() started.
+  double cost = 0.0;               ///< Cost the planner reported.
   std::uint64_t motionChecks = 0;  ///< Motions checked since solve() started (deterministic).
 };
 

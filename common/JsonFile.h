@@ -39,8 +39,9 @@ inline nlohmann::json readJsonFile(const std::string& path, const std::string& c
   }
   const auto depthLimit = [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
     if (depth > kMaxJsonDepth) {
-      throw InputError(describeInput(path, "", malformed + ": nested deeper than " +
-                                                   std::to_string(kMaxJsonDepth) + " levels"));
+      throw InputError(describeInput(
+          path, "",
+          malformed + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels"));
     }
     return true;
   };

@@ -160,7 +160,8 @@ VerifierResult solveSteeringNumerically(const LtiSystem& system, const Eigen::Ve
   weight << system.R / 3.0, system.R / 6.0, system.R / 6.0, system.R / 3.0;
   const int unknowns = m * (intervals + 1);
   Eigen::MatrixXd effort = Eigen::MatrixXd::Zero(unknowns, unknowns);
-  for (int k = 0; k < intervals; ++k) effort.block(k * m, k * m, 2 * m, 2 * m) += weight / intervals;
+  for (int k = 0; k < intervals; ++k)
+    effort.block(k * m, k * m, 2 * m, 2 * m) += weight / intervals;
   const Eigen::LLT<Eigen::MatrixXd> effortFactor(effort);
   const ProjectedCost projected{&map, &effortFactor, x0, x1, intervals};
 
@@ -170,9 +171,9 @@ VerifierResult solveSteeringNumerically(const LtiSystem& system, const Eigen::Ve
   for (double initialTau : options.initialDurations) {
     double logTau = std::log(initialTau);
     ceres::Problem problem;
-    auto* cost = new ceres::NumericDiffCostFunction<ProjectedCost, ceres::CENTRAL,
-                                                    ceres::DYNAMIC, 1>(
-        new ProjectedCost(projected), ceres::TAKE_OWNERSHIP, 1 + n);
+    auto* cost =
+        new ceres::NumericDiffCostFunction<ProjectedCost, ceres::CENTRAL, ceres::DYNAMIC, 1>(
+            new ProjectedCost(projected), ceres::TAKE_OWNERSHIP, 1 + n);
     problem.AddResidualBlock(cost, nullptr, &logTau);
     problem.SetParameterLowerBound(&logTau, 0, std::log(options.minimumDuration));
     problem.SetParameterUpperBound(&logTau, 0, std::log(options.maximumDuration));
@@ -185,7 +186,8 @@ VerifierResult solveSteeringNumerically(const LtiSystem& system, const Eigen::Ve
     solverOptions.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(solverOptions, &problem, &summary);
-    if (std::getenv("BTIT_CERES_DEBUG")) std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
+    if (std::getenv("BTIT_CERES_DEBUG"))
+      std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
 
     const double tau = std::exp(logTau);
     const Eigen::VectorXd stacked = projected.knots(tau, nullptr);

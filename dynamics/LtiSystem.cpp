@@ -17,8 +17,8 @@ std::string shapeOf(const Eigen::MatrixXd& m) {
   throw InputError(describeInput("system '" + s.name + "'", field, what));
 }
 
-void requireShape(const LtiSystem& s, const char* field, const Eigen::MatrixXd& m, Eigen::Index rows,
-                  Eigen::Index cols) {
+void requireShape(const LtiSystem& s, const char* field, const Eigen::MatrixXd& m,
+                  Eigen::Index rows, Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols) {
     fail(s, field,
          "expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix, got " +
@@ -81,7 +81,8 @@ void LtiSystem::validate() const {
   Eigen::MatrixXd power = Eigen::MatrixXd::Identity(n, n);
   for (Eigen::Index k = 0; k < n; ++k) power = power * A;
   if (power.cwiseAbs().maxCoeff() > 1e-9 * std::pow(aScale, static_cast<double>(n))) {
-    fail(*this, "A", "must be nilpotent (A^n = 0); btit's exact steering needs a polynomial e^(At)");
+    fail(*this, "A",
+         "must be nilpotent (A^n = 0); btit's exact steering needs a polynomial e^(At)");
   }
 
   // Controllable: the Kalman matrix [B, AB, ..., A^(n-1) B] has full rank.

@@ -18,7 +18,7 @@ struct LtiSystem {
   Eigen::VectorXd lower;                ///< n lower state bounds.
   Eigen::VectorXd upper;                ///< n upper state bounds.
   std::vector<std::string> stateNames;  ///< n coordinate names, e.g. "px", "vx".
-  int positionDimension = 0;            ///< The first positionDimension coordinates are the position.
+  int positionDimension = 0;  ///< The first positionDimension coordinates are the position.
 
   /// Number of state coordinates n.
   int stateDimension() const { return static_cast<int>(A.rows()); }

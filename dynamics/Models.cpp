@@ -34,7 +34,8 @@ LtiSystem doubleIntegrator(int dimension) {
     s.upper(dimension + axis) = 2.0;
     s.stateNames.push_back(std::string("p") + axisNames[axis]);
   }
-  for (int axis = 0; axis < dimension; ++axis) s.stateNames.push_back(std::string("v") + axisNames[axis]);
+  for (int axis = 0; axis < dimension; ++axis)
+    s.stateNames.push_back(std::string("v") + axisNames[axis]);
   s.positionDimension = dimension;
   return s;
 }

@@ -52,7 +52,9 @@ inline double horner(const double* a, int degree, double x) {
 double bracketedRoot(const double* a, int degree, double lo, double hi, double fLo,
                      double start = std::numeric_limits<double>::quiet_NaN()) {
   const bool increasing = fLo < 0.0;
-  const auto split = [&] { return lo > 0.0 && hi > 8.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi); };
+  const auto split = [&] {
+    return lo > 0.0 && hi > 8.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+  };
   double x = start >= lo && start <= hi ? start : split();
   double lastStep = std::numeric_limits<double>::infinity();
   int slowSteps = 0;
@@ -149,7 +151,8 @@ int risingRoots(const double* q, int degree, double hi, double* minima) {
 void Trajectory::state(double t, double* out) const {
   const double sigma = tau_ > 0.0 ? std::clamp(t / tau_, 0.0, 1.0) : 0.0;
   const int stride = stateDegree_ + 1;
-  for (int i = 0; i < n_; ++i) out[i] = horner(&stateCoefficients_[i * stride], stateDegree_, sigma);
+  for (int i = 0; i < n_; ++i)
+    out[i] = horner(&stateCoefficients_[i * stride], stateDegree_, sigma);
 }
 
 void Trajectory::control(double t, double* out) const {
@@ -181,8 +184,8 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
   m_ = system_.inputDimension();
   const std::string who = "system '" + system_.name + "'";
   if (n_ > kMaxStates) {
-    throw InputError(describeInput(who, "A", "steering supports at most " +
-                                                 std::to_string(kMaxStates) + " states"));
+    throw InputError(describeInput(
+        who, "A", "steering supports at most " + std::to_string(kMaxStates) + " states"));
   }
   const auto& A = system_.A;
   const auto& B = system_.B;
@@ -593,7 +596,8 @@ void Steering::trajectory(const double* x0, const double* x1, const SteerResult&
     term = system_.A.transpose() * term * (tau / (k + 1));
   }
   for (int l = 0; l < m_; ++l) {
-    for (int j = 0; j < uStride; ++j) traj.controlCoefficients_[l * uStride + j] = controlCoeffs(l, j);
+    for (int j = 0; j < uStride; ++j)
+      traj.controlCoefficients_[l * uStride + j] = controlCoeffs(l, j);
   }
 
   // x(sigma): integrate dx/dsigma = tau (A x + B u + c) along the chains, lowest weight first.
@@ -633,8 +637,8 @@ void Steering::hermiteTrajectory(const double* x0, const double* x1, Trajectory&
     // Derivatives of z in sigma at both ends: tau^k d^k z / dt^k.
     double start[kMaxCoeffs];
     double end[kMaxCoeffs];
-    double product = 1.0;      // a_0 ... a_(k-1)
-    double shorter = 1.0;      // a_0 ... a_(k-2)
+    double product = 1.0;  // a_0 ... a_(k-1)
+    double shorter = 1.0;  // a_0 ... a_(k-2)
     double tauPower = 1.0;
     for (int k = 0; k < w; ++k) {
       const int i = chain.coordinates[k];
@@ -692,17 +696,17 @@ void Steering::hermiteTrajectory(const double* x0, const double* x1, Trajectory&
 
 void Steering::checkState(const Eigen::VectorXd& x, const char* which) const {
   if (x.size() != n_) {
-    throw InputError(describeInput(which, "", "expected " + std::to_string(n_) + " values for " +
-                                                  system_.name + ", got " +
-                                                  std::to_string(x.size())));
+    throw InputError(describeInput(which, "",
+                                   "expected " + std::to_string(n_) + " values for " +
+                                       system_.name + ", got " + std::to_string(x.size())));
   }
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(x(i))) {
       std::ostringstream value;
       value << x(i);
-      throw InputError(describeInput(std::string(which) + "[" + std::to_string(i) + "] (" +
-                                         system_.stateNames[i] + ")",
-                                     "", "must be finite, got " + value.str()));
+      throw InputError(describeInput(
+          std::string(which) + "[" + std::to_string(i) + "] (" + system_.stateNames[i] + ")", "",
+          "must be finite, got " + value.str()));
     }
   }
 }

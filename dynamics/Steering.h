@@ -39,8 +39,8 @@ class Trajectory {
   double cost_ = 0.0;
   int n_ = 0;
   int m_ = 0;
-  int stateDegree_ = 0;    // highest power of sigma in x
-  int controlDegree_ = 0;  // highest power of sigma in u
+  int stateDegree_ = 0;                      // highest power of sigma in x
+  int controlDegree_ = 0;                    // highest power of sigma in u
   std::vector<double> stateCoefficients_;    // n x (stateDegree_ + 1), row-major per coordinate
   std::vector<double> controlCoefficients_;  // m x (controlDegree_ + 1)
 };
@@ -119,10 +119,11 @@ class Steering {
     int j;
     double value;
   };
-  std::vector<Entry> driftEntries_;    // nonzeros of A, ordered by increasing w_i
-  std::vector<Entry> gramianInverse_;  // nonzeros of M = G(1)^-1 with i <= j (off-diagonals doubled)
-  std::vector<Entry> inputEntries_;    // nonzeros of B, ordered like driftEntries_
-  std::vector<int> order_;             // coordinates by increasing weight
+  std::vector<Entry> driftEntries_;  // nonzeros of A, ordered by increasing w_i
+  std::vector<Entry>
+      gramianInverse_;               // nonzeros of M = G(1)^-1 with i <= j (off-diagonals doubled)
+  std::vector<Entry> inputEntries_;  // nonzeros of B, ordered like driftEntries_
+  std::vector<int> order_;           // coordinates by increasing weight
   Eigen::MatrixXd gramianInverseDense_;
   Eigen::MatrixXd Rinv_;
   bool hasOffset_ = false;

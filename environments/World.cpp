@@ -216,10 +216,10 @@ World parseWorld(const nlohmann::json& j, const std::string& source) {
     }
     // Samplers, measures and projections need a finite extent, not only finite ends.
     if (!std::isfinite(world.upper[i] - world.lower[i])) {
-      reader.fail(indexField("bounds.upper", i),
-                  "the span from bounds.lower[" + std::to_string(i) + "] = " +
-                      formatNumber(world.lower[i]) + " is beyond double range, got " +
-                      formatNumber(world.upper[i]));
+      reader.fail(indexField("bounds.upper", i), "the span from bounds.lower[" + std::to_string(i) +
+                                                     "] = " + formatNumber(world.lower[i]) +
+                                                     " is beyond double range, got " +
+                                                     formatNumber(world.upper[i]));
     }
   }
 

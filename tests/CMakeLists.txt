@@ -26,3 +26,8 @@ add_test(NAME analysis.python
 add_test(NAME repository.standalone
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_standalone.py
                  ${PROJECT_SOURCE_DIR})
+
+# Every C++ file (but those still listed as pending in the script) follows .clang-format.
+add_test(NAME repository.format
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_format.py
+                 ${PROJECT_SOURCE_DIR})

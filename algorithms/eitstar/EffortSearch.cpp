@@ -14,9 +14,8 @@ EffortSearch::EffortSearch(EffortGraph& graph, SearchOptions options)
 
 void EffortSearch::adopt() {
   const std::size_t n = graph_.vertexCount();
-  const std::size_t goalCount =
-      static_cast<std::size_t>(std::count_if(vertices_.begin(), vertices_.end(),
-                                             [](const Vertex& v) { return v.goal; }));
+  const std::size_t goalCount = static_cast<std::size_t>(
+      std::count_if(vertices_.begin(), vertices_.end(), [](const Vertex& v) { return v.goal; }));
   if (vertices_.size() < n) vertices_.resize(n);
   for (VertexId s : graph_.starts()) vertices_[s].start = true;
   for (VertexId goal : graph_.goals()) vertices_[goal].goal = true;
@@ -141,8 +140,7 @@ ForwardKeys EffortSearch::forwardKeys(VertexId u, VertexId v) {
   const double g = vertices_[u].g;
   ForwardKeys keys;
   keys.lowerBound = g + graph_.heuristicCost(u, v) + reverseCostToGo(v);
-  keys.estimate =
-      g + graph_.estimatedCost(u, v) + (inReverseTree(v) ? vertices_[v].er : kInfinity);
+  keys.estimate = g + graph_.estimatedCost(u, v) + (inReverseTree(v) ? vertices_[v].er : kInfinity);
   keys.effort = reverseEffortToGo(v) + remaining(u, v);
   return keys;
 }

@@ -29,15 +29,15 @@ enum class EdgeStatus : std::uint8_t { Unknown, Whitelisted, Blacklisted };
 /// The record of a directed edge a => b (EIT_SPEC Sec. 2, kept per ordered pair, Sec. 3.4 item 3).
 struct EdgeRecord {
   EdgeStatus status = EdgeStatus::Unknown;  ///< validity known so far
-  int checksDone = 0;                        ///< ranks [0, checksDone) checked (the maximum ever)
+  int checksDone = 0;                       ///< ranks [0, checksDone) checked (the maximum ever)
 };
 
 /// One reverse-search restart: the forward search found u => v invalid while v was u's reverse
 /// parent; the sparse level became levelAfter.
 struct Restart {
-  VertexId u = kNoVertex;         ///< source of the invalid forward edge
-  VertexId v = kNoVertex;         ///< its target, u's reverse parent
-  int levelAfter = 0;             ///< the sparse level after the restart
+  VertexId u = kNoVertex;  ///< source of the invalid forward edge
+  VertexId v = kNoVertex;  ///< its target, u's reverse parent
+  int levelAfter = 0;      ///< the sparse level after the restart
 };
 
 /// Counters of a search.
@@ -110,9 +110,13 @@ class EffortSearch {
     return inReverseTree(v) ? vertices_[v].reverseParent : kNoVertex;
   }
   /// Admissible cost-to-go h^_r(v) of the reverse tree (infinity outside it).
-  double reverseCostToGo(VertexId v) const { return inReverseTree(v) ? vertices_[v].hr : kInfinity; }
+  double reverseCostToGo(VertexId v) const {
+    return inReverseTree(v) ? vertices_[v].hr : kInfinity;
+  }
   /// Effort-to-go f_r(v) of the reverse tree (infinity outside it).
-  double reverseEffortToGo(VertexId v) const { return inReverseTree(v) ? vertices_[v].fr : kInfinity; }
+  double reverseEffortToGo(VertexId v) const {
+    return inReverseTree(v) ? vertices_[v].fr : kInfinity;
+  }
   /// A priori h_s(v) and h_g(v).
   double costFromStarts(VertexId v) const { return vertices_[v].hs; }
   double costToGoals(VertexId v) const { return vertices_[v].hg; }
@@ -175,7 +179,7 @@ class EffortSearch {
   std::vector<Restart> restarts_;
   SearchCounters counters_;
   std::vector<VertexId> adjacency_;  // adjacency()'s buffer
-  std::size_t openTargets_ = 0;  // queued forward edges whose target is not reverse-closed
+  std::size_t openTargets_ = 0;      // queued forward edges whose target is not reverse-closed
 };
 
 }  // namespace btit::eitstar

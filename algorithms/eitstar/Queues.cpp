@@ -62,8 +62,7 @@ std::pair<VertexId, VertexId> ForwardQueue::front(double epsilon) const {
     }
     best = std::get<2>(bestKey);
   }
-  const std::uint64_t chosen = entries_.at(best).estimate < inflate(epsilon, lowest)
-                                   ? best
+  const std::uint64_t chosen = entries_.at(best).estimate < inflate(epsilon, lowest) ? best
                                : cheapest < inflate(epsilon, lowest) ? std::get<2>(*byEst_.begin())
                                                                      : std::get<1>(*byLb_.begin());
   cached_ = true;
@@ -114,7 +113,8 @@ bool ForwardQueue::consistent() const {
   }
   if (sourced != entries_.size()) return false;
   for (const auto& [key, k] : entries_) {
-    if (byLb_.count({k.lowerBound, key}) == 0 || byEst_.count({k.estimate, k.lowerBound, key}) == 0 ||
+    if (byLb_.count({k.lowerBound, key}) == 0 ||
+        byEst_.count({k.estimate, k.lowerBound, key}) == 0 ||
         byEff_.count({k.effort, k.lowerBound, key}) == 0) {
       return false;
     }

@@ -19,9 +19,13 @@ inline std::uint64_t pairKey(VertexId a, VertexId b) {
   return (static_cast<std::uint64_t>(a) << 32) | b;
 }
 /// The source (high half) of a pair key.
-inline VertexId keySource(std::uint64_t key) { return static_cast<VertexId>(key >> 32); }
+inline VertexId keySource(std::uint64_t key) {
+  return static_cast<VertexId>(key >> 32);
+}
 /// The target (low half) of a pair key.
-inline VertexId keyTarget(std::uint64_t key) { return static_cast<VertexId>(key & 0xFFFFFFFFu); }
+inline VertexId keyTarget(std::uint64_t key) {
+  return static_cast<VertexId>(key & 0xFFFFFFFFu);
+}
 
 /// epsilon * x with epsilon = infinity meaning "no bound" (infinity, even for x = 0).
 inline double inflate(double epsilon, double x) {

@@ -63,15 +63,13 @@ bool TrajectoryMotionValidator::checkMotion(const ompl::base::State* s1,
   return checkRanks(s1, s2, 0, statesPerEdge_) == statesPerEdge_;
 }
 
-int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
-                                          const ompl::base::State* s2, int begin,
-                                          int end) const {
+int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1, const ompl::base::State* s2,
+                                          int begin, int end) const {
   return checkRanks(s1, s2, begin, end, order_);
 }
 
-int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1,
-                                          const ompl::base::State* s2, int begin, int end,
-                                          const std::vector<int>& order) const {
+int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1, const ompl::base::State* s2,
+                                          int begin, int end, const std::vector<int>& order) const {
   const int statesPerEdge = static_cast<int>(order.size());
   begin = std::clamp(begin, 0, statesPerEdge);
   end = std::clamp(end, begin, statesPerEdge);

@@ -45,16 +45,16 @@ Eigen::VectorXd parseVector(const std::string& text, const std::string& option, 
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos
-                                                                           : comma - start);
-    values.push_back(
-        parseDouble(item, option + "[" + std::to_string(values.size()) + "]"));
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    values.push_back(parseDouble(item, option + "[" + std::to_string(values.size()) + "]"));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   if (expected >= 0 && static_cast<int>(values.size()) != expected) {
-    throw InputError(option + ": expected " + std::to_string(expected) + " comma-separated values, got " +
-                     std::to_string(values.size()) + " in '" + text + "'");
+    throw InputError(option + ": expected " + std::to_string(expected) +
+                     " comma-separated values, got " + std::to_string(values.size()) + " in '" +
+                     text + "'");
   }
   return Eigen::Map<Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }

@@ -2,10 +2,9 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
-
-#include <chrono>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -57,8 +56,8 @@ void checkWritable(const std::string& path) {
   if (fs::is_directory(path, error)) {
     throw InputError(describeInput("--out", "", "'" + path + "' is a directory"));
   }
-  const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".")
-                                                               : fs::path(path).parent_path();
+  const fs::path parent =
+      fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
   if (!fs::is_directory(parent, error)) {
     throw InputError(describeInput(
         "--out", "", "'" + path + "': its folder '" + parent.string() + "' does not exist"));

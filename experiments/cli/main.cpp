@@ -25,15 +25,18 @@ const std::map<std::string, Command>& commands() {
        {btit::cli::runMerge, "merge DIR... --out OUT   join results directories (shards)"}},
       {"plan",
        {btit::cli::runPlan,
-        "plan PROBLEM.json --planner NAME [--time S] [--seed N] [--out FILE]   plan (see plan --help)"}},
+        "plan PROBLEM.json --planner NAME [--time S] [--seed N] [--out FILE]   plan (see plan "
+        "--help)"}},
       {"run",
        {btit::cli::runRun,
-        "run DESCRIPTOR.json --out DIR [--jobs N] [--trials K] [--time S] [--shard I/N]   run an experiment"}},
+        "run DESCRIPTOR.json --out DIR [--jobs N] [--trials K] [--time S] [--shard I/N]   run an "
+        "experiment"}},
       {"steer",
        {btit::cli::runSteer,
         "steer --system NAME --from X0 --to X1 [--at T]   optimal steering as JSON"}},
       {"validate",
-       {btit::cli::runValidate, "validate DESCRIPTOR.json   check a descriptor, print it resolved"}},
+       {btit::cli::runValidate,
+        "validate DESCRIPTOR.json   check a descriptor, print it resolved"}},
   };
   return table;
 }

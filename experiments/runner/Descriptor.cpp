@@ -331,18 +331,18 @@ Experiment experimentFromResolved(const json& resolved, const std::string& sourc
   experiment.time = positiveNumber(required(resolved, "time", source, ""), source, "time");
   // A longer budget would overflow the trial's deadline on the steady clock.
   if (experiment.time > kMaxTrialTime) {
-    throw InputError(describeInput(source, "time",
-                                   "must be at most " + shown(json(kMaxTrialTime)) + " s, got " +
-                                       shown(resolved.at("time"))));
+    throw InputError(describeInput(
+        source, "time",
+        "must be at most " + shown(json(kMaxTrialTime)) + " s, got " + shown(resolved.at("time"))));
   }
   experiment.costResolution =
       positiveNumber(required(resolved, "cost_resolution", source, ""), source, "cost_resolution");
   // The exports and plots walk the grid r, 2r, ..., time: bound its length.
   if (experiment.time / experiment.costResolution > kMaxCostGridPoints) {
-    throw InputError(describeInput(
-        source, "cost_resolution",
-        "gives more than " + shown(json(kMaxCostGridPoints)) + " grid times over " +
-            shown(resolved.at("time")) + " s, got " + shown(resolved.at("cost_resolution"))));
+    throw InputError(describeInput(source, "cost_resolution",
+                                   "gives more than " + shown(json(kMaxCostGridPoints)) +
+                                       " grid times over " + shown(resolved.at("time")) +
+                                       " s, got " + shown(resolved.at("cost_resolution"))));
   }
   if (experiment.costResolution > experiment.time) {
     throw InputError(describeInput(source, "cost_resolution",

@@ -246,8 +246,8 @@ SolutionFile readSolutionFile(const std::string& path, const std::string& root) 
   file.problem = loadProblem(problem);
   for (const auto& x : file.json.at("waypoints")) {
     const auto values = x.get<std::vector<double>>();
-    file.waypoints.emplace_back(Eigen::Map<const Eigen::VectorXd>(
-        values.data(), static_cast<Eigen::Index>(values.size())));
+    file.waypoints.emplace_back(
+        Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
   }
   return file;
 }

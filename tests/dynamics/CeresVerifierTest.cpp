@@ -27,9 +27,9 @@ TEST_P(CeresAgreement, ClosedFormCostEqualsCeresOptimumAndCeresFindsNothingCheap
         << "Ceres did not reach x1 for pair " << trial;
     const double gap = (numeric.cost - exact.cost) / exact.cost;
     worst = std::max(worst, std::abs(gap));
-    EXPECT_LE(std::abs(gap), 1e-4) << "pair " << trial << ": closed form " << exact.cost
-                                   << " (tau " << exact.tau << "), Ceres " << numeric.cost
-                                   << " (tau " << numeric.tau << ")";
+    EXPECT_LE(std::abs(gap), 1e-4)
+        << "pair " << trial << ": closed form " << exact.cost << " (tau " << exact.tau
+        << "), Ceres " << numeric.cost << " (tau " << numeric.tau << ")";
     EXPECT_GE(numeric.cost, exact.cost * (1 - 1e-4)) << "Ceres found a cheaper trajectory";
   }
   RecordProperty("worst_relative_gap", std::to_string(worst));

@@ -71,7 +71,8 @@ TEST_P(SteeringProperties, StateObeysDynamicsUnderControl) {
           (trajectory.state(t + h) - trajectory.state(t - h)) / (2 * h);
       const Eigen::VectorXd model =
           system().A * trajectory.state(t) + system().B * trajectory.control(t) + system().c;
-      EXPECT_LE((derivative - model).cwiseAbs().maxCoeff(), 1e-5 * (1 + model.cwiseAbs().maxCoeff()))
+      EXPECT_LE((derivative - model).cwiseAbs().maxCoeff(),
+                1e-5 * (1 + model.cwiseAbs().maxCoeff()))
           << "t " << t << " of " << tau;
     }
   }
@@ -134,8 +135,8 @@ TEST_P(SteeringProperties, ArrivalTimeIsTheGlobalMinimumOfADenseScan) {
       const double tau = 0.01 * std::pow(1e4, k / (samples - 1.0));
       const double cost = textbookCost(x0, x1, tau);
       ASSERT_GE(cost, result.cost * (1 - 1e-9))
-          << "tau " << tau << " beats tau* " << result.tau << " for x0 " << x0.transpose()
-          << " x1 " << x1.transpose();
+          << "tau " << tau << " beats tau* " << result.tau << " for x0 " << x0.transpose() << " x1 "
+          << x1.transpose();
       if (falling && cost > previous) ++localMinima;
       falling = cost <= previous;
       previous = cost;
@@ -183,7 +184,8 @@ TEST(SteeringOffset, OffsetSystemMatchesTextbookAndEndsAtX1) {
     EXPECT_LE((trajectory.state(result.tau) - x1).cwiseAbs().maxCoeff(), 1e-9);
     const double t = 0.4 * result.tau;
     const double h = 1e-5;
-    const Eigen::VectorXd derivative = (trajectory.state(t + h) - trajectory.state(t - h)) / (2 * h);
+    const Eigen::VectorXd derivative =
+        (trajectory.state(t + h) - trajectory.state(t - h)) / (2 * h);
     const Eigen::VectorXd model = s.A * trajectory.state(t) + s.B * trajectory.control(t) + s.c;
     EXPECT_LE((derivative - model).cwiseAbs().maxCoeff(), 1e-5 * (1 + model.cwiseAbs().maxCoeff()));
   }

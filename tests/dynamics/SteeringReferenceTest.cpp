@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <random>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "dynamics/Steering.h"
 
@@ -69,7 +69,8 @@ TEST(SteeringReference, NearCoincidentAndFarApartStatesAreFinite) {
         Eigen::VectorXd x1 = x0 + scale * Eigen::VectorXd::Random(n);
         if (scale > 1.0) x0 *= scale;
         const SteerResult result = steering.solve(x0, x1);
-        ASSERT_TRUE(std::isfinite(result.cost) && std::isfinite(result.tau)) << name << " " << scale;
+        ASSERT_TRUE(std::isfinite(result.cost) && std::isfinite(result.tau))
+            << name << " " << scale;
         ASSERT_GT(result.tau, 0.0);
         // Independent check at tau*: cost(tau*) and no cheaper duration nearby.
         const double lower = steering.costAt(x0.data(), x1.data(), result.tau * 0.999);

@@ -54,8 +54,8 @@ std::vector<double> dijkstra(const ExplicitEffortGraph& graph, const std::vector
 }
 
 double optimum(const ExplicitEffortGraph& graph) {
-  const auto d = dijkstra(graph, graph.starts(),
-                          [&](VertexId a, VertexId b) { return graph.valid(a, b); });
+  const auto d =
+      dijkstra(graph, graph.starts(), [&](VertexId a, VertexId b) { return graph.valid(a, b); });
   double best = kInfinity;
   for (VertexId goal : graph.goals()) best = std::min(best, d[goal]);
   return best;
@@ -69,7 +69,8 @@ struct Instance {
   std::vector<std::array<double, 2>> points;
 };
 
-Instance randomInstance(std::uint32_t seed, std::size_t n, double radius, double invalidShare = 0.25) {
+Instance randomInstance(std::uint32_t seed, std::size_t n, double radius,
+                        double invalidShare = 0.25) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Instance instance;
@@ -188,7 +189,8 @@ TEST(ExhaustiveOptimality, BatchesKeepTheTreeAndReachTheOptimumOfTheGrownGraph) 
     connectAll(20);
     EffortSearch search(graph);
     std::vector<double> reported;
-    search.setSolutionCallback([&](double cost, const std::vector<VertexId>&) { reported.push_back(cost); });
+    search.setSolutionCallback(
+        [&](double cost, const std::vector<VertexId>&) { reported.push_back(cost); });
     search.startBatch();
     exhaust(search);
     const double first = optimum(graph);
@@ -307,7 +309,9 @@ TEST(AdmissibleReverseValues, ClosedStatesNeverOverestimateTheirCostToGoWhenReve
         ++suspensions;
         const auto toGo = dijkstra(
             graph, graph.goals(),
-            [&](VertexId a, VertexId b) { return search.record(a, b).status != EdgeStatus::Blacklisted; },
+            [&](VertexId a, VertexId b) {
+              return search.record(a, b).status != EdgeStatus::Blacklisted;
+            },
             /*transpose=*/true);
         for (VertexId v = 0; v < graph.vertexCount(); ++v) {
           if (search.reverseClosed(v)) {
@@ -441,8 +445,8 @@ TEST(EpsilonSwitch, FirstSolutionTakesTheCheapToCheckCorridorThenTheOptimalOne) 
   graph.setHeuristic([](VertexId a, VertexId b) {
     if (a == b) return 0.0;
     const std::map<std::pair<VertexId, VertexId>, double> h = {
-        {{0, 2}, 1.0}, {{2, 1}, 1.0}, {{0, 3}, 0.5}, {{3, 4}, 0.5}, {{4, 1}, 0.5},
-        {{0, 4}, 1.0}, {{3, 1}, 1.0}, {{0, 1}, 1.5}};
+        {{0, 2}, 1.0}, {{2, 1}, 1.0}, {{0, 3}, 0.5}, {{3, 4}, 0.5},
+        {{4, 1}, 0.5}, {{0, 4}, 1.0}, {{3, 1}, 1.0}, {{0, 1}, 1.5}};
     const auto it = h.find({a, b});
     if (it != h.end()) return it->second;
     const auto back = h.find({b, a});
@@ -552,7 +556,8 @@ TEST(Bookkeeping, EveryForwardVertexCostIsItsParentsPlusTheEdgeAfterEachStep) {
     for (VertexId v = 0; v < instance.graph.vertexCount(); ++v) {
       const VertexId p = search.forwardParent(v);
       if (p == kNoVertex) continue;
-      EXPECT_NEAR(search.costToCome(v), search.costToCome(p) + instance.graph.edge(p, v).cost, 1e-12);
+      EXPECT_NEAR(search.costToCome(v), search.costToCome(p) + instance.graph.edge(p, v).cost,
+                  1e-12);
     }
   }
 }

@@ -29,13 +29,15 @@ std::string descriptorWith(const std::string& keys) {
 }
 
 struct BadInput {
-  std::string name;                           // what is wrong
-  std::map<std::string, std::string> files;   // written into a scratch folder first
-  std::string args;                           // {S} stands for the scratch folder
-  std::vector<std::string> named;             // each must appear in the message
+  std::string name;                          // what is wrong
+  std::map<std::string, std::string> files;  // written into a scratch folder first
+  std::string args;                          // {S} stands for the scratch folder
+  std::vector<std::string> named;            // each must appear in the message
 };
 
-void PrintTo(const BadInput& c, std::ostream* out) { *out << c.name; }
+void PrintTo(const BadInput& c, std::ostream* out) {
+  *out << c.name;
+}
 
 std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
   for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
@@ -50,7 +52,9 @@ const std::string kDeep = std::string(100000, '[') + std::string(100000, ']');
 std::vector<BadInput> catalogue() {
   const auto plan = [](const std::string& name, const std::string& problem,
                        std::vector<std::string> named) {
-    return BadInput{name, {{"p.json", problem}}, "plan {S}/p.json --planner bitstar --time 0.05",
+    return BadInput{name,
+                    {{"p.json", problem}},
+                    "plan {S}/p.json --planner bitstar --time 0.05",
                     std::move(named)};
   };
   const auto option = [](const std::string& name, const std::string& args,
@@ -70,7 +74,11 @@ std::vector<BadInput> catalogue() {
       {"ProblemMissing", {}, "plan {S}/none.json --planner bitstar", {"none.json", "cannot open"}},
       {"ProblemIsADirectory", {}, "plan {S} --planner bitstar", {"is a directory"}},
       plan("ProblemEmpty", "", {"p.json", "malformed JSON"}),
-      plan("ProblemBinary", std::string("\x7f" "ELF\x01\x00\xff\xfe", 8), {"p.json", "malformed"}),
+      plan("ProblemBinary",
+           std::string("\x7f"
+                       "ELF\x01\x00\xff\xfe",
+                       8),
+           {"p.json", "malformed"}),
       plan("ProblemNestedTooDeeply", kDeep, {"p.json", "nested deeper"}),
       plan("ProblemNumberOverflowsADouble", problemWith(kWorld, "[1e999, 1, 0, 0]"),
            {"p.json", "1e999"}),
@@ -79,8 +87,7 @@ std::vector<BadInput> catalogue() {
       plan("ProblemStartTooShort", problemWith(kWorld, "[1, 1, 0]"), {"p.json", "start"}),
       plan("ProblemStartNotANumber", problemWith(kWorld, R"([1, "nan", 0, 0])"),
            {"p.json", "start", "nan"}),
-      plan("ProblemStartOutsideBounds", problemWith(kWorld, "[11, 1, 0, 0]"),
-           {"p.json", "start"}),
+      plan("ProblemStartOutsideBounds", problemWith(kWorld, "[11, 1, 0, 0]"), {"p.json", "start"}),
       plan("ProblemStartOnTheBoundWithABody", problemWith(kWorld, "[0, 1, 0, 0]"),
            {"p.json", "start"}),
       plan("ProblemStartInAnObstacle", problemWith(kWorld, "[5, 5, 0, 0]"), {"p.json", "start"}),
@@ -93,13 +100,13 @@ std::vector<BadInput> catalogue() {
       // Worlds (inline in the problem).
       plan("WorldNegativeBoxSize", problemWith(replaceAll(kWorld, "[1, 1]", "[1, -1]")),
            {"p.json", "size", "-1"}),
-      plan("WorldDimensionFour", problemWith(replaceAll(kWorld, R"("dimension": 2)",
-                                                        R"("dimension": 4)")),
+      plan("WorldDimensionFour",
+           problemWith(replaceAll(kWorld, R"("dimension": 2)", R"("dimension": 4)")),
            {"p.json", "dimension", "4"}),
-      plan("WorldWithoutBounds",
-           problemWith(replaceAll(kWorld, R"("bounds": {"lower": [0, 0], "upper": [10, 10]},)",
-                                  "")),
-           {"p.json", "bounds"}),
+      plan(
+          "WorldWithoutBounds",
+          problemWith(replaceAll(kWorld, R"("bounds": {"lower": [0, 0], "upper": [10, 10]},)", "")),
+          {"p.json", "bounds"}),
       plan("WorldSpanBeyondDoubleRange",
            problemWith(replaceAll(kWorld, R"("lower": [0, 0], "upper": [10, 10])",
                                   R"("lower": [-1e308, 0], "upper": [1e308, 10])")),
@@ -173,7 +180,9 @@ TEST_P(BadInputs, ExitTwoNamingWhatIsWrong) {
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputs, ::testing::ValuesIn(catalogue()),
                          [](const auto& info) { return info.param.name; });
 
-TEST(BadInputs, CatalogueHasAtLeastFortyCases) { EXPECT_GE(catalogue().size(), 40u); }
+TEST(BadInputs, CatalogueHasAtLeastFortyCases) {
+  EXPECT_GE(catalogue().size(), 40u);
+}
 
 }  // namespace
 }  // namespace btit::testing

@@ -49,7 +49,9 @@ struct BadInput {
   const char* fragment;
 };
 
-void PrintTo(const BadInput& input, std::ostream* out) { *out << "btit " << input.args; }
+void PrintTo(const BadInput& input, std::ostream* out) {
+  *out << "btit " << input.args;
+}
 
 class SteerCommandBadInput : public ::testing::TestWithParam<BadInput> {};
 
