@@ -18,7 +18,7 @@ struct LtiSystem {
   Eigen::VectorXd lower;                ///< n lower state bounds.
   Eigen::VectorXd upper;                ///< n upper state bounds.
   std::vector<std::string> stateNames;  ///< n coordinate names, e.g. "px", "vx".
-  int positionDimension = 0;            ///< The first positionDimension coordinates are the position.
+  int positionDimension = 0;  ///< The first positionDimension coordinates are the position.
 
   /// Number of state coordinates n.
   int stateDimension() const { return static_cast<int>(A.rows()); }
@@ -31,7 +31,7 @@ struct LtiSystem {
   void validate() const;
 };
 
-/// The built-in models of DESIGN.md, looked up by name: "double_integrator_2d",
+/// The built-in models of docs/ARCHITECTURE.md, looked up by name: "double_integrator_2d",
 /// "double_integrator_3d", "linearized_quadrotor". Throws InputError for an unknown name.
 LtiSystem makeSystem(const std::string& name);
 

@@ -1,4 +1,4 @@
-// The built-in models of DESIGN.md ("Systems"), with the paper's state bounds.
+// The built-in models of docs/ARCHITECTURE.md ("Systems"), with the paper's state bounds.
 #include <functional>
 #include <map>
 
@@ -34,7 +34,8 @@ LtiSystem doubleIntegrator(int dimension) {
     s.upper(dimension + axis) = 2.0;
     s.stateNames.push_back(std::string("p") + axisNames[axis]);
   }
-  for (int axis = 0; axis < dimension; ++axis) s.stateNames.push_back(std::string("v") + axisNames[axis]);
+  for (int axis = 0; axis < dimension; ++axis)
+    s.stateNames.push_back(std::string("v") + axisNames[axis]);
   s.positionDimension = dimension;
   return s;
 }

@@ -1,9 +1,10 @@
-// Steering against ../shared/reference/steering_pairs.json and hand-checked special cases.
+// Steering against the reference values of tests/dynamics/data/steering_pairs.json and
+// hand-checked special cases.
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <random>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "dynamics/Steering.h"
 
@@ -11,8 +12,10 @@ namespace btit::dynamics {
 namespace {
 
 TEST(SteeringReference, MatchesReferencePairsToTwelveDigits) {
-  std::ifstream file(std::string(BTIT_SHARED_DIR) + "/reference/steering_pairs.json");
-  ASSERT_TRUE(file) << "missing " << BTIT_SHARED_DIR << "/reference/steering_pairs.json";
+  const std::string path =
+      std::string(BTIT_SOURCE_DIR) + "/tests/dynamics/data/steering_pairs.json";
+  std::ifstream file(path);
+  ASSERT_TRUE(file) << "missing " << path;
   const auto reference = nlohmann::json::parse(file);
   int checked = 0;
   for (const auto& pair : reference.at("pairs")) {
@@ -66,7 +69,8 @@ TEST(SteeringReference, NearCoincidentAndFarApartStatesAreFinite) {
         Eigen::VectorXd x1 = x0 + scale * Eigen::VectorXd::Random(n);
         if (scale > 1.0) x0 *= scale;
         const SteerResult result = steering.solve(x0, x1);
-        ASSERT_TRUE(std::isfinite(result.cost) && std::isfinite(result.tau)) << name << " " << scale;
+        ASSERT_TRUE(std::isfinite(result.cost) && std::isfinite(result.tau))
+            << name << " " << scale;
         ASSERT_GT(result.tau, 0.0);
         // Independent check at tau*: cost(tau*) and no cheaper duration nearby.
         const double lower = steering.costAt(x0.data(), x1.data(), result.tau * 0.999);

@@ -54,8 +54,8 @@ std::vector<double> dijkstra(const ExplicitEffortGraph& graph, const std::vector
 }
 
 double optimum(const ExplicitEffortGraph& graph) {
-  const auto d = dijkstra(graph, graph.starts(),
-                          [&](VertexId a, VertexId b) { return graph.valid(a, b); });
+  const auto d =
+      dijkstra(graph, graph.starts(), [&](VertexId a, VertexId b) { return graph.valid(a, b); });
   double best = kInfinity;
   for (VertexId goal : graph.goals()) best = std::min(best, d[goal]);
   return best;
@@ -69,7 +69,8 @@ struct Instance {
   std::vector<std::array<double, 2>> points;
 };
 
-Instance randomInstance(std::uint32_t seed, std::size_t n, double radius, double invalidShare = 0.25) {
+Instance randomInstance(std::uint32_t seed, std::size_t n, double radius,
+                        double invalidShare = 0.25) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Instance instance;
@@ -188,7 +189,8 @@ TEST(ExhaustiveOptimality, BatchesKeepTheTreeAndReachTheOptimumOfTheGrownGraph) 
     connectAll(20);
     EffortSearch search(graph);
     std::vector<double> reported;
-    search.setSolutionCallback([&](double cost, const std::vector<VertexId>&) { reported.push_back(cost); });
+    search.setSolutionCallback(
+        [&](double cost, const std::vector<VertexId>&) { reported.push_back(cost); });
     search.startBatch();
     exhaust(search);
     const double first = optimum(graph);
@@ -307,7 +309,9 @@ TEST(AdmissibleReverseValues, ClosedStatesNeverOverestimateTheirCostToGoWhenReve
         ++suspensions;
         const auto toGo = dijkstra(
             graph, graph.goals(),
-            [&](VertexId a, VertexId b) { return search.record(a, b).status != EdgeStatus::Blacklisted; },
+            [&](VertexId a, VertexId b) {
+              return search.record(a, b).status != EdgeStatus::Blacklisted;
+            },
             /*transpose=*/true);
         for (VertexId v = 0; v < graph.vertexCount(); ++v) {
           if (search.reverseClosed(v)) {
@@ -441,8 +445,8 @@ TEST(EpsilonSwitch, FirstSolutionTakesTheCheapToCheckCorridorThenTheOptimalOne) 
   graph.setHeuristic([](VertexId a, VertexId b) {
     if (a == b) return 0.0;
     const std::map<std::pair<VertexId, VertexId>, double> h = {
-        {{0, 2}, 1.0}, {{2, 1}, 1.0}, {{0, 3}, 0.5}, {{3, 4}, 0.5}, {{4, 1}, 0.5},
-        {{0, 4}, 1.0}, {{3, 1}, 1.0}, {{0, 1}, 1.5}};
+        {{0, 2}, 1.0}, {{2, 1}, 1.0}, {{0, 3}, 0.5}, {{3, 4}, 0.5},
+        {{4, 1}, 0.5}, {{0, 4}, 1.0}, {{3, 1}, 1.0}, {{0, 1}, 1.5}};
     const auto it = h.find({a, b});
     if (it != h.end()) return it->second;
     const auto back = h.find({b, a});
@@ -467,6 +471,7 @@ TEST(EpsilonSwitch, FirstSolutionTakesTheCheapToCheckCorridorThenTheOptimalOne) 
 }
 
 TEST(Pruning, AfterASolutionEveryVertexThatCannotBeatItIsPrunedAndDetached) {
+  std::size_t solved = 0, pruned = 0;
   for (std::uint32_t seed = 500; seed < 520; ++seed) {
     Instance instance = randomInstance(seed, 40, 0.3, 0.1);
     ExplicitEffortGraph& graph = instance.graph;
@@ -477,6 +482,8 @@ TEST(Pruning, AfterASolutionEveryVertexThatCannotBeatItIsPrunedAndDetached) {
     const double best = search.bestCost();
     const auto removed = search.prune();
     const std::set<VertexId> gone(removed.begin(), removed.end());
+    ++solved;
+    pruned += gone.size();
     for (VertexId v = 2; v < graph.vertexCount(); ++v) {
       const bool hopeless = search.costFromStarts(v) + search.costToGoals(v) > best;
       EXPECT_EQ(gone.count(v) != 0, hopeless) << "vertex " << v;
@@ -490,6 +497,8 @@ TEST(Pruning, AfterASolutionEveryVertexThatCannotBeatItIsPrunedAndDetached) {
     EXPECT_TRUE(search.consistent(&why)) << why;
     EXPECT_EQ(search.bestCost(), best);  // pruning never loses the incumbent
   }
+  EXPECT_GE(solved, 10u);  // instances with a solution, where pruning has something to do
+  EXPECT_GT(pruned, 0u);
 }
 
 TEST(Bookkeeping, QueuesStayConsistentUnderArbitraryOperations) {
@@ -547,7 +556,8 @@ TEST(Bookkeeping, EveryForwardVertexCostIsItsParentsPlusTheEdgeAfterEachStep) {
     for (VertexId v = 0; v < instance.graph.vertexCount(); ++v) {
       const VertexId p = search.forwardParent(v);
       if (p == kNoVertex) continue;
-      EXPECT_NEAR(search.costToCome(v), search.costToCome(p) + instance.graph.edge(p, v).cost, 1e-12);
+      EXPECT_NEAR(search.costToCome(v), search.costToCome(p) + instance.graph.edge(p, v).cost,
+                  1e-12);
     }
   }
 }
