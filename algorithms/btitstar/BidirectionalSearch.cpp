@@ -210,8 +210,7 @@ void BidirectionalSearch::rederive(Direction d, VertexId v) {
   const double gOther = s.costToCome(opposite(d), v);
   const double C = s.incumbentCost();
   const bool improvingMeeting = gOther < kInfinity && best + gOther < C;
-  const bool pruned =
-      prune_ && C < kInfinity && !(s.keyFor(d, v, best) < C) && !improvingMeeting;
+  const bool pruned = prune_ && C < kInfinity && !(s.keyFor(d, v, best) < C) && !improvingMeeting;
   if (pruned && !recordPruned_) {
     return;
   }

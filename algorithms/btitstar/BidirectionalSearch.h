@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <queue>
 #include <optional>
+#include <queue>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -238,9 +238,9 @@ class BidirectionalSearch {
   // Lazy: every validity result this search object learned (kept across runs with persist).
   std::unordered_map<std::uint64_t, bool> learned_;
   VertexId invalidTail_ = kNoVertex, invalidHead_ = kNoVertex;
-  std::vector<Arc> repairArcs_;          // predecessor arcs while re-deriving (arcs_ is in use)
-  std::vector<char> subtreeMark_;        // 0 unknown, 1 below the invalid edge, 2 not
-  std::vector<VertexId> chain_;          // a parent chain being classified
+  std::vector<Arc> repairArcs_;    // predecessor arcs while re-deriving (arcs_ is in use)
+  std::vector<char> subtreeMark_;  // 0 unknown, 1 below the invalid edge, 2 not
+  std::vector<VertexId> chain_;    // a parent chain being classified
 };
 
 }  // namespace btit::btitstar

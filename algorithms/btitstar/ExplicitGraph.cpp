@@ -87,9 +87,8 @@ void ExplicitGraph::reindex() {
 }
 
 void ExplicitGraph::removeArc(VertexId from, VertexId to) {
-  const auto it = std::find_if(arcs_.begin(), arcs_.end(), [&](const ExplicitArc& a) {
-    return a.from == from && a.to == to;
-  });
+  const auto it = std::find_if(arcs_.begin(), arcs_.end(),
+                               [&](const ExplicitArc& a) { return a.from == from && a.to == to; });
   if (it == arcs_.end()) {
     throw InputError(describeInput("ExplicitGraph",
                                    "arc " + std::to_string(from) + "->" + std::to_string(to),
@@ -116,8 +115,7 @@ std::optional<bool> ExplicitGraph::knownValidity(Direction d, VertexId v, Vertex
   if (!cachesValidity_) {
     return std::nullopt;
   }
-  const auto it =
-      checked_.find(d == Direction::Forward ? edgeKey(v, y) : edgeKey(y, v));
+  const auto it = checked_.find(d == Direction::Forward ? edgeKey(v, y) : edgeKey(y, v));
   if (it == checked_.end()) {
     return std::nullopt;
   }

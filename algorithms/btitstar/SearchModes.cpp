@@ -31,9 +31,13 @@ const char* toString(LazyRecovery recovery) {
   return recovery == LazyRecovery::Rerun ? "rerun" : "repair";
 }
 
-std::vector<std::string> treeReuseNames() { return {"restart", "persist"}; }
+std::vector<std::string> treeReuseNames() {
+  return {"restart", "persist"};
+}
 
-std::vector<std::string> edgeEvaluationNames() { return {"eager", "lazy"}; }
+std::vector<std::string> edgeEvaluationNames() {
+  return {"eager", "lazy"};
+}
 
 TreeReuse treeReuseFromString(const std::string& name) {
   if (name == "restart") {
@@ -42,8 +46,8 @@ TreeReuse treeReuseFromString(const std::string& name) {
   if (name == "persist") {
     return TreeReuse::Persist;
   }
-  throw InputError(describeInput("tree_reuse", "", "unknown value \"" + name +
-                                                       "\"; allowed: " + joined(treeReuseNames())));
+  throw InputError(describeInput(
+      "tree_reuse", "", "unknown value \"" + name + "\"; allowed: " + joined(treeReuseNames())));
 }
 
 EdgeEvaluation edgeEvaluationFromString(const std::string& name) {
@@ -53,8 +57,9 @@ EdgeEvaluation edgeEvaluationFromString(const std::string& name) {
   if (name == "lazy") {
     return EdgeEvaluation::Lazy;
   }
-  throw InputError(describeInput(
-      "edge_evaluation", "", "unknown value \"" + name + "\"; allowed: " + joined(edgeEvaluationNames())));
+  throw InputError(
+      describeInput("edge_evaluation", "",
+                    "unknown value \"" + name + "\"; allowed: " + joined(edgeEvaluationNames())));
 }
 
 void checkInflation(double e, const std::string& field) {

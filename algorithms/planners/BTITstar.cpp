@@ -118,8 +118,8 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
                             &BTITstar::getHeuristicUpdate, "on,off");
   declareParam<std::string>("sampling", this, &BTITstar::setSampling, &BTITstar::getSampling,
                             "informed,uniform");
-  declareParam<std::string>("connection", this, &BTITstar::setConnection,
-                            &BTITstar::getConnection, "r-disc,k-nearest");
+  declareParam<std::string>("connection", this, &BTITstar::setConnection, &BTITstar::getConnection,
+                            "r-disc,k-nearest");
   declareParam<std::string>("tree_reuse", this, &BTITstar::setTreeReuse, &BTITstar::getTreeReuse,
                             joined(btitstar::treeReuseNames(), ","));
   declareParam<std::string>("edge_evaluation", this, &BTITstar::setEdgeEvaluation,
@@ -127,8 +127,7 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
                             joined(btitstar::edgeEvaluationNames(), ","));
   declareParam<double>("inflation", this, &BTITstar::setInflation, &BTITstar::getInflation,
                        "1.0:0.1:1000000.0");
-  declareParam<double>("inflation_factor_parameter", this,
-                       &BTITstar::setInflationFactorParameter,
+  declareParam<double>("inflation_factor_parameter", this, &BTITstar::setInflationFactorParameter,
                        &BTITstar::getInflationFactorParameter, "0.0:1.0:1000000.0");
   declareParam<unsigned int>("samples_per_batch", this, &BTITstar::setSamplesPerBatch,
                              &BTITstar::getSamplesPerBatch, "1:1:1000000");
@@ -169,13 +168,15 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
                              count(atFirstSolution_.steeringEvaluations));
 }
 
-BTITstar::~BTITstar() { clear(); }
+BTITstar::~BTITstar() {
+  clear();
+}
 
 void BTITstar::setTermination(const std::string& name) {
   const auto names = btitstar::terminationPolicyNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
-    throw InputError("btitstar: termination: unknown policy '" + name + "' (allowed: " +
-                     joined(names) + ")");
+    throw InputError("btitstar: termination: unknown policy '" + name +
+                     "' (allowed: " + joined(names) + ")");
   }
   termination_ = name;
   search_.reset();
@@ -198,8 +199,7 @@ void BTITstar::setSampling(const std::string& value) {
 
 void BTITstar::setConnection(const std::string& value) {
   if (value != "r-disc" && value != "k-nearest") {
-    throw InputError("btitstar: connection: must be 'r-disc' or 'k-nearest', got '" + value +
-                     "'");
+    throw InputError("btitstar: connection: must be 'r-disc' or 'k-nearest', got '" + value + "'");
   }
   useKNearest_ = value == "k-nearest";
   if (rgg_) rgg_->setUseKNearest(useKNearest_);
@@ -215,7 +215,9 @@ void BTITstar::setTreeReuse(const std::string& value) {
   search_.reset();
 }
 
-std::string BTITstar::getTreeReuse() const { return btitstar::toString(treeReuse_); }
+std::string BTITstar::getTreeReuse() const {
+  return btitstar::toString(treeReuse_);
+}
 
 void BTITstar::setEdgeEvaluation(const std::string& value) {
   const auto names = btitstar::edgeEvaluationNames();
@@ -227,7 +229,9 @@ void BTITstar::setEdgeEvaluation(const std::string& value) {
   search_.reset();
 }
 
-std::string BTITstar::getEdgeEvaluation() const { return btitstar::toString(edgeEvaluation_); }
+std::string BTITstar::getEdgeEvaluation() const {
+  return btitstar::toString(edgeEvaluation_);
+}
 
 void BTITstar::setInflation(double factor) {
   if (!(factor >= 1.0) || !std::isfinite(factor)) {
@@ -278,9 +282,13 @@ void BTITstar::setCollisionStates(unsigned int states) {
   }
 }
 
-std::size_t BTITstar::vertexCount() const { return rgg_ ? rgg_->vertexCount() : 0; }
+std::size_t BTITstar::vertexCount() const {
+  return rgg_ ? rgg_->vertexCount() : 0;
+}
 
-std::size_t BTITstar::liveVertexCount() const { return rgg_ ? rgg_->liveCount() : 0; }
+std::size_t BTITstar::liveVertexCount() const {
+  return rgg_ ? rgg_->liveCount() : 0;
+}
 
 const ob::State* BTITstar::vertexState(std::size_t i) const {
   return rgg_->state(static_cast<VertexId>(i));
@@ -381,8 +389,7 @@ ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   // As OMPL's optimizing planners: stop when the objective is satisfied, or when nothing can
   // beat the incumbent (it costs the heuristic start-goal cost).
   const auto improvable = [this] {
-    return !opt_->isSatisfied(ob::Cost(bestCost_)) &&
-           !(bestCost_ <= costToGoal_[0]);
+    return !opt_->isSatisfied(ob::Cost(bestCost_)) && !(bestCost_ <= costToGoal_[0]);
   };
   while (!ptc() && improvable() && (maxBatches_ == 0 || batches_ < maxBatches_)) {
     if (prune_ && bestCost_ < prunedAt_) prune();
@@ -390,8 +397,7 @@ ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
     ++batches_;
     search(ptc);
   }
-  return std::isfinite(bestCost_) ? ob::PlannerStatus::EXACT_SOLUTION
-                                  : ob::PlannerStatus::TIMEOUT;
+  return std::isfinite(bestCost_) ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::TIMEOUT;
 }
 
 void BTITstar::search(const ob::PlannerTerminationCondition& ptc) {
@@ -436,8 +442,7 @@ void BTITstar::recordImprovement(double cost, const std::vector<VertexId>& path)
     return;
   }
   if (!std::isfinite(bestCost_)) {
-    atFirstSolution_ = {batches_, rgg_->samples(), rgg_->edgeChecks(),
-                        rgg_->steeringEvaluations()};
+    atFirstSolution_ = {batches_, rgg_->samples(), rgg_->edgeChecks(), rgg_->steeringEvaluations()};
   }
   bestCost_ = cost;
   std::vector<const ob::State*> states;
@@ -454,7 +459,8 @@ bool BTITstar::addBatch(const ob::PlannerTerminationCondition& ptc) {
   const double best = bestCost_;
   const auto admit = [&](const ob::State* s) {
     if (!informedSampling_) return true;
-    return opt_->motionCostHeuristic(start, s).value() + opt_->motionCostHeuristic(s, goal).value() <
+    return opt_->motionCostHeuristic(start, s).value() +
+               opt_->motionCostHeuristic(s, goal).value() <
            best;
   };
   if (!rgg_->sampleBatch(samplesPerBatch_, best, ptc, admit)) return false;

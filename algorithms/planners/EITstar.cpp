@@ -73,8 +73,8 @@ EITstar::EITstar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "EITstar")
 
   declareParam<unsigned int>("batch_size", this, &EITstar::setBatchSize, &EITstar::getBatchSize,
                              "1:1:10000");
-  declareParam<double>("rewire_factor", this, &EITstar::setRewireFactor,
-                       &EITstar::getRewireFactor, "1.0:0.01:3.0");
+  declareParam<double>("rewire_factor", this, &EITstar::setRewireFactor, &EITstar::getRewireFactor,
+                       "1.0:0.01:3.0");
   declareParam<bool>("use_k_nearest", this, &EITstar::setUseKNearest, &EITstar::getUseKNearest,
                      "0,1");
   declareParam<bool>("use_graph_pruning", this, &EITstar::setUseGraphPruning,
@@ -83,8 +83,8 @@ EITstar::EITstar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "EITstar")
                      &EITstar::getTrackApproximateSolutions, "0,1");
   declareParam<unsigned int>("set_max_num_goals", this, &EITstar::setMaxNumberOfGoals,
                              &EITstar::getMaxNumberOfGoals, "1:1:1000");
-  declareParam<unsigned int>("max_batches", this, &EITstar::setMaxBatches,
-                             &EITstar::getMaxBatches, "0:1:1000000");
+  declareParam<unsigned int>("max_batches", this, &EITstar::setMaxBatches, &EITstar::getMaxBatches,
+                             "0:1:1000000");
 
   const auto count = [](const std::uint64_t& value) {
     return [&value] { return std::to_string(value); };
@@ -121,7 +121,9 @@ EITstar::EITstar(const ob::SpaceInformationPtr& si) : ob::Planner(si, "EITstar")
   });
 }
 
-EITstar::~EITstar() { clear(); }
+EITstar::~EITstar() {
+  clear();
+}
 
 void EITstar::setBatchSize(unsigned int size) {
   if (size < 1 || size > 10000) {
@@ -248,8 +250,8 @@ bool EITstar::addStartsAndGoals(const ob::PlannerTerminationCondition& ptc) {
     minStartGoal_ = kInfinity;
     for (VertexId s : starts_) {
       for (VertexId g : goals_) {
-        minStartGoal_ = std::min(
-            minStartGoal_, opt_->motionCostHeuristic(rgg_->state(s), rgg_->state(g)).value());
+        minStartGoal_ = std::min(minStartGoal_,
+                                 opt_->motionCostHeuristic(rgg_->state(s), rgg_->state(g)).value());
       }
     }
   }
@@ -379,15 +381,21 @@ ob::PlannerStatus EITstar::finish() {
   return ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
 
-std::size_t EITstar::vertexCount() const { return rgg_ ? rgg_->vertexCount() : 0; }
+std::size_t EITstar::vertexCount() const {
+  return rgg_ ? rgg_->vertexCount() : 0;
+}
 
 const ob::State* EITstar::vertexState(std::size_t i) const {
   return rgg_->state(static_cast<VertexId>(i));
 }
 
-double EITstar::lastRadius() const { return rgg_ ? rgg_->radius() : kInfinity; }
+double EITstar::lastRadius() const {
+  return rgg_ ? rgg_->radius() : kInfinity;
+}
 
-unsigned int EITstar::lastK() const { return rgg_ ? rgg_->k() : 0; }
+unsigned int EITstar::lastK() const {
+  return rgg_ ? rgg_->k() : 0;
+}
 
 std::vector<VertexId> EITstar::neighboursOf(std::size_t i) const {
   return rgg_->neighbours(static_cast<VertexId>(i));

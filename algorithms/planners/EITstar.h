@@ -88,7 +88,8 @@ class EITstar : public ompl::base::Planner {
   /// Suboptimality factor before the first solution (>= 1; infinity: effort-greedy, the default).
   void setSuboptimalityFactor(double epsilon);
   /// Best-estimate edge cost e^(a => b) (OMPL 1.5.2 has no motionCostBestEstimate); default h^.
-  void setCostEstimate(std::function<double(const ompl::base::State*, const ompl::base::State*)> e) {
+  void setCostEstimate(
+      std::function<double(const ompl::base::State*, const ompl::base::State*)> e) {
     estimate_ = std::move(e);
   }
 

@@ -66,7 +66,7 @@ class MotionChecks {
   ompl::base::SpaceInformationPtr si_;
   int statesPerEdge_;
   const algorithms::kinodynamic::TrajectoryMotionValidator* validator_ = nullptr;
-  std::vector<int> order_;                          // the fixed N's order (fixed N only)
+  std::vector<int> order_;                            // the fixed N's order (fixed N only)
   std::unordered_map<int, std::vector<int>> orders_;  // per-edge N -> its order
   bool userValidator_ = false;  // si's motion validator is a user's: also ask checkMotion
   ompl::base::State* scratch_ = nullptr;

@@ -8,8 +8,8 @@
 
 #include <boost/math/constants/constants.hpp>
 #include <cmath>
-#include <limits>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 
 namespace btit::planners {
@@ -63,19 +63,20 @@ ob::OptimizationObjectivePtr plannableObjective(const ob::Planner& planner) {
   ob::OptimizationObjectivePtr objective = pdef->getOptimizationObjective();
   const ob::Cost one(1.0), two(2.0);
   if (objective->identityCost().value() != 0.0 ||
-      objective->combineCosts(one, two).value() != 3.0 ||
-      !objective->isCostBetterThan(one, two) ||
+      objective->combineCosts(one, two).value() != 3.0 || !objective->isCostBetterThan(one, two) ||
       !(objective->infiniteCost().value() == std::numeric_limits<double>::infinity())) {
-    OMPL_ERROR("%s: the objective '%s' is not a sum of motion costs to minimise (identity 0, "
-               "combineCosts a + b, smaller better, infinite cost +inf): not supported",
-               name, objective->getDescription().c_str());
+    OMPL_ERROR(
+        "%s: the objective '%s' is not a sum of motion costs to minimise (identity 0, "
+        "combineCosts a + b, smaller better, infinite cost +inf): not supported",
+        name, objective->getDescription().c_str());
     return nullptr;
   }
   const double measure = si->getSpaceMeasure();
   if (!(std::isfinite(measure) && measure > 0.0)) {
-    OMPL_ERROR("%s: the state space '%s' has measure %g; the planner needs a finite positive "
-               "measure (set the space's bounds)",
-               name, si->getStateSpace()->getName().c_str(), measure);
+    OMPL_ERROR(
+        "%s: the state space '%s' has measure %g; the planner needs a finite positive "
+        "measure (set the space's bounds)",
+        name, si->getStateSpace()->getName().c_str(), measure);
     return nullptr;
   }
   return objective;

@@ -29,8 +29,8 @@ RandomGeometricGraph::RandomGeometricGraph(ob::SpaceInformationPtr si,
   // The kinodynamic objective in Steering mode: h^ is c* itself, one solve serves both.
   const auto* kinodynamic =
       dynamic_cast<const algorithms::kinodynamic::KinodynamicObjective*>(objective_.get());
-  heuristicIsCost_ = kinodynamic != nullptr &&
-                     kinodynamic->heuristicMode() == algorithms::kinodynamic::HeuristicMode::Steering;
+  heuristicIsCost_ = kinodynamic != nullptr && kinodynamic->heuristicMode() ==
+                                                   algorithms::kinodynamic::HeuristicMode::Steering;
   // The nearest-neighbour structure first, then the sampler: each takes a seed from OMPL's
   // seed sequence when it is made, and this order keeps the planners' runs identical to those
   // before the graph was shared. The uniform sampler is made only when needed.
@@ -52,7 +52,9 @@ RandomGeometricGraph::RandomGeometricGraph(ob::SpaceInformationPtr si,
   }
 }
 
-RandomGeometricGraph::~RandomGeometricGraph() { clear(); }
+RandomGeometricGraph::~RandomGeometricGraph() {
+  clear();
+}
 
 void RandomGeometricGraph::setChecks(MotionChecks* checks) {
   checks_ = checks;
@@ -185,9 +187,9 @@ const std::vector<RandomGeometricGraph::VertexId>& RandomGeometricGraph::neighbo
     const auto within = [&](VertexId y) {
       return states_[y] != nullptr && si_->distance(states_[v], states_[y]) <= radius_;
     };
-    entry.ids.erase(std::remove_if(entry.ids.begin(), entry.ids.end(),
-                                   [&](VertexId y) { return !within(y); }),
-                    entry.ids.end());
+    entry.ids.erase(
+        std::remove_if(entry.ids.begin(), entry.ids.end(), [&](VertexId y) { return !within(y); }),
+        entry.ids.end());
     for (auto y = static_cast<VertexId>(entry.limit); y < count; ++y) {
       if (y != v && within(y)) entry.ids.push_back(y);
     }
@@ -254,7 +256,7 @@ void RandomGeometricGraph::rebuildNearest() {
 }
 
 const RandomGeometricGraph::EdgeRecord* RandomGeometricGraph::findRecord(VertexId a,
-                                                                          VertexId b) const {
+                                                                         VertexId b) const {
   const auto found = records_.find(key(a, b));
   return found == records_.end() ? nullptr : &found->second;
 }

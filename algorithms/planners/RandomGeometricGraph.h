@@ -54,8 +54,8 @@ class RandomGeometricGraph {
   struct EdgeRecord {
     double heuristic = std::numeric_limits<double>::quiet_NaN();  ///< h^(a, b); NaN: not yet
     double cost = std::numeric_limits<double>::quiet_NaN();       ///< c(a, b); NaN: not yet
-    int validRanks = 0;     ///< ranks [0, validRanks) of a -> b were checked and are valid
-    bool invalid = false;   ///< a checked rank was invalid
+    int validRanks = 0;    ///< ranks [0, validRanks) of a -> b were checked and are valid
+    bool invalid = false;  ///< a checked rank was invalid
   };
 
   /// A graph over si's space with objective's costs; edges checked by checks (may be null until

@@ -90,13 +90,15 @@ int main(int argc, char** argv) {
     const bool ok = solved == ob::PlannerStatus::EXACT_SOLUTION &&
                     pdef->getSolutionPath()->as<og::PathGeometric>()->check();
     std::cout << problemFile << ": " << solved.asString() << ", cost "
-              << (ok ? pdef->getSolutionPath()->cost(pdef->getOptimizationObjective()).value() : 0.0)
+              << (ok ? pdef->getSolutionPath()->cost(pdef->getOptimizationObjective()).value()
+                     : 0.0)
               << ", path " << (ok ? "valid" : "INVALID") << "\n";
     if (!ok) return 1;
   }
 
   // Side by side with OMPL's informed trees.
-  ompl::tools::Benchmark benchmark(ss, "btit_example_R2_wall_with_a_gap");  // no spaces: see the log reader
+  ompl::tools::Benchmark benchmark(
+      ss, "btit_example_R2_wall_with_a_gap");  // no spaces: see the log reader
   benchmark.addPlanner(std::make_shared<btit::planners::BTITstar>(si));
   benchmark.addPlanner(std::make_shared<btit::planners::EITstar>(si));
   // BIT* and ABIT* with r-disc neighbours, as in their papers (OMPL 1.5.2 defaults to k-nearest).

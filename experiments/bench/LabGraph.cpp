@@ -70,9 +70,13 @@ LabGraph::~LabGraph() {
   for (ob::State* s : states_) setup_->spaceInformation()->freeState(s);
 }
 
-VertexId LabGraph::root(Direction d) const { return d == Direction::Forward ? 0 : 1; }
+VertexId LabGraph::root(Direction d) const {
+  return d == Direction::Forward ? 0 : 1;
+}
 
-double LabGraph::heuristic(Direction d, VertexId v) const { return h_[btitstar::index(d)][v]; }
+double LabGraph::heuristic(Direction d, VertexId v) const {
+  return h_[btitstar::index(d)][v];
+}
 
 void LabGraph::nearR(VertexId v, std::vector<VertexId>& out) const {
   nearest_->nearestR(v, radius_, out);

@@ -1,9 +1,8 @@
 #include "experiments/bench/TerminationBench.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <queue>
 #include <random>
@@ -115,8 +114,7 @@ class MmNaiveTermination : public btitstar::TerminationPolicy {
         g[i] = std::min(g[i], e.g);
       }
     }
-    const double bound =
-        std::max({std::min(pr[0], pr[1]), f[0], f[1], g[0] + g[1] + epsilon_});
+    const double bound = std::max({std::min(pr[0], pr[1]), f[0], f[1], g[0] + g[1] + epsilon_});
     if (U <= bound) return StopReason::MmBound;
     return std::nullopt;
   }
@@ -182,8 +180,10 @@ TerminationWorkload::TerminationWorkload(const RecordedSearch& data, std::size_t
                                          std::uint64_t seed)
     : graph_(std::make_unique<Table>()) {
   if (openSize < 2) {
-    throw InputError("termination workload: open size must be >= 2 (one open vertex per side), "
-                     "got " + std::to_string(openSize));
+    throw InputError(
+        "termination workload: open size must be >= 2 (one open vertex per side), "
+        "got " +
+        std::to_string(openSize));
   }
   std::mt19937_64 random(seed);
   const auto pick = [&random](std::size_t size) {
@@ -192,9 +192,8 @@ TerminationWorkload::TerminationWorkload(const RecordedSearch& data, std::size_t
   // Ties are broken by the search's order rules; a tiny jitter keeps resampled values distinct
   // so that "g changed" (the lazy-deletion test of the queues and of mm's heaps) stays exact.
   std::uniform_real_distribution<double> jitter(1.0, 1.0 + 1e-9);
-  const double shareForward =
-      static_cast<double>(data.open[0].size()) /
-      static_cast<double>(data.open[0].size() + data.open[1].size());
+  const double shareForward = static_cast<double>(data.open[0].size()) /
+                              static_cast<double>(data.open[0].size() + data.open[1].size());
   openCount_[0] = std::clamp<std::size_t>(
       static_cast<std::size_t>(std::llround(shareForward * static_cast<double>(openSize))), 1,
       openSize - 1);
@@ -289,11 +288,10 @@ TerminationWorkload::TerminationWorkload(const RecordedSearch& data, std::size_t
     const auto topG = [&](std::size_t i) {
       return step.choice.top[i] == kNoVertex ? kInfinity : g[i][step.choice.top[i]];
     };
-    const bool forward =
-        step.choice.top[1] == kNoVertex ||
-        (step.choice.top[0] != kNoVertex &&
-         (step.choice.topKey[0] < step.choice.topKey[1] ||
-          (step.choice.topKey[0] == step.choice.topKey[1] && topG(0) <= topG(1))));
+    const bool forward = step.choice.top[1] == kNoVertex ||
+                         (step.choice.top[0] != kNoVertex &&
+                          (step.choice.topKey[0] < step.choice.topKey[1] ||
+                           (step.choice.topKey[0] == step.choice.topKey[1] && topG(0) <= topG(1))));
     step.choice.side = forward ? Direction::Forward : Direction::Backward;
     const std::size_t i = index(step.choice.side);
     const VertexId x = step.choice.top[i];

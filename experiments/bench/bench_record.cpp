@@ -9,12 +9,11 @@
 //   - the number of queued successors of every expansion.
 // Run: build/bin/bench_record --problem environments/worlds/lab_dir.problem.json --samples 2000
 //        --seed 1 --out experiments/bench/data/lab_dir.open.json
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 #include <string>

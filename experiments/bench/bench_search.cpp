@@ -25,8 +25,8 @@
 
 #include <chrono>
 #include <map>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <queue>
 #include <random>
 #include <string>
@@ -35,8 +35,8 @@
 
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/Problem.h"
-#include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "algorithms/btitstar/BidirectionalSearch.h"
+#include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "experiments/bench/LabGraph.h"
 #include "experiments/bench/TerminationBench.h"
 
@@ -406,9 +406,9 @@ void benchScaling(benchmark::State& state, std::string system, unsigned int samp
 }
 
 void registerAll() {
-  const std::vector<std::string> policies = {"exhaustive", "first-intersection", "meet",
-                                             "meet-tc2",   "meet-safe",          "mm",
-                                             "mm-naive",   "first-intersection-then-meet"};
+  const std::vector<std::string> policies = {
+      "exhaustive", "first-intersection",          "meet", "meet-tc2", "meet-safe", "mm",
+      "mm-naive",   "first-intersection-then-meet"};
   for (const char* lab : {"lab_dir", "lab_lq"}) {
     const std::string family = std::string(lab) == "lab_dir" ? "Termination/" : "TerminationLq/";
     for (std::size_t size : {100, 1000, 10000, 100000, 1000000}) {
@@ -427,12 +427,12 @@ void registerAll() {
   for (const char* system : {"di", "lq"}) {
     for (unsigned int samples : {100u, 1000u, 10000u}) {
       const std::string suffix = std::string(system) + "/" + std::to_string(samples);
-      benchmark::RegisterBenchmark(("Expansion/" + suffix).c_str(), benchExpansion, system,
-                                   samples, Part::Whole)
+      benchmark::RegisterBenchmark(("Expansion/" + suffix).c_str(), benchExpansion, system, samples,
+                                   Part::Whole)
           ->Unit(benchmark::kMicrosecond);
       for (const auto& [name, part] : parts) {
-        benchmark::RegisterBenchmark(("Expansion/" + name + "/" + suffix).c_str(),
-                                     benchExpansion, system, samples, part)
+        benchmark::RegisterBenchmark(("Expansion/" + name + "/" + suffix).c_str(), benchExpansion,
+                                     system, samples, part)
             ->Unit(benchmark::kMicrosecond);
       }
     }
@@ -455,8 +455,7 @@ void registerAll() {
        std::vector<std::pair<std::string, unsigned int>>{{"di", 2000}, {"lq", 1000}}) {
     for (const char* policy : {"first-intersection", "meet", "meet-safe", "mm", "mm-naive",
                                "first-intersection-then-meet"}) {
-      const std::string name =
-          "InSitu/" + system + "/" + policy + "/" + std::to_string(samples);
+      const std::string name = "InSitu/" + system + "/" + policy + "/" + std::to_string(samples);
       benchmark::RegisterBenchmark(name.c_str(), benchInSitu, system, policy, samples)
           ->Iterations(2)
           ->Unit(benchmark::kMillisecond);

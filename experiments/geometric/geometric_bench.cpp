@@ -61,13 +61,20 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool value = i + 1 < argc;
-    if (arg == "--dimension" && value) dimension = static_cast<unsigned int>(std::stoul(argv[++i]));
-    else if (arg == "--boxes" && value) boxes = static_cast<unsigned int>(std::stoul(argv[++i]));
-    else if (arg == "--trials" && value) trials = static_cast<unsigned int>(std::stoul(argv[++i]));
-    else if (arg == "--time" && value) seconds = std::stod(argv[++i]);
-    else if (arg == "--seed" && value) seed = static_cast<unsigned int>(std::stoul(argv[++i]));
-    else if (arg == "--world-seed" && value) worldSeed = static_cast<unsigned int>(std::stoul(argv[++i]));
-    else if (!arg.empty() && arg[0] != '-') log = arg;
+    if (arg == "--dimension" && value)
+      dimension = static_cast<unsigned int>(std::stoul(argv[++i]));
+    else if (arg == "--boxes" && value)
+      boxes = static_cast<unsigned int>(std::stoul(argv[++i]));
+    else if (arg == "--trials" && value)
+      trials = static_cast<unsigned int>(std::stoul(argv[++i]));
+    else if (arg == "--time" && value)
+      seconds = std::stod(argv[++i]);
+    else if (arg == "--seed" && value)
+      seed = static_cast<unsigned int>(std::stoul(argv[++i]));
+    else if (arg == "--world-seed" && value)
+      worldSeed = static_cast<unsigned int>(std::stoul(argv[++i]));
+    else if (!arg.empty() && arg[0] != '-')
+      log = arg;
     else {
       std::cerr << "btit_geometric_bench: error: unknown or incomplete option '" << arg << "'\n";
       return 2;
@@ -126,10 +133,10 @@ int main(int argc, char** argv) {
   const std::vector<ob::PlannerPtr> planners = {
       std::make_shared<btit::planners::BTITstar>(si), std::make_shared<btit::planners::EITstar>(si),
       std::make_shared<WithoutGraphCounts<og::BITstar>>(si),
-      std::make_shared<WithoutGraphCounts<og::ABITstar>>(si),
-      std::make_shared<og::AITstar>(si)};
+      std::make_shared<WithoutGraphCounts<og::ABITstar>>(si), std::make_shared<og::AITstar>(si)};
   for (const auto& planner : planners) {
-    if (planner->params().hasParam("use_k_nearest")) planner->params().setParam("use_k_nearest", "0");
+    if (planner->params().hasParam("use_k_nearest"))
+      planner->params().setParam("use_k_nearest", "0");
     benchmark.addPlanner(planner);
   }
   ompl::tools::Benchmark::Request request(seconds, 4096.0, trials);

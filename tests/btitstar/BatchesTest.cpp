@@ -31,7 +31,9 @@ bool sameCost(double a, double b) {
 }
 
 // What a search with initial incumbent c0 must return on a graph of optimum `optimum`.
-double expectedCost(double optimum, double c0) { return optimum < c0 ? optimum : kInfinity; }
+double expectedCost(double optimum, double c0) {
+  return optimum < c0 ? optimum : kInfinity;
+}
 
 // Sound result: the expected cost; when C0 = C* (an incumbent of an earlier batch, summed in
 // another order) either "nothing cheaper" or the optimum one ulp below C0.
@@ -79,10 +81,9 @@ TEST(TreeReuse, PersistEqualsRestartAndDijkstraOnEveryBatchWithNoMoreChecks) {
         before = graph.validityChecks();
         const SearchResult p = persist.run();
         const std::size_t persistChecks = graph.validityChecks() - before;
-        const std::string where = instance.description() + ", batch " +
-                                  std::to_string(instance.batch()) + ", policy " + policy +
-                                  ", C0 " + std::to_string(incumbent) + ", optimum " +
-                                  std::to_string(optimum);
+        const std::string where =
+            instance.description() + ", batch " + std::to_string(instance.batch()) + ", policy " +
+            policy + ", C0 " + std::to_string(incumbent) + ", optimum " + std::to_string(optimum);
         ASSERT_TRUE(soundResult(r.cost, optimum, incumbent)) << where << ", restart " << r.cost;
         ASSERT_EQ(p.cost, r.cost) << where;
         ASSERT_EQ(p.path, r.path) << where;
@@ -100,9 +101,10 @@ TEST(TreeReuse, PersistEqualsRestartAndDijkstraOnEveryBatchWithNoMoreChecks) {
       } while (instance.advance());
     }
   }
-  std::printf("[ persist ] %zu batches, %zu with re-walks and an optimum of >= 3 arcs; isValid "
-              "calls restart %zu, persist %zu (%zu re-walked)\n",
-              batches, exercised, checksRestart, checksPersist, reWalked);
+  std::printf(
+      "[ persist ] %zu batches, %zu with re-walks and an optimum of >= 3 arcs; isValid "
+      "calls restart %zu, persist %zu (%zu re-walked)\n",
+      batches, exercised, checksRestart, checksPersist, reWalked);
   EXPECT_GT(exercised, 200u);
   EXPECT_LT(checksPersist, checksRestart);
 }
@@ -136,8 +138,8 @@ TEST(TreeReuse, PersistRepeatsTheRestartExpansionSequenceForEveryPolicy) {
       } while (instance.advance());
     }
   }
-  std::printf("[ persist ] all 7 policies: %zu batches, %zu cost differences to restart\n",
-              batches, costDifferences);
+  std::printf("[ persist ] all 7 policies: %zu batches, %zu cost differences to restart\n", batches,
+              costDifferences);
   EXPECT_EQ(costDifferences, 0u);
 }
 
@@ -198,13 +200,14 @@ TEST(EdgeEvaluation, LazyEqualsDijkstraOnTheValidGraphWithFewerChecksThanEager) 
       }
     }
   }
-  std::printf("[ lazy ] %zu searches, %zu with a rejected candidate (%zu of them with an optimum "
-              "of >= 3 arcs); isValid calls eager %zu, lazy repair %zu, lazy re-run %zu; distinct "
-              "edges checked eager %zu, repair %zu, re-run %zu; expansions eager %zu, repair %zu "
-              "(%zu vertices reset), re-run %zu (%zu in abandoned searches)\n",
-              runs, rejected, exercised, eagerChecks, lazyChecks[0], lazyChecks[1], eagerDistinct,
-              lazyDistinct[0], lazyDistinct[1], eagerExpansions, lazyExpansions[0],
-              repairedVertices, lazyExpansions[1], reRunExpansions);
+  std::printf(
+      "[ lazy ] %zu searches, %zu with a rejected candidate (%zu of them with an optimum "
+      "of >= 3 arcs); isValid calls eager %zu, lazy repair %zu, lazy re-run %zu; distinct "
+      "edges checked eager %zu, repair %zu, re-run %zu; expansions eager %zu, repair %zu "
+      "(%zu vertices reset), re-run %zu (%zu in abandoned searches)\n",
+      runs, rejected, exercised, eagerChecks, lazyChecks[0], lazyChecks[1], eagerDistinct,
+      lazyDistinct[0], lazyDistinct[1], eagerExpansions, lazyExpansions[0], repairedVertices,
+      lazyExpansions[1], reRunExpansions);
   EXPECT_GT(exercised, 200u);
   for (int k = 0; k < 2; ++k) {
     EXPECT_LT(lazyChecks[k], eagerChecks);
@@ -328,11 +331,11 @@ TEST(EdgeEvaluation, ImprovementsOnlyReportPathsWhoseEveryEdgePassedIsValid) {
       }
     }
   }
-  std::printf("[ lazy ] growing graphs, 7 policies: isValid calls eager/restart %zu, "
-              "eager/persist %zu, lazy/restart %zu, lazy/persist %zu; %zu rejected candidates "
-              "in %zu lazy batches\n",
-              checks[0][0], checks[0][1], checks[1][0], checks[1][1], lazyRejections,
-              lazyBatches);
+  std::printf(
+      "[ lazy ] growing graphs, 7 policies: isValid calls eager/restart %zu, "
+      "eager/persist %zu, lazy/restart %zu, lazy/persist %zu; %zu rejected candidates "
+      "in %zu lazy batches\n",
+      checks[0][0], checks[0][1], checks[1][0], checks[1][1], lazyRejections, lazyBatches);
   EXPECT_GT(callbacks, 1000u);
   EXPECT_GT(lazyRejections, 100u);
   EXPECT_LT(checks[1][0], checks[0][0]);
@@ -385,8 +388,7 @@ TEST(Inflation, SoundPoliciesReturnAtMostTheFactorTimesDijkstra) {
             const std::string where = instance.description + ", " + policy + ", update " +
                                       (update ? "on" : "off") + ", e " + std::to_string(e) +
                                       ", C0 " + std::to_string(c0) + ", optimum " +
-                                      std::to_string(optimum) + ", cost " +
-                                      std::to_string(r.cost);
+                                      std::to_string(optimum) + ", cost " + std::to_string(r.cost);
             ASSERT_LE(std::min(c0, r.cost), e * optimum * (1.0 + 1e-9)) << where;
             if (std::isfinite(r.cost)) {
               std::string why;
@@ -401,9 +403,10 @@ TEST(Inflation, SoundPoliciesReturnAtMostTheFactorTimesDijkstra) {
       }
     }
   }
-  std::printf("[ inflation ] %zu searches, %zu above the optimum, %zu with fewer expansions "
-              "than e = 1\n",
-              checked, aboveOptimum, fewerExpansions);
+  std::printf(
+      "[ inflation ] %zu searches, %zu above the optimum, %zu with fewer expansions "
+      "than e = 1\n",
+      checked, aboveOptimum, fewerExpansions);
   EXPECT_GT(aboveOptimum, 100u);  // the bound is exercised, not met trivially by the optimum
   EXPECT_GT(fewerExpansions, 100u);
 }
@@ -599,9 +602,10 @@ TEST(OneQueueEmpty, UnconnectedSearchStopsAtTheFirstEmptyQueueWithFewerExpansion
       }
     }
   }
-  std::printf("[ one-queue-empty ] %zu unsolvable instances x 7 policies: fewer expansions in %zu "
-              "searches; %zu expansions against %zu for both sides exhausted\n",
-              unsolvable, saved, expansions, bothSides);
+  std::printf(
+      "[ one-queue-empty ] %zu unsolvable instances x 7 policies: fewer expansions in %zu "
+      "searches; %zu expansions against %zu for both sides exhausted\n",
+      unsolvable, saved, expansions, bothSides);
   EXPECT_GT(unsolvable, 100u);
   EXPECT_GT(saved, 100u);
 }

@@ -153,9 +153,10 @@ GrowingInstance::GrowingInstance(std::uint32_t seed) : graph_(2, 0, 1) {
       if (u == v || uniform(0.0, 1.0) >= density) {
         continue;
       }
-      double cost = costKind == 0 ? integer(1, 4) : costKind == 1 ? integer(1, 2)
-                                                                  : uniform(0.1, 10.0);
-      UniverseArc a{static_cast<VertexId>(u), static_cast<VertexId>(v), cost,
+      double cost = costKind == 0   ? integer(1, 4)
+                    : costKind == 1 ? integer(1, 2)
+                                    : uniform(0.1, 10.0);
+      UniverseArc a{static_cast<VertexId>(u),  static_cast<VertexId>(v),           cost,
                     uniform(0.0, 1.0) >= 0.15, std::max(arrival_[u], arrival_[v]), batches_};
       if (a.firstBatch + 1 < batches_ && uniform(0.0, 1.0) < 0.2) {
         ++a.firstBatch;  // an arc that appears after both ends (a neighbourhood that grew)

@@ -6,7 +6,6 @@
 // validity comes from si->checkMotion, not from the planner's checks. Every reported solution
 // is checked edge by edge, and the reported costs must decrease.
 #include <gtest/gtest.h>
-
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -97,14 +96,16 @@ struct Group {
   int minimumDeepOptima;  // batches whose new optimum needs >= 3 edges (vacuity guard)
 };
 
-void PrintTo(const Group& g, std::ostream* out) { *out << g.name; }
+void PrintTo(const Group& g, std::ostream* out) {
+  *out << g.name;
+}
 
 struct Tally {
   int batchesCompared = 0;
   int improvedWithIncumbent = 0;  // a batch that beat an existing incumbent
   int deepOptima = 0;             // a batch whose new optimum has >= 3 edges
   int setsSolved = 0;
-  int prunedSets = 0;             // (set, connection) runs whose graph lost vertices to pruning
+  int prunedSets = 0;  // (set, connection) runs whose graph lost vertices to pruning
   std::map<std::string, std::uint64_t> checks;  // collision checks per edge_evaluation
 };
 
@@ -200,8 +201,8 @@ TEST_P(BTITstarBatchOracle, EveryBatchEqualsDijkstraOnItsValidGraphInEveryMode) 
       for (const char* reuse : {"restart", "persist"}) {
         for (const char* evaluation : {"eager", "lazy"}) {
           for (const char* policy : {"exhaustive", "meet-safe", "mm"}) {
-            SCOPED_TRACE(group.name + " seed " + std::to_string(set.seed) + " " + connection +
-                         " " + reuse + " " + evaluation + " " + policy);
+            SCOPED_TRACE(group.name + " seed " + std::to_string(set.seed) + " " + connection + " " +
+                         reuse + " " + evaluation + " " + policy);
             const bool first = std::string(reuse) == "restart" &&
                                std::string(evaluation) == "eager" &&
                                std::string(policy) == "exhaustive";
@@ -219,12 +220,12 @@ TEST_P(BTITstarBatchOracle, EveryBatchEqualsDijkstraOnItsValidGraphInEveryMode) 
     EXPECT_TRUE(solved) << "seed " << set.seed << " is not a solvable sample set";
     if (solved) ++tally.setsSolved;
   }
-  std::printf("%s: %zu sample sets, %d batches compared, %d improved an incumbent, %d new optima "
-              "with >= 3 edges, %d (set, connection) runs pruned; collision checks eager %llu, lazy %llu\n",
-              group.name.c_str(), group.sets.size(), tally.batchesCompared,
-              tally.improvedWithIncumbent, tally.deepOptima, tally.prunedSets,
-              static_cast<unsigned long long>(tally.checks["eager"]),
-              static_cast<unsigned long long>(tally.checks["lazy"]));
+  std::printf(
+      "%s: %zu sample sets, %d batches compared, %d improved an incumbent, %d new optima "
+      "with >= 3 edges, %d (set, connection) runs pruned; collision checks eager %llu, lazy %llu\n",
+      group.name.c_str(), group.sets.size(), tally.batchesCompared, tally.improvedWithIncumbent,
+      tally.deepOptima, tally.prunedSets, static_cast<unsigned long long>(tally.checks["eager"]),
+      static_cast<unsigned long long>(tally.checks["lazy"]));
   // Guards against a vacuous test: the sets are solved, batches improve an existing incumbent,
   // pruning happens, and the optima are real paths, not the direct edge or one detour vertex.
   EXPECT_EQ(tally.setsSolved, static_cast<int>(group.sets.size()));
@@ -242,11 +243,11 @@ std::vector<SampleSet> seeds(std::initializer_list<std::uint32_t> list, unsigned
 
 INSTANTIATE_TEST_SUITE_P(
     DoubleIntegrator, BTITstarBatchOracle,
-    ::testing::Values(
-        Group{"detour", [] { return load(testing::kDetourDi); },
-              seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}, 40, 4), 20},
-        Group{"free_space", testing::freeSpaceDi, seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 30, 4), 20},
-        Group{"pillar", pillar, seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 40, 4), 15}),
+    ::testing::Values(Group{"detour", [] { return load(testing::kDetourDi); },
+                            seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}, 40, 4), 20},
+                      Group{"free_space", testing::freeSpaceDi,
+                            seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 30, 4), 20},
+                      Group{"pillar", pillar, seeds({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 40, 4), 15}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace

@@ -2,7 +2,6 @@
 // the same graph; within a batch budget it solves the wall-gap problem with every component
 // setting, and its solutions pass an independent re-check; bad parameters are refused.
 #include <gtest/gtest.h>
-
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 
@@ -30,9 +29,9 @@ using algorithms::kinodynamic::KinodynamicSetup;
 
 using testing::kDetourDi;
 using testing::kLabDir;
+using testing::kWalledGoal;
 using testing::kWallGapDi;
 using testing::kWallGapLq;
-using testing::kWalledGoal;
 
 std::shared_ptr<BTITstar> makeBtit(const KinodynamicSetup& setup,
                                    const std::map<std::string, std::string>& params) {
@@ -41,7 +40,9 @@ std::shared_ptr<BTITstar> makeBtit(const KinodynamicSetup& setup,
 
 // The roots of BTIT*'s graph (start 0, goal 1): the oracles join them directly, as BTIT*
 // searches the direct start-goal edge before its first batch.
-bool isRoot(std::size_t i) { return i < 2; }
+bool isRoot(std::size_t i) {
+  return i < 2;
+}
 
 // The directed optimum from start (0) to goal (1): steering costs and the motion validator.
 double dijkstraOnPlannerGraph(const BTITstar& planner, const ob::SpaceInformationPtr& si,
@@ -168,11 +169,10 @@ TEST_P(BTITstarBudget, SolvesTheDetourWithinTwentyBatchesAndPassesRecheck) {
     AdapterOptions options;
     options.sampler.seed = 7;
     KinodynamicSetup setup(problem, options);
-    const auto planner = makeBtit(setup, {{"termination", GetParam()},
-                                          {"heuristic_update", update},
-                                          {"max_batches", "20"}});
-    const algorithms::RunOutcome outcome =
-        algorithms::runPlanner(setup, planner, ob::PlannerTerminationCondition([] { return false; }));
+    const auto planner = makeBtit(
+        setup, {{"termination", GetParam()}, {"heuristic_update", update}, {"max_batches", "20"}});
+    const algorithms::RunOutcome outcome = algorithms::runPlanner(
+        setup, planner, ob::PlannerTerminationCondition([] { return false; }));
     SCOPED_TRACE(GetParam() + " heuristic_update=" + update);
     ASSERT_TRUE(outcome.solved);
     const auto check = algorithms::testing::recheckSolution(problem, outcome.waypoints, 1000);
@@ -241,9 +241,8 @@ TEST(BTITstarAsymmetry, DirectedEdgesGiveTheTrueOptimumWhereSymmetricCostsMislea
   AdapterOptions options;
   options.sampler.seed = 1;
   KinodynamicSetup setup(problem, options);
-  const auto planner = makeBtit(setup, {{"termination", "exhaustive"},
-                                        {"samples_per_batch", "1500"},
-                                        {"max_batches", "1"}});
+  const auto planner = makeBtit(
+      setup, {{"termination", "exhaustive"}, {"samples_per_batch", "1500"}, {"max_batches", "1"}});
   planner->solve(ob::PlannerTerminationCondition([] { return false; }));
   const auto si = setup.spaceInformation();
   const auto& objective = setup.objective();
@@ -255,8 +254,9 @@ TEST(BTITstarAsymmetry, DirectedEdgesGiveTheTrueOptimumWhereSymmetricCostsMislea
   // c*(v, y) and v -> y were the motion y -> v.
   const auto mistaken = testing::symmetricMistake(*planner, isRoot, si, objective);
   ASSERT_TRUE(std::isfinite(mistaken.claimed));
-  std::printf("directed optimum %.6f; symmetric search claims %.6f for a path that costs %.6f (%s)\n",
-              directed, mistaken.claimed, mistaken.trueCost, mistaken.valid ? "valid" : "INVALID");
+  std::printf(
+      "directed optimum %.6f; symmetric search claims %.6f for a path that costs %.6f (%s)\n",
+      directed, mistaken.claimed, mistaken.trueCost, mistaken.valid ? "valid" : "INVALID");
   EXPECT_GT(std::abs(mistaken.trueCost - mistaken.claimed), 1e-3 * directed)
       << "the symmetric claim is not wrong here";
   EXPECT_GE(mistaken.trueCost, directed * (1 - 1e-9));
@@ -315,9 +315,8 @@ TEST(BTITstarInflation, ABatchCostsAtMostTheFactorTimesItsOptimumAndDecaysLikeAB
       options.sampler.seed = seed;
       KinodynamicSetup setup(problem, options);
       const double e = 1.5;
-      const auto planner = makeBtit(setup, {{"termination", policy},
-                                            {"inflation", "1.5"},
-                                            {"samples_per_batch", "60"}});
+      const auto planner = makeBtit(
+          setup, {{"termination", policy}, {"inflation", "1.5"}, {"samples_per_batch", "60"}});
       const auto si = setup.spaceInformation();
       double previous = std::numeric_limits<double>::infinity();
       for (unsigned int batch = 1; batch <= 4; ++batch) {
@@ -358,8 +357,8 @@ TEST(BTITstarParameters, CollisionStatesIsTheNumberOfStatesCheckedPerEdge) {
   const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kWallGapDi));
   for (const unsigned int states : {37u, 200u, 311u}) {
     KinodynamicSetup setup(problem, AdapterOptions{});
-    const auto planner = makeBtit(setup, {{"collision_states", std::to_string(states)},
-                                          {"max_batches", "1"}});
+    const auto planner =
+        makeBtit(setup, {{"collision_states", std::to_string(states)}, {"max_batches", "1"}});
     const auto& validator = setup.motionValidator();
     const std::uint64_t before = validator->stateChecks();
     planner->solve(ob::PlannerTerminationCondition([] { return false; }));
@@ -402,8 +401,8 @@ TEST(BTITstarProgress, FirstSolutionCountersNameTheBatchThatConnectedStartAndGoa
     AdapterOptions options;
     options.sampler.seed = seed;
     auto setup = std::make_unique<KinodynamicSetup>(problem, options);
-    auto planner = makeBtit(*setup, {{"samples_per_batch", "100"},
-                                     {"max_batches", std::to_string(batches)}});
+    auto planner =
+        makeBtit(*setup, {{"samples_per_batch", "100"}, {"max_batches", std::to_string(batches)}});
     planner->solve(ob::PlannerTerminationCondition([] { return false; }));
     return std::make_pair(std::move(setup), planner);
   };
@@ -460,8 +459,8 @@ TEST(BTITstarParameters, ComponentsAreParametersWithThePaperDefaults) {
   for (const char* property :
        {"best cost DOUBLE", "iterations INTEGER", "batches INTEGER", "samples INTEGER",
         "vertex expansions INTEGER", "edges evaluated INTEGER", "collision checks INTEGER",
-        "steering evaluations INTEGER", "termination checks INTEGER",
-        "termination seconds DOUBLE", "lazy repairs INTEGER"}) {
+        "steering evaluations INTEGER", "termination checks INTEGER", "termination seconds DOUBLE",
+        "lazy repairs INTEGER"}) {
     EXPECT_NE(progress.find(property), progress.end()) << property;
   }
 }

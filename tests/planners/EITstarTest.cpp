@@ -3,7 +3,6 @@
 // solutions pass an independent re-check; the planner-level properties of EIT_SPEC Sec. 6;
 // bad parameters are refused.
 #include <gtest/gtest.h>
-
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
@@ -34,9 +33,9 @@ using algorithms::kinodynamic::KinodynamicSetup;
 
 using testing::kDetourDi;
 using testing::kLabDir;
+using testing::kWalledGoal;
 using testing::kWallGapDi;
 using testing::kWallGapLq;
-using testing::kWalledGoal;
 
 const ob::PlannerTerminationCondition kNever([] { return false; });
 
@@ -115,8 +114,8 @@ TEST(EITstarAsymmetry, SymmetricEdgesMisleadWhereDirectedEITstarDoesNot) {
   AdapterOptions options;
   options.sampler.seed = 1;
   KinodynamicSetup setup(problem, options);
-  const auto planner = makeEit(setup, {{"batch_size", "800"}, {"max_batches", "1"},
-                                       {"use_graph_pruning", "0"}});
+  const auto planner =
+      makeEit(setup, {{"batch_size", "800"}, {"max_batches", "1"}, {"use_graph_pruning", "0"}});
   planner->solve(kNever);
   const auto si = setup.spaceInformation();
   const auto& objective = setup.objective();
@@ -126,8 +125,9 @@ TEST(EITstarAsymmetry, SymmetricEdgesMisleadWhereDirectedEITstarDoesNot) {
   const auto root = [&](std::size_t i) { return planner->isStart(i) || planner->isGoal(i); };
   const auto mistaken = testing::symmetricMistake(*planner, root, si, objective);
   ASSERT_TRUE(std::isfinite(mistaken.claimed));
-  std::printf("directed optimum %.6f; symmetric search claims %.6f for a path that costs %.6f (%s)\n",
-              directed, mistaken.claimed, mistaken.trueCost, mistaken.valid ? "valid" : "INVALID");
+  std::printf(
+      "directed optimum %.6f; symmetric search claims %.6f for a path that costs %.6f (%s)\n",
+      directed, mistaken.claimed, mistaken.trueCost, mistaken.valid ? "valid" : "INVALID");
   EXPECT_TRUE(std::abs(mistaken.trueCost - mistaken.claimed) > 1e-3 * directed || !mistaken.valid);
   EXPECT_GE(mistaken.trueCost, directed * (1 - 1e-9));
 }
@@ -139,7 +139,9 @@ struct BudgetCase {
   unsigned int batches;
 };
 
-void PrintTo(const BudgetCase& c, std::ostream* out) { *out << c.name; }
+void PrintTo(const BudgetCase& c, std::ostream* out) {
+  *out << c.name;
+}
 
 class EITstarBudget : public ::testing::TestWithParam<BudgetCase> {};
 
@@ -149,9 +151,9 @@ TEST_P(EITstarBudget, SolvesWithinTheBatchBudgetAndEverySolutionPassesRecheck) {
   AdapterOptions options;
   options.sampler.seed = param.seed;
   KinodynamicSetup setup(problem, options);
-  auto planner = std::dynamic_pointer_cast<EITstar>(
-      algorithms::makePlanner("eitstar", setup.spaceInformation(),
-                              {{"max_batches", std::to_string(param.batches)}, {"batch_size", "200"}}));
+  auto planner = std::dynamic_pointer_cast<EITstar>(algorithms::makePlanner(
+      "eitstar", setup.spaceInformation(),
+      {{"max_batches", std::to_string(param.batches)}, {"batch_size", "200"}}));
   ASSERT_TRUE(planner);
   planner->setProblemDefinition(setup.problemDefinition());
   planner->setup();
@@ -289,8 +291,9 @@ TEST(EITstarTermination, ValidOptimalDirectEdgeSolvesWithoutSampling) {
   EXPECT_EQ(planner->batches(), 0u);
   EXPECT_EQ(planner->vertexCount(), 2u);
   EXPECT_NEAR(planner->bestCost(),
-              setup.objective()->motionCost(setup.problemDefinition()->getStartState(0),
-                                            planner->vertexState(1)).value(),
+              setup.objective()
+                  ->motionCost(setup.problemDefinition()->getStartState(0), planner->vertexState(1))
+                  .value(),
               1e-12);
 }
 
@@ -309,7 +312,8 @@ TEST(EITstarTermination, NoValidStatesReturnsRightAfterTheConditionFires) {
   si->setStateValidityChecker([&](const ob::State* s) {
     ++validityCalls;
     const double* x = s->as<ob::RealVectorStateSpace::StateType>()->values;
-    return std::equal(x, x + 4, start.begin()) || (x[0] == 8.0 && x[1] == 2.0 && x[2] == 0 && x[3] == 0);
+    return std::equal(x, x + 4, start.begin()) ||
+           (x[0] == 8.0 && x[1] == 2.0 && x[2] == 0 && x[3] == 0);
   });
   const auto planner = makeEit(setup, {{"find_approximate_solutions", "0"}});
   int evaluations = 0;
@@ -377,7 +381,8 @@ TEST(EITstarGeometric, RunsInAPlainOmplProgramThroughTheInterpolationFallback) {
   for (std::size_t i = 1; i < path->getStateCount(); ++i) {
     length += si->distance(path->getState(i - 1), path->getState(i));
     EXPECT_TRUE(si->checkMotion(path->getState(i - 1), path->getState(i))) << "segment " << i;
-    const int n = static_cast<int>(space->validSegmentCount(path->getState(i - 1), path->getState(i)));
+    const int n =
+        static_cast<int>(space->validSegmentCount(path->getState(i - 1), path->getState(i)));
     for (int k = 1; k <= n; ++k) {
       space->interpolate(path->getState(i - 1), path->getState(i), static_cast<double>(k) / n, x);
       EXPECT_TRUE(free(x)) << "segment " << i << " state " << k;
@@ -395,8 +400,8 @@ TEST(EITstarSymmetricNeighbours, KNearestAdjacencyIsSymmetricAndHoldsEveryVertex
   AdapterOptions options;
   options.sampler.seed = 4;
   KinodynamicSetup setup(problem, options);
-  const auto planner = makeEit(setup, {{"use_k_nearest", "1"}, {"batch_size", "200"},
-                                       {"max_batches", "1"}});
+  const auto planner =
+      makeEit(setup, {{"use_k_nearest", "1"}, {"batch_size", "200"}, {"max_batches", "1"}});
   planner->solve(kNever);
   ASSERT_EQ(planner->batches(), 1u);
   const std::size_t n = planner->vertexCount();
@@ -416,7 +421,8 @@ TEST(EITstarSymmetricNeighbours, KNearestAdjacencyIsSymmetricAndHoldsEveryVertex
     // Its k nearest (by a linear scan) are all there.
     std::vector<std::pair<double, std::size_t>> byDistance;
     for (std::size_t y = 0; y < n; ++y) {
-      if (y != v) byDistance.push_back({si->distance(planner->vertexState(v), planner->vertexState(y)), y});
+      if (y != v)
+        byDistance.push_back({si->distance(planner->vertexState(v), planner->vertexState(y)), y});
     }
     std::sort(byDistance.begin(), byDistance.end());
     for (std::size_t i = 0; i + 1 < planner->lastK() && i < byDistance.size(); ++i) {
@@ -433,8 +439,10 @@ TEST(EITstarSymmetricNeighbours, KNearestFixedSampleSetEqualsDijkstraOnTheSymmet
   AdapterOptions options;
   options.sampler.seed = 8;
   KinodynamicSetup setup(problem, options);
-  const auto planner = makeEit(setup, {{"use_k_nearest", "1"}, {"batch_size", "300"},
-                                       {"max_batches", "1"}, {"use_graph_pruning", "0"}});
+  const auto planner = makeEit(setup, {{"use_k_nearest", "1"},
+                                       {"batch_size", "300"},
+                                       {"max_batches", "1"},
+                                       {"use_graph_pruning", "0"}});
   planner->solve(kNever);
   const auto si = setup.spaceInformation();
   const auto& objective = setup.objective();
@@ -453,7 +461,9 @@ TEST(EITstarSymmetricNeighbours, KNearestFixedSampleSetEqualsDijkstraOnTheSymmet
             return (root(v) && root(y)) || near[v].count(static_cast<eitstar::VertexId>(y)) != 0;
           },
           0, 1,
-          [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
+          [&](std::size_t v, std::size_t y) {
+            return objective->motionCost(state(v), state(y)).value();
+          },
           [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); })
           .cost;
   std::printf("k-nearest detour: k = %u, oracle %.6f, eitstar %.6f\n", planner->lastK(), oracle,

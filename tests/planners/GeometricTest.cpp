@@ -5,7 +5,6 @@
 // honour the termination condition, report approximate solutions only when asked; and a
 // problem they cannot handle ends in an OMPL error and a status, never a crash.
 #include <gtest/gtest.h>
-
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ScopedState.h>
@@ -158,7 +157,9 @@ double oracle(const Planner& planner, const Problem& problem, std::size_t from, 
              [&](std::size_t v, std::size_t y) {
                return objective->motionCost(state(v), state(y)).value();
              },
-             [&](std::size_t v, std::size_t y) { return problem.si->checkMotion(state(v), state(y)); })
+             [&](std::size_t v, std::size_t y) {
+               return problem.si->checkMotion(state(v), state(y));
+             })
       .cost;
 }
 
@@ -181,10 +182,10 @@ TEST_P(GeometricOracle, BTITstarOnAFixedSampleSetEqualsDijkstraOnTheSameGraph) {
   for (const char* policy : {"exhaustive", "mm", "meet-safe"}) {
     SCOPED_TRACE(policy);
     const Problem problem = boxProblem(param.dimension, param.seed, param.climb);
-    const auto planner = plannerFor<BTITstar>(
-        problem, {{"termination", policy},
-                  {"samples_per_batch", std::to_string(param.samples)},
-                  {"max_batches", "1"}});
+    const auto planner =
+        plannerFor<BTITstar>(problem, {{"termination", policy},
+                                       {"samples_per_batch", std::to_string(param.samples)},
+                                       {"max_batches", "1"}});
     ASSERT_TRUE(planner->isSetup());
     EXPECT_EQ(planner->solve(kNever), ob::PlannerStatus::EXACT_SOLUTION);
     const auto root = [](std::size_t i) { return i < 2; };
@@ -200,8 +201,8 @@ TEST_P(GeometricOracle, BTITstarOnAFixedSampleSetEqualsDijkstraOnTheSameGraph) {
     const auto path = problem.pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
     EXPECT_TRUE(path->check());
     EXPECT_NEAR(path->cost(problem.pdef->getOptimizationObjective()).value(), best, 1e-9 * best);
-    std::printf("btitstar %s R^%u: %zu vertices, r = %.3f, oracle %.6f\n", policy,
-                param.dimension, planner->vertexCount(), planner->lastRadius(), best);
+    std::printf("btitstar %s R^%u: %zu vertices, r = %.3f, oracle %.6f\n", policy, param.dimension,
+                planner->vertexCount(), planner->lastRadius(), best);
   }
 }
 
@@ -233,7 +234,8 @@ TEST_P(GeometricOracle, EITstarOnAFixedSampleSetEqualsDijkstraOnTheSameGraph) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PathLengthAndClimbToll, GeometricOracle,
-                         ::testing::Values(OracleCase{2, 200, 1, false}, OracleCase{2, 200, 2, true},
+                         ::testing::Values(OracleCase{2, 200, 1, false},
+                                           OracleCase{2, 200, 2, true},
                                            OracleCase{8, 150, 3, false},
                                            OracleCase{8, 150, 4, true}));
 
@@ -549,9 +551,7 @@ const auto kUnitBounds = [](ob::RealVectorStateSpace& space) { space.setBounds(0
 // A goal region OMPL cannot sample: only a distance.
 class DiscGoal : public ob::GoalRegion {
  public:
-  explicit DiscGoal(const ob::SpaceInformationPtr& si) : ob::GoalRegion(si) {
-    setThreshold(0.05);
-  }
+  explicit DiscGoal(const ob::SpaceInformationPtr& si) : ob::GoalRegion(si) { setThreshold(0.05); }
   double distanceGoal(const ob::State* s) const override {
     const double* x = s->as<RealState>()->values;
     return std::hypot(x[0] - 0.9, x[1] - 0.9);
@@ -584,7 +584,8 @@ TEST(GeometricBadInput, ProblemsThePlannersCannotHandleEndInAnOmplErrorAndAStatu
           p.pdef->setGoal(std::make_shared<DiscGoal>(p.si));
           return p;
         },
-        which, {"a goal that cannot be sampled", ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE, "goal"});
+        which,
+        {"a goal that cannot be sampled", ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE, "goal"});
     expectRefused(
         [] {
           Problem p = plainR2(kUnitBounds);
@@ -604,8 +605,7 @@ TEST(GeometricBadInput, ProblemsThePlannersCannotHandleEndInAnOmplErrorAndAStatu
           ob::ScopedState<> start(space), goal(space);
           start[0] = 0.0, goal[0] = 2.0;
           pdef->setStartAndGoalStates(start, goal);
-          pdef->setOptimizationObjective(
-              std::make_shared<ob::PathLengthOptimizationObjective>(si));
+          pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
           return Problem{si, pdef};
         },
         which, {"no informed sampler for SO(2)", ob::PlannerStatus::ABORT, "cannot sample"});

@@ -2,7 +2,6 @@
 // TrajectoryMotionValidator::checkMotion, nested levels check each state once, and the
 // interpolate + isValid fallback agrees with the fast path.
 #include <gtest/gtest.h>
-
 #include <ompl/base/ScopedState.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -21,7 +20,7 @@ using algorithms::kinodynamic::KinodynamicSetup;
 // Random pairs of valid lab_dir states, the second near the first (so that some edges are valid
 // and some collide or leave the bounds).
 std::vector<std::pair<ob::State*, ob::State*>> randomEdges(const ob::SpaceInformationPtr& si,
-                                                          int count, std::uint32_t seed) {
+                                                           int count, std::uint32_t seed) {
   ompl::RNG rng(seed);
   auto sampler = si->allocStateSampler();
   std::vector<std::pair<ob::State*, ob::State*>> edges;

@@ -12,11 +12,12 @@ algorithms::Problem freeSpaceDi() {
   Eigen::VectorXd start(4), goal(4);
   start << 1.0, 4.0, 0.0, 0.0;
   goal << 13.0, 4.0, 0.0, 0.0;
-  return algorithms::testing::makeProblem("double_integrator_2d",
-                                          algorithms::testing::emptyWorld2d(14.0, 8.0), start, goal);
+  return algorithms::testing::makeProblem(
+      "double_integrator_2d", algorithms::testing::emptyWorld2d(14.0, 8.0), start, goal);
 }
 
-ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::State*(std::size_t)>& state,
+ShortestPath rggDijkstra(std::size_t n,
+                         const std::function<const ompl::base::State*(std::size_t)>& state,
                          const std::function<bool(std::size_t)>& root, double radius,
                          const ompl::base::SpaceInformationPtr& si, std::size_t source,
                          std::size_t target,
@@ -71,7 +72,8 @@ std::vector<std::vector<bool>> symmetricKNearest(
     if (state(x) == nullptr) continue;
     std::vector<std::pair<double, std::size_t>> byDistance;
     for (std::size_t y = 0; y < n; ++y) {
-      if (y != x && state(y) != nullptr) byDistance.push_back({si->distance(state(x), state(y)), y});
+      if (y != x && state(y) != nullptr)
+        byDistance.push_back({si->distance(state(x), state(y)), y});
     }
     std::sort(byDistance.begin(), byDistance.end());
     for (std::size_t i = 0; i < k && i < byDistance.size(); ++i) {

@@ -3,6 +3,7 @@
 // planner, and checking that a parameter value is refused with a message.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/Planner.h>
 #include <ompl/base/SpaceInformation.h>
@@ -14,8 +15,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "algorithms/Problem.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
@@ -38,7 +37,7 @@ algorithms::Problem freeSpaceDi();
 /// A shortest path found by rggDijkstra.
 struct ShortestPath {
   double cost = std::numeric_limits<double>::infinity();  ///< infinity: target unreachable
-  std::vector<std::size_t> parent;                         ///< towards the source (n: none)
+  std::vector<std::size_t> parent;                        ///< towards the source (n: none)
 };
 
 /// Dijkstra from source to target over the vertices 0..n-1 whose state is not null, along the
@@ -54,7 +53,8 @@ ShortestPath graphDijkstra(std::size_t n,
 /// neighbour of v when si->distance(v, y) <= radius, or when both are roots (start or goal:
 /// the planners search the direct root edge before any batch). An arc v -> y costs price(v, y)
 /// and exists when valid(v, y).
-ShortestPath rggDijkstra(std::size_t n, const std::function<const ompl::base::State*(std::size_t)>& state,
+ShortestPath rggDijkstra(std::size_t n,
+                         const std::function<const ompl::base::State*(std::size_t)>& state,
                          const std::function<bool(std::size_t)>& root, double radius,
                          const ompl::base::SpaceInformationPtr& si, std::size_t source,
                          std::size_t target,
@@ -103,8 +103,8 @@ double directedOptimum(const Planner& planner, const std::function<bool(std::siz
 /// returns, re-evaluated in the direction of travel.
 struct SymmetricMistake {
   double claimed = std::numeric_limits<double>::infinity();  ///< the search's cost
-  double trueCost = 0.0;                                      ///< sum of c* along the path
-  bool valid = true;                                          ///< every motion passes checkMotion
+  double trueCost = 0.0;                                     ///< sum of c* along the path
+  bool valid = true;                                         ///< every motion passes checkMotion
 };
 
 template <typename Planner>
@@ -115,7 +115,9 @@ SymmetricMistake symmetricMistake(const Planner& planner,
   const auto state = [&](std::size_t i) { return planner.vertexState(i); };
   const ShortestPath path = plannerDijkstra(
       planner, root, si, 1, 0,
-      [&](std::size_t v, std::size_t y) { return objective->motionCost(state(v), state(y)).value(); },
+      [&](std::size_t v, std::size_t y) {
+        return objective->motionCost(state(v), state(y)).value();
+      },
       [&](std::size_t v, std::size_t y) { return si->checkMotion(state(v), state(y)); });
   SymmetricMistake result;
   result.claimed = path.cost;

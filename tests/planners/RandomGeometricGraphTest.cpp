@@ -2,7 +2,6 @@
 // neighbour sets in both modes (r-disc equal to a distance scan), pruned vertices gone from
 // every set, and check records that check each rank of an edge once.
 #include <gtest/gtest.h>
-
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -96,8 +95,8 @@ TEST(RandomGeometricGraph, IdsAreStablePrunedVerticesVanishAndNeighboursAreSymme
           graph.k(), si);
       for (VertexId v = 0; v < graph.vertexCount(); ++v) {
         const auto& near = graph.neighbours(v);
-        EXPECT_EQ(near.size(), static_cast<std::size_t>(
-                                   std::count(scan[v].begin(), scan[v].end(), true)));
+        EXPECT_EQ(near.size(),
+                  static_cast<std::size_t>(std::count(scan[v].begin(), scan[v].end(), true)));
         for (VertexId y : near) EXPECT_TRUE(scan[v][y]);
       }
     }

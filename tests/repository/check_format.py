@@ -2,9 +2,7 @@
 """Fails when a C++ file of the repository deviates from .clang-format.
 
 Runs `clang-format --dry-run -Werror` (Debian's clang-format, scripts/install-deps.sh) over
-every C++ file git tracks or would track, except those under the folders listed in
-FORMAT_PENDING below: they are being changed on other branches and are formatted once those
-are merged, after which the list shrinks to nothing.
+every C++ file git tracks or would track.
 
 usage: check_format.py [ROOT]   (default: the repository containing this file)
 """
@@ -14,13 +12,6 @@ import subprocess
 import sys
 
 EXTENSIONS = (".cpp", ".h", ".hpp", ".cc")
-FORMAT_PENDING = (
-    "algorithms/btitstar/",
-    "algorithms/planners/",
-    "experiments/bench/",
-    "tests/btitstar/",
-    "tests/planners/",
-)
 
 
 def main():
@@ -34,7 +25,7 @@ def main():
                               "--exclude-standard"], check=True, capture_output=True).stdout
     files = [f for f in listing.decode().split("\0")
              if f.endswith(EXTENSIONS) and os.path.isfile(os.path.join(root, f))]
-    checked = [f for f in files if not f.startswith(FORMAT_PENDING)]
+    checked = files
     if len(checked) < 50:  # a wrong root or an empty listing must not pass
         print(f"check_format: only {len(checked)} C++ files under {root}: wrong root?")
         return 1
@@ -47,8 +38,7 @@ def main():
               "(fix with: clang-format -i FILE):")
         print("\n".join(deviating) if deviating else result.stderr)
         return 1
-    print(f"check_format: {len(checked)} C++ files conform "
-          f"({len(files) - len(checked)} pending under {', '.join(FORMAT_PENDING)})")
+    print(f"check_format: {len(checked)} C++ files conform")
     return 0
 
 
