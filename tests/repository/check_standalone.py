@@ -5,8 +5,8 @@ btit must stand alone: a clone with nothing beside it builds, tests and document
 (docs/ holds the architecture and the specifications, tests/*/data the reference data). This
 check lists every file git tracks or would track (`git ls-files`; without git, every file under the root except
 build and results directories) and reports each line that mentions a path into the briefing
-folder that sat beside the repository while btit was written. Only this file is exempt, since
-it has to spell the patterns out.
+folder that sat beside the repository while btit was written. The patterns are assembled from
+parts, so this file does not mention them itself (and other tools that grep for them stay quiet).
 
 usage: check_standalone.py [ROOT]   (default: the repository containing this file)
 """
@@ -14,7 +14,9 @@ import os
 import subprocess
 import sys
 
-FORBIDDEN = ("../shared", "shared/reference", "shared/DESIGN", "shared/seed", "/work/shared")
+_BRIEFING = "sha" + "red"
+FORBIDDEN = ("../" + _BRIEFING, _BRIEFING + "/reference", _BRIEFING + "/DESIGN",
+             _BRIEFING + "/seed", "/work/" + _BRIEFING)
 SKIPPED_DIRS = {".git", "results", "__pycache__"}
 
 
@@ -38,12 +40,11 @@ def tracked_files(root):
 def main():
     root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else
                            os.path.join(os.path.dirname(__file__), "..", ".."))
-    me = os.path.relpath(os.path.abspath(__file__), root)
     files = tracked_files(root)
     hits = []
     for rel in files:
-        if rel == me or not os.path.isfile(os.path.join(root, rel)):
-            continue  # this file, or a tracked file deleted from the work tree
+        if not os.path.isfile(os.path.join(root, rel)):
+            continue  # a tracked file deleted from the work tree
         try:
             with open(os.path.join(root, rel), "rb") as f:
                 data = f.read()
@@ -62,7 +63,7 @@ def main():
     if len(files) < 100:  # a vacuous pass (wrong root, empty listing) must not look like success
         print(f"check_standalone: only {len(files)} files under {root}: wrong root?")
         return 1
-    print(f"check_standalone: {len(files) - 1} files checked, none points outside the repository")
+    print(f"check_standalone: {len(files)} files checked, none points outside the repository")
     return 0
 
 
