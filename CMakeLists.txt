@@ -89,6 +89,11 @@ set_target_properties(btit_btit PROPERTIES EXPORT_NAME btit)
 target_include_directories(btit_btit INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(btit_btit INTERFACE btit_algorithms btit_steering_verifier)
+if(BTIT_SANITIZE)
+  # Instrumented static libraries need the sanitizer runtimes wherever they are linked, so an
+  # installed sanitizer build hands its link flags to every program that links btit::btit.
+  target_link_options(btit_btit INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 add_library(btit::btit ALIAS btit_btit)
 install(TARGETS btit_btit EXPORT btitTargets)
 install(FILES include/btit/btit.h DESTINATION ${BTIT_INSTALL_INCLUDEDIR})
