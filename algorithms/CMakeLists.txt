@@ -19,6 +19,7 @@ btit_install_headers(kinodynamic)
 # algorithms library: the planner registry and planner runs (and, through its links, the
 # adapter and btit's planners).
 add_library(btit_algorithms
+  ParameterCheck.cpp
   PlannerRegistry.cpp
   PlanningRun.cpp)
 target_link_libraries(btit_algorithms PUBLIC btit_kinodynamic btit_planners)

@@ -10,6 +10,7 @@
 
 #include <memory>
 
+#include "algorithms/ParameterCheck.h"
 #include "algorithms/planners/BTITstar.h"
 #include "algorithms/planners/EITstar.h"
 #include "common/Error.h"
@@ -129,46 +130,39 @@ ompl::base::PlannerPtr makePlanner(const std::string& name,
     declared.setParam(key, value);
     required[key] = declared.getParam(key)->getValue();
   }
-  for (const auto& [key, value] : params) {
+  for (const auto& [key, text] : params) {
+    std::string option = "--set ";
+    option += key;
+    option += "=";
+    option += text;
+    if (!declared.hasParam(key)) {
+      std::vector<std::string> allowed;
+      declared.getParamNames(allowed);
+      throw InputError(describeInput(option, "",
+                                     "planner '" + name + "' has no parameter '" + key +
+                                         "' (allowed: " + joined(allowed) + ")"));
+    }
+    // btit checks the value against the declaration before OMPL parses it (ParameterCheck.h).
+    const CheckedValue checked = checkParameterValue(declarationOf(*declared.getParam(key)), text);
+    if (!checked.problem.empty()) {
+      throw InputError(describeInput(
+          option, "", "planner '" + name + "' parameter '" + key + "' " + checked.problem));
+    }
+    const std::string& value = checked.canonical;
     if (const auto fixed = required.find(key); fixed != required.end()) {
       if (declared.setParam(key, value) && declared.getParam(key)->getValue() == fixed->second) {
         continue;
       }
       throw InputError(
-          describeInput("--set " + key + "=" + value, "",
+          describeInput(option, "",
                         "planner '" + name + "' needs " + key + "=" + entry.required.at(key) +
                             " to stay correct with directed edges (see algorithms/README.md)"));
     }
-    const bool known = declared.hasParam(key);
-    if (known && declared.setParam(key, value)) {
-      continue;
+    if (!declared.setParam(key, value)) {
+      throw InputError(describeInput(
+          option, "",
+          "planner '" + name + "' refused value '" + text + "' for parameter '" + key + "'"));
     }
-    std::vector<std::string> allowed;
-    declared.getParamNames(allowed);
-    std::string complaint = "planner '" + name + "' ";
-    if (known) {
-      complaint += "refused value '";
-      complaint += value;
-      complaint += "' for parameter '";
-      complaint += key;
-      complaint += "'";
-      const auto& range = declared.getParam(key)->getRangeSuggestion();
-      if (!range.empty()) {
-        complaint += " (suggested range " + range + ")";
-      }
-      complaint += "; its parameters: ";
-    } else {
-      complaint += "has no parameter '" + key + "' (allowed: ";
-    }
-    complaint += joined(allowed);
-    if (!known) {
-      complaint += ")";
-    }
-    std::string option = "--set ";
-    option += key;
-    option += "=";
-    option += value;
-    throw InputError(describeInput(option, "", complaint));
   }
   return planner;
 }

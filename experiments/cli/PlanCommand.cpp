@@ -4,6 +4,7 @@
 #include <ompl/util/RandomNumbers.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -253,8 +254,11 @@ int runPlan(const Args& args) {
               << outcome.improvements.size() << " improvements)\n";
   }
 
+  // The dense trajectory is for the file only: without --out the segments alone are re-steered.
+  const int fileStates =
+      options.out.empty() ? 1 : std::min(options.statesPerEdge, kMaxTrajectoryStatesPerSegment);
   nlohmann::json solution =
-      solutionToJson(setup.model()->steering(), outcome.waypoints, options.statesPerEdge);
+      solutionToJson(setup.model()->steering(), outcome.waypoints, fileStates);
   std::cout << "re-steered solution: cost " << solution["cost"].get<double>() << ", duration "
             << solution["duration"].get<double>() << " s, " << outcome.waypoints.size() - 1
             << " segments\n";
@@ -264,6 +268,7 @@ int runPlan(const Args& args) {
     solution["seed"] = seed;
     solution["time_limit"] = options.timeLimit;
     solution["planning_time"] = outcome.planningTime;
+    solution["trajectory_states_per_segment"] = fileStates;
     solution["parameters"] = algorithms::plannerParameters(*planner);
     solution["adapter"] = {{"states_per_edge", adapter.statesPerEdge},
                            {"check_state_bounds", adapter.checkStateBounds},

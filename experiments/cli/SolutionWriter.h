@@ -15,6 +15,10 @@ namespace btit::cli {
 /// re-steered with steering (costs are not taken from the planner) and sampled at
 /// statesPerSegment + 1 states including both ends (the join appears once). The caller adds
 /// "planner" and any extra keys.
+/// The most trajectory states per segment a solution file holds: a file at states_per_edge =
+/// 1e6 would hold gigabytes (the planner still checks every one of its states).
+inline constexpr int kMaxTrajectoryStatesPerSegment = 10000;
+
 nlohmann::json solutionToJson(const dynamics::Steering& steering,
                               const std::vector<Eigen::VectorXd>& waypoints, int statesPerSegment);
 

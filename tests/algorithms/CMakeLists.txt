@@ -4,7 +4,8 @@ add_executable(test_algorithms
   TestSupport.cpp
   ProblemTest.cpp
   AdapterTest.cpp
-  PlannerTest.cpp)
+  PlannerTest.cpp
+  ParameterCheckTest.cpp)
 target_link_libraries(test_algorithms PRIVATE btit_algorithms GTest::gtest_main)
 target_compile_definitions(test_algorithms PRIVATE ${BTIT_TEST_DEFINITIONS})
 gtest_discover_tests(test_algorithms)

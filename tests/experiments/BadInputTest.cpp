@@ -128,6 +128,26 @@ std::vector<BadInput> catalogue() {
       option("StatesPerEdgeNotAnInteger", "--states-per-edge 1e6", {"--states-per-edge", "1e6"}),
       option("SetWithoutValue", "--set samples_per_batch", {"--set", "samples_per_batch"}),
       option("SetUnknownParameter", "--set bogus=1", {"bogus"}),
+      // Planner parameters, checked by btit against their declared type and range before OMPL
+      // parses them with stoul/stoi/stod (which keep whatever prefix parses).
+      option("SetUnsignedNegative", "--set samples_per_batch=-1", {"samples_per_batch", "'-1'"}),
+      option("SetIntegerWithTrailingText", "--set samples_per_batch=5abc",
+             {"samples_per_batch", "'5abc'", "integer"}),
+      option("SetIntegerFractional", "--set samples_per_batch=2.5", {"samples_per_batch", "'2.5'"}),
+      option("SetIntegerBeyondItsRange", "--set samples_per_batch=1e12",
+             {"samples_per_batch", "'1e12'", "1000000"}),
+      option("SetBooleanAsAWord", "--set use_k_nearest=yes", {"use_k_nearest", "'yes'"}),
+      option("SetRealNotANumber", "--set rewire_factor=nan", {"rewire_factor", "'nan'"}),
+      option("SetRealBelowItsRange", "--set rewire_factor=0.5", {"rewire_factor", "'0.5'"}),
+      option("SetRealOverflowsADouble", "--set rewire_factor=1e999", {"rewire_factor", "'1e999'"}),
+      {"SetAitstarEmptyBatch",
+       {{"p.json", kProblem}},
+       "plan {S}/p.json --planner aitstar --time 0.05 --set samples_per_batch=0",
+       {"aitstar", "samples_per_batch", "'0'", "[1, 1000]"}},
+      {"SetBtitstarUnknownMode",
+       {{"p.json", kProblem}},
+       "plan {S}/p.json --planner btitstar --time 0.05 --set edge_evaluation=sometimes",
+       {"edge_evaluation", "sometimes", "eager", "lazy"}},
       option("OutInAMissingFolder", "--out {S}/no/such/dir/s.json", {"--out", "no/such/dir"}),
       option("OutIsADirectory", "--out {S}", {"--out", "is a directory"}),
       option("UnknownOption", "--frobnicate", {"--frobnicate"}),
@@ -152,6 +172,16 @@ std::vector<BadInput> catalogue() {
                {"d.json", "cost_resolution", "1e-12"}),
       validate("DescriptorUnknownKey", descriptorWith(R"(, "trails": 3)"), {"d.json", "trails"}),
       validate("DescriptorSeedNegative", descriptorWith(R"(, "seed": -1)"), {"seed", "-1"}),
+      validate(
+          "DescriptorParameterNegative",
+          R"({"problem": )" + kProblem +
+              R"(, "planners": [{"planner": "bitstar", "parameters": {"samples_per_batch": -1}}]})",
+          {"d.json", "planners[0]", "samples_per_batch", "'-1'"}),
+      validate(
+          "DescriptorParameterWrongType",
+          R"({"problem": )" + kProblem +
+              R"(, "planners": [{"planner": "btitstar", "parameters": {"inflation": "high"}}]})",
+          {"d.json", "planners[0]", "inflation", "'high'"}),
       validate("DescriptorNumberOverflowsADouble", descriptorWith(R"(, "time": 1e999)"),
                {"d.json", "1e999"}),
       {"ExportOfAFolderThatIsNoResults", {}, "export-ompl {S} -o {S}/x.log", {"descriptor.json"}},

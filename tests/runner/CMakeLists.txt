@@ -3,6 +3,7 @@
 add_executable(test_runner
   RunnerTestSupport.cpp
   DescriptorTest.cpp
+  DeterminismTest.cpp
   PartsTest.cpp
   ResultsDirectoryTest.cpp
   RunCommandTest.cpp
