@@ -13,8 +13,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <queue>
 #include <random>
 #include <string>
@@ -53,6 +55,8 @@ struct Settings {
   EdgeEvaluation edgeEvaluation = EdgeEvaluation::Eager;
   double inflation = 1.0;
   LazyRecovery lazyRecovery = LazyRecovery::Repair;
+  // --json FILE: the tables also as JSON, for analysis/report.py ("" writes none).
+  std::string json;
 };
 
 // Start, goal and world of one system: those of environments/worlds/wall_gap_{di,lq}.problem.json.
@@ -333,7 +337,7 @@ bool sameCost(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
 }
 
-void runSystem(const std::string& system, Settings settings) {
+nlohmann::json runSystem(const std::string& system, Settings settings) {
   const auto started = std::chrono::steady_clock::now();
   const Setup setup = setupFor(system);
   if (settings.minStates == 0) {
@@ -441,11 +445,13 @@ void runSystem(const std::string& system, Settings settings) {
       "by the oracle; %.1f s\n",
       system.c_str(), setup.world.c_str(), settings.instances, settings.minStates,
       settings.maxStates, settings.degree, settings.spread, solvable, seconds);
+  nlohmann::json tables = nlohmann::json::array();
   for (int scenario = 0; scenario < 2; ++scenario) {
-    std::printf("\n%s\n\n",
-                scenario == 0
-                    ? "One search, C0 = inf:"
-                    : "Two batches (first over half the samples; its cost is the second's C0):");
+    const char* title =
+        scenario == 0 ? "One search, C0 = inf:"
+                      : "Two batches (first over half the samples; its cost is the second's C0):";
+    std::printf("\n%s\n\n", title);
+    nlohmann::json rows = nlohmann::json::array();
     std::printf(
         "| policy | solved | %% above optimum | median gap | worst gap | median expansions | "
         "median isValid calls | stop reasons |\n");
@@ -464,12 +470,24 @@ void runSystem(const std::string& system, Settings settings) {
       const std::string medianGap = t.gaps.empty() ? "-" : percent(median(t.gaps));
       const std::string worstGap =
           t.gaps.empty() ? "-" : percent(*std::max_element(t.gaps.begin(), t.gaps.end()));
+      const double abovePercent = solvable ? 100.0 * t.above / solvable : 0.0;
       std::printf("| %s | %d/%d | %.1f | %s | %s | %.0f | %.0f | %s |\n", policy.c_str(), t.solved,
-                  solvable, solvable ? 100.0 * t.above / solvable : 0.0, medianGap.c_str(),
-                  worstGap.c_str(), median(t.expansions), median(t.checks), reasons.c_str());
+                  solvable, abovePercent, medianGap.c_str(), worstGap.c_str(), median(t.expansions),
+                  median(t.checks), reasons.c_str());
+      rows.push_back({{"policy", policy},
+                      {"solved", std::to_string(t.solved) + "/" + std::to_string(solvable)},
+                      {"above_percent", abovePercent},
+                      {"median_gap", medianGap},
+                      {"worst_gap", worstGap},
+                      {"median_expansions", median(t.expansions)},
+                      {"median_isvalid_calls", median(t.checks)},
+                      {"stop_reasons", reasons}});
     }
+    tables.push_back({{"title", system + " (" + setup.world + "), " + title}, {"rows", rows}});
   }
   std::fflush(stdout);
+  return {{"system", system},     {"world", setup.world}, {"instances", settings.instances},
+          {"solvable", solvable}, {"seconds", seconds},   {"tables", tables}};
 }
 
 int parseInt(const std::string& option, const std::string& value) {
@@ -557,6 +575,8 @@ int main(int argc, char** argv) {
         settings.inflation = e;
       } else if (arg == "--ablation") {
         settings.ablation = true;
+      } else if (arg == "--json") {
+        settings.json = value();
       } else if (arg == "--worlds") {
         settings.worlds = value();
       } else if (arg == "--help" || arg == "-h") {
@@ -564,7 +584,7 @@ int main(int argc, char** argv) {
                      "linearized_quadrotor (both)] [--seed S (1)] [--min-states N] [--max-states N]"
                      " [--degree K] [--spread S] [--heuristic-update on|off] [--ablation] "
                      "[--worlds DIR] [--tree-reuse restart|persist] [--edge-evaluation eager|lazy]"
-                     " [--lazy-recovery repair|rerun] [--inflation E (1)]\n";
+                     " [--lazy-recovery repair|rerun] [--inflation E (1)] [--json FILE]\n";
         return 0;
       } else {
         throw InputError(describeInput(arg, "", "unknown option"));
@@ -581,8 +601,37 @@ int main(int argc, char** argv) {
                   toString(settings.treeReuse), toString(settings.edgeEvaluation),
                   toString(settings.lazyRecovery), settings.inflation);
     }
+    // The output file is opened before the (long) run, so that a bad path fails at once.
+    std::ofstream json;
+    if (!settings.json.empty()) {
+      json.open(settings.json);
+      if (!json) {
+        throw InputError(describeInput("--json", "", "cannot write '" + settings.json + "'"));
+      }
+    }
+    nlohmann::json tables = nlohmann::json::array();
+    nlohmann::json systems = nlohmann::json::array();
     for (const std::string& system : settings.systems) {
-      runSystem(system, settings);
+      nlohmann::json result = runSystem(system, settings);
+      for (const auto& table : result["tables"]) tables.push_back(table);
+      result.erase("tables");
+      systems.push_back(result);
+    }
+    if (json.is_open()) {
+      std::string command = "btit_theorem1";
+      for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--json") {
+          ++i;  // the output path is no part of what was measured
+          continue;
+        }
+        command += " " + arg;
+      }
+      json << nlohmann::json{{"command", command}, {"systems", systems}, {"tables", tables}}.dump(1)
+           << "\n";
+      if (!json) {
+        throw InputError(describeInput("--json", "", "could not write '" + settings.json + "'"));
+      }
     }
     return 0;
   } catch (const InputError& e) {
