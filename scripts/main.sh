@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # btit's main job on a fresh Debian 12 machine: installs, builds, plans on the paper's DI lab
 # with every registered planner (solution files and pictures), then runs the paper's DI
-# experiment through the runner and exports it for OMPL's Planner Arena. Outputs go to
+# experiment through the runner and exports it for OMPL's Planner Arena, and ends with the quick
+# reproduction report (scripts/reproduce.sh --quick, results/quick/README.md). Outputs go to
 # results/main/. BTIT_TRIALS (default 10; the paper: 100) sets the trials per planner,
 # BTIT_LQ=1 adds the LQ lab experiment (10 s trials).
 set -euo pipefail
@@ -43,3 +44,11 @@ for name in "${experiments[@]}"; do
   /usr/bin/python3 analysis/summarize.py "$out/paper_$name" | tee "$out/paper_$name.summary.md"
   /usr/bin/python3 analysis/plot_results.py "$out/paper_$name" -o "$out/paper_$name.png" --log-time
 done
+
+# The whole study in miniature: two short trials of every experiment descriptor (0.5 s, 2 s for
+# the quadrotor's), Theorem 1 on 100 graphs per system, and the report made from those results
+# (the full study: scripts/reproduce.sh; the committed report: paper/README.md).
+echo "== scripts/reproduce.sh --quick (2 short trials of every experiment, a few minutes)"
+"$root/scripts/reproduce.sh" --quick --jobs "$(nproc)" > "$out/reproduce_quick.log"
+echo "   results/quick/README.md (figures in results/quick/figures/); its claims:"
+sed -n '/^## Claims/,/^| configuration/p' results/quick/README.md | grep -v '^| configuration'

@@ -187,6 +187,37 @@ class Report(unittest.TestCase):
         self.assertIn("trials.jsonl:61", result.stderr)
         self.assertIn("improvements", result.stderr)
 
+    def test_setup_text_and_missing_descriptors_are_included(self):
+        setup = os.path.join(self.tmp.name, "setup.md")
+        with open(setup, "w") as f:
+            f.write("## What differs\n\nThe worlds.\n")
+        descriptors = os.path.join(self.tmp.name, "experiments")
+        os.makedirs(os.path.join(descriptors, "paper"))
+        os.makedirs(os.path.join(descriptors, "bench"))
+        for name in ("paper-dir", "paper-lq"):
+            with open(os.path.join(descriptors, "paper", name + ".json"), "w") as f:
+                json.dump({"name": name, "planners": [{"planner": "btitstar"}]}, f)
+        with open(os.path.join(descriptors, "bench", "settings.json"), "w") as f:
+            json.dump({"name": "not an experiment"}, f)
+        result, text = self.run_report("--setup", setup, "--descriptors", descriptors)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("## What differs\n\nThe worlds.\n", text)
+        missing = text[text.index("## Not yet in the committed results"):]
+        self.assertIn("paper-lq.json", missing)
+        self.assertNotIn("paper-dir.json", missing, "paper-dir has results")
+        self.assertNotIn("settings.json", missing)
+
+    def test_benchmark_targets_are_quoted(self):
+        bench = os.path.join(self.tmp.name, "bench.md")
+        with open(bench, "w") as f:
+            f.write("# Bench\n\n## Machine\n\nvm\n\n## Targets (issue 11)\n\n| t | met |\n\n## More\n")
+        result, text = self.run_report("--bench", bench)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        quoted = text[text.index("## Microbenchmarks"):]
+        self.assertIn("| t | met |", quoted)
+        self.assertNotIn("## More", quoted)
+        self.assertNotIn("vm", quoted)
+
 
 if __name__ == "__main__":
     unittest.main()
