@@ -16,7 +16,8 @@ trials.jsonl or trials.jsonl.gz, version.json) plus an optional machine.json ({"
 - any other experiment (ablations, hypotheses): a table of its configurations with success,
   median initial time and cost and final cost, each with its interval, and the ratio of median
   initial times against the experiment's first configuration (the reference: the paper's
-  setting in every ablation descriptor), with a bootstrap interval.
+  setting in every ablation descriptor), and against ABIT*'s when the experiment has it, with
+  a bootstrap interval; and, for btit's planners, the median work until the first solution.
 
 Statistics: summarize.py (PDT's median interval, Clopper-Pearson); unsolved trials count as
 infinite time and cost. The ratio of two median initial-solution times r = m(A) / m(B) gets a
@@ -296,29 +297,75 @@ def fmt_triple(triple, digits=2, scale=1.0):
             f"{fmt(high, digits, scale)}]")
 
 
+# The planner every ablation of the paper is measured against besides its own reference: the
+# paper's headline is BTIT*'s first-solution time against ABIT*'s.
+RIVAL = "ABIT*"
+
+
 def configuration_table(trials, confidence):
     rows = summarize.summarise(trials, confidence)
     reference = rows[0]["label"]
+    labels = [r["label"] for r in rows]
+    rival = RIVAL if RIVAL in labels and RIVAL != reference else None
     pct = f"{100 * confidence:g}%"
-    lines = [
-        f"| configuration | trials | success ({pct}) | initial time, ms | initial cost "
-        f"| final cost | initial time vs `{reference}` ({pct}, bootstrap) |",
-        "|---|---|---|---|---|---|---|",
-    ]
+    header = (f"| configuration | trials | success ({pct}) | initial time, ms | initial cost "
+              f"| final cost | initial time vs `{reference}` ({pct}, bootstrap) |")
+    rule = "|---|---|---|---|---|---|---|"
+    if rival:
+        header += f" vs `{rival}` |"
+        rule += "---|"
+    lines = [header, rule]
     base = initial_times(trials, reference)
+
+    def versus(label, against, times):
+        if label == against:
+            return "reference"
+        value, lo, hi = median_ratio_interval(initial_times(trials, label), times, confidence)
+        return f"{fmt_ratio(value)} [{fmt_ratio(lo)}, {fmt_ratio(hi)}]"
+
+    rival_times = initial_times(trials, rival) if rival else None
     for r in rows:
         low, high = r["success_interval"]
-        if r["label"] == reference:
-            versus = "reference"
-        else:
-            value, lo, hi = median_ratio_interval(initial_times(trials, r["label"]), base,
-                                                  confidence)
-            versus = f"{fmt_ratio(value)} [{fmt_ratio(lo)}, {fmt_ratio(hi)}]"
-        lines.append(
-            f"| {r['label']} | {r['trials']} | {100 * r['success']:.0f}% [{100 * low:.0f}, "
-            f"{100 * high:.0f}] | {fmt_triple(r['initial_time'], 1, 1e3)} "
-            f"| {fmt_triple(r['initial_cost'])} | {fmt_triple(r['final_cost'])} | {versus} |")
+        line = (f"| {r['label']} | {r['trials']} | {100 * r['success']:.0f}% [{100 * low:.0f}, "
+                f"{100 * high:.0f}] | {fmt_triple(r['initial_time'], 1, 1e3)} "
+                f"| {fmt_triple(r['initial_cost'])} | {fmt_triple(r['final_cost'])} "
+                f"| {versus(r['label'], reference, base)} |")
+        if rival:
+            line += f" {versus(r['label'], rival, rival_times)} |"
+        lines.append(line)
     return lines
+
+
+# Progress properties of btit's planners that say where the time to a first solution goes
+# (BTIT*: algorithms/planners/BTITstar.cpp); OMPL's planners record none of them.
+EFFORT = [("first solution batches", "batches"), ("first solution samples", "samples"),
+          ("first solution collision checks", "edge checks"),
+          ("first solution steering evaluations", "steering evaluations")]
+
+
+def effort_lines(trials):
+    """Median work until the first solution, per configuration that records it."""
+    labels = list(dict.fromkeys(t["label"] for t in trials))
+    lines = []
+    for label in labels:
+        solved = [t for t in trials if t["label"] == label and t.get("status") == "solved"
+                  and isinstance(t.get("progress"), dict)
+                  and all(isinstance(t["progress"].get(key), (int, float)) for key, _ in EFFORT)]
+        if not solved:
+            continue
+        cells = []
+        for key, _ in EFFORT:
+            values = sorted(t["progress"][key] for t in solved)
+            middle = len(values) // 2
+            median = values[middle] if len(values) % 2 else 0.5 * (values[middle - 1] + values[middle])
+            cells.append(f"{median:.0f}")
+        lines.append(f"| {label} | {len(solved)} | " + " | ".join(cells) + " |")
+    if not lines:
+        return []
+    return (["Work until the first solution (medians over the solved trials; progress properties "
+             "of the trial records):", "",
+             "| configuration | solved | " + " | ".join(name for _, name in EFFORT) + " |",
+             "|---|---|" + "---|" * len(EFFORT)] + lines)
 
 
 def setup_lines(name, directory, descriptor, trials, version, machine):
@@ -332,7 +379,7 @@ def setup_lines(name, directory, descriptor, trials, version, machine):
         lines.append(f"btit {version.get('btit', '?')} (git {version.get('git_describe_build', '?')}),"
                      f" host {version.get('host', '?')}, run started {version.get('created', '?')}.")
     if machine:
-        lines.append("Machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()) + ".")
+        lines.append("Machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()).rstrip(".") + ".")
     return lines
 
 
@@ -472,6 +519,7 @@ def report(root, figures, relative, theorem1, bench, confidence, setup=None, des
         out += [f"### `{name}`", ""]
         out += setup_lines(name, directory, descriptor, trials, version, machine) + [""]
         out += configuration_table(trials, confidence) + [""]
+        out += with_blank(effort_lines(trials))
         out += with_blank(figure_lines(name, trials, figures, confidence, relative))
     if theorem1:
         out += ["## Theorem 1", ""] + theorem1_lines(theorem1) + [""]
