@@ -218,6 +218,27 @@ class Report(unittest.TestCase):
         self.assertNotIn("## More", quoted)
         self.assertNotIn("vm", quoted)
 
+    def test_rival_ratio_and_work_until_the_first_solution(self):
+        records = []
+        for k in range(20):
+            btit = record("BTIT*", "btitstar", k, 0.010, 27.0)
+            btit["progress"] = {"first solution batches": 2 + k % 2, "first solution samples": 400,
+                                "first solution collision checks": 3000 + k,
+                                "first solution steering evaluations": 6000}
+            records.append(btit)
+            records.append(record("ABIT*", "abitstar", k, 0.005, 34.0))
+        write_experiment(self.root, "components-x", records)
+        result, text = self.run_report()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        section = text[text.index("### `components-x`"):]
+        btit_row = [l for l in section.splitlines() if l.startswith("| BTIT* |")][0]
+        self.assertIn("reference | 2.00x", btit_row)  # twice ABIT*'s time
+        work = [l for l in section.splitlines() if l.startswith("| BTIT* | 20 |") and "%" not in l]
+        self.assertEqual(work, ["| BTIT* | 20 | 2 | 400 | 3010 | 6000 |"])
+        self.assertFalse(any(l.startswith("| ABIT* | 20 |") and "%" not in l
+                             for l in section.splitlines()),
+                         "ABIT* records no such progress properties")
+
 
 if __name__ == "__main__":
     unittest.main()
