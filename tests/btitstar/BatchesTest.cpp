@@ -667,8 +667,10 @@ TEST(TerminationTime, HookTimeEstimatesAKnownCheckCostWithinTheRunsWallTime) {
     walls += wall;
   }
   EXPECT_GT(searches, 20u);
-  // A sampled call that is preempted counts 8 times: bound only the total, loosely.
-  EXPECT_LE(estimated, 3.0 * walls);
+  // The sampled calls lie inside the runs and each counts for at most 8 calls, so the estimate
+  // is at most 8 times the runs' wall time whatever the load (a tighter bound failed when a
+  // preempted sampled call counted 8 times on a busy machine).
+  EXPECT_LE(estimated, 8.0 * walls);
   // Every registered policy: a non-negative, finite time once it was consulted.
   for (const std::string& name : terminationPolicyNames()) {
     SearchOptions options;

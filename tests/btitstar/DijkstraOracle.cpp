@@ -1,9 +1,9 @@
 #include "DijkstraOracle.h"
 
-#include <functional>
-#include <queue>
 #include <set>
 #include <utility>
+
+#include "common/ShortestPaths.h"
 
 namespace btit::btitstar::testing {
 
@@ -21,25 +21,13 @@ std::vector<double> dijkstraDistances(const ExplicitGraph& graph, VertexId sourc
       adjacency[a.from].push_back({a.to, a.cost});
     }
   }
-  std::vector<double> dist(n, kInfinity);
-  using Item = std::pair<double, VertexId>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  dist[source] = 0.0;
-  open.push({0.0, source});
-  while (!open.empty()) {
-    auto [d, v] = open.top();
-    open.pop();
-    if (d > dist[v]) {
-      continue;
-    }
-    for (auto [w, c] : adjacency[v]) {
-      if (d + c < dist[w]) {
-        dist[w] = d + c;
-        open.push({dist[w], w});
-      }
-    }
-  }
-  return dist;
+  return dijkstra(
+             n, {source},
+             [&](std::size_t v, const auto& visit) {
+               for (const auto& [w, c] : adjacency[v]) visit(w, c);
+             },
+             kEveryArcValid)
+      .distance;
 }
 
 double optimalCost(const ExplicitGraph& graph) {

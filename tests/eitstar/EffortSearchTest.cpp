@@ -11,6 +11,7 @@
 
 #include "algorithms/eitstar/EffortSearch.h"
 #include "algorithms/eitstar/ExplicitEffortGraph.h"
+#include "common/ShortestPaths.h"
 
 namespace btit::eitstar {
 namespace {
@@ -32,25 +33,13 @@ std::vector<double> dijkstra(const ExplicitEffortGraph& graph, const std::vector
       out[a].push_back({b, c});
     }
   }
-  std::vector<double> d(graph.vertexCount(), kInfinity);
-  using Item = std::pair<double, VertexId>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  for (VertexId s : sources) {
-    d[s] = 0.0;
-    open.push({0.0, s});
-  }
-  while (!open.empty()) {
-    const auto [cost, v] = open.top();
-    open.pop();
-    if (cost > d[v]) continue;
-    for (const auto& [y, c] : out[v]) {
-      if (cost + c < d[y]) {
-        d[y] = cost + c;
-        open.push({d[y], y});
-      }
-    }
-  }
-  return d;
+  return btit::dijkstra(
+             graph.vertexCount(), std::vector<std::size_t>(sources.begin(), sources.end()),
+             [&](std::size_t v, const auto& visit) {
+               for (const auto& [y, c] : out[v]) visit(y, c);
+             },
+             kEveryArcValid)
+      .distance;
 }
 
 double optimum(const ExplicitEffortGraph& graph) {

@@ -1,9 +1,9 @@
 #include "tests/planners/PlannerTestSupport.h"
 
 #include <algorithm>
-#include <queue>
 
 #include "common/Error.h"
+#include "common/ShortestPaths.h"
 #include "tests/algorithms/TestSupport.h"
 
 namespace btit::planners::testing {
@@ -35,31 +35,19 @@ ShortestPath graphDijkstra(std::size_t n,
                            std::size_t source, std::size_t target,
                            const std::function<double(std::size_t, std::size_t)>& price,
                            const std::function<bool(std::size_t, std::size_t)>& valid) {
-  std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  std::vector<bool> closed(n, false);
+  const ShortestPaths paths = dijkstra(
+      n, {source},
+      [&](std::size_t v, const auto& visit) {
+        for (std::size_t y = 0; y < n; ++y) {
+          if (y != v && state(y) != nullptr && adjacent(v, y)) visit(y, price(v, y));
+        }
+      },
+      valid, target);
   ShortestPath result;
+  result.cost = paths.distance[target];
   result.parent.assign(n, n);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  g[source] = 0.0;
-  open.push({0.0, source});
-  while (!open.empty()) {
-    const auto [cost, v] = open.top();
-    open.pop();
-    if (closed[v]) continue;
-    closed[v] = true;
-    if (v == target) {
-      result.cost = cost;
-      return result;
-    }
-    for (std::size_t y = 0; y < n; ++y) {
-      if (y == v || closed[y] || state(y) == nullptr || !adjacent(v, y)) continue;
-      const double edge = price(v, y);
-      if (!(cost + edge < g[y]) || !valid(v, y)) continue;
-      g[y] = cost + edge;
-      result.parent[y] = v;
-      open.push({g[y], y});
-    }
+  for (std::size_t v = 0; v < n; ++v) {
+    if (paths.parent[v] != ShortestPaths::kNone) result.parent[v] = paths.parent[v];
   }
   return result;
 }

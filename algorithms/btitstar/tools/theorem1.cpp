@@ -25,6 +25,7 @@
 #include "algorithms/btitstar/BidirectionalSearch.h"
 #include "algorithms/btitstar/MeetTermination.h"
 #include "common/Error.h"
+#include "common/ShortestPaths.h"
 #include "dynamics/LtiSystem.h"
 #include "dynamics/Steering.h"
 #include "environments/CollisionChecker.h"
@@ -210,34 +211,23 @@ class RggGraph : public SearchGraph {
   double minimumCost_ = kInfinity;
 };
 
-// The oracle: textbook Dijkstra over the valid forward arcs, independent of the search.
+// The oracle: btit's Dijkstra (common/ShortestPaths.h) over the valid forward arcs.
 double dijkstra(SearchGraph& graph) {
-  std::vector<double> dist(graph.vertexCount(), kInfinity);
-  using Item = std::pair<double, VertexId>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   const VertexId start = graph.root(Direction::Forward);
   const VertexId goal = graph.root(Direction::Backward);
-  dist[start] = 0.0;
-  open.push({0.0, start});
   std::vector<Arc> arcs;
-  while (!open.empty()) {
-    auto [d, v] = open.top();
-    open.pop();
-    if (d > dist[v]) {
-      continue;
-    }
-    if (v == goal) {
-      break;
-    }
-    graph.neighbours(Direction::Forward, v, arcs);
-    for (const Arc& a : arcs) {
-      if (d + a.cost < dist[a.target] && graph.isValid(Direction::Forward, v, a.target)) {
-        dist[a.target] = d + a.cost;
-        open.push({dist[a.target], a.target});
-      }
-    }
-  }
-  return dist[goal];
+  return btit::dijkstra(
+             graph.vertexCount(), {start},
+             [&](std::size_t v, const auto& visit) {
+               graph.neighbours(Direction::Forward, static_cast<VertexId>(v), arcs);
+               for (const Arc& a : arcs) visit(a.target, a.cost);
+             },
+             [&](std::size_t v, std::size_t y) {
+               return graph.isValid(Direction::Forward, static_cast<VertexId>(v),
+                                    static_cast<VertexId>(y));
+             },
+             goal)
+      .distance[goal];
 }
 
 Instance makeInstance(const btit::dynamics::Steering& steering, const EdgeChecker& checker,
