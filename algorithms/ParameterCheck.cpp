@@ -8,6 +8,8 @@
 #include <limits>
 #include <string>
 
+#include "common/Text.h"
+
 namespace btit::algorithms {
 
 namespace {
@@ -90,17 +92,6 @@ std::vector<std::string> split(const std::string& text, char separator) {
 std::string number(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.15g", value);
-  return text;
-}
-
-std::string joined(const std::vector<std::string>& parts) {
-  std::string text;
-  for (const auto& part : parts) {
-    if (!text.empty()) {
-      text.append(", ");
-    }
-    text.append(part);
-  }
   return text;
 }
 

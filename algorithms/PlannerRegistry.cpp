@@ -14,6 +14,7 @@
 #include "algorithms/planners/BTITstar.h"
 #include "algorithms/planners/EITstar.h"
 #include "common/Error.h"
+#include "common/Text.h"
 
 namespace btit::algorithms {
 
@@ -38,14 +39,6 @@ std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&)> fa
   return [extra...](const ompl::base::SpaceInformationPtr& si) -> ompl::base::PlannerPtr {
     return std::make_shared<Planner>(si, extra...);
   };
-}
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& name : names) {
-    text += (text.empty() ? "" : ", ") + name;
-  }
-  return text;
 }
 
 }  // namespace

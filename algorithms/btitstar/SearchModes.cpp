@@ -4,20 +4,9 @@
 #include <sstream>
 
 #include "common/Error.h"
+#include "common/Text.h"
 
 namespace btit::btitstar {
-
-namespace {
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) {
-    out += (out.empty() ? "" : ", ") + n;
-  }
-  return out;
-}
-
-}  // namespace
 
 const char* toString(TreeReuse reuse) {
   return reuse == TreeReuse::Persist ? "persist" : "restart";

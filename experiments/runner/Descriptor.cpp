@@ -11,6 +11,7 @@
 #include "algorithms/Problem.h"
 #include "common/Error.h"
 #include "common/JsonFile.h"
+#include "common/Text.h"
 
 namespace btit::runner {
 
@@ -37,17 +38,6 @@ std::set<std::string> keysOf(const json& object) {
     keys.insert(key);
   }
   return keys;
-}
-
-std::string joined(const std::set<std::string>& names) {
-  std::string text;
-  for (const auto& name : names) {
-    if (!text.empty()) {
-      text += ", ";
-    }
-    text += name;
-  }
-  return text;
 }
 
 // Rejects keys of object (at field) that are not in allowed: a typo must not silently fall
