@@ -73,7 +73,11 @@ def main(argv=None):
                        str(args.time or budget), "--seed", str(args.seed), "--out", solution]
             for key, value in sorted(parameters.items()):
                 command += ["--set", f"{key}={text(value)}"]
-            plan = subprocess.run(command, capture_output=True, text=True)
+            try:
+                plan = subprocess.run(command, capture_output=True, text=True)
+            except OSError as error:
+                print(f"recheck.py: error: --btit {args.btit}: {error}", file=sys.stderr)
+                return 2
             if plan.returncode == 1:
                 print(f"| {name} | {label} | 1 (no solution) | - | - |")
                 continue
