@@ -109,6 +109,13 @@ std::optional<bool> BidirectionalSearch::knownValidity(VertexId tail, VertexId h
   return graph_.knownValidity(Direction::Forward, tail, head);
 }
 
+bool BidirectionalSearch::abortRequested() {
+  if (!aborted_ && options_.abort && options_.abort()) {
+    aborted_ = true;
+  }
+  return aborted_;
+}
+
 bool BidirectionalSearch::validatePath(const std::vector<VertexId>& path, SearchResult& result) {
   // LazySP's "forward" edge selector: check the unknown edges from the start, stop at the
   // first invalid one (it alone forces the re-run).
@@ -121,6 +128,9 @@ bool BidirectionalSearch::validatePath(const std::vector<VertexId>& path, Search
     }
     bool valid = false;
     if (!known) {
+      if (abortRequested()) {
+        return false;  // not a rejection: the caller reads aborted_
+      }
       ++result.edgesEvaluated;
       valid = graph_.isValid(Direction::Forward, tail, head);
       learned_[edgeKey(tail, head)] = valid;
@@ -251,6 +261,9 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::repair(SearchResult& resu
     VertexId join = kNoVertex;
     std::vector<VertexId> path = meetingPath(v, join);
     if (!validatePath(path, result)) {
+      if (aborted_) {
+        return ExpansionEnd::Aborted;
+      }
       ++result.lazyRepairs;
       resetAndRederive();  // v's path used the new invalid edge, so v is re-tested too
       continue;
@@ -326,6 +339,9 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
     } else if (inPreviousTree(tail, head)) {
       ++result.reWalkedEdges;  // persist: re-walked without a collision check (Alg. 2 l. 5-7)
     } else {
+      if (abortRequested()) {
+        return ExpansionEnd::Aborted;  // x stays closed; only checked edges are in the trees
+      }
       ++result.edgesEvaluated;
       if (!graph_.isValid(d, x, y)) {
         continue;  // Alg. 2 l. 9-10: non-lazy, before g is set
@@ -345,6 +361,9 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
         VertexId join = kNoVertex;
         std::vector<VertexId> path = meetingPath(y, join);
         if (lazy_ && !validatePath(path, result)) {
+          if (aborted_) {
+            return ExpansionEnd::Aborted;  // the candidate is neither accepted nor rejected
+          }
           ++result.lazyRepairs;  // the candidate had an invalid edge
           if (options_.lazyRecovery == LazyRecovery::Rerun) {
             return ExpansionEnd::CandidateRejected;  // LazySP: search again with what we know
@@ -374,6 +393,7 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
   state_ = std::make_unique<SearchState>(graph_, options_.heuristicUpdate, incumbent,
                                          options_.inflation);
   SearchState& s = *state_;
+  aborted_ = false;
   for (Queue& q : queues_) {
     q = Queue();
   }
@@ -397,7 +417,7 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
   }
 
   while (true) {
-    if (options_.abort && options_.abort()) {
+    if (abortRequested()) {
       result.stopReason = StopReason::Aborted;
       result.aborted = true;
       return true;
@@ -445,6 +465,11 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
     const ExpansionEnd end = expand(choice.side, result);
     if (end == ExpansionEnd::CandidateRejected) {
       return false;
+    }
+    if (end == ExpansionEnd::Aborted) {
+      result.stopReason = StopReason::Aborted;
+      result.aborted = true;
+      return true;
     }
     if (end == ExpansionEnd::FirstIntersection) {
       result.stopReason = StopReason::FirstIntersection;

@@ -34,8 +34,10 @@ struct SearchOptions {
   /// Skip successors whose key reaches C (MEET_SPEC Sec. 1 "Pruning"), unless the policy
   /// forbids it (mm).
   bool prune = true;
-  /// Checked before every expansion; returning true ends the search (the planner's
-  /// termination condition). Empty: never abort.
+  /// Checked before every expansion and before every edge check (isValid); returning true ends
+  /// the search (the planner's termination condition). An expansion interrupted between two
+  /// edge checks leaves only checked edges in the trees, so a later run() continues soundly.
+  /// Empty: never abort.
   std::function<bool()> abort;
   /// Called at every improving meeting with its cost and path (start .. goal); each is a
   /// valid path, since edges are validated before g is set.
@@ -149,7 +151,7 @@ class BidirectionalSearch {
   };
   using Queue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, LaterEntry>;
   // How one expansion ended: go on, first intersection, or (lazy) a rejected candidate.
-  enum class ExpansionEnd { Continue, FirstIntersection, CandidateRejected };
+  enum class ExpansionEnd { Continue, FirstIntersection, CandidateRejected, Aborted };
   using Clock = std::chrono::steady_clock;
   // The policy hooks, each timed on its own sample of calls.
   enum Hook { kBegin, kQueued, kBefore, kStart, kSuccessor, kMeeting, kAfter, kHooks };
@@ -238,6 +240,12 @@ class BidirectionalSearch {
   // Lazy: every validity result this search object learned (kept across runs with persist).
   std::unordered_map<std::uint64_t, bool> learned_;
   VertexId invalidTail_ = kNoVertex, invalidHead_ = kNoVertex;
+  // The abort predicate fired in this search (it is asked again only until it does).
+  bool aborted_ = false;
+  // Asks the abort predicate (before every expansion and before every edge check, so one
+  // expansion of a vertex with many neighbours, or one lazy candidate, cannot overrun the
+  // planner's budget by many checks); latches aborted_.
+  bool abortRequested();
   std::vector<Arc> repairArcs_;    // predecessor arcs while re-deriving (arcs_ is in use)
   std::vector<char> subtreeMark_;  // 0 unknown, 1 below the invalid edge, 2 not
   std::vector<VertexId> chain_;    // a parent chain being classified

@@ -66,7 +66,20 @@ class BTITstar::Graph : public btitstar::SearchGraph {
       entry.version = rgg.version();
       entry.arcs.clear();
       const bool forward = d == Direction::Forward;
+      // A cost is a steering solve, and a vertex may have a thousand neighbours before the
+      // first solution: the condition is checked every few costs. When it fires the arcs so
+      // far are returned but not cached (their costs are, in the graph's records): the search
+      // relaxes them, asks the same condition before its next edge check or expansion, and
+      // stops; a later run computes the whole set.
+      std::size_t sinceCheck = 0;
       for (VertexId y : rgg.neighbours(v)) {
+        if (++sinceCheck == kCostsPerCheck) {
+          sinceCheck = 0;
+          if (planner_.interrupted()) {
+            entry.version = 0;
+            break;
+          }
+        }
         entry.arcs.push_back({y, rgg.trueCost(forward ? v : y, forward ? y : v)});
       }
       // Most promising successor first (smallest c + h): the search checks the edges it would
@@ -96,6 +109,8 @@ class BTITstar::Graph : public btitstar::SearchGraph {
     std::uint64_t version = 0;  // RandomGeometricGraph::version() the arcs belong to (0: none)
     std::vector<Arc> arcs;
   };
+  // Steering solves between two checks of the condition (a check costs far less than one).
+  static constexpr std::size_t kCostsPerCheck = 8;
   BTITstar& planner_;
   std::array<std::vector<Cached>, 2> arcs_;
 };
@@ -411,7 +426,7 @@ void BTITstar::search(const ob::PlannerTerminationCondition& ptc) {
     options.treeReuse = treeReuse_;
     options.edgeEvaluation = edgeEvaluation_;
     // The search object may outlive this solve() (persist): it reads the current condition.
-    options.abort = [this] { return currentPtc_ != nullptr && (*currentPtc_)(); };
+    options.abort = [this] { return interrupted(); };
     options.onImprovement = [this](double cost, const std::vector<VertexId>& path) {
       recordImprovement(cost, path);
     };

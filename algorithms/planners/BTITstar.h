@@ -152,6 +152,8 @@ class BTITstar : public ompl::base::Planner {
   std::unique_ptr<MotionChecks> checks_;  // made in setup() (needs si's motion validator)
   std::unique_ptr<btitstar::BidirectionalSearch> search_;  // kept across batches (persist)
   const ompl::base::PlannerTerminationCondition* currentPtc_ = nullptr;
+  // Whether the condition of the search in progress has fired (false outside a search).
+  bool interrupted() const { return currentPtc_ != nullptr && (*currentPtc_)(); }
 
   double bestCost_;
   double prunedAt_;

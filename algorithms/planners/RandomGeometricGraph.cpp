@@ -8,6 +8,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "algorithms/kinodynamic/KinodynamicObjective.h"
 #include "algorithms/planners/MotionChecks.h"
@@ -19,7 +20,11 @@ namespace ob = ompl::base;
 
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-}
+// A vertex's table moves, never copies, when the vector of tables grows.
+static_assert(
+    std::is_nothrow_move_constructible_v<
+        std::unordered_map<RandomGeometricGraph::VertexId, RandomGeometricGraph::EdgeRecord>>);
+}  // namespace
 
 RandomGeometricGraph::RandomGeometricGraph(ob::SpaceInformationPtr si,
                                            ob::OptimizationObjectivePtr objective,
@@ -59,9 +64,11 @@ RandomGeometricGraph::~RandomGeometricGraph() {
 void RandomGeometricGraph::setChecks(MotionChecks* checks) {
   checks_ = checks;
   // Checks at another resolution are other checks: what was known about validity is void.
-  for (auto& [pair, entry] : records_) {
-    entry.validRanks = 0;
-    entry.invalid = false;
+  for (auto& table : records_) {
+    for (auto& [head, entry] : table) {
+      entry.validRanks = 0;
+      entry.invalid = false;
+    }
   }
 }
 
@@ -69,6 +76,8 @@ RandomGeometricGraph::VertexId RandomGeometricGraph::addVertex(ob::State* state,
   const auto id = static_cast<VertexId>(states_.size());
   states_.push_back(state);
   roots_.push_back(root);
+  records_.emplace_back();
+  partners_.emplace_back();
   ++live_;
   nearest_->add(id);
   return id;
@@ -226,11 +235,11 @@ void RandomGeometricGraph::remove(const std::vector<VertexId>& vertices) {
   }
   if (removed.empty()) return;
   ++version_;
-  forget();
+  forget(removed);
   rebuildNearest();
 }
 
-void RandomGeometricGraph::forget() {
+void RandomGeometricGraph::forget(const std::vector<VertexId>& removed) {
   // Tombstones leave the cached neighbour sets at once (a search may still ask before the
   // next commit) and their records go (ids are never reused, so this only frees memory).
   for (Near& entry : near_) {
@@ -238,10 +247,22 @@ void RandomGeometricGraph::forget() {
                                    [&](VertexId y) { return states_[y] == nullptr; }),
                     entry.ids.end());
   }
-  for (auto it = records_.begin(); it != records_.end();) {
-    const auto a = static_cast<VertexId>(it->first >> 32);
-    const auto b = static_cast<VertexId>(it->first & 0xffffffffu);
-    it = states_[a] == nullptr || states_[b] == nullptr ? records_.erase(it) : std::next(it);
+  std::vector<VertexId> touched;
+  for (VertexId v : removed) {
+    for (VertexId p : partners_[v]) {
+      records_[p].erase(v);
+      touched.push_back(p);
+    }
+    std::unordered_map<VertexId, EdgeRecord>().swap(records_[v]);
+    std::vector<VertexId>().swap(partners_[v]);
+  }
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  for (VertexId p : touched) {
+    auto& list = partners_[p];
+    list.erase(
+        std::remove_if(list.begin(), list.end(), [&](VertexId y) { return states_[y] == nullptr; }),
+        list.end());
   }
 }
 
@@ -255,10 +276,26 @@ void RandomGeometricGraph::rebuildNearest() {
   nearest_->add(alive);
 }
 
+RandomGeometricGraph::EdgeRecord& RandomGeometricGraph::record(VertexId a, VertexId b) {
+  const auto [it, inserted] = records_[a].try_emplace(b);
+  if (inserted && records_[b].find(a) == records_[b].end()) {
+    partners_[a].push_back(b);
+    partners_[b].push_back(a);
+  }
+  return it->second;
+}
+
+std::size_t RandomGeometricGraph::recordCount() const {
+  std::size_t count = 0;
+  for (const auto& table : records_) count += table.size();
+  return count;
+}
+
 const RandomGeometricGraph::EdgeRecord* RandomGeometricGraph::findRecord(VertexId a,
                                                                          VertexId b) const {
-  const auto found = records_.find(key(a, b));
-  return found == records_.end() ? nullptr : &found->second;
+  if (a >= records_.size()) return nullptr;
+  const auto found = records_[a].find(b);
+  return found == records_[a].end() ? nullptr : &found->second;
 }
 
 double RandomGeometricGraph::heuristicCost(VertexId a, VertexId b) {
@@ -335,6 +372,7 @@ void RandomGeometricGraph::clear() {
   pending_.clear();
   near_.clear();
   records_.clear();
+  partners_.clear();
   if (nearest_) nearest_->clear();
   live_ = rootCount_ = 0;
   generation_ = 1;

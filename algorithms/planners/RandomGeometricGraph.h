@@ -136,7 +136,10 @@ class RandomGeometricGraph {
   std::uint64_t samples() const { return samples_; }
 
   /// The record of a -> b (created empty when new).
-  EdgeRecord& record(VertexId a, VertexId b) { return records_[key(a, b)]; }
+  EdgeRecord& record(VertexId a, VertexId b);
+  /// Number of directed pairs with a record (records of pruned vertices are dropped); counts
+  /// every vertex's table (for tests and measurements).
+  std::size_t recordCount() const;
   /// The record of a -> b, or nullptr when nothing is known.
   const EdgeRecord* findRecord(VertexId a, VertexId b) const;
   /// Admissible estimate h^(a, b), computed once (objective->motionCostHeuristic).
@@ -176,13 +179,10 @@ class RandomGeometricGraph {
     std::vector<VertexId> ids;
   };
 
-  static std::uint64_t key(VertexId a, VertexId b) {
-    return (static_cast<std::uint64_t>(a) << 32) | b;
-  }
   VertexId addVertex(ompl::base::State* state, bool root);
   void symmetriseKNearest();
   void rebuildNearest();
-  void forget();
+  void forget(const std::vector<VertexId>& removed);
 
   ompl::base::SpaceInformationPtr si_;
   ompl::base::OptimizationObjectivePtr objective_;
@@ -206,7 +206,16 @@ class RandomGeometricGraph {
   bool complete_ = true;
   double radius_ = std::numeric_limits<double>::infinity();
   unsigned int k_ = 0;
-  std::unordered_map<std::uint64_t, EdgeRecord> records_;
+  // records_[a][b]: the record of a -> b. One small table per tail rather than one table of
+  // every pair: a table rehashes all its entries when it grows, and one of every pair held
+  // hundreds of thousands after a second on lab_dir, so one insertion stalled the planner for
+  // 25-55 ms without a termination check; a table per vertex rehashes at most its degree.
+  std::vector<std::unordered_map<VertexId, EdgeRecord>> records_;
+  // Per vertex, the vertices it shares a record with (each unordered pair once in both lists):
+  // pruning drops the records of its vertices in time proportional to their degree, not to
+  // the number of records (a sweep over every record took tens of ms at a few thousand
+  // vertices, longer than the planner's budget allows between termination checks).
+  std::vector<std::vector<VertexId>> partners_;
 
   std::uint64_t batches_ = 0;
   std::uint64_t samples_ = 0;

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -178,6 +180,25 @@ int listParams(const std::string& planner) {
   return 0;
 }
 
+// Ends a `btit plan` that ran a planner: flushes what was written and exits without tearing
+// the planner down, so that the run's wall time is its budget plus milliseconds (a 30 s BTIT*
+// run on lab_lq spent 1.5 s in destructors after printing its result, freeing a graph that
+// the exit frees anyway). A sanitizer build returns instead: every `btit plan` of the test
+// suite then still tears down normally and LeakSanitizer checks that teardown at exit.
+int exitWithoutTeardown(int status) {
+#if defined(__SANITIZE_ADDRESS__)
+  return status;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return status;
+#endif
+#endif
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  std::_Exit(status);
+}
+
 }  // namespace
 
 int runPlan(const Args& args) {
@@ -244,7 +265,7 @@ int runPlan(const Args& args) {
             << ", states checked: " << outcome.stateChecks << std::setprecision(6) << "\n";
   if (!outcome.solved) {
     std::cout << "no solution found\n";
-    return 1;
+    return exitWithoutTeardown(1);
   }
   if (!outcome.improvements.empty()) {
     const auto& first = outcome.improvements.front();
@@ -293,9 +314,13 @@ int runPlan(const Args& args) {
       throw InputError(describeInput(options.out, "", "cannot write the solution file"));
     }
     file << solution.dump(1) << "\n";
+    file.close();
+    if (!file) {
+      throw InputError(describeInput(options.out, "", "cannot write the solution file"));
+    }
     std::cout << "wrote " << options.out << "\n";
   }
-  return 0;
+  return exitWithoutTeardown(0);
 }
 
 }  // namespace btit::cli

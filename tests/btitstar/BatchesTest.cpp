@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <set>
@@ -107,6 +108,64 @@ TEST(TreeReuse, PersistEqualsRestartAndDijkstraOnEveryBatchWithNoMoreChecks) {
       batches, exercised, checksRestart, checksPersist, reWalked);
   EXPECT_GT(exercised, 200u);
   EXPECT_LT(checksPersist, checksRestart);
+}
+
+// Issue 13 item 6. The abort predicate is asked before every edge check, so a search stops
+// within one check of its condition firing, even inside one expansion or one lazy candidate,
+// and the interrupted run leaves the search object (persist: its trees; lazy: the edges it
+// learned) such that the next run on the same batch, from the incumbent found so far, still
+// ends at the optimum, with every combination of edge evaluation and tree reuse.
+TEST(Abort, StopsWithinOneEdgeCheckAndTheNextRunStillEndsAtTheOptimum) {
+  constexpr std::size_t kNoBudget = std::numeric_limits<std::size_t>::max();
+  std::size_t batches = 0, interrupted = 0, improvedBeforeAbort = 0;
+  for (std::uint32_t seed = 0; seed < kSequences; ++seed) {
+    for (EdgeEvaluation evaluation : {EdgeEvaluation::Eager, EdgeEvaluation::Lazy}) {
+      for (TreeReuse reuse : {TreeReuse::Restart, TreeReuse::Persist}) {
+        GrowingInstance instance(seed);
+        ExplicitGraph& graph = instance.graph();
+        std::size_t budget = kNoBudget;  // abort once graph.validityChecks() reaches it
+        SearchOptions options;
+        options.termination = "exhaustive";
+        options.edgeEvaluation = evaluation;
+        options.treeReuse = reuse;
+        options.abort = [&] { return graph.validityChecks() >= budget; };
+        BidirectionalSearch search(graph, options);
+        double incumbent = kInfinity;
+        do {
+          const double optimum = optimalCost(graph);
+          const double c0 = incumbent;
+          const std::string where = instance.description() + ", batch " +
+                                    std::to_string(instance.batch()) + ", " + toString(evaluation) +
+                                    ", " + toString(reuse);
+          // 1 to 3 checks into the batch: mostly inside the first expansions or candidates.
+          budget = graph.validityChecks() + 1 + (seed + instance.batch()) % 3;
+          search.setInitialIncumbent(incumbent);
+          const SearchResult a = search.run();
+          if (a.aborted) {
+            ++interrupted;
+            ASSERT_EQ(a.stopReason, StopReason::Aborted) << where;
+            ASSERT_EQ(graph.validityChecks(), budget) << where << ": checks after the abort";
+            improvedBeforeAbort += std::isfinite(a.cost) ? 1 : 0;
+          }
+          incumbent = std::min(incumbent, a.cost);
+          budget = kNoBudget;
+          search.setInitialIncumbent(incumbent);
+          const SearchResult b = search.run();
+          ASSERT_FALSE(b.aborted) << where;
+          const double best = std::min(a.cost, b.cost);
+          ASSERT_TRUE(soundResult(best, optimum, c0))
+              << where << ": aborted run " << a.cost << ", next run " << b.cost << ", optimum "
+              << optimum << ", C0 " << c0;
+          incumbent = best;
+          ++batches;
+        } while (instance.advance());
+      }
+    }
+  }
+  std::printf("[ abort ] %zu batches, %zu runs aborted (%zu after an improvement)\n", batches,
+              interrupted, improvedBeforeAbort);
+  EXPECT_GT(interrupted, 1000u);
+  EXPECT_GT(improvedBeforeAbort, 20u);
 }
 
 // Persistence changes no decision of the search (a re-walked edge is valid, as its check

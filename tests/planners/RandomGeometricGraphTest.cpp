@@ -122,6 +122,57 @@ TEST(RandomGeometricGraph, IdsAreStablePrunedVerticesVanishAndNeighboursAreSymme
   }
 }
 
+// Pruning drops exactly the records that involve a pruned vertex (both directions), found
+// through the per-vertex partner lists rather than a sweep over every record, and keeps every
+// other record with its contents; pruning twice, and pruning after new records, stays exact.
+TEST(RandomGeometricGraph, PruningDropsExactlyTheRecordsOfPrunedVertices) {
+  Fixture f(false);
+  RandomGeometricGraph& graph = f.graph;
+  ASSERT_TRUE(graph.sampleBatch(60, std::numeric_limits<double>::infinity(), kNever));
+  graph.commitBatch(std::numeric_limits<double>::infinity());
+  // Records of every neighbour pair in one direction, and of a third of them both ways.
+  std::set<std::pair<VertexId, VertexId>> pairs;
+  for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+    for (VertexId y : graph.neighbours(v)) {
+      if (v < y || (v + y) % 3 == 0) {
+        graph.record(v, y).heuristic = 1000.0 * v + y;
+        pairs.insert({v, y});
+      }
+    }
+  }
+  ASSERT_GT(pairs.size(), 200u);
+  ASSERT_EQ(graph.recordCount(), pairs.size());
+  const auto expectExactly = [&](const char* when) -> std::size_t {
+    std::size_t kept = 0;
+    for (const auto& [a, b] : pairs) {
+      const bool live = graph.state(a) != nullptr && graph.state(b) != nullptr;
+      const auto* entry = graph.findRecord(a, b);
+      if (!live) {
+        EXPECT_EQ(entry, nullptr) << when << ": " << a << " -> " << b;
+        continue;
+      }
+      ++kept;
+      EXPECT_NE(entry, nullptr) << when << ": " << a << " -> " << b;
+      if (entry != nullptr) {
+        EXPECT_EQ(entry->heuristic, 1000.0 * a + b) << when;
+      }
+    }
+    EXPECT_EQ(graph.recordCount(), kept) << when;
+    return kept;
+  };
+  graph.prune([](VertexId v) { return v % 3 == 0; });
+  const std::size_t afterFirst = expectExactly("first prune");
+  EXPECT_LT(afterFirst, pairs.size());
+  for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+    if (graph.state(v) == nullptr) continue;
+    for (VertexId y : graph.neighbours(v)) {
+      if (pairs.insert({y, v}).second) graph.record(y, v).heuristic = 1000.0 * y + v;
+    }
+  }
+  graph.prune([](VertexId v) { return v % 4 == 1; });
+  EXPECT_GT(expectExactly("second prune"), 0u);
+}
+
 TEST(RandomGeometricGraph, CheckRecordsCheckEveryRankOfAnEdgeOnce) {
   Fixture f(false);
   RandomGeometricGraph& graph = f.graph;
