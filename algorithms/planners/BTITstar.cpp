@@ -94,6 +94,15 @@ class BTITstar::Graph : public btitstar::SearchGraph {
     out = entry.arcs;
   }
 
+  /// Frees the cached arcs of pruned vertices (a tombstone is never expanded again).
+  void release(const std::vector<VertexId>& pruned) {
+    for (auto& cache : arcs_) {
+      for (VertexId v : pruned) {
+        if (v < cache.size()) cache[v] = Cached();
+      }
+    }
+  }
+
   bool isValid(Direction d, VertexId v, VertexId y) override {
     const bool forward = d == Direction::Forward;
     return planner_.rgg_->checkFully(forward ? v : y, forward ? y : v);
@@ -488,7 +497,9 @@ void BTITstar::prune() {
   // Alg. 1 Prune: samples whose admissible start-x-goal cost reaches the incumbent cannot
   // improve it. They become tombstones of the graph: ids stay stable (a persistent search keeps
   // per-vertex data by id), and pruned vertices leave every neighbour set.
-  rgg_->prune([this](VertexId v) { return !(costFromStart_[v] + costToGoal_[v] < bestCost_); });
+  const std::vector<VertexId> pruned =
+      rgg_->prune([this](VertexId v) { return !(costFromStart_[v] + costToGoal_[v] < bestCost_); });
+  graph_->release(pruned);
   prunedAt_ = bestCost_;
 }
 

@@ -179,6 +179,10 @@ const std::vector<RandomGeometricGraph::VertexId>& RandomGeometricGraph::neighbo
   if (near_.size() < count) near_.resize(count);
   Near& entry = near_[v];
   if (entry.generation == generation_) return entry.ids;
+  if (states_[v] == nullptr) {
+    entry.ids.clear();  // a tombstone has no neighbours (its state is gone)
+    return entry.ids;
+  }
   if (!complete_ && useKNearest_) {
     // Added after this batch's symmetrisation (a root between batches): in no k-nearest set.
     entry.ids.clear();
@@ -255,6 +259,9 @@ void RandomGeometricGraph::forget(const std::vector<VertexId>& removed) {
     }
     std::unordered_map<VertexId, EdgeRecord>().swap(records_[v]);
     std::vector<VertexId>().swap(partners_[v]);
+    if (v < near_.size()) {
+      near_[v] = Near();  // a tombstone is never asked for its neighbours
+    }
   }
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());

@@ -34,7 +34,7 @@ constexpr const char* kUsage =
     "usage: btit plan PROBLEM.json --planner NAME [--time SECONDS] [--seed N] [--out FILE]\n"
     "                 [--set NAME=VALUE ...] [--states-per-edge N] [--no-state-bounds]\n"
     "                 [--no-steering-cache] [--sampler-full-share P] [--sampler-rest-fraction F]\n"
-    "                 [--distance-weight W] [--verbose]\n"
+    "                 [--distance-weight W] [--teardown] [--verbose]\n"
     "       btit plan --planner NAME --list-params\n"
     "       btit plan --list-planners\n"
     "  Runs one planner on a problem descriptor for at most --time seconds (default 2) and\n"
@@ -46,8 +46,11 @@ constexpr const char* kUsage =
     "  bounds with probability --sampler-full-share, else the non-position coordinates are\n"
     "  uniform in --sampler-rest-fraction of their ranges around rest (defaults: 0.1 and 0.2 for\n"
     "  the quadrotor, 1 and 1, plain uniform, for the double integrators). --distance-weight\n"
-    "  scales the non-position coordinates in the neighbour distance (default 1). Exit status: 0\n"
-    "  solved, 1 no solution within the time limit, 2 bad input.\n";
+    "  scales the non-position coordinates in the neighbour distance (default 1). After the\n"
+    "  output is written the process exits without destroying the planner (its wall time is the\n"
+    "  budget plus milliseconds); --teardown destroys it first (for leak checkers such as\n"
+    "  valgrind; sanitizer builds always do). Exit status: 0 solved, 1 no solution within the\n"
+    "  time limit, 2 bad input.\n";
 
 /// Longest --time accepted (s): about 11.6 days, far below the steady clock's range.
 constexpr double kMaxTimeLimit = 1e6;
@@ -83,6 +86,7 @@ struct PlanOptions {
   bool listParams = false;
   bool verbose = false;
   bool steeringCache = true;
+  bool teardown = false;
   std::optional<double> fullShare;     // unset: the system's default distribution
   std::optional<double> restFraction;  // unset: the system's default distribution
   double distanceWeight = 1.0;
@@ -141,6 +145,8 @@ PlanOptions parseOptions(const Args& args) {
       options.steeringCache = false;
     } else if (flag == "--verbose") {
       options.verbose = true;
+    } else if (flag == "--teardown") {
+      options.teardown = true;
     } else if (!flag.empty() && flag[0] == '-') {
       throw InputError("unknown option '" + flag + "' (see btit plan --help)");
     } else if (options.problemPath.empty()) {
@@ -183,9 +189,13 @@ int listParams(const std::string& planner) {
 // Ends a `btit plan` that ran a planner: flushes what was written and exits without tearing
 // the planner down, so that the run's wall time is its budget plus milliseconds (a 30 s BTIT*
 // run on lab_lq spent 1.5 s in destructors after printing its result, freeing a graph that
-// the exit frees anyway). A sanitizer build returns instead: every `btit plan` of the test
-// suite then still tears down normally and LeakSanitizer checks that teardown at exit.
-int exitWithoutTeardown(int status) {
+// the exit frees anyway). With --teardown, and always in a sanitizer build, it returns
+// instead: every `btit plan` of the sanitizer test suite then tears down normally and
+// LeakSanitizer checks that teardown at exit; valgrind --leak-check needs --teardown.
+int exitWithoutTeardown(int status, bool teardown) {
+  if (teardown) {
+    return status;
+  }
 #if defined(__SANITIZE_ADDRESS__)
   return status;
 #elif defined(__has_feature)
@@ -265,7 +275,7 @@ int runPlan(const Args& args) {
             << ", states checked: " << outcome.stateChecks << std::setprecision(6) << "\n";
   if (!outcome.solved) {
     std::cout << "no solution found\n";
-    return exitWithoutTeardown(1);
+    return exitWithoutTeardown(1, options.teardown);
   }
   if (!outcome.improvements.empty()) {
     const auto& first = outcome.improvements.front();
@@ -320,7 +330,7 @@ int runPlan(const Args& args) {
     }
     std::cout << "wrote " << options.out << "\n";
   }
-  return exitWithoutTeardown(0);
+  return exitWithoutTeardown(0, options.teardown);
 }
 
 }  // namespace btit::cli
