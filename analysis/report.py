@@ -444,12 +444,17 @@ def setup_text(path):
     return text.splitlines()
 
 
+# The folders of experiments/ that make up the study (scripts/reproduce.sh runs these; the
+# others, e.g. budgets/ and geometric/, are benchmarks of their own).
+STUDY = ("paper", "headline", "components", "ablations", "baselines")
+
+
 def missing_lines(descriptors, experiments):
-    """Descriptors under `descriptors` (one level of folders) with no results directory."""
+    """Descriptors of the study's folders under `descriptors` with no results directory."""
     if not os.path.isdir(descriptors):
         raise InputError(f"{descriptors}: no such descriptors directory")
     missing = []
-    for group in sorted(os.listdir(descriptors)):
+    for group in STUDY:
         folder = os.path.join(descriptors, group)
         if not os.path.isdir(folder):
             continue

@@ -78,8 +78,10 @@ print(json.dumps({"cpu": cpu, "cores": os.cpu_count(), "memory": memory,
 EOF
 }
 
+# The study's folders of experiments/, as analysis/report.py lists them (report.STUDY).
+groups="$("$py" -c 'import sys; sys.path.insert(0, "analysis"); import report; print(" ".join(report.STUDY))')"
 descriptors=()
-for group in paper headline components ablations baselines; do
+for group in $groups; do
   for file in experiments/$group/*.json; do
     if [ -n "$only" ] && ! [[ "$file" =~ $only ]]; then continue; fi
     descriptors+=("$file")

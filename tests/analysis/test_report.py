@@ -198,14 +198,14 @@ class Report(unittest.TestCase):
             with open(os.path.join(descriptors, "paper", name + ".json"), "w") as f:
                 json.dump({"name": name, "planners": [{"planner": "btitstar"}]}, f)
         with open(os.path.join(descriptors, "bench", "settings.json"), "w") as f:
-            json.dump({"name": "not an experiment"}, f)
+            json.dump({"name": "budgets", "planners": [{"planner": "bitstar"}]}, f)
         result, text = self.run_report("--setup", setup, "--descriptors", descriptors)
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assertIn("## What differs\n\nThe worlds.\n", text)
         missing = text[text.index("## Not yet in the committed results"):]
         self.assertIn("paper-lq.json", missing)
         self.assertNotIn("paper-dir.json", missing, "paper-dir has results")
-        self.assertNotIn("settings.json", missing)
+        self.assertNotIn("settings.json", missing, "bench/ is not a folder of the study")
 
     def test_benchmark_targets_are_quoted(self):
         bench = os.path.join(self.tmp.name, "bench.md")
