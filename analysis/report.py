@@ -104,6 +104,9 @@ def read_experiment(directory):
     if os.path.exists(plain) == os.path.exists(plain + ".gz"):
         raise InputError(f"{directory}: expected exactly one of trials.jsonl and trials.jsonl.gz")
     trials, _ = plot_results.load([directory])  # validated, each with its "file:line"
+    # In the runner's order (trial-major, the descriptor's configurations within a trial), not
+    # in the order parallel trials finished: the first configuration is every table's reference.
+    trials.sort(key=lambda t: t.get("ordinal", 0) if isinstance(t.get("ordinal"), int) else 0)
     version = optional_json(os.path.join(directory, "version.json"))
     machine = optional_json(os.path.join(directory, "machine.json"))
     return descriptor, trials, version, machine

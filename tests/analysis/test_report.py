@@ -225,9 +225,13 @@ class Report(unittest.TestCase):
             btit["progress"] = {"first solution batches": 2 + k % 2, "first solution samples": 400,
                                 "first solution collision checks": 3000 + k,
                                 "first solution steering evaluations": 6000}
+            btit["ordinal"] = 2 * k
             records.append(btit)
-            records.append(record("ABIT*", "abitstar", k, 0.005, 34.0))
-        write_experiment(self.root, "components-x", records)
+            abit = record("ABIT*", "abitstar", k, 0.005, 34.0)
+            abit["ordinal"] = 2 * k + 1
+            records.append(abit)
+        # As parallel trials finish: out of order. The reference stays the ordinal-0 configuration.
+        write_experiment(self.root, "components-x", records[::-1])
         result, text = self.run_report()
         self.assertEqual(result.returncode, 0, result.stderr)
         section = text[text.index("### `components-x`"):]
