@@ -27,24 +27,24 @@ std::string formatVector(const Eigen::VectorXd& v) {
 Eigen::VectorXd readVector(const nlohmann::json& j, const std::string& source,
                            const std::string& field, int expectedSize) {
   if (!j.is_array()) {
-    throw InputError(describeInput(source, field, "must be an array of numbers, got " + j.dump()));
+    throw InputError(describeInput(source, field, "must be an array of numbers, got " + shown(j)));
   }
   if (static_cast<int>(j.size()) != expectedSize) {
     throw InputError(describeInput(source, field,
                                    "must have " + std::to_string(expectedSize) +
                                        " entries (the system's state dimension), got " +
-                                       std::to_string(j.size()) + ": " + j.dump()));
+                                       std::to_string(j.size()) + ": " + shown(j)));
   }
   Eigen::VectorXd v(expectedSize);
   for (int i = 0; i < expectedSize; ++i) {
     const auto& entry = j[static_cast<std::size_t>(i)];
     const std::string entryField = field + "[" + std::to_string(i) + "]";
     if (!entry.is_number()) {
-      throw InputError(describeInput(source, entryField, "must be a number, got " + entry.dump()));
+      throw InputError(describeInput(source, entryField, "must be a number, got " + shown(entry)));
     }
     v(i) = entry.get<double>();
     if (!std::isfinite(v(i))) {
-      throw InputError(describeInput(source, entryField, "must be finite, got " + entry.dump()));
+      throw InputError(describeInput(source, entryField, "must be finite, got " + shown(entry)));
     }
   }
   return v;
@@ -63,7 +63,7 @@ void resolveBounds(dynamics::LtiSystem& system, const environments::World& world
     const auto& bounds = descriptor["state_bounds"];
     if (!bounds.is_object()) {
       throw InputError(describeInput(source, "state_bounds",
-                                     "must be an object {lower, upper}, got " + bounds.dump()));
+                                     "must be an object {lower, upper}, got " + shown(bounds)));
     }
     for (const auto& [key, value] : bounds.items()) {
       if (key != "lower" && key != "upper") {
@@ -116,7 +116,7 @@ void checkState(const Eigen::VectorXd& x, const char* field, const Problem& prob
 Problem parseProblem(const nlohmann::json& descriptor, const std::string& source,
                      const std::string& baseDirectory) {
   if (!descriptor.is_object()) {
-    throw InputError(describeInput(source, "", "must be a JSON object, got " + descriptor.dump()));
+    throw InputError(describeInput(source, "", "must be a JSON object, got " + shown(descriptor)));
   }
   static const char* const kKeys[] = {"system", "world", "start", "goal", "state_bounds"};
   for (const auto& [key, value] : descriptor.items()) {
@@ -140,7 +140,7 @@ Problem parseProblem(const nlohmann::json& descriptor, const std::string& source
   const auto& systemField = descriptor["system"];
   if (!systemField.is_string()) {
     throw InputError(
-        describeInput(source, "system", "must be a string, got " + systemField.dump()));
+        describeInput(source, "system", "must be a string, got " + shown(systemField)));
   }
   try {
     problem.system = dynamics::makeSystem(systemField.get<std::string>());
@@ -157,14 +157,14 @@ Problem parseProblem(const nlohmann::json& descriptor, const std::string& source
     if (!std::filesystem::is_regular_file(worldPath)) {
       throw InputError(describeInput(
           source, "world",
-          "world file " + worldField.dump() + " not found (looked at " + worldPath.string() + ")"));
+          "world file " + shown(worldField) + " not found (looked at " + worldPath.string() + ")"));
     }
     problem.world = environments::loadWorld(worldPath.string());
   } else if (worldField.is_object()) {
     problem.world = environments::parseWorld(worldField, source + ": world");
   } else {
     throw InputError(describeInput(
-        source, "world", "must be a path or an inline world object, got " + worldField.dump()));
+        source, "world", "must be a path or an inline world object, got " + shown(worldField)));
   }
   if (problem.world.dimension != problem.system.positionDimension) {
     throw InputError(describeInput(

@@ -14,6 +14,18 @@
 
 namespace btit {
 
+/// A JSON value as an error message shows it: its text, cut to limit characters (a wrong-length
+/// array in a large file would otherwise make a message of megabytes).
+inline std::string shown(const nlohmann::json& value, std::size_t limit = 80) {
+  std::string text = value.dump();
+  if (text.size() <= limit) {
+    return text;
+  }
+  text.resize(limit - 3);
+  text += "...";
+  return text;
+}
+
 /// Deepest nesting accepted in an input file. btit's formats nest a few levels; a bound keeps
 /// a hostile file from exhausting the stack where a value is printed (nlohmann's dump()
 /// recurses).

@@ -31,7 +31,7 @@ std::string show(const json& value) {
   if (value.is_number_float()) {
     return formatNumber(value.get<double>());
   }
-  return value.dump();
+  return shown(value);
 }
 
 std::string joinField(const std::string& parent, const std::string& key) {

@@ -209,6 +209,96 @@ int exitWithoutTeardown(int status, bool teardown) {
   std::_Exit(status);
 }
 
+// The adapter of a `btit plan` run: the options' checks and sampling over the system's defaults.
+algorithms::kinodynamic::AdapterOptions adapterFor(const PlanOptions& options,
+                                                   const algorithms::PlannerEntry& entry,
+                                                   const algorithms::Problem& problem) {
+  algorithms::kinodynamic::AdapterOptions adapter;
+  adapter.statesPerEdge = options.statesPerEdge;
+  adapter.checkStateBounds = options.checkStateBounds;
+  adapter.heuristic = entry.heuristic;
+  auto sampling = algorithms::kinodynamic::defaultSampling(problem.system);
+  sampling.fullShare = options.fullShare.value_or(sampling.fullShare);
+  sampling.restFraction = options.restFraction.value_or(sampling.restFraction);
+  adapter.sampler.distribution = sampling;
+  adapter.distanceWeight = options.distanceWeight;
+  if (!options.steeringCache) {
+    adapter.steeringCacheSize = 0;
+  }
+  return adapter;
+}
+
+// The run's summary on standard output: budget, counters, first and final solution.
+void printOutcome(const PlanOptions& options, std::uint32_t seed,
+                  const algorithms::RunOutcome& outcome) {
+  std::cout << std::setprecision(6);
+  std::cout << options.planner << " on " << options.problemPath << " (seed " << seed << ", limit "
+            << options.timeLimit << " s): planned for " << outcome.planningTime << " s\n";
+  const double rate =
+      outcome.planningTime > 0.0 ? outcome.steeringCalls / outcome.planningTime : 0.0;
+  std::cout << "steering calls: " << outcome.steeringCalls << " (" << std::setprecision(3) << rate
+            << " per second; " << outcome.steeringSolves
+            << " solved, the rest cached), motions checked: " << outcome.motionChecks
+            << ", states checked: " << outcome.stateChecks << std::setprecision(6) << "\n";
+  if (!outcome.solved) {
+    std::cout << "no solution found\n";
+    return;
+  }
+  if (!outcome.improvements.empty()) {
+    const auto& first = outcome.improvements.front();
+    const auto& last = outcome.improvements.back();
+    std::cout << "first solution: cost " << first.cost << " at " << first.time << " s\n";
+    std::cout << "final solution: cost " << last.cost << " at " << last.time << " s ("
+              << outcome.improvements.size() << " improvements)\n";
+  }
+}
+
+// The solution file (docs/ARCHITECTURE.md, "Solution file") with what `btit plan` adds: the
+// seed, the budget, every planner parameter, the adapter, the improvements and the counters.
+void writeSolutionFile(const PlanOptions& options, std::uint32_t seed,
+                       const ompl::base::Planner& planner,
+                       const algorithms::kinodynamic::AdapterOptions& adapter,
+                       const algorithms::RunOutcome& outcome, int fileStates,
+                       nlohmann::json solution) {
+  // adapterFor always sets the distribution (the system's default with the options over it).
+  const auto& sampling = adapter.sampler.distribution.value();
+  solution["planner"] = options.planner;
+  solution["problem"] = options.problemPath;
+  solution["seed"] = seed;
+  solution["time_limit"] = options.timeLimit;
+  solution["planning_time"] = outcome.planningTime;
+  solution["trajectory_states_per_segment"] = fileStates;
+  solution["parameters"] = algorithms::plannerParameters(planner);
+  solution["adapter"] = {{"states_per_edge", adapter.statesPerEdge},
+                         {"check_state_bounds", adapter.checkStateBounds},
+                         {"heuristic", algorithms::kinodynamic::toString(adapter.heuristic)},
+                         {"sampler_attempts_per_call", adapter.sampler.attemptsPerCall},
+                         {"steering_cache_size", adapter.steeringCacheSize},
+                         {"sampler_full_share", sampling.fullShare},
+                         {"sampler_rest_fraction", sampling.restFraction},
+                         {"distance_weight", adapter.distanceWeight}};
+  nlohmann::json improvements = nlohmann::json::array();
+  for (const auto& event : outcome.improvements) {
+    improvements.push_back({{"t", event.time}, {"cost", event.cost}});
+  }
+  solution["improvements"] = improvements;
+  solution["counters"] = {{"steering_calls", outcome.steeringCalls},
+                          {"steering_solves", outcome.steeringSolves},
+                          {"motion_checks", outcome.motionChecks},
+                          {"state_checks", outcome.stateChecks},
+                          {"collision_checks", outcome.collisionChecks}};
+  std::ofstream file(options.out);
+  if (!file) {
+    throw InputError(describeInput(options.out, "", "cannot write the solution file"));
+  }
+  file << solution.dump(1) << "\n";
+  file.close();
+  if (!file) {
+    throw InputError(describeInput(options.out, "", "cannot write the solution file"));
+  }
+  std::cout << "wrote " << options.out << "\n";
+}
+
 }  // namespace
 
 int runPlan(const Args& args) {
@@ -241,18 +331,7 @@ int runPlan(const Args& args) {
   const std::uint32_t seed = static_cast<std::uint32_t>(ompl::RNG::getSeed());
 
   const algorithms::Problem problem = algorithms::loadProblem(options.problemPath);
-  algorithms::kinodynamic::AdapterOptions adapter;
-  adapter.statesPerEdge = options.statesPerEdge;
-  adapter.checkStateBounds = options.checkStateBounds;
-  adapter.heuristic = entry.heuristic;
-  auto sampling = algorithms::kinodynamic::defaultSampling(problem.system);
-  sampling.fullShare = options.fullShare.value_or(sampling.fullShare);
-  sampling.restFraction = options.restFraction.value_or(sampling.restFraction);
-  adapter.sampler.distribution = sampling;
-  adapter.distanceWeight = options.distanceWeight;
-  if (!options.steeringCache) {
-    adapter.steeringCacheSize = 0;
-  }
+  const auto adapter = adapterFor(options, entry, problem);
   algorithms::kinodynamic::KinodynamicSetup setup(problem, adapter);
   const auto planner =
       algorithms::makePlanner(options.planner, setup.spaceInformation(), options.params);
@@ -263,26 +342,9 @@ int runPlan(const Args& args) {
   const ompl::base::PlannerTerminationCondition limit(
       [deadline] { return Clock::now() >= deadline; });
   const algorithms::RunOutcome outcome = algorithms::runPlanner(setup, planner, limit);
-
-  std::cout << std::setprecision(6);
-  std::cout << options.planner << " on " << options.problemPath << " (seed " << seed << ", limit "
-            << options.timeLimit << " s): planned for " << outcome.planningTime << " s\n";
-  const double rate =
-      outcome.planningTime > 0.0 ? outcome.steeringCalls / outcome.planningTime : 0.0;
-  std::cout << "steering calls: " << outcome.steeringCalls << " (" << std::setprecision(3) << rate
-            << " per second; " << outcome.steeringSolves
-            << " solved, the rest cached), motions checked: " << outcome.motionChecks
-            << ", states checked: " << outcome.stateChecks << std::setprecision(6) << "\n";
+  printOutcome(options, seed, outcome);
   if (!outcome.solved) {
-    std::cout << "no solution found\n";
     return exitWithoutTeardown(1, options.teardown);
-  }
-  if (!outcome.improvements.empty()) {
-    const auto& first = outcome.improvements.front();
-    const auto& last = outcome.improvements.back();
-    std::cout << "first solution: cost " << first.cost << " at " << first.time << " s\n";
-    std::cout << "final solution: cost " << last.cost << " at " << last.time << " s ("
-              << outcome.improvements.size() << " improvements)\n";
   }
 
   // The dense trajectory is for the file only: without --out the segments alone are re-steered.
@@ -294,41 +356,7 @@ int runPlan(const Args& args) {
             << solution["duration"].get<double>() << " s, " << outcome.waypoints.size() - 1
             << " segments\n";
   if (!options.out.empty()) {
-    solution["planner"] = options.planner;
-    solution["problem"] = options.problemPath;
-    solution["seed"] = seed;
-    solution["time_limit"] = options.timeLimit;
-    solution["planning_time"] = outcome.planningTime;
-    solution["trajectory_states_per_segment"] = fileStates;
-    solution["parameters"] = algorithms::plannerParameters(*planner);
-    solution["adapter"] = {{"states_per_edge", adapter.statesPerEdge},
-                           {"check_state_bounds", adapter.checkStateBounds},
-                           {"heuristic", algorithms::kinodynamic::toString(adapter.heuristic)},
-                           {"sampler_attempts_per_call", adapter.sampler.attemptsPerCall},
-                           {"steering_cache_size", adapter.steeringCacheSize},
-                           {"sampler_full_share", sampling.fullShare},
-                           {"sampler_rest_fraction", sampling.restFraction},
-                           {"distance_weight", adapter.distanceWeight}};
-    nlohmann::json improvements = nlohmann::json::array();
-    for (const auto& event : outcome.improvements) {
-      improvements.push_back({{"t", event.time}, {"cost", event.cost}});
-    }
-    solution["improvements"] = improvements;
-    solution["counters"] = {{"steering_calls", outcome.steeringCalls},
-                            {"steering_solves", outcome.steeringSolves},
-                            {"motion_checks", outcome.motionChecks},
-                            {"state_checks", outcome.stateChecks},
-                            {"collision_checks", outcome.collisionChecks}};
-    std::ofstream file(options.out);
-    if (!file) {
-      throw InputError(describeInput(options.out, "", "cannot write the solution file"));
-    }
-    file << solution.dump(1) << "\n";
-    file.close();
-    if (!file) {
-      throw InputError(describeInput(options.out, "", "cannot write the solution file"));
-    }
-    std::cout << "wrote " << options.out << "\n";
+    writeSolutionFile(options, seed, *planner, adapter, outcome, fileStates, std::move(solution));
   }
   return exitWithoutTeardown(0, options.teardown);
 }

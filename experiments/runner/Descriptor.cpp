@@ -23,11 +23,6 @@ namespace {
 const std::set<std::string> kConfigKeys = {"planner", "label", "parameters", "adapter"};
 const std::set<std::string> kPlannerDefaultKeys = {"parameters", "adapter"};
 
-std::string shown(const json& value) {
-  std::string text = value.dump();
-  return text.size() > 80 ? text.substr(0, 77) + "..." : text;
-}
-
 json readJsonFile(const std::string& path, const std::string& what) {
   return btit::readJsonFile(path, "cannot read the " + what, "malformed JSON");
 }

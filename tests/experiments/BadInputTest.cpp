@@ -48,6 +48,12 @@ std::string replaceAll(std::string text, const std::string& from, const std::str
 
 const std::string kPlan = "plan {S}/p.json --planner bitstar --time 0.05 ";
 const std::string kDeep = std::string(100000, '[') + std::string(100000, ']');
+// An array of 100,000 ones (600 kB).
+const std::string kHugeArray = [] {
+  std::string array = "[1";
+  for (int i = 1; i < 100000; ++i) array += ", 1";
+  return array + "]";
+}();
 
 std::vector<BadInput> catalogue() {
   const auto plan = [](const std::string& name, const std::string& problem,
@@ -87,6 +93,8 @@ std::vector<BadInput> catalogue() {
       plan("ProblemStartTooShort", problemWith(kWorld, "[1, 1, 0]"), {"p.json", "start"}),
       plan("ProblemStartNotANumber", problemWith(kWorld, R"([1, "nan", 0, 0])"),
            {"p.json", "start", "nan"}),
+      // A wrong-length array in a large file: the message names it without quoting it whole.
+      plan("ProblemStartHugeArray", problemWith(kWorld, kHugeArray), {"p.json", "start", "100000"}),
       plan("ProblemStartOutsideBounds", problemWith(kWorld, "[11, 1, 0, 0]"), {"p.json", "start"}),
       plan("ProblemStartOnTheBoundWithABody", problemWith(kWorld, "[0, 1, 0, 0]"),
            {"p.json", "start"}),
