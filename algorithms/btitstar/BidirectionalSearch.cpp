@@ -160,7 +160,6 @@ void BidirectionalSearch::acceptMeeting(std::vector<VertexId> path, VertexId joi
 
 void BidirectionalSearch::resetSubtree(Direction d, std::vector<VertexId>& changed) {
   SearchState& s = *state_;
-  const std::size_t i = index(d);
   // Forward tree edge tail -> head: parent_F(head) = tail; backward: parent_B(tail) = head.
   const VertexId top = d == Direction::Forward ? invalidHead_ : invalidTail_;
   const VertexId above = d == Direction::Forward ? invalidTail_ : invalidHead_;
@@ -187,9 +186,10 @@ void BidirectionalSearch::resetSubtree(Direction d, std::vector<VertexId>& chang
   }
   for (VertexId v = 0; v < n; ++v) {
     if (subtreeMark_[v] == 1) {
-      s.g_[i][v] = kInfinity;
-      s.parent_[i][v] = kNoVertex;
-      s.closed_[i][v] = 0;  // reopened: its g came through the invalid edge
+      SearchState::Record& r = s.record(d, v);
+      r.g = kInfinity;
+      r.parent = kNoVertex;
+      r.closed = false;  // reopened: its g came through the invalid edge
       changed.push_back(v);
     }
   }
@@ -197,7 +197,6 @@ void BidirectionalSearch::resetSubtree(Direction d, std::vector<VertexId>& chang
 
 void BidirectionalSearch::rederive(Direction d, VertexId v) {
   SearchState& s = *state_;
-  const std::size_t i = index(d);
   const bool forward = d == Direction::Forward;
   double best = kInfinity;
   VertexId bestParent = kNoVertex;
@@ -224,8 +223,8 @@ void BidirectionalSearch::rederive(Direction d, VertexId v) {
   if (pruned && !recordPruned_) {
     return;
   }
-  s.g_[i][v] = best;
-  s.parent_[i][v] = bestParent;
+  s.record(d, v).g = best;
+  s.record(d, v).parent = bestParent;
   if (!pruned) {
     queue(d, v);
   }
@@ -296,7 +295,7 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
   const bool forward = d == Direction::Forward;
   const VertexId x = top(d)->vertex;
   queues_[i].pop();
-  s.closed_[i][x] = 1;  // Alg. 2 l. 1: x joins the tree of d for good (no reopening)
+  s.record(d, x).closed = true;  // Alg. 2 l. 1: x joins the tree of d for good (no reopening)
   ++result.expansions[i];
   if (options_.recordExpansions) {
     result.expanded.push_back({d, x, s.costToCome(d, x)});
@@ -347,8 +346,8 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
         continue;  // Alg. 2 l. 9-10: non-lazy, before g is set
       }
     }
-    s.g_[i][y] = gy;  // Alg. 2 l. 11-13
-    s.parent_[i][y] = x;
+    s.record(d, y).g = gy;  // Alg. 2 l. 11-13
+    s.record(d, y).parent = x;
     if (!pruned) {
       queue(d, y);  // Alg. 2 l. 21-22
     }
@@ -402,7 +401,7 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
   prune_ = options_.prune && policy_->permitsPruning();
 
   for (Direction d : kDirections) {  // Alg. 1 l. 6: Q_F <- {start}, Q_B <- {goal}
-    s.g_[index(d)][s.root(d)] = 0.0;
+    s.record(d, s.root(d)).g = 0.0;
   }
   {
     HookTimer timer(hookClock_, kBegin);
@@ -513,7 +512,11 @@ SearchResult BidirectionalSearch::run() {
     // Eager: every parent edge passed isValid (or was itself re-walked), so both trees can be
     // re-walked next time. Lazy keeps learned_ instead, which holds every checked edge.
     for (Direction d : kDirections) {
-      previousParent_[index(d)] = state_->parent_[index(d)];
+      std::vector<VertexId>& parents = previousParent_[index(d)];
+      parents.resize(state_->vertexCount());
+      for (std::size_t v = 0; v < parents.size(); ++v) {
+        parents[v] = state_->parent(d, static_cast<VertexId>(v));
+      }
     }
   }
   result.terminationSeconds = hookClock_.estimateSeconds();

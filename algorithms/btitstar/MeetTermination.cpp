@@ -26,7 +26,7 @@ void MeetTermination::begin(const SearchState& state) {
   lowPrev_ = {false, false};
   lastMinKey_ = {kInfinity, kInfinity};
   for (auto& p : post_) {
-    p.assign(state.vertexCount(), 0);
+    p.assign((state.vertexCount() + 63) / 64, 0);
   }
   otherTopKey_ = kInfinity;
   otherTopPivotal_ = false;
@@ -86,7 +86,7 @@ void MeetTermination::onSuccessor(const SearchState& state, Direction d, VertexI
   if (!(C < kInfinity)) {
     return;
   }
-  post_[index(d)][y] = 1;  // post(y): improved once C < inf
+  post_[index(d)][y / 64] |= std::uint64_t{1} << (y % 64);  // post(y): improved once C < inf
   // s*: smallest key; a tie keeps the first unless !over, k = C, y not pivotal, h <= oG.
   if (!hasStar_ || ky < starKey_ ||
       (ky == starKey_ && snap_.valid && !snap_.over && ky == C && !pivY && hy <= snap_.oG)) {
@@ -178,7 +178,7 @@ std::optional<StopReason> MeetTermination::testCertificates(const SearchState& s
   const bool dom = gx >= snap_.pG && hx >= snap_.pH;
   const bool sdom = dom && (gx > snap_.pG || hx > snap_.pH);
   const bool eq = gx == snap_.pG && hx == snap_.pH;
-  const bool post = post_[index(d)][x] != 0;
+  const bool post = ((post_[index(d)][x / 64] >> (x % 64)) & 1U) != 0;
   const bool refined = refine_[index(d)];
   const double Ko = otherTopKey_;
   if (post && Ko < C && starKey_ < C) {

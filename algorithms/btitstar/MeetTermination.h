@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -106,9 +107,12 @@ class MeetTermination : public TerminationPolicy {
   bool lSpt_ = false;
   std::array<bool, 2> lowPrev_{false, false};
   std::array<double, 2> lastMinKey_{kInfinity, kInfinity};
-  std::array<std::vector<char>, 2> post_;  // Spt_
-  double otherTopKey_ = kInfinity;         // Ko
-  bool otherTopPivotal_ = false;           // Po
+  // post(v) per direction (Spt_), one bit per vertex: the flag is written at every successor's
+  // random place, and a byte table of a 1e6-vertex graph (1 MB per side) misses the cache
+  // where a bit table (125 kB) stays in L2 (experiments/bench: Termination/meet/1e6).
+  std::array<std::vector<std::uint64_t>, 2> post_;
+  double otherTopKey_ = kInfinity;  // Ko
+  bool otherTopPivotal_ = false;    // Po
   // Per expansion.
   Candidate candidate_;
   bool hadStrict_ = false;

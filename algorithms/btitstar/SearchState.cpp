@@ -14,12 +14,9 @@ SearchState::SearchState(const SearchGraph& graph, bool heuristicUpdate, double 
   const std::size_t n = graph.vertexCount();
   for (Direction d : kDirections) {
     const std::size_t i = index(d);
-    g_[i].assign(n, kInfinity);
-    parent_[i].assign(n, kNoVertex);
-    closed_[i].assign(n, 0);
-    h_[i].resize(n);
+    records_[i].assign(n, Record{});
     for (std::size_t v = 0; v < n; ++v) {
-      h_[i][v] = graph.heuristic(d, static_cast<VertexId>(v));
+      records_[i][v].h = graph.heuristic(d, static_cast<VertexId>(v));
     }
   }
 }

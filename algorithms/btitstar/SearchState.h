@@ -20,17 +20,17 @@ class SearchState {
               double inflation = 1.0);
 
   /// Number of vertices.
-  std::size_t vertexCount() const { return g_[0].size(); }
+  std::size_t vertexCount() const { return records_[0].size(); }
   /// Root of direction d (start or goal).
   VertexId root(Direction d) const { return roots_[index(d)]; }
   /// g_D(v): best cost found from root_D (infinity when v is not generated on d).
-  double costToCome(Direction d, VertexId v) const { return g_[index(d)][v]; }
+  double costToCome(Direction d, VertexId v) const { return records_[index(d)][v].g; }
   /// Static h_D(v) from the graph (MEET_SPEC Sec. 1).
-  double heuristic(Direction d, VertexId v) const { return h_[index(d)][v]; }
+  double heuristic(Direction d, VertexId v) const { return records_[index(d)][v].h; }
   /// Parent of v in the tree of direction d (kNoVertex for the root or an ungenerated vertex).
-  VertexId parent(Direction d, VertexId v) const { return parent_[index(d)][v]; }
+  VertexId parent(Direction d, VertexId v) const { return records_[index(d)][v].parent; }
   /// True once v has been expanded on d (closed sets are per direction, MEET_SPEC Sec. 1).
-  bool isClosed(Direction d, VertexId v) const { return closed_[index(d)][v] != 0; }
+  bool isClosed(Direction d, VertexId v) const { return records_[index(d)][v].closed; }
   /// True when g_D(v) > h_D(v): v is pivotal on d (MEET_SPEC Sec. 1, strict).
   bool isPivotal(Direction d, VertexId v) const { return costToCome(d, v) > heuristic(d, v); }
   /// Plain f = g + h of v on d.
@@ -56,11 +56,21 @@ class SearchState {
   friend class BidirectionalSearch;
   friend class SearchStateEditor;  // experiments/bench: builds open lists for benchmarks
 
+  // What the search and the policies read of one vertex on one side, in one record: an
+  // expansion touches g, h, the parent and the closed flag of the same vertex together, and
+  // the vertices it touches lie at random places, so four tables cost four cache misses where
+  // one record (32 bytes, never straddling a 64-byte line) costs one.
+  struct alignas(32) Record {
+    double g = kInfinity;
+    double h = 0.0;
+    VertexId parent = kNoVertex;
+    bool closed = false;
+  };
+  /// The record of v on d, for the search's writes.
+  Record& record(Direction d, VertexId v) { return records_[index(d)][v]; }
+
   std::array<VertexId, 2> roots_;
-  std::array<std::vector<double>, 2> g_;
-  std::array<std::vector<double>, 2> h_;
-  std::array<std::vector<VertexId>, 2> parent_;
-  std::array<std::vector<char>, 2> closed_;
+  std::array<std::vector<Record>, 2> records_;
   bool heuristicUpdate_ = true;
   double inflation_ = 1.0;
   double incumbentCost_ = kInfinity;

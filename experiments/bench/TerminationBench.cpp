@@ -20,20 +20,30 @@ class SearchStateEditor {
   static void assign(SearchState& state, const std::array<std::vector<double>, 2>& g,
                      const std::array<std::vector<VertexId>, 2>& parent,
                      const std::array<std::vector<char>, 2>& closed, double incumbent) {
-    for (std::size_t i = 0; i < 2; ++i) {
-      std::copy(g[i].begin(), g[i].end(), state.g_[i].begin());
-      std::copy(parent[i].begin(), parent[i].end(), state.parent_[i].begin());
-      std::copy(closed[i].begin(), closed[i].end(), state.closed_[i].begin());
+    for (Direction d : kDirections) {
+      const std::size_t i = index(d);
+      for (std::size_t v = 0; v < state.vertexCount(); ++v) {
+        SearchState::Record& r = state.record(d, static_cast<VertexId>(v));
+        r.g = g[i][v];
+        r.parent = parent[i][v];
+        r.closed = closed[i][v] != 0;
+      }
     }
     state.incumbentCost_ = incumbent;
     state.incumbentVertex_ = kNoVertex;
   }
   /// The search's own writes when it expands x on d (Alg. 2 l. 1).
-  static void close(SearchState& state, Direction d, VertexId x) { state.closed_[index(d)][x] = 1; }
-  /// The search's own writes when an arc improves g_d(y) (Alg. 2 l. 11-13).
-  static void improve(SearchState& state, Direction d, VertexId x, VertexId y, double g) {
-    state.g_[index(d)][y] = g;
-    state.parent_[index(d)][y] = x;
+  static void close(SearchState& state, Direction d, VertexId x) {
+    state.record(d, x).closed = true;
+  }
+  /// The search's own work when an arc improves g_d(y) (Alg. 2 l. 11-13): the writes of g and
+  /// the parent, and the reads every search makes there whatever its policy: y's key for the
+  /// pruning test and the queue (h_d(y)), and g on the other side for the meeting test
+  /// (BidirectionalSearch::expand). Returns their sum, so the reads are not optimised away.
+  static double improve(SearchState& state, Direction d, VertexId x, VertexId y, double g) {
+    state.record(d, y).g = g;
+    state.record(d, y).parent = x;
+    return state.keyFor(d, y, g) + state.costToCome(opposite(d), y);
   }
 };
 
@@ -356,17 +366,19 @@ int TerminationWorkload::step(btitstar::TerminationPolicy& policy, std::size_t t
   const Direction d = s.choice.side;
   SearchState& state = *state_;
   int stops = 0;
+  double searchReads = 0.0;
   if (policy.beforeExpansion(state, s.choice)) ++stops;
   SearchStateEditor::close(state, d, s.x);
   policy.onExpansionStart(state, d, s.x);
   for (std::uint32_t k = s.begin; k < s.end; ++k) {
     const Successor& y = successors_[k];
-    SearchStateEditor::improve(state, d, s.x, y.vertex, y.g);
+    searchReads += SearchStateEditor::improve(state, d, s.x, y.vertex, y.g);
     policy.onQueued(state, d, y.vertex);
     policy.onSuccessor(state, d, s.x, y.vertex, true);
     if (y.meeting) policy.onMeeting(state, d, s.x, y.vertex, y.meetingCost, true);
   }
   if (policy.afterExpansion(state, d, s.x)) ++stops;
+  searchReads_ += searchReads;
   return stops;
 }
 

@@ -49,8 +49,10 @@ std::unique_ptr<btitstar::TerminationPolicy> makeBenchPolicy(const std::string& 
 /// condition is evaluated in full.
 ///
 /// step() makes exactly the policy calls the search makes in one iteration, and the search's
-/// own writes to g, parents and closed sets (a few stores); the search's queue work is not
-/// in it (every policy needs the tops, which the search computes anyway).
+/// own work at each successor that every policy shares: the writes to g, parents and closed
+/// sets, and the reads of the successor's key and its g on the other side (the pruning and
+/// meeting tests). The search's queue work is not in it (every policy needs the tops, which
+/// the search computes anyway).
 class TerminationWorkload {
  public:
   /// Builds the open lists and the trace; seed fixes every random draw.
@@ -99,6 +101,7 @@ class TerminationWorkload {
   double incumbent_ = 0.0;
   std::vector<Step> steps_;
   std::vector<Successor> successors_;
+  double searchReads_ = 0.0;  // sum of what step() read as the search does (kept observable)
 };
 
 }  // namespace btit::bench
