@@ -371,31 +371,43 @@ def scaling_section(times):
     sizes = sorted({s for (_, s) in data})
     systems = sorted({m for (m, _) in data})
     rows = []
-    for n in sizes:
-        row = [n]
-        for system in systems:
+    for system in systems:
+        for n in sizes:
             e = data.get((system, n))
-            cost = e["counters"].get("cost") if e else None
-            row += [fmt_ns(e["cpu_ns"]) if e else "-",
-                    f"{e['counters'].get('expansions', 0):.0f}" if e else "-",
-                    ("none" if cost is None or not math.isfinite(cost) else f"{cost:.2f}")
-                    if e else "-"]
-        rows.append(row)
+            if not e:
+                continue
+            c = e["counters"]
+            steering = c.get("steering", 0)
+            solved = c.get("solved")
+            rows.append([system, n, fmt_ns(e["cpu_ns"]), f"{c.get('expansions', 0):.0f}",
+                         f"{steering:.0f}",
+                         fmt_ns(e["cpu_ns"] / steering) if steering else "-",
+                         f"{solved:.0%}" if solved is not None else
+                         ("none" if not math.isfinite(c.get("cost", math.inf)) else "yes")])
     fits = []
     for system in systems:
-        fit = fit_loglog([(n, data[(system, n)]["cpu_ns"]) for n in sizes if (system, n) in data])
-        fits.append(f"{system}: {fit[0]:.2f}" if fit else f"{system}: -")
-    header = ["samples"]
-    for system in systems:
-        header += [f"{system} time per batch", f"{system} expansions", f"{system} solution"]
+        pts = [(n, data[(system, n)]) for n in sizes if (system, n) in data]
+        fit = fit_loglog([(n, e["cpu_ns"]) for n, e in pts])
+        work = fit_loglog([(n, e["counters"]["steering"]) for n, e in pts
+                           if e["counters"].get("steering")])
+        per = fit_loglog([(n, e["cpu_ns"] / e["counters"]["steering"]) for n, e in pts
+                          if e["counters"].get("steering")])
+        fits.append(f"{system}: time {fit[0]:.2f}" if fit else f"{system}: -")
+        if fit and work and per:
+            fits[-1] += f" (steering evaluations {work[0]:.2f}, time per evaluation {per[0]:.2f})"
     return "\n".join([
         "## Time per batch (scaling)", "",
-        "BTIT* (the paper's defaults) with one batch of that many samples (`samples_per_batch`, "
-        "`max_batches` 1, sampler seed 1): CPU time of solve(), i.e. the direct start-goal "
-        "search and one batch (sampling, the search with its steering and edge checks).", "",
-        table(header, rows), "",
-        "Fitted exponent of time against samples (log-log least squares; n log n has about 1.15 "
-        "over this range): " + ", ".join(fits) + "."])
+        "BTIT* (the paper's defaults; `-knn`: with `connection` k-nearest) with one batch of "
+        "that many samples (`samples_per_batch`, `max_batches` 1): CPU time of solve(), i.e. the "
+        "direct start-goal search and one batch (sampling, the search with its steering and edge "
+        "checks), the mean over sampler seeds 1-3, and the mean work: expansions and steering "
+        "evaluations (each arc the search looked at). `solved`: share of the seeds whose batch "
+        "connected start and goal (the paper's policy then stops at the first intersection; a "
+        "batch that does not connect searches its whole component).", "",
+        table(["variant", "samples", "time per batch", "expansions", "steering evaluations",
+               "time per evaluation", "solved"], rows), "",
+        "Fitted exponents against samples (log-log least squares; n log n has about 1.15 over "
+        "this range): " + "; ".join(fits) + "."])
 
 
 def steering_collision_section(times):

@@ -10,7 +10,9 @@
 //   Neighbours/<structure>/<query>/<system>/<samples>   structure: gnat (btit's), gnat-safe,
 //                                          sqrt-approx, linear; query: rdisc, knn
 //   InSitu/<system>/<policy>/<samples>     a later batch's search, the policy's hooks timed
-//   Scaling/<system>/<samples>             one BTIT* batch of that many samples (ms)
+//   Scaling/<system>/<samples>             one BTIT* batch of that many samples (ms), r-disc;
+//                                          mean over sampler seeds 1-3
+//   Scaling/<system>-knn/<samples>         the same with k-nearest connections
 // system: di = environments/worlds/lab_dir.problem.json, lq = lab_lq.problem.json.
 // Run: build/bin/bench_search [--benchmark_filter=^Termination/] [--benchmark_min_time=0.5]
 // analysis/bench_report.py runs it and writes experiments/bench/README.md.
@@ -24,6 +26,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
@@ -377,16 +380,25 @@ void benchInSitu(benchmark::State& state, std::string system, std::string policy
 // ---------------------------------------------------------------------------------------------
 // Time per batch.
 
-void benchScaling(benchmark::State& state, std::string system, unsigned int samples) {
+// Seeds of the scaling runs: one seed decides whether the one batch connects start and goal, which
+// changes the work by a large factor, so each size is the mean over these.
+constexpr std::uint32_t kScalingSeeds = 3;
+
+void benchScaling(benchmark::State& state, std::string system, std::string connection,
+                  unsigned int samples) {
+  std::uint32_t seed = kSeed;
+  double expansions = 0.0, edges = 0.0, steering = 0.0, solved = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     btit::algorithms::kinodynamic::AdapterOptions options;
-    options.sampler.seed = kSeed;
+    options.sampler.seed = seed++;
     btit::algorithms::kinodynamic::KinodynamicSetup setup(
         btit::algorithms::loadProblem(btit::bench::sourcePath(problemOf(system))), options);
-    const auto planner = btit::algorithms::makePlanner(
-        "btitstar", setup.spaceInformation(),
-        {{"samples_per_batch", std::to_string(samples)}, {"max_batches", "1"}});
+    const auto planner =
+        btit::algorithms::makePlanner("btitstar", setup.spaceInformation(),
+                                      {{"samples_per_batch", std::to_string(samples)},
+                                       {"max_batches", "1"},
+                                       {"connection", connection}});
     planner->setProblemDefinition(setup.problemDefinition());
     planner->setup();
     state.ResumeTiming();
@@ -397,12 +409,17 @@ void benchScaling(benchmark::State& state, std::string system, unsigned int samp
       const auto it = properties.find(name);
       return it == properties.end() ? 0.0 : std::stod(it->second());
     };
-    state.counters["expansions"] = read("vertex expansions INTEGER");
-    state.counters["edges"] = read("edges evaluated INTEGER");
-    state.counters["steering"] = read("steering evaluations INTEGER");
-    state.counters["cost"] = read("best cost DOUBLE");
+    expansions += read("vertex expansions INTEGER");
+    edges += read("edges evaluated INTEGER");
+    steering += read("steering evaluations INTEGER");
+    solved += std::isfinite(read("best cost DOUBLE")) ? 1.0 : 0.0;
     state.ResumeTiming();
   }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["expansions"] = expansions / n;
+  state.counters["edges"] = edges / n;
+  state.counters["steering"] = steering / n;
+  state.counters["solved"] = solved / n;  // share of the seeds whose batch found a solution
 }
 
 void registerAll() {
@@ -461,12 +478,18 @@ void registerAll() {
           ->Unit(benchmark::kMillisecond);
     }
   }
+  // Scaling/<system>/<samples>: BTIT*'s defaults (r-disc); Scaling/<system>-knn/<samples>: the
+  // same with k-nearest connections. One iteration per seed: the time is the seeds' mean.
   for (const char* system : {"di", "lq"}) {
-    for (unsigned int samples : {100u, 300u, 1000u, 3000u, 10000u}) {
-      const std::string name = std::string("Scaling/") + system + "/" + std::to_string(samples);
-      benchmark::RegisterBenchmark(name.c_str(), benchScaling, system, samples)
-          ->Iterations(1)
-          ->Unit(benchmark::kMillisecond);
+    for (const char* connection : {"r-disc", "k-nearest"}) {
+      const std::string label =
+          std::string(system) + (std::string(connection) == "k-nearest" ? "-knn" : "");
+      for (unsigned int samples : {100u, 300u, 1000u, 3000u, 10000u}) {
+        const std::string name = "Scaling/" + label + "/" + std::to_string(samples);
+        benchmark::RegisterBenchmark(name.c_str(), benchScaling, system, connection, samples)
+            ->Iterations(kScalingSeeds)
+            ->Unit(benchmark::kMillisecond);
+      }
     }
   }
 }

@@ -75,12 +75,19 @@ class Report(unittest.TestCase):
         self.assertRegex(text, r"steering <= 0.3 us per pair \(DI\) \| 400 ns \| \*\*not met\*\*")
 
     def test_scaling_exponent_is_fitted_per_system(self):
-        rows = [(f"Scaling/di/{n}/iterations:1", 1e3 * n ** 1.2, {"expansions": n})
+        # Work (steering evaluations) grows as n^1.5 in lq, so the time per evaluation as n^0.5.
+        rows = [(f"Scaling/di/{n}/iterations:3", 1e3 * n ** 1.2,
+                 {"expansions": n, "steering": 10 * n ** 1.2, "solved": 1.0})
                 for n in (100, 1000, 10000)]
-        rows += [(f"Scaling/lq/{n}/iterations:1", 1e3 * n ** 2, {"expansions": n})
+        rows += [(f"Scaling/lq/{n}/iterations:3", 1e3 * n ** 2,
+                  {"expansions": n, "steering": n ** 1.5, "solved": 0.5})
                  for n in (100, 1000)]
         text = self.render([run_of(rows)], plotted=False)
-        self.assertIn("di: 1.20, lq: 2.00", text)
+        self.assertIn("di: time 1.20 (steering evaluations 1.20, time per evaluation 0.00); "
+                      "lq: time 2.00 (steering evaluations 1.50, time per evaluation 0.50)", text)
+        self.assertRegex(text, r"\| lq \| 1000 \| [^|]+ \| 1000 \| 31623 \| [^|]+ \| 50% \|")
+        self.assertRegex(text, r"n log n \(lq\) \| fitted exponent 2.00 \(n log n: [0-9.]+\) \| "
+                               r"\*\*not met\*\*")
 
     def test_median_of_repetitions_is_used(self):
         run = run_of([("Termination/meet/100", t, {}) for t in (10.0, 50.0, 20.0)])
