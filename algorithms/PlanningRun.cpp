@@ -45,29 +45,23 @@ RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::Pl
       [&record](const ompl::base::Planner*, const std::vector<const ompl::base::State*>&,
                 const ompl::base::Cost cost) { record(cost.value()); });
 
-  // The property is text with six significant digits: a change in it only says that the
-  // planner has improved, and the exact cost is then read from the problem definition, to
-  // which every planner adds its solutions.
+  // A planner's new solution shows as a new entry in the problem definition, to which every
+  // planner adds its solutions (kept best first). The poll runs at every evaluation of the
+  // termination condition, which BTIT* evaluates before every edge check, so it must be cheap:
+  // the solution count is a lock and a compare. (Reading the `best cost` progress property
+  // instead formats a double into a string at every evaluation: 15% of a 2 s BTIT* run on
+  // lab_dir and about 3% of ABIT*'s, measured with perf; that biased every planning time.)
   const auto costOf = [&pdef](const ompl::base::PlannerSolution& solution) {
     return solution.opt_ ? solution.cost_.value()
                          : solution.path_->cost(pdef->getOptimizationObjective()).value();
   };
-  const auto& properties = planner->getPlannerProgressProperties();
-  const auto bestCost = properties.find("best cost DOUBLE");
-  std::string lastSeen;
+  std::size_t solutionsSeen = 0;
   const auto poll = [&] {
-    if (bestCost == properties.end()) {
+    const std::size_t count = pdef->getSolutionCount();
+    if (count == solutionsSeen) {
       return;
     }
-    std::string seen = bestCost->second();
-    if (seen == lastSeen) {
-      return;
-    }
-    lastSeen = std::move(seen);
-    if (!pdef->hasExactSolution()) {
-      return;
-    }
-    // The problem definition keeps its solutions best first.
+    solutionsSeen = count;
     for (const auto& solution : pdef->getSolutions()) {
       if (!solution.approximate_) {
         record(costOf(solution));
