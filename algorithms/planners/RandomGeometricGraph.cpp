@@ -21,9 +21,7 @@ namespace ob = ompl::base;
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // A vertex's table moves, never copies, when the vector of tables grows.
-static_assert(
-    std::is_nothrow_move_constructible_v<
-        std::unordered_map<RandomGeometricGraph::VertexId, RandomGeometricGraph::EdgeRecord>>);
+static_assert(std::is_nothrow_move_constructible_v<VertexMap<RandomGeometricGraph::EdgeRecord>>);
 }  // namespace
 
 RandomGeometricGraph::RandomGeometricGraph(ob::SpaceInformationPtr si,
@@ -65,10 +63,10 @@ void RandomGeometricGraph::setChecks(MotionChecks* checks) {
   checks_ = checks;
   // Checks at another resolution are other checks: what was known about validity is void.
   for (auto& table : records_) {
-    for (auto& [head, entry] : table) {
+    table.forEach([](VertexId, EdgeRecord& entry) {
       entry.validRanks = 0;
       entry.invalid = false;
-    }
+    });
   }
 }
 
@@ -257,7 +255,7 @@ void RandomGeometricGraph::forget(const std::vector<VertexId>& removed) {
       records_[p].erase(v);
       touched.push_back(p);
     }
-    std::unordered_map<VertexId, EdgeRecord>().swap(records_[v]);
+    records_[v].release();
     std::vector<VertexId>().swap(partners_[v]);
     if (v < near_.size()) {
       near_[v] = Near();  // a tombstone is never asked for its neighbours
@@ -284,12 +282,12 @@ void RandomGeometricGraph::rebuildNearest() {
 }
 
 RandomGeometricGraph::EdgeRecord& RandomGeometricGraph::record(VertexId a, VertexId b) {
-  const auto [it, inserted] = records_[a].try_emplace(b);
-  if (inserted && records_[b].find(a) == records_[b].end()) {
+  const auto [entry, inserted] = records_[a].tryEmplace(b);
+  if (inserted && records_[b].find(a) == nullptr) {
     partners_[a].push_back(b);
     partners_[b].push_back(a);
   }
-  return it->second;
+  return *entry;
 }
 
 std::size_t RandomGeometricGraph::recordCount() const {
@@ -301,8 +299,7 @@ std::size_t RandomGeometricGraph::recordCount() const {
 const RandomGeometricGraph::EdgeRecord* RandomGeometricGraph::findRecord(VertexId a,
                                                                          VertexId b) const {
   if (a >= records_.size()) return nullptr;
-  const auto found = records_[a].find(b);
-  return found == records_[a].end() ? nullptr : &found->second;
+  return records_[a].find(b);
 }
 
 double RandomGeometricGraph::heuristicCost(VertexId a, VertexId b) {

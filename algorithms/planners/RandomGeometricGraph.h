@@ -14,8 +14,9 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <unordered_map>
 #include <vector>
+
+#include "algorithms/planners/VertexMap.h"
 
 namespace btit::planners {
 
@@ -210,7 +211,8 @@ class RandomGeometricGraph {
   // every pair: a table rehashes all its entries when it grows, and one of every pair held
   // hundreds of thousands after a second on lab_dir, so one insertion stalled the planner for
   // 25-55 ms without a termination check; a table per vertex rehashes at most its degree.
-  std::vector<std::unordered_map<VertexId, EdgeRecord>> records_;
+  // Flat tables (VertexMap), as every arc a search looks at reads one.
+  std::vector<VertexMap<EdgeRecord>> records_;
   // Per vertex, the vertices it shares a record with (each unordered pair once in both lists):
   // pruning drops the records of its vertices in time proportional to their degree, not to
   // the number of records (a sweep over every record took tens of ms at a few thousand

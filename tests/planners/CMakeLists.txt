@@ -7,6 +7,7 @@ add_executable(test_planners
   GeometricTest.cpp
   MotionChecksTest.cpp
   RandomGeometricGraphTest.cpp
+  VertexMapTest.cpp
   PlannerTestSupport.cpp
   ${PROJECT_SOURCE_DIR}/tests/algorithms/TestSupport.cpp)
 target_link_libraries(test_planners PRIVATE btit_planners btit_algorithms GTest::gtest_main)
