@@ -87,9 +87,16 @@ class BTITstar::Graph : public btitstar::SearchGraph {
       // triangle inequality no detour is cheaper) is validated first instead of after every
       // other neighbour, which matters for first-intersection stops and in 10D, where the
       // r-disc neighbourhood holds most samples.
-      std::sort(entry.arcs.begin(), entry.arcs.end(), [&](const Arc& a, const Arc& b) {
-        return a.cost + heuristic(d, a.target) < b.cost + heuristic(d, b.target);
-      });
+      // The keys are computed once per arc, not at every comparison (each reads h at the
+      // target's random place: the comparator-side reads took 10% of a 2 s run on lab_dir).
+      keyed_.clear();
+      for (std::size_t k = 0; k < entry.arcs.size(); ++k) {
+        keyed_.push_back({entry.arcs[k].cost + heuristic(d, entry.arcs[k].target), k});
+      }
+      std::sort(keyed_.begin(), keyed_.end());
+      sorted_.clear();
+      for (const auto& [key, k] : keyed_) sorted_.push_back(entry.arcs[k]);
+      entry.arcs.swap(sorted_);
     }
     out = entry.arcs;
   }
@@ -118,6 +125,8 @@ class BTITstar::Graph : public btitstar::SearchGraph {
     std::uint64_t version = 0;  // RandomGeometricGraph::version() the arcs belong to (0: none)
     std::vector<Arc> arcs;
   };
+  std::vector<std::pair<double, std::size_t>> keyed_;  // scratch of neighbours(): (c + h, arc)
+  std::vector<Arc> sorted_;                            // scratch of neighbours()
   // Steering solves between two checks of the condition (a check costs far less than one).
   static constexpr std::size_t kCostsPerCheck = 8;
   BTITstar& planner_;

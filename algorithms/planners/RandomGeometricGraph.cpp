@@ -251,10 +251,11 @@ void RandomGeometricGraph::forget(const std::vector<VertexId>& removed) {
   }
   std::vector<VertexId> touched;
   for (VertexId v : removed) {
+    // partners_[v]: the tails of records -> v; v's own records -> p are listed in partners_[p].
     for (VertexId p : partners_[v]) {
       records_[p].erase(v);
-      touched.push_back(p);
     }
+    records_[v].forEach([&](VertexId p, EdgeRecord&) { touched.push_back(p); });
     records_[v].release();
     std::vector<VertexId>().swap(partners_[v]);
     if (v < near_.size()) {
@@ -283,9 +284,8 @@ void RandomGeometricGraph::rebuildNearest() {
 
 RandomGeometricGraph::EdgeRecord& RandomGeometricGraph::record(VertexId a, VertexId b) {
   const auto [entry, inserted] = records_[a].tryEmplace(b);
-  if (inserted && records_[b].find(a) == nullptr) {
-    partners_[a].push_back(b);
-    partners_[b].push_back(a);
+  if (inserted) {
+    partners_[b].push_back(a);  // so that pruning b finds and drops a -> b
   }
   return *entry;
 }

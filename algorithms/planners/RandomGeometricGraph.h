@@ -213,10 +213,10 @@ class RandomGeometricGraph {
   // 25-55 ms without a termination check; a table per vertex rehashes at most its degree.
   // Flat tables (VertexMap), as every arc a search looks at reads one.
   std::vector<VertexMap<EdgeRecord>> records_;
-  // Per vertex, the vertices it shares a record with (each unordered pair once in both lists):
-  // pruning drops the records of its vertices in time proportional to their degree, not to
-  // the number of records (a sweep over every record took tens of ms at a few thousand
-  // vertices, longer than the planner's budget allows between termination checks).
+  // partners_[b]: the tails a of the records a -> b (each once): pruning drops the records of
+  // its vertices in time proportional to their degree, not to the number of records (a sweep over
+  // every record took tens of ms at a few thousand vertices, longer than the planner's budget
+  // allows between termination checks).
   std::vector<std::vector<VertexId>> partners_;
 
   std::uint64_t batches_ = 0;
