@@ -5,7 +5,9 @@ add_library(btit_search
   SearchModes.cpp
   SearchState.cpp
   TerminationPolicy.cpp
+  MeetSafeTermination.cpp
   MeetTermination.cpp
+  FirstIntersectionThenMeetTermination.cpp
   MmTermination.cpp
   BidirectionalSearch.cpp)
 target_link_libraries(btit_search PUBLIC btit_common)

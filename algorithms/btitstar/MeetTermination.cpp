@@ -5,25 +5,26 @@
 
 namespace btit::btitstar {
 
-std::optional<StopReason> Tc1aTermination::beforeExpansion(const SearchState& state,
-                                                           const SideChoice& choice) {
-  // MEET_SPEC Sec. 3 TC1a: k-underbar >= C.
-  if (state.incumbentCost() < kInfinity && choice.minKey() >= state.incumbentCost()) {
-    return StopReason::TC1a;
-  }
-  return std::nullopt;
-}
-
 MeetTermination::MeetTermination(std::string name, MeetConditions conditions)
     : name_(std::move(name)), conditions_(conditions) {}
 
+MeetTermination MeetTermination::meet() {
+  return MeetTermination("meet", MeetConditions{});
+}
+
+MeetTermination MeetTermination::meetTc2() {
+  MeetConditions withTc2;
+  withTc2.tc2 = true;
+  return MeetTermination("meet-tc2", withTc2);
+}
+
 void MeetTermination::begin(const SearchState& state) {
   epsilon_ = state.minimumArcCost();
-  snap_ = Snapshot();
+  snapshot_ = Snapshot();
   refine_ = {false, false};
-  domSol_ = false;
-  lSpt_ = false;
-  lowPrev_ = {false, false};
+  dominatedSolution_ = false;
+  tc6Blocked_ = false;
+  lastExpansionBeforeMidpoint_ = {false, false};
   lastMinKey_ = {kInfinity, kInfinity};
   for (auto& p : post_) {
     p.assign((state.vertexCount() + 63) / 64, 0);
@@ -55,7 +56,8 @@ std::optional<StopReason> MeetTermination::beforeExpansion(const SearchState& st
     const VertexId tB = choice.top[1];
     // TC2: non-pivotal tops other than Ib whose g-sum plus epsilon exceeds C.
     if (tF != kNoVertex && tB != kNoVertex && !state.isPivotal(Direction::Forward, tF) &&
-        !state.isPivotal(Direction::Backward, tB) && tF != snap_.meeting && tB != snap_.meeting &&
+        !state.isPivotal(Direction::Backward, tB) && tF != snapshot_.meeting &&
+        tB != snapshot_.meeting &&
         state.costToCome(Direction::Forward, tF) + state.costToCome(Direction::Backward, tB) +
                 epsilon_ >
             C) {
@@ -67,11 +69,11 @@ std::optional<StopReason> MeetTermination::beforeExpansion(const SearchState& st
 
 void MeetTermination::onExpansionStart(const SearchState&, Direction, VertexId) {
   candidate_ = Candidate();
-  hadStrict_ = false;
-  hasStar_ = false;
-  starKey_ = kInfinity;
-  starF_ = kInfinity;
-  starPivotal_ = false;
+  strictMeetingThisExpansion_ = false;
+  hasBestSuccessor_ = false;
+  bestSuccessorKey_ = kInfinity;
+  bestSuccessorF_ = kInfinity;
+  bestSuccessorPivotal_ = false;
   minSuccessorKey_ = kInfinity;
 }
 
@@ -88,34 +90,37 @@ void MeetTermination::onSuccessor(const SearchState& state, Direction d, VertexI
   }
   post_[index(d)][y / 64] |= std::uint64_t{1} << (y % 64);  // post(y): improved once C < inf
   // s*: smallest key; a tie keeps the first unless !over, k = C, y not pivotal, h <= oG.
-  if (!hasStar_ || ky < starKey_ ||
-      (ky == starKey_ && snap_.valid && !snap_.over && ky == C && !pivY && hy <= snap_.oG)) {
-    hasStar_ = true;
-    starKey_ = ky;
-    starF_ = gy + hy;
-    starPivotal_ = pivY;
+  if (!hasBestSuccessor_ || ky < bestSuccessorKey_ ||
+      (ky == bestSuccessorKey_ && snapshot_.valid && !snapshot_.pastMidpoint && ky == C && !pivY &&
+       hy <= snapshot_.meetingOtherG)) {
+    hasBestSuccessor_ = true;
+    bestSuccessorKey_ = ky;
+    bestSuccessorF_ = gy + hy;
+    bestSuccessorPivotal_ = pivY;
   }
-  if (!snap_.valid) {
+  if (!snapshot_.valid) {
     return;
   }
   const double gx = state.costToCome(d, x);
   const double hx = state.heuristic(d, x);
   const bool pivX = state.isPivotal(d, x);
   bool refines = false;  // refine[D] (bSoluF_/bSoluB_), sticky
-  if (snap_.over) {
+  if (snapshot_.pastMidpoint) {
     // A pivotal y is judged by the meeting's g unless p, x and the side all match (k_y < C).
-    const bool byMeetingG = pivY && !(snap_.pPiv && d == snap_.side && pivX);
-    refines = byMeetingG ? !snap_.drop && gy <= snap_.mG : ky < C;
+    const bool byMeetingG =
+        pivY && !(snapshot_.parentPivotal && d == snapshot_.meetingSide && pivX);
+    refines = byMeetingG ? !snapshot_.heuristicDrops && gy <= snapshot_.meetingG : ky < C;
   } else {
-    const bool loose = snap_.mH >= snap_.oG || (pivX && gx != snap_.pG && hx != snap_.pH);
+    const bool loose = snapshot_.meetingH >= snapshot_.meetingOtherG ||
+                       (pivX && gx != snapshot_.parentG && hx != snapshot_.parentH);
     refines = loose ? ky <= C : ky < C;
   }
   if (refines) {
     refine_[index(d)] = true;
   }
-  const bool dom = gx >= snap_.pG && hx >= snap_.pH;
-  if (snap_.over && !pivX && dom && gy + hy < C) {
-    domSol_ = true;  // domSol (locSol_), sticky
+  const bool dom = gx >= snapshot_.parentG && hx >= snapshot_.parentH;
+  if (snapshot_.pastMidpoint && !pivX && dom && gy + hy < C) {
+    dominatedSolution_ = true;  // domSol (locSol_), sticky
   }
 }
 
@@ -126,10 +131,11 @@ bool MeetTermination::onMeeting(const SearchState& state, Direction d, VertexId 
     // The reference keeps an expansion's first meeting; MEET_SPEC Sec. 1 says keep the best,
     // and each improving meeting is better than the one before it.
     candidate_ = {true, y, x, igMin};
-    hadStrict_ = true;
-  } else if (!hadStrict_ && (candidate_.valid || snap_.valid)) {
+    strictMeetingThisExpansion_ = true;
+  } else if (!strictMeetingThisExpansion_ && (candidate_.valid || snapshot_.valid)) {
     // The tie quirk: an equal-cost meeting with a smaller min(g_D, g_Dbar) replaces Ib.
-    const double current = candidate_.valid ? candidate_.igMin : snap_.igMin;
+    const double current =
+        candidate_.valid ? candidate_.smallerMeetingG : snapshot_.smallerMeetingG;
     if (igMin < current) {
       candidate_ = {true, y, x, igMin};
     }
@@ -144,28 +150,29 @@ void MeetTermination::writeSnapshot(const SearchState& state, Direction d) {
   Snapshot s;
   s.valid = true;
   s.meeting = m;
-  s.side = d;
-  s.mG = state.costToCome(d, m);
-  s.oG = state.costToCome(other, m);
-  s.over = s.mG > s.oG;
-  s.pG = state.costToCome(d, p);
-  s.pH = state.heuristic(d, p);
-  s.pPiv = s.pG > s.pH;
-  s.mH = state.heuristic(d, m);
-  s.mKey = state.key(d, m);
-  s.mPiv = s.mG > s.mH;
-  s.igMin = std::min(s.mG, s.oG);
-  s.drop = s.pH > s.mH;
+  s.meetingSide = d;
+  s.meetingG = state.costToCome(d, m);
+  s.meetingOtherG = state.costToCome(other, m);
+  s.pastMidpoint = s.meetingG > s.meetingOtherG;
+  s.parentG = state.costToCome(d, p);
+  s.parentH = state.heuristic(d, p);
+  s.parentPivotal = s.parentG > s.parentH;
+  s.meetingH = state.heuristic(d, m);
+  s.meetingKey = state.key(d, m);
+  s.meetingPivotal = s.meetingG > s.meetingH;
+  s.smallerMeetingG = std::min(s.meetingG, s.meetingOtherG);
+  s.heuristicDrops = s.parentH > s.meetingH;
   const VertexId q = state.parent(other, m);
   const double hq = q == kNoVertex ? state.heuristic(other, m) : state.heuristic(other, q);
   const bool pivQ = q != kNoVertex && state.isPivotal(other, q);
-  s.arh = s.pPiv && !pivQ;                                               // pancake arh
-  s.exact = s.mH >= s.oG && !s.drop && hq <= state.heuristic(other, m);  // pancake acrt_
-  s.cbt = lastMinKey_[index(d)] >= state.incumbentCost();
-  snap_ = s;
+  s.pivotalOnlyOnMeetingSide = s.parentPivotal && !pivQ;  // pancake arh
+  s.heuristicExact = s.meetingH >= s.meetingOtherG && !s.heuristicDrops &&
+                     hq <= state.heuristic(other, m);  // pancake acrt_
+  s.lastMinKeyReachedCost = lastMinKey_[index(d)] >= state.incumbentCost();
+  snapshot_ = s;
   refine_ = {false, false};
-  domSol_ = false;
-  lSpt_ = s.exact;
+  dominatedSolution_ = false;
+  tc6Blocked_ = s.heuristicExact;
 }
 
 std::optional<StopReason> MeetTermination::testCertificates(const SearchState& state, Direction d,
@@ -174,46 +181,50 @@ std::optional<StopReason> MeetTermination::testCertificates(const SearchState& s
   const double gx = state.costToCome(d, x);
   const double hx = state.heuristic(d, x);
   const bool pivX = gx > hx;
-  const bool same = d == snap_.side;
-  const bool dom = gx >= snap_.pG && hx >= snap_.pH;
-  const bool sdom = dom && (gx > snap_.pG || hx > snap_.pH);
-  const bool eq = gx == snap_.pG && hx == snap_.pH;
+  const bool same = d == snapshot_.meetingSide;
+  const bool dom = gx >= snapshot_.parentG && hx >= snapshot_.parentH;
+  const bool sdom = dom && (gx > snapshot_.parentG || hx > snapshot_.parentH);
+  const bool eq = gx == snapshot_.parentG && hx == snapshot_.parentH;
   const bool post = ((post_[index(d)][x / 64] >> (x % 64)) & 1U) != 0;
   const bool refined = refine_[index(d)];
   const double Ko = otherTopKey_;
-  if (post && Ko < C && starKey_ < C) {
-    lSpt_ = true;  // lSpt, before the TCs
+  if (post && Ko < C && bestSuccessorKey_ < C) {
+    tc6Blocked_ = true;  // lSpt, before the TCs
   }
   // TC3 (over): the incumbent lies past the midpoint and x is no closer to either end than p.
-  if (snap_.over) {
-    const bool tc3 = pivX ? (snap_.pPiv && sdom) : (!domSol_ ? sdom : (snap_.drop && dom));
+  if (snapshot_.pastMidpoint) {
+    const bool tc3 = pivX ? (snapshot_.parentPivotal && sdom)
+                          : (!dominatedSolution_ ? sdom : (snapshot_.heuristicDrops && dom));
     if (tc3 && conditions_.tc3) {
       return StopReason::TC3;
     }
   }
   // TC4 (not over, nothing refined on this side since the meeting).
-  if (!snap_.over && !refined && !(same && eq && starF_ < C && Ko < C)) {
+  if (!snapshot_.pastMidpoint && !refined && !(same && eq && bestSuccessorF_ < C && Ko < C)) {
     bool tc4 = false;
     if (!same) {
-      tc4 = dom || starKey_ >= C;
+      tc4 = dom || bestSuccessorKey_ >= C;
     } else if (!pivX) {
-      tc4 = (!eq || hx >= snap_.oG) && (gx != hx || lowPrev_[index(opposite(d))]) &&
-            ((!starPivotal_ && starKey_ >= C) || dom);
+      tc4 = (!eq || hx >= snapshot_.meetingOtherG) &&
+            (gx != hx || lastExpansionBeforeMidpoint_[index(opposite(d))]) &&
+            ((!bestSuccessorPivotal_ && bestSuccessorKey_ >= C) || dom);
     } else {
-      tc4 = sdom || starKey_ >= C;
+      tc4 = sdom || bestSuccessorKey_ >= C;
     }
     if (tc4 && conditions_.tc4) {
       return StopReason::TC4;
     }
   }
   // TC5: even the best new child's plain f reaches C.
-  if (conditions_.tc5 && !refined && starF_ >= C &&
-      (!same || (snap_.cbt && !(same && eq) && !snap_.arh && (!snap_.over || !starPivotal_)))) {
+  if (conditions_.tc5 && !refined && bestSuccessorF_ >= C &&
+      (!same ||
+       (snapshot_.lastMinKeyReachedCost && !(same && eq) && !snapshot_.pivotalOnlyOnMeetingSide &&
+        (!snapshot_.pastMidpoint || !bestSuccessorPivotal_)))) {
     return StopReason::TC5;
   }
   // TC6: x postdates the incumbent, h was not exact at the meeting, cheapest child k >= C.
-  if (conditions_.tc6 && post && !lSpt_ && !snap_.over && !starPivotal_ && starKey_ >= C &&
-      gx < hx) {
+  if (conditions_.tc6 && post && !tc6Blocked_ && !snapshot_.pastMidpoint &&
+      !bestSuccessorPivotal_ && bestSuccessorKey_ >= C && gx < hx) {
     return StopReason::TC6;
   }
   return std::nullopt;
@@ -226,59 +237,17 @@ std::optional<StopReason> MeetTermination::afterExpansion(const SearchState& sta
     return std::nullopt;
   }
   lastMinKey_[index(d)] = minSuccessorKey_;
-  if (!(state.incumbentCost() < kInfinity) || !snap_.valid) {
+  if (!(state.incumbentCost() < kInfinity) || !snapshot_.valid) {
     return std::nullopt;
   }
   std::optional<StopReason> reason;
-  if (hasStar_ && conditions_.any3to6()) {
+  if (hasBestSuccessor_ && conditions_.any3to6()) {
     reason = testCertificates(state, d, x);
   }
-  lowPrev_[index(d)] = state.costToCome(d, x) < state.heuristic(d, x);  // after the TCs
-  lowPrev_[index(opposite(d))] = false;
+  lastExpansionBeforeMidpoint_[index(d)] =
+      state.costToCome(d, x) < state.heuristic(d, x);  // after the TCs
+  lastExpansionBeforeMidpoint_[index(opposite(d))] = false;
   return reason;
-}
-
-void FirstIntersectionThenMeet::begin(const SearchState& state) {
-  firstIntersection_ = !(state.incumbentCost() < kInfinity);
-  meet_.begin(state);
-}
-
-std::optional<StopReason> FirstIntersectionThenMeet::beforeExpansion(const SearchState& state,
-                                                                     const SideChoice& choice) {
-  if (firstIntersection_) {
-    return std::nullopt;
-  }
-  return meet_.beforeExpansion(state, choice);
-}
-
-void FirstIntersectionThenMeet::onExpansionStart(const SearchState& state, Direction d,
-                                                 VertexId x) {
-  if (!firstIntersection_) {
-    meet_.onExpansionStart(state, d, x);
-  }
-}
-
-void FirstIntersectionThenMeet::onSuccessor(const SearchState& state, Direction d, VertexId x,
-                                            VertexId y, bool queued) {
-  if (!firstIntersection_) {
-    meet_.onSuccessor(state, d, x, y, queued);
-  }
-}
-
-bool FirstIntersectionThenMeet::onMeeting(const SearchState& state, Direction d, VertexId x,
-                                          VertexId y, double cost, bool improving) {
-  if (firstIntersection_) {
-    return improving;  // Alg. 2 l. 18-19
-  }
-  return meet_.onMeeting(state, d, x, y, cost, improving);
-}
-
-std::optional<StopReason> FirstIntersectionThenMeet::afterExpansion(const SearchState& state,
-                                                                    Direction d, VertexId x) {
-  if (firstIntersection_) {
-    return std::nullopt;
-  }
-  return meet_.afterExpansion(state, d, x);
 }
 
 }  // namespace btit::btitstar

@@ -1,5 +1,5 @@
-// MEET's termination conditions (MEET_SPEC Sec. 1-3), reproduced faithfully, and the sound
-// TC1a-only variant.
+// MEET's termination conditions (MEET_SPEC Sec. 1-3), reproduced faithfully: the `meet` and
+// `meet-tc2` policies and the single-condition ablations of btit_theorem1.
 #pragma once
 
 #include <array>
@@ -12,18 +12,6 @@
 
 namespace btit::btitstar {
 
-/// TC1a only (`meet-safe`): stop before an expansion once the smaller top key reaches C. Sound
-/// on weighted graphs: a cheaper path keeps a frontier vertex with g <= C*/2 and f <= C*, so a
-/// key <= C* < C (MEET_SPEC Sec. 3 TC1a; MM's "U <= C" clause).
-class Tc1aTermination : public TerminationPolicy {
- public:
-  /// "meet-safe".
-  std::string name() const override { return "meet-safe"; }
-  /// MEET_SPEC Sec. 3 TC1a.
-  std::optional<StopReason> beforeExpansion(const SearchState& state,
-                                            const SideChoice& choice) override;
-};
-
 /// Which of MEET's conditions a MeetTermination tests besides TC1a (always on).
 struct MeetConditions {
   bool tc1b = true;  ///< TC1b: the other top is not pivotal and its key reached C.
@@ -34,6 +22,8 @@ struct MeetConditions {
   bool tc6 = true;   ///< TC6: after-expansion certificate on post-incumbent vertices.
   /// Any of TC3-TC6.
   bool any3to6() const { return tc3 || tc4 || tc5 || tc6; }
+  /// Any condition besides TC1a: each is unsound on weighted graphs (MEET_SPEC Sec. 3).
+  bool anyBeyondTc1a() const { return tc1b || tc2 || any3to6(); }
 };
 
 /// MEET's termination, reference-faithful (MEET_SPEC Sec. 1-3, base variant: the pancake
@@ -51,8 +41,14 @@ class MeetTermination : public TerminationPolicy {
  public:
   /// A policy testing TC1a plus the conditions selected by conditions, registered as name.
   MeetTermination(std::string name, MeetConditions conditions);
+  /// `meet`: TC1 (a, b) and TC3-TC6, the reference's conditions without TC2.
+  static MeetTermination meet();
+  /// `meet-tc2`: `meet` plus TC2, MEET's cheap stand-in for MM's g clause.
+  static MeetTermination meetTc2();
   /// The registry name given at construction.
   std::string name() const override { return name_; }
+  /// Sound only when it tests TC1a alone (then it is meet-safe); `meet` and `meet-tc2` are not.
+  bool isSound() const override { return !conditions_.anyBeyondTc1a(); }
   /// MEET's flags read the successors it prunes, so they get their g recorded.
   bool recordsPrunedSuccessors() const override { return true; }
   /// Resets the snapshot and every flag (MEET_SPEC Sec. 1).
@@ -73,26 +69,33 @@ class MeetTermination : public TerminationPolicy {
                                            VertexId x) override;
 
  private:
-  // The incumbent's snapshot; reference names in MEET_SPEC Sec. 1.
+  // The incumbent's snapshot, written after the expansion that met; the names of MEET_SPEC
+  // Sec. 1 (the reference's in parentheses) beside each field.
   struct Snapshot {
-    bool valid = false;
-    VertexId meeting = kNoVertex;         // Ib
-    Direction side = Direction::Forward;  // dirM
-    bool over = false;
-    double pG = 0.0, pH = 0.0;
-    bool pPiv = false;
-    double mG = 0.0, mH = 0.0, mKey = 0.0;
-    bool mPiv = false;
-    double oG = 0.0;
-    double igMin = kInfinity;
-    bool drop = false, arh = false, exact = false, cbt = false;
+    bool valid = false;                          // a meeting happened in this search
+    VertexId meeting = kNoVertex;                // Ib: the meeting vertex m
+    Direction meetingSide = Direction::Forward;  // dirM (IbDir_): the side that expanded p
+    bool pastMidpoint = false;                   // over (Ih_): g_D(m) > g_Dbar(m)
+    double parentG = 0.0;                        // pG (prtIbG_): g_D(p), p = m's parent on D
+    double parentH = 0.0;                        // pH (prtIbH_): h_D(p)
+    bool parentPivotal = false;                  // pPiv (prtI_): g_D(p) > h_D(p)
+    double meetingG = 0.0;                       // mG (IMV_): g_D(m)
+    double meetingH = 0.0;                       // mH (IMV_): h_D(m)
+    double meetingKey = 0.0;                     // mKey (IMV_): k_D(m)
+    bool meetingPivotal = false;                 // mPiv (IMV_): g_D(m) > h_D(m)
+    double meetingOtherG = 0.0;                  // oG (lnh_): g_Dbar(m)
+    double smallerMeetingG = kInfinity;          // IGMin: min(g_D(m), g_Dbar(m)), tie rule
+    bool heuristicDrops = false;                 // drop (arch_): h_D(p) > h_D(m)
+    bool pivotalOnlyOnMeetingSide = false;       // arh: pPiv and not piv_Dbar(parent_Dbar(m))
+    bool heuristicExact = false;                 // exact (acrt_), pancake flavour
+    bool lastMinKeyReachedCost = false;          // cbt (c_bt): lastMinKey[D] >= C
   };
   // The best meeting of the current expansion, written into the snapshot after its loop.
   struct Candidate {
     bool valid = false;
-    VertexId meeting = kNoVertex;
-    VertexId parent = kNoVertex;
-    double igMin = kInfinity;
+    VertexId meeting = kNoVertex;        // m
+    VertexId parent = kNoVertex;         // p, the expanded vertex
+    double smallerMeetingG = kInfinity;  // IGMin of this meeting
   };
 
   void writeSnapshot(const SearchState& state, Direction d);
@@ -100,13 +103,14 @@ class MeetTermination : public TerminationPolicy {
 
   std::string name_;
   MeetConditions conditions_;
-  double epsilon_ = 0.0;
-  Snapshot snap_;
-  std::array<bool, 2> refine_{false, false};  // bSoluF_/bSoluB_
-  bool domSol_ = false;                       // locSol_
-  bool lSpt_ = false;
-  std::array<bool, 2> lowPrev_{false, false};
-  std::array<double, 2> lastMinKey_{kInfinity, kInfinity};
+  double epsilon_ = 0.0;  // the cheapest arc cost, TC2's epsilon
+  Snapshot snapshot_;
+  std::array<bool, 2> refine_{false, false};  // refine[D] (bSoluF_/bSoluB_), sticky
+  bool dominatedSolution_ = false;            // domSol (locSol_), sticky
+  bool tc6Blocked_ = false;                   // lSpt: TC6 may not fire while it is set
+  // lowPrev[D]: the last expansion on D was of a vertex before the midpoint (g < h).
+  std::array<bool, 2> lastExpansionBeforeMidpoint_{false, false};
+  std::array<double, 2> lastMinKey_{kInfinity, kInfinity};  // lastMinKey[D]
   // post(v) per direction (Spt_), one bit per vertex: the flag is written at every successor's
   // random place, and a byte table of a 1e6-vertex graph (1 MB per side) misses the cache
   // where a bit table (125 kB) stays in L2 (experiments/bench: Termination/meet/1e6).
@@ -115,42 +119,12 @@ class MeetTermination : public TerminationPolicy {
   bool otherTopPivotal_ = false;    // Po
   // Per expansion.
   Candidate candidate_;
-  bool hadStrict_ = false;
-  bool hasStar_ = false;
-  double starKey_ = kInfinity, starF_ = kInfinity;  // Sk, Sf
-  bool starPivotal_ = false;                        // sP
-  double minSuccessorKey_ = kInfinity;
-};
-
-/// The paper's policy (`first-intersection-then-meet`, Sec. IV-A "Termination Condition"):
-/// stop at the first intersection while no incumbent exists when the search starts (C0 = inf),
-/// then MEET's TC1 and TC3-TC6, without TC2.
-class FirstIntersectionThenMeet : public TerminationPolicy {
- public:
-  /// "first-intersection-then-meet".
-  std::string name() const override { return "first-intersection-then-meet"; }
-  /// Chooses the phase from the initial incumbent.
-  void begin(const SearchState& state) override;
-  /// MEET records pruned successors; the first-intersection phase does not need them.
-  bool recordsPrunedSuccessors() const override { return !firstIntersection_; }
-  /// Delegates to MEET in the MEET phase.
-  std::optional<StopReason> beforeExpansion(const SearchState& state,
-                                            const SideChoice& choice) override;
-  /// Delegates to MEET in the MEET phase.
-  void onExpansionStart(const SearchState& state, Direction d, VertexId x) override;
-  /// Delegates to MEET in the MEET phase.
-  void onSuccessor(const SearchState& state, Direction d, VertexId x, VertexId y,
-                   bool queued) override;
-  /// Ends the search at the first improving meeting in the first-intersection phase.
-  bool onMeeting(const SearchState& state, Direction d, VertexId x, VertexId y, double cost,
-                 bool improving) override;
-  /// Delegates to MEET in the MEET phase.
-  std::optional<StopReason> afterExpansion(const SearchState& state, Direction d,
-                                           VertexId x) override;
-
- private:
-  bool firstIntersection_ = true;
-  MeetTermination meet_{"meet", MeetConditions{}};  // TC1, TC3-TC6: no TC2
+  bool strictMeetingThisExpansion_ = false;  // an improving meeting happened in this expansion
+  bool hasBestSuccessor_ = false;            // s* exists: some successor improved
+  double bestSuccessorKey_ = kInfinity;      // Sk: k(s*)
+  double bestSuccessorF_ = kInfinity;        // Sf: f(s*)
+  bool bestSuccessorPivotal_ = false;        // sP: piv(s*)
+  double minSuccessorKey_ = kInfinity;       // becomes lastMinKey[D]
 };
 
 }  // namespace btit::btitstar

@@ -23,6 +23,8 @@ class MmTermination : public TerminationPolicy {
  public:
   /// "mm".
   std::string name() const override { return "mm"; }
+  /// Sound for any expansion order (see above).
+  bool isSound() const override { return true; }
   /// MM never prunes (MEET_SPEC Sec. 4): its minima need every open vertex.
   bool permitsPruning() const override { return false; }
   /// Clears the heaps and reads epsilon from the state.

@@ -1,30 +1,14 @@
 #include "algorithms/btitstar/TerminationPolicy.h"
 
+#include "algorithms/btitstar/ExhaustiveTermination.h"
+#include "algorithms/btitstar/FirstIntersectionTermination.h"
+#include "algorithms/btitstar/FirstIntersectionThenMeetTermination.h"
+#include "algorithms/btitstar/MeetSafeTermination.h"
 #include "algorithms/btitstar/MeetTermination.h"
 #include "algorithms/btitstar/MmTermination.h"
 #include "common/Error.h"
 
 namespace btit::btitstar {
-
-namespace {
-
-/// `exhaustive`: search until both queues are empty (pruning against C still applies).
-class ExhaustiveTermination : public TerminationPolicy {
- public:
-  std::string name() const override { return "exhaustive"; }
-};
-
-/// `first-intersection`: stop at the first improving meeting (Alg. 2 l. 18-19), every search.
-class FirstIntersectionTermination : public TerminationPolicy {
- public:
-  std::string name() const override { return "first-intersection"; }
-  bool onMeeting(const SearchState&, Direction, VertexId, VertexId, double,
-                 bool improving) override {
-    return improving;
-  }
-};
-
-}  // namespace
 
 const char* toString(StopReason reason) {
   switch (reason) {
@@ -61,6 +45,16 @@ std::vector<std::string> terminationPolicyNames() {
           "mm",         "first-intersection-then-meet"};
 }
 
+std::vector<std::string> soundTerminationPolicyNames() {
+  std::vector<std::string> sound;
+  for (const std::string& name : terminationPolicyNames()) {
+    if (makeTerminationPolicy(name)->isSound()) {
+      sound.push_back(name);
+    }
+  }
+  return sound;
+}
+
 std::unique_ptr<TerminationPolicy> makeTerminationPolicy(const std::string& name) {
   if (name == "exhaustive") {
     return std::make_unique<ExhaustiveTermination>();
@@ -69,21 +63,19 @@ std::unique_ptr<TerminationPolicy> makeTerminationPolicy(const std::string& name
     return std::make_unique<FirstIntersectionTermination>();
   }
   if (name == "meet-safe") {
-    return std::make_unique<Tc1aTermination>();
+    return std::make_unique<MeetSafeTermination>();
   }
   if (name == "meet") {
-    return std::make_unique<MeetTermination>("meet", MeetConditions{});
+    return std::make_unique<MeetTermination>(MeetTermination::meet());
   }
   if (name == "meet-tc2") {
-    MeetConditions withTc2;
-    withTc2.tc2 = true;
-    return std::make_unique<MeetTermination>("meet-tc2", withTc2);
+    return std::make_unique<MeetTermination>(MeetTermination::meetTc2());
   }
   if (name == "mm") {
     return std::make_unique<MmTermination>();
   }
   if (name == "first-intersection-then-meet") {
-    return std::make_unique<FirstIntersectionThenMeet>();
+    return std::make_unique<FirstIntersectionThenMeetTermination>();
   }
   std::string allowed;
   for (const std::string& n : terminationPolicyNames()) {

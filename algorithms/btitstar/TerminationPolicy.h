@@ -53,6 +53,11 @@ class TerminationPolicy {
   virtual ~TerminationPolicy() = default;
   /// The registry name of the policy, e.g. "meet-safe".
   virtual std::string name() const = 0;
+  /// Whether the policy is sound: on the searched graph it returns an optimal path (cost C* of
+  /// Dijkstra on the valid arcs; with inflation e, at most e C*). exhaustive, meet-safe and mm
+  /// are; meet, meet-tc2, first-intersection and first-intersection-then-meet are not
+  /// (MEET_SPEC Sec. 3). The oracle tests and btit_theorem1 hold each policy to its answer.
+  virtual bool isSound() const = 0;
 
   /// Called once when a search starts, after the roots are queued.
   virtual void begin(const SearchState& state) { (void)state; }
@@ -105,5 +110,8 @@ std::unique_ptr<TerminationPolicy> makeTerminationPolicy(const std::string& name
 
 /// The names accepted by makeTerminationPolicy, in a stable order.
 std::vector<std::string> terminationPolicyNames();
+
+/// The registered policies whose isSound() is true, in the order of terminationPolicyNames().
+std::vector<std::string> soundTerminationPolicyNames();
 
 }  // namespace btit::btitstar

@@ -83,6 +83,7 @@ std::vector<std::pair<double, double>> readPairs(const json& value, const std::s
 class MmNaiveTermination : public btitstar::TerminationPolicy {
  public:
   std::string name() const override { return "mm-naive"; }
+  bool isSound() const override { return true; }  // MM's rule, as mm
   bool permitsPruning() const override { return false; }
   void begin(const SearchState& state) override {
     epsilon_ = state.minimumArcCost();

@@ -43,6 +43,7 @@ class RecordingPolicy : public TerminationPolicy {
  public:
   RecordingPolicy() : inner_(btit::btitstar::makeTerminationPolicy("meet-safe")) {}
   std::string name() const override { return "meet-safe (recorded)"; }
+  bool isSound() const override { return inner_->isSound(); }
   void begin(const SearchState& state) override {
     state_ = &state;
     inner_->begin(state);

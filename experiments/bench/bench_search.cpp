@@ -290,6 +290,7 @@ class TimedPolicy : public btit::btitstar::TerminationPolicy {
   explicit TimedPolicy(std::unique_ptr<btit::btitstar::TerminationPolicy> inner)
       : inner_(std::move(inner)) {}
   std::string name() const override { return inner_->name(); }
+  bool isSound() const override { return inner_->isSound(); }
   bool permitsPruning() const override { return inner_->permitsPruning(); }
   bool recordsPrunedSuccessors() const override { return inner_->recordsPrunedSuccessors(); }
   void begin(const btit::btitstar::SearchState& s) override {

@@ -22,7 +22,13 @@
 namespace btit::btitstar::testing {
 namespace {
 
-const std::vector<std::string> kSoundPolicies = {"exhaustive", "meet-safe", "mm"};
+// The registry's sound policies (isSound(); Contract.EachRegisteredPolicySaysWhetherItIsSound
+// pins which they are), read once: three of them, so no loop below runs over none.
+const std::vector<std::string> kSoundPolicies = soundTerminationPolicyNames();
+
+TEST(TreeReuse, TheRegistryHasThreeSoundPoliciesToCheck) {
+  EXPECT_EQ(kSoundPolicies.size(), 3u);
+}
 
 bool sameCost(double a, double b) {
   if (std::isinf(a) || std::isinf(b)) {
@@ -691,6 +697,7 @@ TEST(OneQueueEmpty, WithAnIncumbentOnlyBothEmptyQueuesEndTheSearch) {
 class SpinningPolicy : public TerminationPolicy {
  public:
   std::string name() const override { return "spinning"; }
+  bool isSound() const override { return true; }  // it stops only on empty queues
   std::optional<StopReason> beforeExpansion(const SearchState&, const SideChoice&) override {
     ++calls;
     const auto start = std::chrono::steady_clock::now();

@@ -16,7 +16,7 @@ namespace {
 constexpr std::uint32_t kInstances = 2000;
 
 bool isSound(const std::string& policy) {
-  return policy == "exhaustive" || policy == "mm" || policy == "meet-safe";
+  return makeTerminationPolicy(policy)->isSound();
 }
 
 bool sameCost(double a, double b) {
@@ -87,6 +87,13 @@ std::string checkEdgeEvaluations(const ExplicitGraph& graph, const RecordingGrap
 // With an initial incumbent C0 a search reports only paths cheaper than C0: the optimum when
 // it is below C0, otherwise infinity and no path.
 TEST(Oracle, SoundPoliciesEqualDijkstraAndOthersReturnValidPathsNeverCheaper) {
+  // The registry decides which policies are held to the optimum: three are, four are not.
+  std::size_t soundPolicies = 0;
+  for (const std::string& policy : terminationPolicyNames()) {
+    soundPolicies += isSound(policy) ? 1 : 0;
+  }
+  ASSERT_EQ(soundPolicies, 3u);
+  ASSERT_EQ(terminationPolicyNames().size() - soundPolicies, 4u);
   std::size_t solvable = 0, unsolvable = 0, aboveOptimum = 0, rejectedChecks = 0;
   for (std::uint32_t seed = 0; seed < kInstances; ++seed) {
     RandomInstance instance = makeRandomInstance(seed);

@@ -41,6 +41,23 @@ TEST(Contract, EveryRegisteredNameBuildsAPolicyOfThatName) {
   }
 }
 
+// MEET_SPEC Sec. 3 and Sec. 4: on weighted graphs exhaustive, meet-safe (TC1a) and mm are
+// sound; MEET's other conditions and the first intersection are not. Every test that picks
+// policies by isSound() relies on this split.
+TEST(Contract, EachRegisteredPolicySaysWhetherItIsSound) {
+  const std::vector<std::string> sound = soundTerminationPolicyNames();
+  EXPECT_EQ(sound, (std::vector<std::string>{"exhaustive", "meet-safe", "mm"}));
+  std::vector<std::string> unsound;
+  for (const std::string& name : terminationPolicyNames()) {
+    if (!makeTerminationPolicy(name)->isSound()) {
+      unsound.push_back(name);
+    }
+  }
+  EXPECT_EQ(unsound, (std::vector<std::string>{"first-intersection", "meet", "meet-tc2",
+                                               "first-intersection-then-meet"}));
+  EXPECT_EQ(sound.size() + unsound.size(), terminationPolicyNames().size());
+}
+
 TEST(Contract, ExplicitGraphRejectsBadArcs) {
   ExplicitGraph graph(3, 0, 2);
   EXPECT_THROW(graph.addArc(0, 3, 1.0), InputError);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "algorithms/Problem.h"
+#include "algorithms/btitstar/TerminationPolicy.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "algorithms/planners/BTITstar.h"
 #include "tests/algorithms/TestSupport.h"
@@ -188,6 +189,9 @@ class BTITstarBatchOracle : public ::testing::TestWithParam<Group> {};
 TEST_P(BTITstarBatchOracle, EveryBatchEqualsDijkstraOnItsValidGraphInEveryMode) {
   const Group& group = GetParam();
   const auto problem = group.problem();
+  // The registry's sound policies (isSound()): exhaustive, meet-safe and mm.
+  const std::vector<std::string> soundPolicies = btitstar::soundTerminationPolicyNames();
+  ASSERT_EQ(soundPolicies.size(), 3u);
   Tally tally;
   for (const SampleSet& set : group.sets) {
     AdapterOptions options;
@@ -200,12 +204,12 @@ TEST_P(BTITstarBatchOracle, EveryBatchEqualsDijkstraOnItsValidGraphInEveryMode) 
     for (const char* connection : {"r-disc", "k-nearest"}) {
       for (const char* reuse : {"restart", "persist"}) {
         for (const char* evaluation : {"eager", "lazy"}) {
-          for (const char* policy : {"exhaustive", "meet-safe", "mm"}) {
+          for (const std::string& policy : soundPolicies) {
             SCOPED_TRACE(group.name + " seed " + std::to_string(set.seed) + " " + connection + " " +
                          reuse + " " + evaluation + " " + policy);
             const bool first = std::string(reuse) == "restart" &&
                                std::string(evaluation) == "eager" &&
-                               std::string(policy) == "exhaustive";
+                               policy == soundPolicies.front();
             solved = runAndCompare(setup, edges, set,
                                    {{"termination", policy},
                                     {"tree_reuse", reuse},

@@ -66,8 +66,10 @@ class BTITstarOracle : public ::testing::TestWithParam<OracleCase> {};
 TEST_P(BTITstarOracle, SoundPoliciesEqualDijkstraAndTheOthersAreNeverCheaper) {
   const OracleCase& param = GetParam();
   const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(param.problem));
-  int solvedInstances = 0;
+  int solvedInstances = 0, soundPolicies = 0, unsoundPolicies = 0;
   for (const std::string& policy : btitstar::terminationPolicyNames()) {
+    const bool sound = btitstar::makeTerminationPolicy(policy)->isSound();
+    (sound ? soundPolicies : unsoundPolicies) += 1;
     for (const char* update : {"on", "off"}) {
       AdapterOptions options;
       options.sampler.seed = param.seed;
@@ -81,7 +83,7 @@ TEST_P(BTITstarOracle, SoundPoliciesEqualDijkstraAndTheOthersAreNeverCheaper) {
           dijkstraOnPlannerGraph(*planner, setup.spaceInformation(), setup.objective());
       const double cost = planner->bestCost();
       SCOPED_TRACE(policy + " heuristic_update=" + update);
-      if (policy == "exhaustive" || policy == "mm" || policy == "meet-safe") {
+      if (sound) {
         if (std::isfinite(oracle)) {
           EXPECT_NEAR(cost, oracle, 1e-9 * oracle);
         } else {
@@ -100,8 +102,11 @@ TEST_P(BTITstarOracle, SoundPoliciesEqualDijkstraAndTheOthersAreNeverCheaper) {
       }
     }
   }
-  // Guards against a vacuous test: the instance is the one it claims to be.
+  // Guards against a vacuous test: the instance is the one it claims to be, and both kinds of
+  // policy were checked.
   EXPECT_EQ(solvedInstances > 0, param.solvable);
+  EXPECT_EQ(soundPolicies, 3);
+  EXPECT_EQ(unsoundPolicies, 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(WallGap, BTITstarOracle,
@@ -121,8 +126,10 @@ TEST(BTITstarKNearest, SoundPoliciesEqualDijkstraOnTheSymmetrisedKNearestGraph) 
   // runs a directed Dijkstra on it (plus the direct root edge, searched before any batch).
   const auto problem = algorithms::loadProblem(algorithms::testing::sourcePath(kDetourDi));
   int compared = 0, mismatches = 0;
+  const std::vector<std::string> soundPolicies = btitstar::soundTerminationPolicyNames();
+  ASSERT_EQ(soundPolicies.size(), 3u);
   for (const std::uint32_t seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
-    for (const char* policy : {"exhaustive", "meet-safe", "mm"}) {
+    for (const std::string& policy : soundPolicies) {
       AdapterOptions options;
       options.sampler.seed = seed;
       KinodynamicSetup setup(problem, options);

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "algorithms/btitstar/TerminationPolicy.h"
 #include "algorithms/planners/BTITstar.h"
 #include "algorithms/planners/EITstar.h"
 #include "algorithms/planners/MotionChecks.h"
@@ -179,7 +180,9 @@ class GeometricOracle : public ::testing::TestWithParam<OracleCase> {};
 
 TEST_P(GeometricOracle, BTITstarOnAFixedSampleSetEqualsDijkstraOnTheSameGraph) {
   const OracleCase& param = GetParam();
-  for (const char* policy : {"exhaustive", "mm", "meet-safe"}) {
+  const std::vector<std::string> soundPolicies = btitstar::soundTerminationPolicyNames();
+  ASSERT_EQ(soundPolicies.size(), 3u);
+  for (const std::string& policy : soundPolicies) {
     SCOPED_TRACE(policy);
     const Problem problem = boxProblem(param.dimension, param.seed, param.climb);
     const auto planner =
@@ -201,8 +204,8 @@ TEST_P(GeometricOracle, BTITstarOnAFixedSampleSetEqualsDijkstraOnTheSameGraph) {
     const auto path = problem.pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
     EXPECT_TRUE(path->check());
     EXPECT_NEAR(path->cost(problem.pdef->getOptimizationObjective()).value(), best, 1e-9 * best);
-    std::printf("btitstar %s R^%u: %zu vertices, r = %.3f, oracle %.6f\n", policy, param.dimension,
-                planner->vertexCount(), planner->lastRadius(), best);
+    std::printf("btitstar %s R^%u: %zu vertices, r = %.3f, oracle %.6f\n", policy.c_str(),
+                param.dimension, planner->vertexCount(), planner->lastRadius(), best);
   }
 }
 
