@@ -8,6 +8,7 @@ endif()
 # Paths for tests: the repository root (worlds, problems, test data).
 set(BTIT_TEST_DEFINITIONS BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+add_subdirectory(support)
 add_subdirectory(dynamics)
 add_subdirectory(environments)
 add_subdirectory(algorithms)

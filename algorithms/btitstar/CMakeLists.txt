@@ -1,7 +1,6 @@
 # BTIT* search core (no OMPL): the bidirectional search, its graph interface and its
-# termination policies, provable against an oracle on explicit graphs.
+# termination policies, provable against an oracle on explicit graphs (tests/support).
 add_library(btit_search
-  ExplicitGraph.cpp
   SearchModes.cpp
   SearchState.cpp
   TerminationPolicy.cpp

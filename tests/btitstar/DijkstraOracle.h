@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/btitstar/ExplicitGraph.h"
+#include "tests/support/ExplicitGraph.h"
 
 namespace btit::btitstar::testing {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "algorithms/btitstar/ExplicitGraph.h"
+#include "tests/support/ExplicitGraph.h"
 
 namespace btit::btitstar::testing {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "algorithms/btitstar/BidirectionalSearch.h"
-#include "algorithms/btitstar/ExplicitGraph.h"
+#include "tests/support/ExplicitGraph.h"
 
 namespace btit::btitstar::testing {
 namespace {

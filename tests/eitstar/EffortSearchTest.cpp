@@ -10,7 +10,7 @@
 #include <set>
 
 #include "algorithms/eitstar/EffortSearch.h"
-#include "algorithms/eitstar/ExplicitEffortGraph.h"
+#include "tests/support/ExplicitEffortGraph.h"
 #include "common/ShortestPaths.h"
 
 namespace btit::eitstar {

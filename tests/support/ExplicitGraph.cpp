@@ -1,4 +1,4 @@
-#include "algorithms/btitstar/ExplicitGraph.h"
+#include "tests/support/ExplicitGraph.h"
 
 #include <algorithm>
 #include <cmath>

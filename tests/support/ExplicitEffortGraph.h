@@ -1,4 +1,4 @@
-// An explicit EffortGraph for tests and tools: given vertices, symmetric adjacency, and per
+// An explicit EffortGraph, the test fixture of the EIT* search core: given vertices, symmetric adjacency, and per
 // directed edge a cost, a check count and the ranks at which it is invalid.
 #pragma once
 

@@ -1,4 +1,4 @@
-#include "algorithms/eitstar/ExplicitEffortGraph.h"
+#include "tests/support/ExplicitEffortGraph.h"
 
 #include <algorithm>
 #include <stdexcept>

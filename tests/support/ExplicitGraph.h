@@ -1,4 +1,4 @@
-// A SearchGraph given by explicit adjacency lists, for tests and measurements.
+// A SearchGraph given by explicit adjacency lists: the test fixture of the BTIT* search core.
 #pragma once
 
 #include <cstddef>
