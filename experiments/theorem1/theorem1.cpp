@@ -15,9 +15,11 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
-#include <queue>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -30,6 +32,7 @@
 #include "dynamics/Steering.h"
 #include "environments/CollisionChecker.h"
 #include "environments/World.h"
+#include "experiments/cli/Parse.h"
 
 namespace {
 
@@ -327,9 +330,8 @@ bool sameCost(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
 }
 
-nlohmann::json runSystem(const std::string& system, Settings settings) {
-  const auto started = std::chrono::steady_clock::now();
-  const Setup setup = setupFor(system);
+// The per-system instance parameters: the command line's, or the system's defaults (Setup).
+Settings resolveSettings(Settings settings, const Setup& setup) {
   if (settings.minStates == 0) {
     settings.minStates = setup.minStates;
   }
@@ -345,88 +347,180 @@ nlohmann::json runSystem(const std::string& system, Settings settings) {
   if (settings.maxStates < settings.minStates) {
     throw InputError(describeInput("--max-states", "", "must be >= --min-states"));
   }
-  btit::dynamics::LtiSystem model = btit::dynamics::makeSystem(system);
-  btit::environments::World world =
-      btit::environments::loadWorld(settings.worlds + "/" + setup.world);
-  btit::environments::CollisionChecker collision(world);
-  btit::dynamics::Steering steering(model);
-  std::vector<double> lower(model.lower.data(), model.lower.data() + model.lower.size());
-  std::vector<double> upper(model.upper.data(), model.upper.data() + model.upper.size());
-  for (int i = 0; i < world.dimension; ++i) {  // sampling bounds match the world
-    lower[i] = world.lower[i];
-    upper[i] = world.upper[i];
+  return settings;
+}
+
+// The system, its world and the edge checker every instance of it uses; built in place (the
+// checker holds references to the steering and the collision checker).
+struct SystemUnderTest {
+  SystemUnderTest(const std::string& system, const Setup& setup, const Settings& settings)
+      : model(btit::dynamics::makeSystem(system)),
+        world(btit::environments::loadWorld(settings.worlds + "/" + setup.world)),
+        collision(world),
+        steering(model),
+        lower(samplingBound(model.lower, world.lower)),
+        upper(samplingBound(model.upper, world.upper)),
+        checker(steering, collision, lower, upper) {}
+  SystemUnderTest(const SystemUnderTest&) = delete;
+  SystemUnderTest& operator=(const SystemUnderTest&) = delete;
+
+  // The system's state bound with its positions replaced by the world's (sampling bounds).
+  static std::vector<double> samplingBound(const Eigen::VectorXd& system,
+                                           const Eigen::VectorXd& world) {
+    std::vector<double> bound(system.data(), system.data() + system.size());
+    for (Eigen::Index i = 0; i < world.size(); ++i) {
+      bound[i] = world[i];
+    }
+    return bound;
   }
-  EdgeChecker checker(steering, collision, lower, upper);
-  // Rows: every registered policy; with --ablation also TC1a plus one of MEET's conditions,
-  // the spec's "fuzz" view (MEET_SPEC Sec. 3) on these graphs.
-  std::vector<std::string> policies = terminationPolicyNames();
-  std::map<std::string, MeetConditions> ablations;
-  if (settings.ablation) {
+
+  btit::dynamics::LtiSystem model;
+  btit::environments::World world;
+  btit::environments::CollisionChecker collision;
+  btit::dynamics::Steering steering;
+  std::vector<double> lower, upper;
+  EdgeChecker checker;
+};
+
+// The rows of the tables: every registered policy; with --ablation also TC1a plus one of
+// MEET's conditions, the spec's "fuzz" view (MEET_SPEC Sec. 3) on these graphs.
+class PolicyRows {
+ public:
+  explicit PolicyRows(bool ablation) : labels_(terminationPolicyNames()) {
+    if (!ablation) {
+      return;
+    }
     const char* labels[] = {"TC1a+TC1b", "TC1a+TC2", "TC1a+TC3",
                             "TC1a+TC4",  "TC1a+TC5", "TC1a+TC6"};
     for (int c = 0; c < 6; ++c) {
       MeetConditions only{c == 0, c == 1, c == 2, c == 3, c == 4, c == 5};
-      ablations[labels[c]] = only;
-      policies.emplace_back(labels[c]);
+      ablations_[labels[c]] = only;
+      labels_.emplace_back(labels[c]);
     }
   }
-  auto makePolicy = [&](const std::string& label) -> std::unique_ptr<TerminationPolicy> {
-    auto it = ablations.find(label);
-    if (it == ablations.end()) {
+  // The row labels, registry order first.
+  const std::vector<std::string>& labels() const { return labels_; }
+  // A fresh policy for the row.
+  std::unique_ptr<TerminationPolicy> make(const std::string& label) const {
+    auto it = ablations_.find(label);
+    if (it == ablations_.end()) {
       return makeTerminationPolicy(label);
     }
     return std::make_unique<MeetTermination>(label, it->second);
-  };
-  // Two scenarios: one search (C0 = inf); two batches, the first over half of the samples,
-  // whose cost is the second search's initial incumbent (how the planner calls the search).
+  }
+
+ private:
+  std::vector<std::string> labels_;
+  std::map<std::string, MeetConditions> ablations_;
+};
+
+// What one policy did over the solvable instances of one scenario.
+void record(Tally& t, double optimum, double cost, double expansions, double checks,
+            StopReason why) {
+  t.reasons[toString(why)] += 1;
+  if (!std::isfinite(cost)) {
+    return;
+  }
+  ++t.solved;
+  if (!sameCost(cost, optimum) && cost > optimum) {
+    ++t.above;
+    t.gaps.push_back(cost / optimum - 1.0);
+  }
+  t.expansions.push_back(expansions);
+  t.checks.push_back(checks);
+}
+
+// Runs every policy on one solvable instance in both scenarios: one search (C0 = inf); two
+// batches, the first over half of the samples, whose cost is the second search's initial
+// incumbent (how the planner calls the search).
+void measureInstance(Instance& inst, const EdgeChecker& checker, RggGraph& full, double optimum,
+                     const PolicyRows& rows, const Settings& settings,
+                     std::map<std::string, Tally>& single, std::map<std::string, Tally>& batched) {
+  const std::size_t n = inst.heuristic[0].size();
+  for (const std::string& policy : rows.labels()) {
+    SearchOptions options;
+    options.heuristicUpdate = settings.heuristicUpdate;
+    options.treeReuse = settings.treeReuse;
+    options.edgeEvaluation = settings.edgeEvaluation;
+    options.inflation = settings.inflation;
+    options.lazyRecovery = settings.lazyRecovery;
+    const SearchResult one = BidirectionalSearch(full, options, rows.make(policy)).run();
+    // One search object over a graph that grows from half the samples to all of them.
+    RggGraph batch(inst, checker, 2 + (n - 2) / 2);
+    BidirectionalSearch batches(batch, options, rows.make(policy));
+    const SearchResult first = batches.run();
+    batch.setLimit(n);
+    batches.setInitialIncumbent(first.cost);
+    const SearchResult second = batches.run();
+    const double twoBatchCost = std::min(first.cost, second.cost);
+    record(single[policy], optimum, one.cost, static_cast<double>(one.totalExpansions()),
+           static_cast<double>(one.edgesEvaluated), one.stopReason);
+    record(batched[policy], optimum, twoBatchCost,
+           static_cast<double>(first.totalExpansions() + second.totalExpansions()),
+           static_cast<double>(first.edgesEvaluated + second.edgesEvaluated), second.stopReason);
+  }
+}
+
+// Prints one scenario's table (Markdown) and returns its rows as JSON.
+nlohmann::json tabulate(const PolicyRows& rows, std::map<std::string, Tally>& tallies,
+                        int solvable) {
+  nlohmann::json table = nlohmann::json::array();
+  std::printf(
+      "| policy | sound | solved | %% above optimum | median gap | worst gap | median expansions "
+      "| median isValid calls | stop reasons |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& policy : rows.labels()) {
+    Tally& t = tallies[policy];
+    const bool sound = rows.make(policy)->isSound();
+    std::string reasons;
+    for (const auto& [why, count] : t.reasons) {
+      reasons += (reasons.empty() ? "" : ", ") + why + " " + std::to_string(count);
+    }
+    auto percent = [](double fraction) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.2f%%", 100.0 * fraction);
+      return std::string(text);
+    };
+    const std::string medianGap = t.gaps.empty() ? "-" : percent(median(t.gaps));
+    const std::string worstGap =
+        t.gaps.empty() ? "-" : percent(*std::max_element(t.gaps.begin(), t.gaps.end()));
+    const double abovePercent = solvable ? 100.0 * t.above / solvable : 0.0;
+    std::printf("| %s | %s | %d/%d | %.1f | %s | %s | %.0f | %.0f | %s |\n", policy.c_str(),
+                sound ? "yes" : "no", t.solved, solvable, abovePercent, medianGap.c_str(),
+                worstGap.c_str(), median(t.expansions), median(t.checks), reasons.c_str());
+    table.push_back({{"policy", policy},
+                     {"sound", sound},
+                     {"solved", std::to_string(t.solved) + "/" + std::to_string(solvable)},
+                     {"above_percent", abovePercent},
+                     {"median_gap", medianGap},
+                     {"worst_gap", worstGap},
+                     {"median_expansions", median(t.expansions)},
+                     {"median_isvalid_calls", median(t.checks)},
+                     {"stop_reasons", reasons}});
+  }
+  return table;
+}
+
+// Theorem 1 on one system: the instances, every policy on each, and the two tables.
+nlohmann::json runSystem(const std::string& system, const Settings& commandLine) {
+  const auto started = std::chrono::steady_clock::now();
+  const Setup setup = setupFor(system);
+  const Settings settings = resolveSettings(commandLine, setup);
+  const SystemUnderTest sut(system, setup, settings);
+  const PolicyRows rows(settings.ablation);
   std::map<std::string, Tally> single, batched;
   int solvable = 0;
   std::mt19937_64 rng(settings.seed ^ std::hash<std::string>{}(system));
   for (int k = 0; k < settings.instances; ++k) {
-    Instance inst =
-        makeInstance(steering, checker, lower, upper, world.dimension, setup, settings, rng);
-    const std::size_t n = inst.heuristic[0].size();
-    RggGraph full(inst, checker, n);
+    Instance inst = makeInstance(sut.steering, sut.checker, sut.lower, sut.upper,
+                                 sut.world.dimension, setup, settings, rng);
+    RggGraph full(inst, sut.checker, inst.heuristic[0].size());
     const double optimum = dijkstra(full);
     if (!std::isfinite(optimum)) {
       continue;
     }
     ++solvable;
-    for (const std::string& policy : policies) {
-      SearchOptions options;
-      options.heuristicUpdate = settings.heuristicUpdate;
-      options.treeReuse = settings.treeReuse;
-      options.edgeEvaluation = settings.edgeEvaluation;
-      options.inflation = settings.inflation;
-      options.lazyRecovery = settings.lazyRecovery;
-      const SearchResult one = BidirectionalSearch(full, options, makePolicy(policy)).run();
-      // One search object over a graph that grows from half the samples to all of them.
-      RggGraph batch(inst, checker, 2 + (n - 2) / 2);
-      BidirectionalSearch batches(batch, options, makePolicy(policy));
-      const SearchResult first = batches.run();
-      batch.setLimit(n);
-      batches.setInitialIncumbent(first.cost);
-      const SearchResult second = batches.run();
-      const double twoBatchCost = std::min(first.cost, second.cost);
-      auto record = [&](Tally& t, double cost, double expansions, double checks, StopReason why) {
-        t.reasons[toString(why)] += 1;
-        if (!std::isfinite(cost)) {
-          return;
-        }
-        ++t.solved;
-        if (!sameCost(cost, optimum) && cost > optimum) {
-          ++t.above;
-          t.gaps.push_back(cost / optimum - 1.0);
-        }
-        t.expansions.push_back(expansions);
-        t.checks.push_back(checks);
-      };
-      record(single[policy], one.cost, static_cast<double>(one.totalExpansions()),
-             static_cast<double>(one.edgesEvaluated), one.stopReason);
-      record(batched[policy], twoBatchCost,
-             static_cast<double>(first.totalExpansions() + second.totalExpansions()),
-             static_cast<double>(first.edgesEvaluated + second.edgesEvaluated), second.stopReason);
-    }
+    measureInstance(inst, sut.checker, full, optimum, rows, settings, single, batched);
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -441,145 +535,112 @@ nlohmann::json runSystem(const std::string& system, Settings settings) {
         scenario == 0 ? "One search, C0 = inf:"
                       : "Two batches (first over half the samples; its cost is the second's C0):";
     std::printf("\n%s\n\n", title);
-    nlohmann::json rows = nlohmann::json::array();
-    std::printf(
-        "| policy | solved | %% above optimum | median gap | worst gap | median expansions | "
-        "median isValid calls | stop reasons |\n");
-    std::printf("|---|---|---|---|---|---|---|---|\n");
-    for (const std::string& policy : policies) {
-      Tally& t = (scenario == 0 ? single : batched)[policy];
-      std::string reasons;
-      for (const auto& [why, count] : t.reasons) {
-        reasons += (reasons.empty() ? "" : ", ") + why + " " + std::to_string(count);
-      }
-      auto percent = [](double fraction) {
-        char text[32];
-        std::snprintf(text, sizeof text, "%.2f%%", 100.0 * fraction);
-        return std::string(text);
-      };
-      const std::string medianGap = t.gaps.empty() ? "-" : percent(median(t.gaps));
-      const std::string worstGap =
-          t.gaps.empty() ? "-" : percent(*std::max_element(t.gaps.begin(), t.gaps.end()));
-      const double abovePercent = solvable ? 100.0 * t.above / solvable : 0.0;
-      std::printf("| %s | %d/%d | %.1f | %s | %s | %.0f | %.0f | %s |\n", policy.c_str(), t.solved,
-                  solvable, abovePercent, medianGap.c_str(), worstGap.c_str(), median(t.expansions),
-                  median(t.checks), reasons.c_str());
-      rows.push_back({{"policy", policy},
-                      {"solved", std::to_string(t.solved) + "/" + std::to_string(solvable)},
-                      {"above_percent", abovePercent},
-                      {"median_gap", medianGap},
-                      {"worst_gap", worstGap},
-                      {"median_expansions", median(t.expansions)},
-                      {"median_isvalid_calls", median(t.checks)},
-                      {"stop_reasons", reasons}});
-    }
-    tables.push_back({{"title", system + " (" + setup.world + "), " + title}, {"rows", rows}});
+    nlohmann::json table = tabulate(rows, scenario == 0 ? single : batched, solvable);
+    tables.push_back({{"title", system + " (" + setup.world + "), " + title}, {"rows", table}});
   }
   std::fflush(stdout);
   return {{"system", system},     {"world", setup.world}, {"instances", settings.instances},
           {"solvable", solvable}, {"seconds", seconds},   {"tables", tables}};
 }
 
-int parseInt(const std::string& option, const std::string& value) {
-  try {
-    std::size_t used = 0;
-    const int v = std::stoi(value, &used);
-    if (used == value.size() && v > 0) {
-      return v;
+// A positive int option (the counts and k of the instances).
+int positiveInt(const std::string& text, const std::string& option) {
+  return static_cast<int>(
+      btit::cli::parseInteger(text, option, 1, std::numeric_limits<int>::max()));
+}
+
+// Reads the command line (btit's own parsers, experiments/cli/Parse.h); --help prints the usage
+// and returns nullopt.
+std::optional<Settings> parseSettings(const btit::cli::Args& args) {
+  using btit::cli::parseDouble;
+  using btit::cli::requireValue;
+  Settings settings;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--instances") {
+      settings.instances = positiveInt(requireValue(args, i, arg), arg);
+    } else if (arg == "--system") {
+      const std::string& system = requireValue(args, i, arg);
+      setupFor(system);
+      settings.systems = {system};
+    } else if (arg == "--seed") {
+      settings.seed = static_cast<std::uint64_t>(positiveInt(requireValue(args, i, arg), arg));
+    } else if (arg == "--min-states") {
+      settings.minStates = positiveInt(requireValue(args, i, arg), arg);
+    } else if (arg == "--max-states") {
+      settings.maxStates = positiveInt(requireValue(args, i, arg), arg);
+    } else if (arg == "--degree") {
+      settings.degree = positiveInt(requireValue(args, i, arg), arg);
+    } else if (arg == "--spread") {
+      const std::string& text = requireValue(args, i, arg);
+      settings.spread = parseDouble(text, arg);
+      if (!(settings.spread > 0.0 && settings.spread <= 1.0)) {
+        throw InputError(
+            describeInput(arg, "", "expected a number in (0, 1], got \"" + text + "\""));
+      }
+    } else if (arg == "--heuristic-update") {
+      const std::string& text = requireValue(args, i, arg);
+      if (text != "on" && text != "off") {
+        throw InputError(describeInput(arg, "", "expected on or off, got \"" + text + "\""));
+      }
+      settings.heuristicUpdate = text == "on";
+    } else if (arg == "--tree-reuse") {
+      settings.treeReuse = treeReuseFromString(requireValue(args, i, arg));
+    } else if (arg == "--edge-evaluation") {
+      settings.edgeEvaluation = edgeEvaluationFromString(requireValue(args, i, arg));
+    } else if (arg == "--lazy-recovery") {
+      const std::string& text = requireValue(args, i, arg);
+      if (text != "repair" && text != "rerun") {
+        throw InputError(describeInput(arg, "", "expected repair or rerun, got \"" + text + "\""));
+      }
+      settings.lazyRecovery = text == "rerun" ? LazyRecovery::Rerun : LazyRecovery::Repair;
+    } else if (arg == "--inflation") {
+      const double e = parseDouble(requireValue(args, i, arg), arg);
+      checkInflation(e, arg);
+      settings.inflation = e;
+    } else if (arg == "--ablation") {
+      settings.ablation = true;
+    } else if (arg == "--json") {
+      settings.json = requireValue(args, i, arg);
+    } else if (arg == "--worlds") {
+      settings.worlds = requireValue(args, i, arg);
+    } else if (arg == "--help" || arg == "-h") {
+      std::cout << "usage: btit_theorem1 [--instances N (1000)] [--system double_integrator_2d|"
+                   "linearized_quadrotor (both)] [--seed S (1)] [--min-states N] [--max-states N]"
+                   " [--degree K] [--spread S] [--heuristic-update on|off] [--ablation] "
+                   "[--worlds DIR] [--tree-reuse restart|persist] [--edge-evaluation eager|lazy]"
+                   " [--lazy-recovery repair|rerun] [--inflation E (1)] [--json FILE]\n";
+      return std::nullopt;
+    } else {
+      throw InputError(describeInput(arg, "", "unknown option"));
     }
-  } catch (const std::exception&) {
   }
-  throw InputError(describeInput(option, "", "expected a positive integer, got \"" + value + "\""));
+  return settings;
+}
+
+// The command that produced a JSON file, without the output path (no part of what was measured).
+std::string measuredCommand(const btit::cli::Args& args) {
+  std::string command = "btit_theorem1";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--json") {
+      ++i;
+      continue;
+    }
+    command += " " + args[i];
+  }
+  return command;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
-    Settings settings;
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) {
-          throw InputError(describeInput(arg, "", "missing value"));
-        }
-        return argv[++i];
-      };
-      if (arg == "--instances") {
-        settings.instances = parseInt(arg, value());
-      } else if (arg == "--system") {
-        const std::string system = value();
-        setupFor(system);
-        settings.systems = {system};
-      } else if (arg == "--seed") {
-        settings.seed = static_cast<std::uint64_t>(parseInt(arg, value()));
-      } else if (arg == "--min-states") {
-        settings.minStates = parseInt(arg, value());
-      } else if (arg == "--max-states") {
-        settings.maxStates = parseInt(arg, value());
-      } else if (arg == "--degree") {
-        settings.degree = parseInt(arg, value());
-      } else if (arg == "--spread") {
-        const std::string text = value();
-        try {
-          settings.spread = std::stod(text);
-        } catch (const std::exception&) {
-          settings.spread = -1.0;
-        }
-        if (!(settings.spread > 0.0 && settings.spread <= 1.0)) {
-          throw InputError(
-              describeInput(arg, "", "expected a number in (0, 1], got \"" + text + "\""));
-        }
-      } else if (arg == "--heuristic-update") {
-        const std::string text = value();
-        if (text != "on" && text != "off") {
-          throw InputError(describeInput(arg, "", "expected on or off, got \"" + text + "\""));
-        }
-        settings.heuristicUpdate = text == "on";
-      } else if (arg == "--tree-reuse") {
-        settings.treeReuse = treeReuseFromString(value());
-      } else if (arg == "--edge-evaluation") {
-        settings.edgeEvaluation = edgeEvaluationFromString(value());
-      } else if (arg == "--lazy-recovery") {
-        const std::string text = value();
-        if (text != "repair" && text != "rerun") {
-          throw InputError(
-              describeInput(arg, "", "expected repair or rerun, got \"" + text + "\""));
-        }
-        settings.lazyRecovery = text == "rerun" ? LazyRecovery::Rerun : LazyRecovery::Repair;
-      } else if (arg == "--inflation") {
-        const std::string text = value();
-        double e = std::nan("");
-        try {
-          std::size_t used = 0;
-          e = std::stod(text, &used);
-          if (used != text.size()) {
-            e = std::nan("");
-          }
-        } catch (const std::exception&) {
-        }
-        if (std::isnan(e)) {
-          throw InputError(describeInput(arg, "", "expected a number >= 1, got \"" + text + "\""));
-        }
-        checkInflation(e, arg);
-        settings.inflation = e;
-      } else if (arg == "--ablation") {
-        settings.ablation = true;
-      } else if (arg == "--json") {
-        settings.json = value();
-      } else if (arg == "--worlds") {
-        settings.worlds = value();
-      } else if (arg == "--help" || arg == "-h") {
-        std::cout << "usage: btit_theorem1 [--instances N (1000)] [--system double_integrator_2d|"
-                     "linearized_quadrotor (both)] [--seed S (1)] [--min-states N] [--max-states N]"
-                     " [--degree K] [--spread S] [--heuristic-update on|off] [--ablation] "
-                     "[--worlds DIR] [--tree-reuse restart|persist] [--edge-evaluation eager|lazy]"
-                     " [--lazy-recovery repair|rerun] [--inflation E (1)] [--json FILE]\n";
-        return 0;
-      } else {
-        throw InputError(describeInput(arg, "", "unknown option"));
-      }
+    const btit::cli::Args args(argv + 1, argv + argc);
+    const std::optional<Settings> parsed = parseSettings(args);
+    if (!parsed) {
+      return 0;
     }
+    const Settings& settings = *parsed;
     std::printf(
         "btit_theorem1: %d instances per system, seed %llu, %d checked states per edge, "
         "heuristic update %s\n",
@@ -608,15 +669,7 @@ int main(int argc, char** argv) {
       systems.push_back(result);
     }
     if (json.is_open()) {
-      std::string command = "btit_theorem1";
-      for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        if (arg == "--json") {
-          ++i;  // the output path is no part of what was measured
-          continue;
-        }
-        command += " " + arg;
-      }
+      const std::string command = measuredCommand(args);
       json << nlohmann::json{{"command", command}, {"systems", systems}, {"tables", tables}}.dump(1)
            << "\n";
       if (!json) {
