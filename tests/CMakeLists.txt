@@ -30,6 +30,15 @@ add_test(NAME repository.standalone
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_standalone.py
                  ${PROJECT_SOURCE_DIR})
 
+# Every source file of a module (a folder with CMakeLists.txt and README.md) is listed in its
+# README, and docs/modules.dot is the module map CMake draws now (scripts/module-map.sh).
+add_test(NAME repository.module_readmes
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_module_readmes.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME repository.module_map
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/module-map.sh --check)
+set_tests_properties(repository.module_map PROPERTIES TIMEOUT 300)
+
 # Every C++ file (but those still listed as pending in the script) follows .clang-format.
 add_test(NAME repository.format
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_format.py

@@ -10,8 +10,8 @@
 #include <set>
 
 #include "algorithms/eitstar/EffortSearch.h"
-#include "tests/support/ExplicitEffortGraph.h"
 #include "common/ShortestPaths.h"
+#include "tests/support/ExplicitEffortGraph.h"
 
 namespace btit::eitstar {
 namespace {

@@ -1,5 +1,5 @@
-// An explicit EffortGraph, the test fixture of the EIT* search core: given vertices, symmetric adjacency, and per
-// directed edge a cost, a check count and the ranks at which it is invalid.
+// An explicit EffortGraph, the test fixture of the EIT* search core: given vertices, symmetric
+// adjacency, and per directed edge a cost, a check count and the ranks at which it is invalid.
 #pragma once
 
 #include <functional>
