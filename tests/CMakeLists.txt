@@ -8,6 +8,7 @@ endif()
 # Paths for tests: the repository root (worlds, problems, test data).
 set(BTIT_TEST_DEFINITIONS BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+add_subdirectory(support)
 add_subdirectory(dynamics)
 add_subdirectory(environments)
 add_subdirectory(algorithms)
@@ -28,6 +29,15 @@ add_test(NAME analysis.python
 add_test(NAME repository.standalone
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_standalone.py
                  ${PROJECT_SOURCE_DIR})
+
+# Every source file of a module (a folder with CMakeLists.txt and README.md) is listed in its
+# README, and docs/modules.dot is the module map CMake draws now (scripts/module-map.sh).
+add_test(NAME repository.module_readmes
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_module_readmes.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME repository.module_map
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/module-map.sh --check)
+set_tests_properties(repository.module_map PROPERTIES TIMEOUT 300)
 
 # Every C++ file (but those still listed as pending in the script) follows .clang-format.
 add_test(NAME repository.format
