@@ -68,15 +68,10 @@ const BidirectionalSearch::QueueEntry* BidirectionalSearch::top(Direction d) {
 std::vector<VertexId> BidirectionalSearch::meetingPath(VertexId y, VertexId& join) {
   const SearchState& s = *state_;
   // The forward half start .. y and the backward half y .. goal, both along tree parents.
-  std::vector<VertexId> forwardHalf;
-  for (VertexId v = y; v != kNoVertex; v = s.parent(Direction::Forward, v)) {
-    forwardHalf.push_back(v);
-  }
-  std::reverse(forwardHalf.begin(), forwardHalf.end());
-  std::vector<VertexId> backwardHalf;
-  for (VertexId v = y; v != kNoVertex; v = s.parent(Direction::Backward, v)) {
-    backwardHalf.push_back(v);
-  }
+  const std::vector<VertexId> forwardHalf =
+      pathFromRoot(y, [&s](VertexId v) { return s.parent(Direction::Forward, v); });
+  const std::vector<VertexId> backwardHalf =
+      branchToRoot(y, [&s](VertexId v) { return s.parent(Direction::Backward, v); });
   // The halves may share a vertex besides y (a tree changed since the other side's meeting
   // test saw it). Joining at the shared vertex nearest the goal removes every repeat and only
   // shortens the path; its cost is then g_F + g_B there, as both halves' ancestors are closed.

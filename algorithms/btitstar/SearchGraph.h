@@ -2,23 +2,18 @@
 #pragma once
 
 #include <cstddef>
-#include <cstdint>
-#include <limits>
 #include <optional>
 #include <vector>
 
 #include "algorithms/btitstar/Direction.h"
+#include "common/Vertices.h"
 
 namespace btit::btitstar {
 
-/// Vertex identifier: vertices are numbered 0 .. vertexCount() - 1.
-using VertexId = std::uint32_t;
-
-/// "No vertex": the parent of a root, the top of an empty queue.
-inline constexpr VertexId kNoVertex = std::numeric_limits<VertexId>::max();
-
-/// Positive infinity, the cost of "no path" and the g of an ungenerated vertex.
-inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// VertexId, kNoVertex and kInfinity are btit's (common/Vertices.h), shared with EIT*'s core.
+using btit::kInfinity;
+using btit::kNoVertex;
+using btit::VertexId;
 
 /// One arc as seen from the vertex being expanded: the vertex at its other end and the cost of
 /// the directed edge it stands for (Forward: c(v, target); Backward: c(target, v)).

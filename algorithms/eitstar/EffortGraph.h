@@ -3,21 +3,18 @@
 #pragma once
 
 #include <cstddef>
-#include <cstdint>
-#include <limits>
 #include <vector>
+
+#include "common/Vertices.h"
 
 namespace btit::eitstar {
 
-/// Vertex identifier. Ids are stable for the life of a search: a pruned vertex keeps its id and
-/// simply stops appearing as a neighbour.
-using VertexId = std::uint32_t;
-
-/// "No vertex": the parent of a root.
-inline constexpr VertexId kNoVertex = std::numeric_limits<VertexId>::max();
-
-/// Positive infinity: "no path", "no estimate yet".
-inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// VertexId, kNoVertex and kInfinity are btit's (common/Vertices.h), shared with BTIT*'s core.
+// Ids are stable for the life of a search: a pruned vertex keeps its id and simply stops
+// appearing as a neighbour.
+using btit::kInfinity;
+using btit::kNoVertex;
+using btit::VertexId;
 
 /// The edge-implicit graph of an EIT* search (EIT_SPEC Sec. 2): the random geometric graph of the
 /// current batch in the planner, an explicit graph in tests.

@@ -309,12 +309,8 @@ void EffortSearch::updateSolution(VertexId goal) {
   const double g = vertices_[goal].g;
   if (!(g < bestCost_)) return;
   bestCost_ = g;
-  bestPath_.clear();
-  for (VertexId x = goal; x != kNoVertex && bestPath_.size() <= vertices_.size();
-       x = vertices_[x].forwardParent) {
-    bestPath_.push_back(x);
-  }
-  std::reverse(bestPath_.begin(), bestPath_.end());
+  bestPath_ = pathFromRoot(
+      goal, [this](VertexId x) { return vertices_[x].forwardParent; }, vertices_.size() + 1);
   if (epsilon_ == kInfinity) epsilon_ = 1.0;
   if (onSolution_) onSolution_(bestCost_, bestPath_);
 }

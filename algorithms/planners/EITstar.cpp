@@ -370,10 +370,9 @@ ob::PlannerStatus EITstar::finish() {
     }
   }
   if (closest == kNoVertex) return ob::PlannerStatus::TIMEOUT;
-  std::vector<VertexId> path;
-  for (VertexId x = closest; x != kNoVertex; x = search_->forwardParent(x)) path.push_back(x);
   auto geometric = std::make_shared<ompl::geometric::PathGeometric>(si_);
-  for (auto it = path.rbegin(); it != path.rend(); ++it) geometric->append(rgg_->state(*it));
+  for (VertexId x : pathFromRoot(closest, [this](VertexId v) { return search_->forwardParent(v); }))
+    geometric->append(rgg_->state(x));
   ob::PlannerSolution solution(geometric);
   solution.setPlannerName(getName());
   solution.setApproximate(gap);
