@@ -53,16 +53,7 @@ void BidirectionalSearch::queue(Direction d, VertexId v) {
 }
 
 const BidirectionalSearch::QueueEntry* BidirectionalSearch::top(Direction d) {
-  // Lazy deletion: an entry is stale once its vertex is closed or its g has improved since.
-  Queue& q = queues_[index(d)];
-  while (!q.empty()) {
-    const QueueEntry& e = q.top();
-    if (!state_->isClosed(d, e.vertex) && e.g == state_->costToCome(d, e.vertex)) {
-      return &e;
-    }
-    q.pop();
-  }
-  return nullptr;
+  return liveTop(queues_[index(d)], *state_, d);
 }
 
 std::vector<VertexId> BidirectionalSearch::meetingPath(VertexId y, VertexId& join) {

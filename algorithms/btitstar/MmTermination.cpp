@@ -24,15 +24,8 @@ void MmTermination::onQueued(const SearchState& state, Direction d, VertexId v) 
 }
 
 double MmTermination::minimum(const SearchState& state, Direction d, Measure m) {
-  Heap& heap = heaps_[index(d)][m];
-  while (!heap.empty()) {
-    const Entry& e = heap.top();
-    if (!state.isClosed(d, e.vertex) && e.g == state.costToCome(d, e.vertex)) {
-      return e.value;
-    }
-    heap.pop();  // lazy deletion: each entry is popped at most once, O(1) amortised per check
-  }
-  return kInfinity;
+  const Entry* top = liveTop(heaps_[index(d)][m], state, d);
+  return top != nullptr ? top->value : kInfinity;
 }
 
 std::optional<StopReason> MmTermination::beforeExpansion(const SearchState& state,

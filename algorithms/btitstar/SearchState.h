@@ -31,10 +31,13 @@ class SearchState {
   VertexId parent(Direction d, VertexId v) const { return parent_[index(d)][v]; }
   /// True once v has been expanded on d (closed sets are per direction, MEET_SPEC Sec. 1).
   bool isClosed(Direction d, VertexId v) const { return closed_[index(d)][v] != 0; }
+  /// True while a queue entry of v pushed with cost-to-come g is live on d: v is still open and
+  /// its g has not changed since the push (the lazy-deletion test, see liveTop).
+  bool isLive(Direction d, VertexId v, double g) const {
+    return !isClosed(d, v) && g == costToCome(d, v);
+  }
   /// True when g_D(v) > h_D(v): v is pivotal on d (MEET_SPEC Sec. 1, strict).
   bool isPivotal(Direction d, VertexId v) const { return costToCome(d, v) > heuristic(d, v); }
-  /// Plain f = g + h of v on d.
-  double plainF(Direction d, VertexId v) const { return costToCome(d, v) + heuristic(d, v); }
   /// Queue key of v on d with its current g (see keyFor).
   double key(Direction d, VertexId v) const { return keyFor(d, v, costToCome(d, v)); }
   /// Queue key of v on d if its g were g: with the heuristic update (component C1, h <- max(h,
@@ -67,5 +70,21 @@ class SearchState {
   VertexId incumbentVertex_ = kNoVertex;
   double minimumArcCost_ = 0.0;
 };
+
+/// The top of a lazily deleted heap (a std::priority_queue of entries with a vertex and the g it
+/// was pushed with) of direction d: pops the entries no longer live (SearchState::isLive) and
+/// returns the first live one, nullptr when none is left. Each entry is popped at most once, so
+/// a call costs O(1) amortised besides the pops. The pointer is valid until the heap changes.
+template <typename Heap>
+const typename Heap::value_type* liveTop(Heap& heap, const SearchState& state, Direction d) {
+  while (!heap.empty()) {
+    const auto& entry = heap.top();
+    if (state.isLive(d, entry.vertex, entry.g)) {
+      return &entry;
+    }
+    heap.pop();
+  }
+  return nullptr;
+}
 
 }  // namespace btit::btitstar
