@@ -135,7 +135,6 @@ void BidirectionalSearch::acceptMeeting(std::vector<VertexId> path, VertexId joi
   SearchState& s = *state_;
   s.incumbentCost_ =
       s.costToCome(Direction::Forward, join) + s.costToCome(Direction::Backward, join);
-  s.incumbentVertex_ = join;
   result.cost = s.incumbentCost_;
   result.path = std::move(path);
   ++result.improvements;

@@ -50,8 +50,6 @@ class SearchState {
   bool heuristicUpdate() const { return heuristicUpdate_; }
   /// Cost C of the incumbent: the initial incumbent C0, or the best meeting found since.
   double incumbentCost() const { return incumbentCost_; }
-  /// The meeting vertex of the incumbent found by this search (kNoVertex while C = C0).
-  VertexId incumbentVertex() const { return incumbentVertex_; }
   /// The graph's lower bound on arc costs (epsilon of MM and of MEET's TC2).
   double minimumArcCost() const { return minimumArcCost_; }
 
@@ -67,7 +65,6 @@ class SearchState {
   bool heuristicUpdate_ = true;
   double inflation_ = 1.0;
   double incumbentCost_ = kInfinity;
-  VertexId incumbentVertex_ = kNoVertex;
   double minimumArcCost_ = 0.0;
 };
 

@@ -35,8 +35,6 @@ class PositionLowerBound {
   bool informative() const { return informative_; }
   /// Number of per-axis bounds in the fallback (0 for a double integrator).
   int axisCount() const { return static_cast<int>(axes_.size()); }
-  /// Largest endpoint speed V used by the bound (double integrators).
-  double speedBound() const { return speed_; }
   /// Lower bound k of u^T R u / |D u|^2 used by the bound (double integrators).
   double energyWeight() const { return energyWeight_; }
   /// min over T > 0 of T + 12 k (d - V T)_+^2 / T^3, the relaxed optimum (see class comment).

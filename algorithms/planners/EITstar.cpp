@@ -47,10 +47,9 @@ class EITstar::Graph : public eitstar::EffortGraph {
   double heuristicCost(VertexId a, VertexId b) override {
     return planner_.rgg_->heuristicCost(a, b);
   }
+  // The best-estimate cost e^ is the admissible h^ (OMPL 1.5.2 has no motionCostBestEstimate).
   double estimatedCost(VertexId a, VertexId b) override {
-    RandomGeometricGraph& rgg = *planner_.rgg_;
-    return planner_.estimate_ ? planner_.estimate_(rgg.state(a), rgg.state(b))
-                              : rgg.heuristicCost(a, b);
+    return planner_.rgg_->heuristicCost(a, b);
   }
   double trueCost(VertexId a, VertexId b) override { return planner_.rgg_->trueCost(a, b); }
   // N of the edge: fixed on btit's adapter, the space's resolution otherwise.

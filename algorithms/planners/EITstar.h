@@ -5,7 +5,6 @@
 #include <ompl/base/Planner.h>
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -84,14 +83,8 @@ class EITstar : public ompl::base::Planner {
   /// Initial sparse level (>= 1): ranks a reverse edge check covers at first. Takes effect at
   /// the next setup() after clear(), like setSuboptimalityFactor.
   void setInitialSparseLevel(int level);
-  int getInitialSparseLevel() const { return initialSparse_; }
   /// Suboptimality factor before the first solution (>= 1; infinity: effort-greedy, the default).
   void setSuboptimalityFactor(double epsilon);
-  /// Best-estimate edge cost e^(a => b) (OMPL 1.5.2 has no motionCostBestEstimate); default h^.
-  void setCostEstimate(
-      std::function<double(const ompl::base::State*, const ompl::base::State*)> e) {
-    estimate_ = std::move(e);
-  }
 
   /// Number of vertex ids handed out (pruned ones included).
   std::size_t vertexCount() const;
@@ -141,7 +134,6 @@ class EITstar : public ompl::base::Planner {
   unsigned int maxBatches_ = 0;
   int initialSparse_ = 1;
   double initialEpsilon_ = eitstar::kInfinity;
-  std::function<double(const ompl::base::State*, const ompl::base::State*)> estimate_;
 
   ompl::base::OptimizationObjectivePtr opt_;
   // The graph (samples, batches, neighbours, costs and checks per ordered pair), and EIT*'s

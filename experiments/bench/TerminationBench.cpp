@@ -26,7 +26,6 @@ class SearchStateEditor {
       std::copy(closed[i].begin(), closed[i].end(), state.closed_[i].begin());
     }
     state.incumbentCost_ = incumbent;
-    state.incumbentVertex_ = kNoVertex;
   }
   /// The search's own writes when it expands x on d (Alg. 2 l. 1).
   static void close(SearchState& state, Direction d, VertexId x) { state.closed_[index(d)][x] = 1; }
