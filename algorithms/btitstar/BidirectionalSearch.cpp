@@ -404,7 +404,6 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
   while (true) {
     if (abortRequested()) {
       result.stopReason = StopReason::Aborted;
-      result.aborted = true;
       return true;
     }
     SideChoice choice;
@@ -453,7 +452,6 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
     }
     if (end == ExpansionEnd::Aborted) {
       result.stopReason = StopReason::Aborted;
-      result.aborted = true;
       return true;
     }
     if (end == ExpansionEnd::FirstIntersection) {

@@ -80,10 +80,8 @@ struct SearchResult {
   std::size_t terminationChecks = 0;
   /// Number of improving meetings (improvement callbacks).
   std::size_t improvements = 0;
-  /// Why the search ended.
+  /// Why the search ended (StopReason::Aborted when the abort predicate ended it).
   StopReason stopReason = StopReason::QueuesEmpty;
-  /// True when the abort predicate ended the search.
-  bool aborted = false;
   /// Wall time (steady clock) spent inside the termination policy's hooks, in seconds: every
   /// 8th call of each hook is timed and scaled by that hook's calls (clock reads are costly).
   double terminationSeconds = 0.0;

@@ -167,7 +167,8 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
     return [&value] { return std::to_string(value); };
   };
   addPlannerProgressProperty("best cost DOUBLE", [this] { return std::to_string(bestCost_); });
-  addPlannerProgressProperty("iterations INTEGER", count(iterations_));
+  // OMPL's "iterations" of BTIT* are its vertex expansions (one per turn of the search loop).
+  addPlannerProgressProperty("iterations INTEGER", count(expansions_));
   addPlannerProgressProperty("batches INTEGER", count(batches_));
   addPlannerProgressProperty("samples INTEGER",
                              [this] { return std::to_string(rgg_ ? rgg_->samples() : 0); });
@@ -362,7 +363,7 @@ void BTITstar::clear() {
   bestPath_.clear();
   bestCost_ = prunedAt_ = std::numeric_limits<double>::infinity();
   rootsSearched_ = false;
-  iterations_ = batches_ = expansions_ = edgesEvaluated_ = 0;
+  batches_ = expansions_ = edgesEvaluated_ = 0;
   atFirstSolution_ = {};
   terminationChecks_ = lazyRepairs_ = 0;
   terminationSeconds_ = 0.0;
@@ -445,7 +446,6 @@ void BTITstar::search(const ob::PlannerTerminationCondition& ptc) {
   search_->setInitialIncumbent(bestCost_);
   search_->setInflation(batchInflation());
   const btitstar::SearchResult result = search_->run();
-  iterations_ += result.totalExpansions();
   expansions_ += result.totalExpansions();
   edgesEvaluated_ += result.edgesEvaluated;
   terminationChecks_ += result.terminationChecks;

@@ -160,7 +160,6 @@ class BTITstar : public ompl::base::Planner {
   std::vector<ompl::base::State*> bestPath_;
 
   // Progress counters.
-  std::uint64_t iterations_ = 0;
   std::uint64_t batches_ = 0;
   std::uint64_t expansions_ = 0;
   std::uint64_t edgesEvaluated_ = 0;

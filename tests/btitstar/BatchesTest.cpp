@@ -141,9 +141,8 @@ TEST(Abort, StopsWithinOneEdgeCheckAndTheNextRunStillEndsAtTheOptimum) {
           budget = graph.validityChecks() + 1 + (seed + instance.batch()) % 3;
           search.setInitialIncumbent(incumbent);
           const SearchResult a = search.run();
-          if (a.aborted) {
+          if (a.stopReason == StopReason::Aborted) {
             ++interrupted;
-            ASSERT_EQ(a.stopReason, StopReason::Aborted) << where;
             ASSERT_EQ(graph.validityChecks(), budget) << where << ": checks after the abort";
             improvedBeforeAbort += std::isfinite(a.cost) ? 1 : 0;
           }
@@ -151,7 +150,7 @@ TEST(Abort, StopsWithinOneEdgeCheckAndTheNextRunStillEndsAtTheOptimum) {
           budget = kNoBudget;
           search.setInitialIncumbent(incumbent);
           const SearchResult b = search.run();
-          ASSERT_FALSE(b.aborted) << where;
+          ASSERT_NE(b.stopReason, StopReason::Aborted) << where;
           const double best = std::min(a.cost, b.cost);
           ASSERT_TRUE(soundResult(best, optimum, c0))
               << where << ": aborted run " << a.cost << ", next run " << b.cost << ", optimum "

@@ -102,7 +102,6 @@ TEST(Contract, AbortPredicateEndsTheSearchBeforeTheNextExpansion) {
   options.termination = "exhaustive";
   options.abort = [&] { return ++calls > 1; };
   const SearchResult result = BidirectionalSearch(instance.graph, options).run();
-  EXPECT_TRUE(result.aborted);
   EXPECT_EQ(result.stopReason, StopReason::Aborted);
   EXPECT_EQ(result.totalExpansions(), 1u);
 }
