@@ -18,6 +18,7 @@
 #include "algorithms/planners/PlannerCommon.h"
 #include "algorithms/planners/RandomGeometricGraph.h"
 #include "common/Error.h"
+#include "common/Text.h"
 
 namespace btit::planners {
 
@@ -27,12 +28,6 @@ using btitstar::Direction;
 using btitstar::VertexId;
 
 namespace {
-
-std::string joined(const std::vector<std::string>& names, const std::string& separator = ", ") {
-  std::string text;
-  for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
-  return text;
-}
 
 std::string number(double value) {
   std::ostringstream out;
