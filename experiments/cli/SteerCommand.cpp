@@ -1,9 +1,9 @@
 // `btit steer`: inspect one optimal steering edge.
 #include <cmath>
-#include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
+#include <vector>
 
 #include "common/Error.h"
 #include "dynamics/Steering.h"
@@ -11,16 +11,6 @@
 #include "experiments/cli/Parse.h"
 
 namespace btit::cli {
-
-namespace {
-
-void printVector(std::ostream& out, const double* v, int n) {
-  out << "[";
-  for (int i = 0; i < n; ++i) out << (i ? ", " : "") << formatDouble(v[i]);
-  out << "]";
-}
-
-}  // namespace
 
 int runSteer(const Args& args) {
   std::string systemName;
@@ -69,25 +59,23 @@ int runSteer(const Args& args) {
                      formatDouble(result.cost) + ")");
   }
 
-  std::ostringstream out;
-  out << "{\"tau\": " << formatDouble(result.tau) << ", \"cost\": " << formatDouble(result.cost);
+  // ordered_json keeps the fields in the order of the help text: tau, cost, then t, state, control.
+  nlohmann::ordered_json out = {{"tau", result.tau}, {"cost", result.cost}};
   if (at) {
     if (!(*at >= 0.0 && *at <= result.tau)) {
       throw InputError("--at: must be in [0, tau] = [0, " + formatDouble(result.tau) + "], got " +
                        formatDouble(*at));
     }
     const dynamics::Trajectory trajectory = steering.trajectory(x0.data(), x1.data(), result);
-    Eigen::VectorXd state(steering.system().stateDimension());
-    Eigen::VectorXd control(steering.system().inputDimension());
+    std::vector<double> state(steering.system().stateDimension());
+    std::vector<double> control(steering.system().inputDimension());
     trajectory.state(*at, state.data());
     trajectory.control(*at, control.data());
-    out << ", \"t\": " << formatDouble(*at) << ", \"state\": ";
-    printVector(out, state.data(), static_cast<int>(state.size()));
-    out << ", \"control\": ";
-    printVector(out, control.data(), static_cast<int>(control.size()));
+    out["t"] = *at;
+    out["state"] = state;
+    out["control"] = control;
   }
-  out << "}\n";
-  std::cout << out.str();
+  std::cout << out.dump() << "\n";
   return 0;
 }
 
