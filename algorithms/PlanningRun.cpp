@@ -9,103 +9,156 @@
 
 namespace btit::algorithms {
 
-RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::PlannerPtr& planner,
-                      const ompl::base::PlannerTerminationCondition& limit) {
-  using Clock = std::chrono::steady_clock;
-  const auto& pdef = setup.problemDefinition();
-  RunOutcome outcome;
-  const auto steeringBefore = setup.model()->steeringCalls();
-  const auto solvesBefore = setup.model()->steeringSolves();
-  const auto motionsBefore = setup.motionValidator()->motionChecks();
-  const auto statesBefore = setup.motionValidator()->stateChecks();
-  const auto collisionsBefore = setup.collisionChecker()->checks();
+namespace {
 
-  // A setup may be run more than once; solutions of an earlier run must not count in this one.
-  pdef->clearSolutionPaths();
-  planner->setProblemDefinition(pdef);
-  planner->setup();
+using Clock = std::chrono::steady_clock;
 
-  Clock::time_point started = Clock::now();
-  const auto elapsed = [&started] {
-    return std::chrono::duration<double>(Clock::now() - started).count();
-  };
-  const auto& validator = setup.motionValidator();
-  const auto record = [&outcome, &elapsed, &validator, motionsBefore](double cost) {
+// The setup's counters of steering requests, motion, state and collision checks at one moment.
+struct Counters {
+  std::uint64_t steeringCalls = 0;
+  std::uint64_t steeringSolves = 0;
+  std::uint64_t motionChecks = 0;
+  std::uint64_t stateChecks = 0;
+  std::uint64_t collisionChecks = 0;
+};
+
+Counters countersOf(kinodynamic::KinodynamicSetup& setup) {
+  return {setup.model()->steeringCalls(), setup.model()->steeringSolves(),
+          setup.motionValidator()->motionChecks(), setup.motionValidator()->stateChecks(),
+          setup.collisionChecker()->checks()};
+}
+
+// Records the costs a planner reports into an outcome, with their times since start() and the
+// motions checked by then: from the intermediate-solution callback (record) and from the
+// "best cost DOUBLE" progress property (poll, see runPlanner).
+class CostRecorder {
+ public:
+  CostRecorder(kinodynamic::KinodynamicSetup& setup, const ompl::base::PlannerPtr& planner,
+               RunOutcome& outcome)
+      : setup_(setup),
+        outcome_(outcome),
+        properties_(planner->getPlannerProgressProperties()),
+        bestCost_(properties_.find("best cost DOUBLE")),
+        motionsBefore_(setup.motionValidator()->motionChecks()) {}
+
+  // Times are measured from now on.
+  void start() { started_ = Clock::now(); }
+  // Seconds since start().
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+
+  // A reported cost: every finite one is kept in reported, the improving ones in improvements.
+  void record(double cost) {
     if (!std::isfinite(cost)) {
       return;
     }
-    const CostEvent event{elapsed(), cost, validator->motionChecks() - motionsBefore};
-    outcome.reported.push_back(event);
-    if (!outcome.improvements.empty() && !(cost < outcome.improvements.back().cost)) {
+    const CostEvent event{elapsed(), cost,
+                          setup_.motionValidator()->motionChecks() - motionsBefore_};
+    outcome_.reported.push_back(event);
+    if (!outcome_.improvements.empty() && !(cost < outcome_.improvements.back().cost)) {
       return;
     }
-    outcome.improvements.push_back(event);
-  };
-  pdef->setIntermediateSolutionCallback(
-      [&record](const ompl::base::Planner*, const std::vector<const ompl::base::State*>&,
-                const ompl::base::Cost cost) { record(cost.value()); });
+    outcome_.improvements.push_back(event);
+  }
 
   // The property is text with six significant digits: a change in it only says that the
   // planner has improved, and the exact cost is then read from the problem definition, to
   // which every planner adds its solutions.
-  const auto costOf = [&pdef](const ompl::base::PlannerSolution& solution) {
-    return solution.opt_ ? solution.cost_.value()
-                         : solution.path_->cost(pdef->getOptimizationObjective()).value();
-  };
-  const auto& properties = planner->getPlannerProgressProperties();
-  const auto bestCost = properties.find("best cost DOUBLE");
-  std::string lastSeen;
-  const auto poll = [&] {
-    if (bestCost == properties.end()) {
+  void poll() {
+    if (bestCost_ == properties_.end()) {
       return;
     }
-    std::string seen = bestCost->second();
-    if (seen == lastSeen) {
+    std::string seen = bestCost_->second();
+    if (seen == lastSeen_) {
       return;
     }
-    lastSeen = std::move(seen);
+    lastSeen_ = std::move(seen);
+    const auto& pdef = setup_.problemDefinition();
     if (!pdef->hasExactSolution()) {
       return;
     }
     // The problem definition keeps its solutions best first.
     for (const auto& solution : pdef->getSolutions()) {
       if (!solution.approximate_) {
-        record(costOf(solution));
+        record(solution.opt_ ? solution.cost_.value()
+                             : solution.path_->cost(pdef->getOptimizationObjective()).value());
         return;
       }
     }
-  };
+  }
+
+ private:
+  kinodynamic::KinodynamicSetup& setup_;
+  RunOutcome& outcome_;
+  const ompl::base::Planner::PlannerProgressProperties& properties_;
+  const ompl::base::Planner::PlannerProgressProperties::const_iterator bestCost_;
+  const std::uint64_t motionsBefore_;
+  Clock::time_point started_ = Clock::now();
+  std::string lastSeen_;
+};
+
+// The states of the problem definition's solution path, start to goal.
+std::vector<Eigen::VectorXd> solutionWaypoints(kinodynamic::KinodynamicSetup& setup) {
+  std::vector<Eigen::VectorXd> waypoints;
+  const auto& pdef = setup.problemDefinition();
+  const auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+  const int n = setup.model()->stateDimension();
+  for (const auto* state : path->getStates()) {
+    const double* x = state->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+    waypoints.emplace_back(Eigen::Map<const Eigen::VectorXd>(x, n));
+  }
+  return waypoints;
+}
+
+}  // namespace
+
+ompl::base::PlannerTerminationCondition deadlineIn(double seconds) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(seconds));
+  return ompl::base::PlannerTerminationCondition([deadline] { return Clock::now() >= deadline; });
+}
+
+RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::PlannerPtr& planner,
+                      const ompl::base::PlannerTerminationCondition& limit) {
+  const auto& pdef = setup.problemDefinition();
+  RunOutcome outcome;
+  const Counters before = countersOf(setup);
+
+  // A setup may be run more than once; solutions of an earlier run must not count in this one.
+  pdef->clearSolutionPaths();
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  CostRecorder recorder(setup, planner, outcome);
+  pdef->setIntermediateSolutionCallback(
+      [&recorder](const ompl::base::Planner*, const std::vector<const ompl::base::State*>&,
+                  const ompl::base::Cost cost) { recorder.record(cost.value()); });
   const ompl::base::PlannerTerminationCondition condition([&] {
-    poll();
+    recorder.poll();
     return limit();
   });
   setup.objective()->setSamplingStop([&limit] { return limit(); });
 
-  started = Clock::now();
+  recorder.start();
   const auto status = planner->solve(condition);
-  outcome.planningTime = elapsed();
-  poll();
+  outcome.planningTime = recorder.elapsed();
+  recorder.poll();
 
   setup.objective()->setSamplingStop({});
   pdef->setIntermediateSolutionCallback({});
 
   outcome.solved = status == ompl::base::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   if (outcome.solved && outcome.improvements.empty()) {
-    record(pdef->getSolutionPath()->cost(pdef->getOptimizationObjective()).value());
+    recorder.record(pdef->getSolutionPath()->cost(pdef->getOptimizationObjective()).value());
   }
   if (outcome.solved) {
-    const auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
-    const int n = setup.model()->stateDimension();
-    for (const auto* state : path->getStates()) {
-      const double* x = state->as<ompl::base::RealVectorStateSpace::StateType>()->values;
-      outcome.waypoints.emplace_back(Eigen::Map<const Eigen::VectorXd>(x, n));
-    }
+    outcome.waypoints = solutionWaypoints(setup);
   }
-  outcome.steeringCalls = setup.model()->steeringCalls() - steeringBefore;
-  outcome.steeringSolves = setup.model()->steeringSolves() - solvesBefore;
-  outcome.motionChecks = setup.motionValidator()->motionChecks() - motionsBefore;
-  outcome.stateChecks = setup.motionValidator()->stateChecks() - statesBefore;
-  outcome.collisionChecks = setup.collisionChecker()->checks() - collisionsBefore;
+  const Counters after = countersOf(setup);
+  outcome.steeringCalls = after.steeringCalls - before.steeringCalls;
+  outcome.steeringSolves = after.steeringSolves - before.steeringSolves;
+  outcome.motionChecks = after.motionChecks - before.motionChecks;
+  outcome.stateChecks = after.stateChecks - before.stateChecks;
+  outcome.collisionChecks = after.collisionChecks - before.collisionChecks;
   return outcome;
 }
 

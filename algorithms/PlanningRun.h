@@ -45,6 +45,13 @@ struct RunOutcome {
   std::uint64_t collisionChecks = 0;
 };
 
+/// A termination condition that holds once `seconds` have passed from now on the steady clock,
+/// read at every evaluation (no thread, so a budget stops within one planner iteration). Not
+/// OMPL's timedPlannerTerminationCondition: that reads the system clock, which an adjustment
+/// of the machine's time during a long study would move, stretching or cutting a budget.
+/// seconds must be small enough that now + seconds is representable (the CLI bounds it).
+ompl::base::PlannerTerminationCondition deadlineIn(double seconds);
+
 /// Runs planner on setup until limit holds (or the planner stops by itself).
 ///
 /// Improvements are recorded from the problem definition's intermediate-solution callback

@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -336,12 +335,8 @@ int runPlan(const Args& args) {
   const auto planner =
       algorithms::makePlanner(options.planner, setup.spaceInformation(), options.params);
 
-  using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(options.timeLimit));
-  const ompl::base::PlannerTerminationCondition limit(
-      [deadline] { return Clock::now() >= deadline; });
-  const algorithms::RunOutcome outcome = algorithms::runPlanner(setup, planner, limit);
+  const algorithms::RunOutcome outcome =
+      algorithms::runPlanner(setup, planner, algorithms::deadlineIn(options.timeLimit));
   printOutcome(options, seed, outcome);
   if (!outcome.solved) {
     return exitWithoutTeardown(1, options.teardown);

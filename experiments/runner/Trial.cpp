@@ -130,11 +130,8 @@ void runTrialChild(const Experiment& experiment, std::size_t configIndex, long t
         {"planning_starts", sinceEpoch(Clock::now())}});
   injectFault(config.label, trial);
 
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(experiment.time));
-  const ompl::base::PlannerTerminationCondition limit(
-      [deadline] { return Clock::now() >= deadline; });
-  const algorithms::RunOutcome outcome = algorithms::runPlanner(setup, planner, limit);
+  const algorithms::RunOutcome outcome =
+      algorithms::runPlanner(setup, planner, algorithms::deadlineIn(experiment.time));
 
   std::map<std::string, std::string> progress;
   for (const auto& [name, read] : planner->getPlannerProgressProperties()) {
