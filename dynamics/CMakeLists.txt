@@ -1,6 +1,7 @@
 add_library(btit_dynamics
   LtiSystem.cpp
   Models.cpp
+  PolynomialRoots.cpp
   Steering.cpp)
 target_link_libraries(btit_dynamics PUBLIC btit_common Eigen3::Eigen)
 

@@ -7,12 +7,11 @@
 #include <sstream>
 
 #include "common/Error.h"
+#include "dynamics/PolynomialRoots.h"
 
 namespace btit::dynamics {
 
 namespace {
-
-constexpr int kMaxCoeffs = 24;
 
 double factorial(int k) {
   double f = 1.0;
@@ -20,127 +19,11 @@ double factorial(int k) {
   return f;
 }
 
-// Horner evaluation of sum_k a[k] x^k and its derivative.
-inline void hornerWithDerivative(const double* a, int degree, double x, double& value,
-                                 double& slope) {
-  value = a[degree];
-  slope = 0.0;
-  for (int k = degree - 1; k >= 0; --k) {
-    slope = slope * x + value;
-    value = value * x + a[k];
-  }
-}
-
 // j! / (j - k)!: the factor of the k-th derivative of sigma^j at sigma = 1.
 inline double fallingFactorial(int j, int k) {
   double f = 1.0;
   for (int i = 0; i < k; ++i) f *= (j - i);
   return f;
-}
-
-inline double horner(const double* a, int degree, double x) {
-  double value = a[degree];
-  for (int k = degree - 1; k >= 0; --k) value = value * x + a[k];
-  return value;
-}
-
-// The root of a polynomial that is monotone on [lo, hi] and changes sign there. Newton steps
-// are taken while they stay inside the bracket; when they leave it, or have shrunk by less
-// than half for three steps in a row (far from a root of a degree-K polynomial, Newton only
-// shrinks x by about (K - 1) / K), the bracket is bisected instead, geometrically when it
-// spans orders of magnitude, since brackets from Cauchy's bound can be many decades wide.
-double bracketedRoot(const double* a, int degree, double lo, double hi, double fLo,
-                     double start = std::numeric_limits<double>::quiet_NaN()) {
-  const bool increasing = fLo < 0.0;
-  const auto split = [&] {
-    return lo > 0.0 && hi > 8.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
-  };
-  double x = start >= lo && start <= hi ? start : split();
-  double lastStep = std::numeric_limits<double>::infinity();
-  int slowSteps = 0;
-  for (int iteration = 0; iteration < 400; ++iteration) {
-    double f = 0.0;
-    double df = 0.0;
-    hornerWithDerivative(a, degree, x, f, df);
-    if (f == 0.0) return x;
-    if ((f < 0.0) == increasing) {
-      lo = x;
-    } else {
-      hi = x;
-    }
-    double next = df != 0.0 ? x - f / df : x;
-    const double step = std::abs(next - x);
-    slowSteps = step > 0.5 * lastStep ? slowSteps + 1 : 0;
-    if (!(next > lo && next < hi) || slowSteps >= 3) {
-      next = split();
-      slowSteps = 0;
-    }
-    lastStep = std::abs(next - x);
-    // A Newton step of relative size 1e-13 leaves an error of order 1e-26; a bisection step
-    // that small means the bracket is that small. Waiting for exact ulp-level steps instead
-    // lets rounding noise in f keep the iteration going.
-    if (lastStep <= 1e-13 * std::abs(next) ||
-        hi - lo <= 2.0 * std::numeric_limits<double>::epsilon() * hi) {
-      return next;
-    }
-    x = next;
-  }
-  return x;
-}
-
-// All roots in (0, hi) of q (degree K >= 2) at which q changes sign from negative to positive,
-// found by isolating the roots of every derivative in turn (between two consecutive roots of
-// q', q is monotone and has at most one root). Returns how many were written to `minima`.
-int risingRoots(const double* q, int degree, double hi, double* minima) {
-  // derivatives[level] holds the level-th derivative's coefficients (degree - level).
-  double derivatives[kMaxCoeffs][kMaxCoeffs];
-  std::copy(q, q + degree + 1, derivatives[0]);
-  for (int level = 1; level < degree; ++level) {
-    const int d = degree - level;
-    for (int k = 0; k <= d; ++k) derivatives[level][k] = derivatives[level - 1][k + 1] * (k + 1);
-  }
-  // Roots of the quadratic (degree-2) derivative in closed form (the stable formula).
-  double critical[kMaxCoeffs];
-  int count = 0;
-  {
-    const double* quad = derivatives[degree - 2];
-    const double discriminant = quad[1] * quad[1] - 4.0 * quad[2] * quad[0];
-    if (discriminant >= 0.0) {
-      const double half = -0.5 * (quad[1] + std::copysign(std::sqrt(discriminant), quad[1]));
-      double r1 = half / quad[2];
-      double r2 = half != 0.0 ? quad[0] / half : r1;
-      if (r1 > r2) std::swap(r1, r2);
-      if (r1 > 0.0 && r1 < hi) critical[count++] = r1;
-      if (r2 > 0.0 && r2 < hi && r2 != r1) critical[count++] = r2;
-    }
-  }
-  double points[kMaxCoeffs + 2];
-  double values[kMaxCoeffs + 2];
-  for (int level = degree - 3; level >= 0; --level) {
-    const double* poly = derivatives[level];
-    const int d = degree - level;
-    int np = 0;
-    points[np++] = 0.0;
-    for (int i = 0; i < count; ++i) points[np++] = critical[i];
-    points[np++] = hi;
-    for (int i = 0; i < np; ++i) values[i] = horner(poly, d, points[i]);
-    int found = 0;
-    for (int i = 0; i + 1 < np; ++i) {
-      const bool rising = values[i] < 0.0 && values[i + 1] >= 0.0;
-      const bool falling = values[i] > 0.0 && values[i + 1] <= 0.0;
-      if (level == 0 ? !rising : !(rising || falling)) continue;
-      double root = points[i + 1];
-      if (values[i + 1] != 0.0) root = bracketedRoot(poly, d, points[i], points[i + 1], values[i]);
-      critical[found++] = root;
-    }
-    count = found;
-  }
-  if (degree == 2) {
-    // q itself is the quadratic: q(0) = -1 < 0, so its first positive root is the rising one.
-    count = std::min(count, 1);
-  }
-  std::copy(critical, critical + count, minima);
-  return count;
 }
 
 }  // namespace
@@ -182,14 +65,31 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
   system_.validate();
   n_ = system_.stateDimension();
   m_ = system_.inputDimension();
-  const std::string who = "system '" + system_.name + "'";
   if (n_ > kMaxStates) {
-    throw InputError(describeInput(
-        who, "A", "steering supports at most " + std::to_string(kMaxStates) + " states"));
+    throw InputError(
+        describeInput("system '" + system_.name + "'", "A",
+                      "steering supports at most " + std::to_string(kMaxStates) + " states"));
   }
+  assignWeights();
+  Rinv_ = system_.R.inverse();
+  invertGramian(unitGramian());
+  orderIntegration();
+  hasOffset_ = system_.c.cwiseAbs().maxCoeff() > 0.0;
+  quarticFastPath_ = maxWeight_ == 2 && !hasOffset_;
+  detectChains();
+}
+
+void Steering::notGraded(const std::string& why) const {
+  throw InputError(describeInput(
+      "system '" + system_.name + "'", "(A, B)",
+      "steering needs a graded chain-of-integrators structure (every state is actuated or the "
+      "integral of states one level closer to the input): " +
+          why));
+}
+
+void Steering::assignWeights() {
   const auto& A = system_.A;
   const auto& B = system_.B;
-
   // Weights: 1 for actuated coordinates, w_j + 1 for the integral of a weight-w_j coordinate.
   weights_.assign(n_, 0);
   for (int i = 0; i < n_; ++i) {
@@ -202,13 +102,6 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
       }
     }
   }
-  const auto notGraded = [&](const std::string& why) {
-    throw InputError(describeInput(
-        who, "(A, B)",
-        "steering needs a graded chain-of-integrators structure (every state is actuated or the "
-        "integral of states one level closer to the input): " +
-            why));
-  };
   for (int i = 0; i < n_; ++i) {
     if (weights_[i] == 0) notGraded("state " + system_.stateNames[i] + " has no weight");
     if (B.row(i).cwiseAbs().maxCoeff() > 0.0 && weights_[i] != 1) {
@@ -223,9 +116,12 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
   }
   maxWeight_ = *std::max_element(weights_.begin(), weights_.end());
   if (2 * maxWeight_ + 1 > kMaxCoeffs) notGraded("chains are too long");
+}
 
+Eigen::MatrixXd Steering::unitGramian() const {
   // G(1)_ij = [A^(w_i-1) B R^-1 B^T A^T^(w_j-1)]_ij / ((w_i-1)! (w_j-1)! (w_i + w_j - 1)).
-  Rinv_ = system_.R.inverse();
+  const auto& A = system_.A;
+  const auto& B = system_.B;
   std::vector<Eigen::MatrixXd> powersB(maxWeight_);
   powersB[0] = B;
   for (int k = 1; k < maxWeight_; ++k) powersB[k] = A * powersB[k - 1];
@@ -237,7 +133,10 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
   for (int i = 0; i < n_; ++i) {
     for (int j = 0; j < n_; ++j) gramian(i, j) /= (weights_[i] + weights_[j] - 1);
   }
+  return gramian;
+}
 
+void Steering::invertGramian(const Eigen::MatrixXd& gramian) {
   // Invert G(1) block by block (connected components of its sparsity pattern) so that M keeps
   // exact zeros between independent chains and the per-pair work stays small.
   std::vector<int> component(n_);
@@ -257,27 +156,7 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
     for (int i = 0; i < n_; ++i) {
       if (root(i) == r) members.push_back(i);
     }
-    if (members.empty()) continue;
-    const int k = static_cast<int>(members.size());
-    // Equilibrate before inverting: the gains (g, l / I, 1 / m) make G(1) badly scaled, while
-    // D^-1 G(1) D^-1 with D = diag(sqrt(G_ii)) is close to a Hilbert matrix (condition ~1e4 for
-    // a chain of four), which keeps trajectory endpoints exact to ~1e-12.
-    Eigen::VectorXd scale(k);
-    for (int a = 0; a < k; ++a) scale(a) = std::sqrt(gramian(members[a], members[a]));
-    Eigen::MatrixXd block(k, k);
-    for (int a = 0; a < k; ++a) {
-      for (int b = 0; b < k; ++b) {
-        block(a, b) = gramian(members[a], members[b]) / (scale(a) * scale(b));
-      }
-    }
-    Eigen::LLT<Eigen::MatrixXd> llt(block);
-    if (llt.info() != Eigen::Success) notGraded("the unit-time Gramian is not positive definite");
-    const Eigen::MatrixXd blockInverse = llt.solve(Eigen::MatrixXd::Identity(k, k));
-    for (int a = 0; a < k; ++a) {
-      for (int b = 0; b < k; ++b) {
-        inverse(members[a], members[b]) = blockInverse(a, b) / (scale(a) * scale(b));
-      }
-    }
+    if (!members.empty()) invertBlock(gramian, members, inverse);
   }
   gramianInverseDense_ = inverse;
   for (int i = 0; i < n_; ++i) {
@@ -287,9 +166,37 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
       }
     }
   }
+}
 
+void Steering::invertBlock(const Eigen::MatrixXd& gramian, const std::vector<int>& members,
+                           Eigen::MatrixXd& inverse) const {
+  const int k = static_cast<int>(members.size());
+  // Equilibrate before inverting: the gains (g, l / I, 1 / m) make G(1) badly scaled, while
+  // D^-1 G(1) D^-1 with D = diag(sqrt(G_ii)) is close to a Hilbert matrix (condition ~1e4 for
+  // a chain of four), which keeps trajectory endpoints exact to ~1e-12.
+  Eigen::VectorXd scale(k);
+  for (int a = 0; a < k; ++a) scale(a) = std::sqrt(gramian(members[a], members[a]));
+  Eigen::MatrixXd block(k, k);
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b < k; ++b) {
+      block(a, b) = gramian(members[a], members[b]) / (scale(a) * scale(b));
+    }
+  }
+  Eigen::LLT<Eigen::MatrixXd> llt(block);
+  if (llt.info() != Eigen::Success) notGraded("the unit-time Gramian is not positive definite");
+  const Eigen::MatrixXd blockInverse = llt.solve(Eigen::MatrixXd::Identity(k, k));
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b < k; ++b) {
+      inverse(members[a], members[b]) = blockInverse(a, b) / (scale(a) * scale(b));
+    }
+  }
+}
+
+void Steering::orderIntegration() {
   // Coordinates in order of increasing weight, so that integrating along the chains sees every
   // source coordinate complete before its integral.
+  const auto& A = system_.A;
+  const auto& B = system_.B;
   order_.resize(n_);
   std::iota(order_.begin(), order_.end(), 0);
   std::stable_sort(order_.begin(), order_.end(),
@@ -302,9 +209,6 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
       if (B(i, l) != 0.0) inputEntries_.push_back({i, l, B(i, l)});
     }
   }
-  hasOffset_ = system_.c.cwiseAbs().maxCoeff() > 0.0;
-  quarticFastPath_ = maxWeight_ == 2 && !hasOffset_;
-  detectChains();
 }
 
 void Steering::detectChains() {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <string>
 #include <vector>
 
 #include "dynamics/LtiSystem.h"
@@ -89,14 +90,26 @@ class Steering {
 
   /// Integer weight (chain depth) of each state coordinate: 1 for directly actuated ones.
   const std::vector<int>& weights() const { return weights_; }
-  /// Degree of the stationarity polynomial in s = 1/tau.
-  int stationarityDegree() const { return 2 * maxWeight_; }
 
  private:
   static constexpr int kMaxCoeffs = 24;  // enough for weights up to 11
   static constexpr int kMaxStates = 32;
   using Poly = std::array<double, kMaxCoeffs>;
   using DriftTable = double[kMaxStates][kMaxCoeffs];
+
+  // The steps of the constructor. Throws the InputError that the system is not graded (why).
+  [[noreturn]] void notGraded(const std::string& why) const;
+  // Weights of the coordinates (weights_, maxWeight_), checking the graded structure.
+  void assignWeights();
+  // The unit-time controllability Gramian G(1) of the weighted chains.
+  Eigen::MatrixXd unitGramian() const;
+  // M = G(1)^-1 (gramianInverse_, gramianInverseDense_), by the blocks of G(1)'s sparsity.
+  void invertGramian(const Eigen::MatrixXd& gramian);
+  // The block of G(1) on the coordinates members, inverted into inverse (equilibrated LLT).
+  void invertBlock(const Eigen::MatrixXd& gramian, const std::vector<int>& members,
+                   Eigen::MatrixXd& inverse) const;
+  // order_, driftEntries_ and inputEntries_: A and B in order of increasing weight.
+  void orderIntegration();
 
   void checkState(const Eigen::VectorXd& x, const char* which) const;
   // Free drift from x0 as polynomials in tau: xbar_i(tau) = sum_k drift[i][k] tau^k.

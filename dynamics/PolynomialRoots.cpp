@@ -1,0 +1,62 @@
+#include "dynamics/PolynomialRoots.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace btit::dynamics {
+
+// Found by isolating the roots of every derivative in turn (between two consecutive roots of
+// q', q is monotone and has at most one root). Returns how many were written to `minima`.
+int risingRoots(const double* q, int degree, double hi, double* minima) {
+  // derivatives[level] holds the level-th derivative's coefficients (degree - level).
+  double derivatives[kMaxPolynomialCoefficients][kMaxPolynomialCoefficients];
+  std::copy(q, q + degree + 1, derivatives[0]);
+  for (int level = 1; level < degree; ++level) {
+    const int d = degree - level;
+    for (int k = 0; k <= d; ++k) derivatives[level][k] = derivatives[level - 1][k + 1] * (k + 1);
+  }
+  // Roots of the quadratic (degree-2) derivative in closed form (the stable formula).
+  double critical[kMaxPolynomialCoefficients];
+  int count = 0;
+  {
+    const double* quad = derivatives[degree - 2];
+    const double discriminant = quad[1] * quad[1] - 4.0 * quad[2] * quad[0];
+    if (discriminant >= 0.0) {
+      const double half = -0.5 * (quad[1] + std::copysign(std::sqrt(discriminant), quad[1]));
+      double r1 = half / quad[2];
+      double r2 = half != 0.0 ? quad[0] / half : r1;
+      if (r1 > r2) std::swap(r1, r2);
+      if (r1 > 0.0 && r1 < hi) critical[count++] = r1;
+      if (r2 > 0.0 && r2 < hi && r2 != r1) critical[count++] = r2;
+    }
+  }
+  double points[kMaxPolynomialCoefficients + 2];
+  double values[kMaxPolynomialCoefficients + 2];
+  for (int level = degree - 3; level >= 0; --level) {
+    const double* poly = derivatives[level];
+    const int d = degree - level;
+    int np = 0;
+    points[np++] = 0.0;
+    for (int i = 0; i < count; ++i) points[np++] = critical[i];
+    points[np++] = hi;
+    for (int i = 0; i < np; ++i) values[i] = horner(poly, d, points[i]);
+    int found = 0;
+    for (int i = 0; i + 1 < np; ++i) {
+      const bool rising = values[i] < 0.0 && values[i + 1] >= 0.0;
+      const bool falling = values[i] > 0.0 && values[i + 1] <= 0.0;
+      if (level == 0 ? !rising : !(rising || falling)) continue;
+      double root = points[i + 1];
+      if (values[i + 1] != 0.0) root = bracketedRoot(poly, d, points[i], points[i + 1], values[i]);
+      critical[found++] = root;
+    }
+    count = found;
+  }
+  if (degree == 2) {
+    // q itself is the quadratic: q(0) = -1 < 0, so its first positive root is the rising one.
+    count = std::min(count, 1);
+  }
+  std::copy(critical, critical + count, minima);
+  return count;
+}
+
+}  // namespace btit::dynamics

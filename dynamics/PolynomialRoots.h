@@ -1,0 +1,82 @@
+// Real roots of polynomials, as steering needs them: Horner evaluation, the root of a polynomial
+// monotone on a bracket, and the isolation of the rising roots of a polynomial on (0, hi) through
+// the roots of its derivatives. Coefficients are stored lowest degree first: a[k] of x^k.
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+namespace btit::dynamics {
+
+/// Most coefficients of a polynomial these functions take (degree <= 23; weights up to 11).
+inline constexpr int kMaxPolynomialCoefficients = 24;
+
+/// sum_k a[k] x^k for k = 0..degree, by Horner's scheme.
+inline double horner(const double* a, int degree, double x) {
+  double value = a[degree];
+  for (int k = degree - 1; k >= 0; --k) value = value * x + a[k];
+  return value;
+}
+
+/// sum_k a[k] x^k (value) and its derivative (slope) at x, by Horner's scheme.
+inline void hornerWithDerivative(const double* a, int degree, double x, double& value,
+                                 double& slope) {
+  value = a[degree];
+  slope = 0.0;
+  for (int k = degree - 1; k >= 0; --k) {
+    slope = slope * x + value;
+    value = value * x + a[k];
+  }
+}
+
+/// The root of a polynomial a of the given degree that is monotone on [lo, hi] and changes sign
+/// there (fLo: its value at lo); start, when inside the bracket, is the first guess.
+// Newton steps
+// are taken while they stay inside the bracket; when they leave it, or have shrunk by less
+// than half for three steps in a row (far from a root of a degree-K polynomial, Newton only
+// shrinks x by about (K - 1) / K), the bracket is bisected instead, geometrically when it
+// spans orders of magnitude, since brackets from Cauchy's bound can be many decades wide.
+inline double bracketedRoot(const double* a, int degree, double lo, double hi, double fLo,
+                            double start = std::numeric_limits<double>::quiet_NaN()) {
+  const bool increasing = fLo < 0.0;
+  const auto split = [&] {
+    return lo > 0.0 && hi > 8.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+  };
+  double x = start >= lo && start <= hi ? start : split();
+  double lastStep = std::numeric_limits<double>::infinity();
+  int slowSteps = 0;
+  for (int iteration = 0; iteration < 400; ++iteration) {
+    double f = 0.0;
+    double df = 0.0;
+    hornerWithDerivative(a, degree, x, f, df);
+    if (f == 0.0) return x;
+    if ((f < 0.0) == increasing) {
+      lo = x;
+    } else {
+      hi = x;
+    }
+    double next = df != 0.0 ? x - f / df : x;
+    const double step = std::abs(next - x);
+    slowSteps = step > 0.5 * lastStep ? slowSteps + 1 : 0;
+    if (!(next > lo && next < hi) || slowSteps >= 3) {
+      next = split();
+      slowSteps = 0;
+    }
+    lastStep = std::abs(next - x);
+    // A Newton step of relative size 1e-13 leaves an error of order 1e-26; a bisection step
+    // that small means the bracket is that small. Waiting for exact ulp-level steps instead
+    // lets rounding noise in f keep the iteration going.
+    if (lastStep <= 1e-13 * std::abs(next) ||
+        hi - lo <= 2.0 * std::numeric_limits<double>::epsilon() * hi) {
+      return next;
+    }
+    x = next;
+  }
+  return x;
+}
+
+/// The roots in (0, hi) at which q (degree 2..kMaxPolynomialCoefficients - 1, q(0) < 0) changes
+/// sign from negative to positive, in increasing order, written to minima; returns how many.
+int risingRoots(const double* q, int degree, double hi, double* minima);
+
+}  // namespace btit::dynamics
