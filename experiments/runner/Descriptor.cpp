@@ -200,30 +200,98 @@ json adapterToJson(const algorithms::kinodynamic::AdapterOptions& adapter, bool 
   return result;
 }
 
-Experiment resolveDescriptor(const std::string& path, const Overrides& overrides) {
-  const json patch = readJsonFile(path, "experiment descriptor");
-  const json& base = defaults();
+namespace {
+
+// Every key of the patch (the descriptor as written), of its adapter and of its planner
+// defaults must be one that defaults.json declares.
+void checkDescriptorKeys(const json& patch, const json& base, const std::string& path) {
   checkKeys(patch, keysOf(base), path, "");
   if (patch.contains("adapter") && !patch.at("adapter").is_null()) {
     checkKeys(patch.at("adapter"), keysOf(base.at("adapter")), path, "adapter");
   }
-  if (patch.contains("planner_defaults") && !patch.at("planner_defaults").is_null()) {
-    if (!patch.at("planner_defaults").is_object()) {
-      throw InputError(
-          describeInput(path, "planner_defaults",
-                        "must be an object, got " + shown(patch.at("planner_defaults"))));
+  if (!patch.contains("planner_defaults") || patch.at("planner_defaults").is_null()) {
+    return;
+  }
+  if (!patch.at("planner_defaults").is_object()) {
+    throw InputError(describeInput(
+        path, "planner_defaults", "must be an object, got " + shown(patch.at("planner_defaults"))));
+  }
+  for (const auto& [planner, entry] : patch.at("planner_defaults").items()) {
+    if (entry.is_null()) {
+      continue;
     }
-    for (const auto& [planner, entry] : patch.at("planner_defaults").items()) {
-      if (entry.is_null()) {
-        continue;
-      }
-      const std::string field = "planner_defaults." + planner;
-      checkKeys(entry, kPlannerDefaultKeys, path, field);
-      if (entry.contains("adapter") && !entry.at("adapter").is_null()) {
-        checkKeys(entry.at("adapter"), keysOf(base.at("adapter")), path, field + ".adapter");
-      }
+    const std::string field = "planner_defaults." + planner;
+    checkKeys(entry, kPlannerDefaultKeys, path, field);
+    if (entry.contains("adapter") && !entry.at("adapter").is_null()) {
+      checkKeys(entry.at("adapter"), keysOf(base.at("adapter")), path, field + ".adapter");
     }
   }
+}
+
+// One planner configuration (planners[i], at field) with everything it inherits filled in:
+// its label, its planner's defaults patched by its own parameters, and the adapter of the
+// descriptor patched by its planner's defaults and by its own.
+json expandedConfig(const json& config, const std::string& field, const json& plannerDefaults,
+                    const json& adapterBase, const json& base, const std::string& path) {
+  checkKeys(config, kConfigKeys, path, field);
+  const json& planner = required(config, "planner", path, field);
+  if (!planner.is_string()) {
+    throw InputError(
+        describeInput(path, field + ".planner", "must be a planner name, got " + shown(planner)));
+  }
+  const json entry = plannerDefaults.contains(planner.get<std::string>())
+                         ? plannerDefaults.at(planner.get<std::string>())
+                         : json::object();
+  json parameters = entry.value("parameters", json::object());
+  if (config.contains("parameters")) {
+    if (!config.at("parameters").is_object()) {
+      throw InputError(describeInput(path, field + ".parameters",
+                                     "must be an object, got " + shown(config.at("parameters"))));
+    }
+    parameters.merge_patch(config.at("parameters"));
+  }
+  json adapter = adapterBase;
+  if (entry.contains("adapter") && !entry.at("adapter").is_null()) {
+    adapter.merge_patch(entry.at("adapter"));
+  }
+  if (config.contains("adapter")) {
+    checkKeys(config.at("adapter"), keysOf(base.at("adapter")), path, field + ".adapter");
+    adapter.merge_patch(config.at("adapter"));
+  }
+  return {{"label", config.value("label", json(planner))},
+          {"planner", planner},
+          {"parameters", parameters},
+          {"adapter", adapter}};
+}
+
+// The planner configurations of the merged descriptor, each expanded (expandedConfig).
+json expandedPlanners(const json& merged, const json& base, const std::string& path) {
+  const json& planners = required(merged, "planners", path, "");
+  if (!planners.is_array() || planners.empty()) {
+    throw InputError(describeInput(
+        path, "planners",
+        "must be a non-empty list of planner configurations, got " + shown(planners)));
+  }
+  json adapterBase = merged.value("adapter", json());
+  if (!adapterBase.is_object()) {
+    throw InputError(
+        describeInput(path, "adapter", "must be an object, got " + shown(adapterBase)));
+  }
+  const json plannerDefaults = merged.value("planner_defaults", json::object());
+  json expanded = json::array();
+  for (std::size_t i = 0; i < planners.size(); ++i) {
+    expanded.push_back(expandedConfig(planners[i], "planners[" + std::to_string(i) + "]",
+                                      plannerDefaults, adapterBase, base, path));
+  }
+  return expanded;
+}
+
+}  // namespace
+
+Experiment resolveDescriptor(const std::string& path, const Overrides& overrides) {
+  const json patch = readJsonFile(path, "experiment descriptor");
+  const json& base = defaults();
+  checkDescriptorKeys(patch, base, path);
   json merged = base;
   merged.merge_patch(patch);
   if (overrides.trials) {
@@ -244,54 +312,7 @@ Experiment resolveDescriptor(const std::string& path, const Overrides& overrides
   resolved["problem"] =
       inlineProblem(required(merged, "problem", path, ""), directory, path, problemSource);
   resolved["problem_source"] = problemSource;
-
-  const json& planners = required(merged, "planners", path, "");
-  if (!planners.is_array() || planners.empty()) {
-    throw InputError(describeInput(
-        path, "planners",
-        "must be a non-empty list of planner configurations, got " + shown(planners)));
-  }
-  json adapterBase = merged.value("adapter", json());
-  if (!adapterBase.is_object()) {
-    throw InputError(
-        describeInput(path, "adapter", "must be an object, got " + shown(adapterBase)));
-  }
-  const json plannerDefaults = merged.value("planner_defaults", json::object());
-  json expanded = json::array();
-  for (std::size_t i = 0; i < planners.size(); ++i) {
-    const std::string field = "planners[" + std::to_string(i) + "]";
-    const json& config = planners[i];
-    checkKeys(config, kConfigKeys, path, field);
-    const json& planner = required(config, "planner", path, field);
-    if (!planner.is_string()) {
-      throw InputError(
-          describeInput(path, field + ".planner", "must be a planner name, got " + shown(planner)));
-    }
-    const json entry = plannerDefaults.contains(planner.get<std::string>())
-                           ? plannerDefaults.at(planner.get<std::string>())
-                           : json::object();
-    json parameters = entry.value("parameters", json::object());
-    if (config.contains("parameters")) {
-      if (!config.at("parameters").is_object()) {
-        throw InputError(describeInput(path, field + ".parameters",
-                                       "must be an object, got " + shown(config.at("parameters"))));
-      }
-      parameters.merge_patch(config.at("parameters"));
-    }
-    json adapter = adapterBase;
-    if (entry.contains("adapter") && !entry.at("adapter").is_null()) {
-      adapter.merge_patch(entry.at("adapter"));
-    }
-    if (config.contains("adapter")) {
-      checkKeys(config.at("adapter"), keysOf(base.at("adapter")), path, field + ".adapter");
-      adapter.merge_patch(config.at("adapter"));
-    }
-    expanded.push_back({{"label", config.value("label", json(planner))},
-                        {"planner", planner},
-                        {"parameters", parameters},
-                        {"adapter", adapter}});
-  }
-  resolved["planners"] = expanded;
+  resolved["planners"] = expandedPlanners(merged, base, path);
   for (const char* key : {"trials", "time", "cost_resolution", "seed"}) {
     // A key patched to null is gone; experimentFromResolved reports it as required.
     resolved[key] = merged.contains(key) ? merged.at(key) : json();
@@ -299,18 +320,10 @@ Experiment resolveDescriptor(const std::string& path, const Overrides& overrides
   return experimentFromResolved(resolved, path);
 }
 
-Experiment experimentFromResolved(const json& resolved, const std::string& source) {
-  if (!resolved.is_object()) {
-    throw InputError(describeInput(source, "", "must be a JSON object"));
-  }
-  Experiment experiment;
-  experiment.resolved = resolved;
-  const json& name = required(resolved, "name", source, "");
-  if (!name.is_string()) {
-    throw InputError(describeInput(source, "name", "must be a string, got " + shown(name)));
-  }
-  experiment.name = name.get<std::string>();
-  experiment.problem = required(resolved, "problem", source, "");
+namespace {
+
+// The budget of a resolved experiment: trials, time per trial, cost grid resolution, seed.
+void readBudget(const json& resolved, const std::string& source, Experiment& experiment) {
   experiment.trials =
       positiveInteger(required(resolved, "trials", source, ""), source, "trials", 100000000);
   experiment.time = positiveNumber(required(resolved, "time", source, ""), source, "time");
@@ -342,58 +355,73 @@ Experiment experimentFromResolved(const json& resolved, const std::string& sourc
         describeInput(source, "seed", "must be an integer in [0, 4294967295], got " + shown(seed)));
   }
   experiment.seed = static_cast<std::uint32_t>(seed.get<long long>());
+}
 
+// One resolved planner configuration (at field): a registered planner, a label not in labels
+// (added to it), its parameters as text and its adapter.
+PlannerConfig plannerConfigFrom(const json& config, const std::string& field,
+                                const std::string& source, std::set<std::string>& labels) {
+  checkKeys(config, kConfigKeys, source, field);
+  PlannerConfig parsed;
   const auto names = algorithms::plannerNames();
+  const json& planner = required(config, "planner", source, field);
+  if (!planner.is_string() ||
+      std::find(names.begin(), names.end(), planner.get<std::string>()) == names.end()) {
+    throw InputError(
+        describeInput(source, field + ".planner",
+                      "unknown planner " + shown(planner) + " (known: " + joined(names) + ")"));
+  }
+  parsed.planner = planner.get<std::string>();
+  const json& label = required(config, "label", source, field);
+  if (!label.is_string() || label.get<std::string>().empty() ||
+      label.get<std::string>().find_first_of("\n\r") != std::string::npos) {
+    throw InputError(describeInput(source, field + ".label",
+                                   "must be a non-empty one-line string, got " + shown(label)));
+  }
+  parsed.label = label.get<std::string>();
+  if (!labels.insert(parsed.label).second) {
+    throw InputError(
+        describeInput(source, field + ".label",
+                      "duplicate label " + shown(label) + " (each configuration needs its own)"));
+  }
+  const json& parameters = required(config, "parameters", source, field);
+  if (!parameters.is_object()) {
+    throw InputError(describeInput(source, field + ".parameters",
+                                   "must be an object, got " + shown(parameters)));
+  }
+  const std::string parametersField = field + ".parameters.";
+  for (const auto& [key, value] : parameters.items()) {
+    parsed.parameters[key] = parameterText(value, source, parametersField + key);
+  }
+  parsed.adapter =
+      adapterFromJson(required(config, "adapter", source, field), source, field + ".adapter");
+  parsed.adapter.heuristic = algorithms::findPlanner(parsed.planner).heuristic;
+  return parsed;
+}
+
+}  // namespace
+
+Experiment experimentFromResolved(const json& resolved, const std::string& source) {
+  if (!resolved.is_object()) {
+    throw InputError(describeInput(source, "", "must be a JSON object"));
+  }
+  Experiment experiment;
+  experiment.resolved = resolved;
+  const json& name = required(resolved, "name", source, "");
+  if (!name.is_string()) {
+    throw InputError(describeInput(source, "name", "must be a string, got " + shown(name)));
+  }
+  experiment.name = name.get<std::string>();
+  experiment.problem = required(resolved, "problem", source, "");
+  readBudget(resolved, source, experiment);
   std::set<std::string> labels;
   const json& planners = required(resolved, "planners", source, "");
   if (!planners.is_array() || planners.empty()) {
     throw InputError(describeInput(source, "planners", "must be a non-empty list"));
   }
   for (std::size_t i = 0; i < planners.size(); ++i) {
-    const std::string field = "planners[" + std::to_string(i) + "]";
-    const json& config = planners[i];
-    checkKeys(config, kConfigKeys, source, field);
-    PlannerConfig parsed;
-    const json& planner = required(config, "planner", source, field);
-    if (!planner.is_string() ||
-        std::find(names.begin(), names.end(), planner.get<std::string>()) == names.end()) {
-      std::string known;
-      for (const auto& knownName : names) {
-        if (!known.empty()) {
-          known += ", ";
-        }
-        known += knownName;
-      }
-      throw InputError(
-          describeInput(source, field + ".planner",
-                        "unknown planner " + shown(planner) + " (known: " + known + ")"));
-    }
-    parsed.planner = planner.get<std::string>();
-    const json& label = required(config, "label", source, field);
-    if (!label.is_string() || label.get<std::string>().empty() ||
-        label.get<std::string>().find_first_of("\n\r") != std::string::npos) {
-      throw InputError(describeInput(source, field + ".label",
-                                     "must be a non-empty one-line string, got " + shown(label)));
-    }
-    parsed.label = label.get<std::string>();
-    if (!labels.insert(parsed.label).second) {
-      throw InputError(
-          describeInput(source, field + ".label",
-                        "duplicate label " + shown(label) + " (each configuration needs its own)"));
-    }
-    const json& parameters = required(config, "parameters", source, field);
-    if (!parameters.is_object()) {
-      throw InputError(describeInput(source, field + ".parameters",
-                                     "must be an object, got " + shown(parameters)));
-    }
-    const std::string parametersField = field + ".parameters.";
-    for (const auto& [key, value] : parameters.items()) {
-      parsed.parameters[key] = parameterText(value, source, parametersField + key);
-    }
-    parsed.adapter =
-        adapterFromJson(required(config, "adapter", source, field), source, field + ".adapter");
-    parsed.adapter.heuristic = algorithms::findPlanner(parsed.planner).heuristic;
-    experiment.configs.push_back(std::move(parsed));
+    experiment.configs.push_back(
+        plannerConfigFrom(planners[i], "planners[" + std::to_string(i) + "]", source, labels));
   }
   return experiment;
 }
