@@ -150,17 +150,10 @@ std::vector<std::pair<double, double>> costGrid(const json& improvements, double
   return grid;
 }
 
-void exportOmplLog(const std::string& directory, std::ostream& log) {
-  const json descriptor = readDescriptor(directory);
-  const Experiment experiment =
-      experimentFromResolved(descriptor, (fs::path(directory) / "descriptor.json").string());
-  const std::vector<json> records = readTrials((fs::path(directory) / "trials.jsonl").string());
-  std::map<std::string, std::vector<const json*>> byLabel;
-  double totalTime = 0.0;
-  for (const auto& record : records) {
-    byLabel[record.value("label", "")].push_back(&record);
-    totalTime += record.value("wall_time", 0.0);
-  }
+namespace {
+
+// The machine and the date the results were made on (version.json), else this one and now.
+std::pair<std::string, std::string> hostAndDate(const std::string& directory) {
   std::string host = hostName();
   std::string date = utcNow();
   try {
@@ -171,7 +164,13 @@ void exportOmplLog(const std::string& directory, std::ostream& log) {
   } catch (const json::exception&) {
     // An absent or unreadable version.json leaves this machine and now.
   }
+  return {host, date};
+}
 
+// The log's header: the experiment, its properties and budget, and the status enum.
+void writeExperimentHeader(const json& descriptor, const Experiment& experiment,
+                           const std::string& directory, double totalTime, std::ostream& log) {
+  const auto [host, date] = hostAndDate(directory);
   log << "btit version " << BTIT_VERSION << "\n";
   log << "Experiment " << oneWord(experiment.name) << "\n";
   log << "3 experiment properties\n";
@@ -187,52 +186,74 @@ void exportOmplLog(const std::string& directory, std::ostream& log) {
   log << experiment.trials << " runs per planner\n";
   log << number(totalTime) << " seconds spent to collect the data\n";
   log << "1 enum type\n" << kStatusEnum << "\n";
+}
 
+// One planner's block: its common properties (parameters as its runs recorded them, adapter),
+// one line of run properties per run, and each run's cost on the grid of the experiment.
+void writePlannerBlock(const PlannerConfig& config, const std::vector<const json*>& runs,
+                       const Experiment& experiment, const std::vector<Property>& properties,
+                       std::ostream& log) {
+  log << config.label << "\n";
+  json parameters = json::object();
+  json adapter = adapterToJson(config.adapter, true);
+  for (const json* record : runs) {
+    if (at(*record, "parameters").is_object()) {
+      parameters = record->at("parameters");
+      break;
+    }
+  }
+  log << parameters.size() + adapter.size() + 1 << " common properties\n";
+  log << "planner = " << config.planner << "\n";
+  for (const auto& [name, value] : parameters.items()) {
+    log << name << " = " << (value.is_string() ? value.get<std::string>() : value.dump()) << "\n";
+  }
+  for (const auto& [name, value] : adapter.items()) {
+    log << "adapter." << name << " = "
+        << (value.is_string() ? value.get<std::string>() : value.dump()) << "\n";
+  }
+  log << properties.size() << " properties for each run\n";
+  for (const auto& property : properties) {
+    log << property.name << " " << property.type << "\n";
+  }
+  log << runs.size() << " runs\n";
+  for (const json* record : runs) {
+    for (const auto& property : properties) {
+      log << property.read(*record) << "; ";
+    }
+    log << "\n";
+  }
+  log << "2 progress properties for each run\n";
+  log << "time REAL\nbest cost REAL\n";
+  log << runs.size() << " runs\n";
+  for (const json* record : runs) {
+    const json improvements = record->value("improvements", json::array());
+    for (const auto& [t, cost] :
+         costGrid(improvements, experiment.time, experiment.costResolution)) {
+      log << number(t) << "," << number(cost) << ",;";
+    }
+    log << "\n";
+  }
+  log << ".\n";
+}
+
+}  // namespace
+
+void exportOmplLog(const std::string& directory, std::ostream& log) {
+  const json descriptor = readDescriptor(directory);
+  const Experiment experiment =
+      experimentFromResolved(descriptor, (fs::path(directory) / "descriptor.json").string());
+  const std::vector<json> records = readTrials((fs::path(directory) / "trials.jsonl").string());
+  std::map<std::string, std::vector<const json*>> byLabel;
+  double totalTime = 0.0;
+  for (const auto& record : records) {
+    byLabel[record.value("label", "")].push_back(&record);
+    totalTime += record.value("wall_time", 0.0);
+  }
+  writeExperimentHeader(descriptor, experiment, directory, totalTime, log);
   const auto properties = runProperties();
   log << experiment.configs.size() << " planners\n";
   for (const auto& config : experiment.configs) {
-    const auto& runs = byLabel[config.label];
-    log << config.label << "\n";
-    json parameters = json::object();
-    json adapter = adapterToJson(config.adapter, true);
-    for (const json* record : runs) {
-      if (at(*record, "parameters").is_object()) {
-        parameters = record->at("parameters");
-        break;
-      }
-    }
-    log << parameters.size() + adapter.size() + 1 << " common properties\n";
-    log << "planner = " << config.planner << "\n";
-    for (const auto& [name, value] : parameters.items()) {
-      log << name << " = " << (value.is_string() ? value.get<std::string>() : value.dump()) << "\n";
-    }
-    for (const auto& [name, value] : adapter.items()) {
-      log << "adapter." << name << " = "
-          << (value.is_string() ? value.get<std::string>() : value.dump()) << "\n";
-    }
-    log << properties.size() << " properties for each run\n";
-    for (const auto& property : properties) {
-      log << property.name << " " << property.type << "\n";
-    }
-    log << runs.size() << " runs\n";
-    for (const json* record : runs) {
-      for (const auto& property : properties) {
-        log << property.read(*record) << "; ";
-      }
-      log << "\n";
-    }
-    log << "2 progress properties for each run\n";
-    log << "time REAL\nbest cost REAL\n";
-    log << runs.size() << " runs\n";
-    for (const json* record : runs) {
-      const json improvements = record->value("improvements", json::array());
-      for (const auto& [t, cost] :
-           costGrid(improvements, experiment.time, experiment.costResolution)) {
-        log << number(t) << "," << number(cost) << ",;";
-      }
-      log << "\n";
-    }
-    log << ".\n";
+    writePlannerBlock(config, byLabel[config.label], experiment, properties, log);
   }
 }
 
