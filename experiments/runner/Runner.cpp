@@ -296,10 +296,12 @@ void validateInChild(const Experiment& experiment, const std::string& source) {
   }
 }
 
-RunSummary runExperiment(const Experiment& experiment, const RunOptions& options,
-                         std::ostream& progress) {
-  ResultsDirectory results(options.out, experiment.resolved);
-  RunSummary summary;
+namespace {
+
+// The trials of the experiment that this run (its shard) must still do, in the runner's order;
+// counts the shard's trials and those already finished in the results directory.
+std::deque<PendingTrial> pendingTrials(const Experiment& experiment, const RunOptions& options,
+                                       const ResultsDirectory& results, RunSummary& summary) {
   std::deque<PendingTrial> pending;
   for (long trial = 0; trial < experiment.trials; ++trial) {
     for (std::size_t config = 0; config < experiment.configs.size(); ++config) {
@@ -315,17 +317,106 @@ RunSummary runExperiment(const Experiment& experiment, const RunOptions& options
       pending.push_back({config, trial, ordinal});
     }
   }
+  return pending;
+}
 
-  struct sigaction stop {};
-  stop.sa_handler = onStop;
-  sigemptyset(&stop.sa_mask);
-  struct sigaction previousInt {};
-  struct sigaction previousTerm {};
-  gStop = 0;
-  ::sigaction(SIGINT, &stop, &previousInt);
-  ::sigaction(SIGTERM, &stop, &previousTerm);
-  ::signal(SIGPIPE, SIG_IGN);
+// SIGINT and SIGTERM set gStop while it lives (the run stops after its finished trials) and
+// get their previous handlers back after; SIGPIPE is ignored (a closed progress pipe).
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction stop {};
+    stop.sa_handler = onStop;
+    sigemptyset(&stop.sa_mask);
+    gStop = 0;
+    ::sigaction(SIGINT, &stop, &previousInt_);
+    ::sigaction(SIGTERM, &stop, &previousTerm_);
+    ::signal(SIGPIPE, SIG_IGN);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &previousInt_, nullptr);
+    ::sigaction(SIGTERM, &previousTerm_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
 
+ private:
+  struct sigaction previousInt_ {};
+  struct sigaction previousTerm_ {};
+};
+
+// Waits at most 20 ms for output of any running trial (a short timeout bounds how late a
+// deadline or a bare exit is noticed).
+void pollChildren(const std::list<Child>& running) {
+  std::vector<pollfd> fds;
+  for (const Child& child : running) {
+    if (child.eventFd >= 0) {
+      fds.push_back({child.eventFd, POLLIN, 0});
+    }
+    if (child.errFd >= 0) {
+      fds.push_back({child.errFd, POLLIN, 0});
+    }
+  }
+  ::poll(fds.data(), fds.size(), 20);
+}
+
+// Reads what the child wrote, kills it past its deadline, and reaps it when it has exited
+// (status and usage then set): true once it is gone, with its pipes read to their end.
+bool serviceChild(Child& child, double timeLimit, int& status, struct rusage& usage) {
+  for (int* fd : {&child.eventFd, &child.errFd}) {
+    if (*fd >= 0 && !readAvailable(*fd, fd == &child.eventFd ? child.events : child.err)) {
+      ::close(*fd);
+      *fd = -1;
+    }
+  }
+  noteEvents(child, timeLimit);
+  if (!child.killed && Clock::now() > child.deadline) {
+    ::kill(child.pid, SIGKILL);
+    child.killed = true;
+  }
+  // Both pipes at their end means the child is exiting: wait for it rather than poll again.
+  const bool closing = child.eventFd < 0 && child.errFd < 0;
+  const pid_t reaped = ::wait4(child.pid, &status, closing ? 0 : WNOHANG, &usage);
+  if (reaped != child.pid) {
+    return false;
+  }
+  child.reaped = Clock::now();
+  // The child is gone: whatever it wrote is in the pipes, and they end here.
+  for (int* fd : {&child.eventFd, &child.errFd}) {
+    if (*fd < 0) {
+      continue;
+    }
+    ::fcntl(*fd, F_SETFL, 0);
+    readAvailable(*fd, fd == &child.eventFd ? child.events : child.err);
+    ::close(*fd);
+    *fd = -1;
+  }
+  return true;
+}
+
+// Interrupted: unfinished trials are not results (a resumed run redoes them); they are killed.
+void killRunning(std::list<Child>& running) {
+  for (Child& child : running) {
+    ::kill(child.pid, SIGKILL);
+    int status = 0;
+    ::waitpid(child.pid, &status, 0);
+    if (child.eventFd >= 0) {
+      ::close(child.eventFd);
+    }
+    if (child.errFd >= 0) {
+      ::close(child.errFd);
+    }
+  }
+}
+
+}  // namespace
+
+RunSummary runExperiment(const Experiment& experiment, const RunOptions& options,
+                         std::ostream& progress) {
+  ResultsDirectory results(options.out, experiment.resolved);
+  RunSummary summary;
+  std::deque<PendingTrial> pending = pendingTrials(experiment, options, results, summary);
+  const StopSignals signals;
   ProgressDisplay display(progress, summary.total, summary.skipped, options.progressBar);
   std::list<Child> running;
   while ((!pending.empty() || !running.empty()) && !gStop) {
@@ -333,55 +424,19 @@ RunSummary runExperiment(const Experiment& experiment, const RunOptions& options
       running.push_back(spawnTrial(experiment, pending.front()));
       pending.pop_front();
     }
-    std::vector<pollfd> fds;
-    for (const Child& child : running) {
-      if (child.eventFd >= 0) {
-        fds.push_back({child.eventFd, POLLIN, 0});
-      }
-      if (child.errFd >= 0) {
-        fds.push_back({child.errFd, POLLIN, 0});
-      }
-    }
-    // A short timeout bounds how late a deadline or a bare exit is noticed.
-    ::poll(fds.data(), fds.size(), 20);
+    pollChildren(running);
     for (auto it = running.begin(); it != running.end();) {
-      Child& child = *it;
-      for (int* fd : {&child.eventFd, &child.errFd}) {
-        if (*fd >= 0 && !readAvailable(*fd, fd == &child.eventFd ? child.events : child.err)) {
-          ::close(*fd);
-          *fd = -1;
-        }
-      }
-      noteEvents(child, experiment.time);
-      if (!child.killed && Clock::now() > child.deadline) {
-        ::kill(child.pid, SIGKILL);
-        child.killed = true;
-      }
       int status = 0;
       struct rusage usage {};
-      // Both pipes at their end means the child is exiting: wait for it rather than poll again.
-      const bool closing = child.eventFd < 0 && child.errFd < 0;
-      const pid_t reaped = ::wait4(child.pid, &status, closing ? 0 : WNOHANG, &usage);
-      if (reaped != child.pid) {
+      if (!serviceChild(*it, experiment.time, status, usage)) {
         ++it;
         continue;
-      }
-      child.reaped = Clock::now();
-      // The child is gone: whatever it wrote is in the pipes, and they end here.
-      for (int* fd : {&child.eventFd, &child.errFd}) {
-        if (*fd < 0) {
-          continue;
-        }
-        ::fcntl(*fd, F_SETFL, 0);
-        readAvailable(*fd, fd == &child.eventFd ? child.events : child.err);
-        ::close(*fd);
-        *fd = -1;
       }
       if (gStop) {
         it = running.erase(it);
         continue;
       }
-      const json record = makeRecord(experiment, child, status, usage, options.jobs);
+      const json record = makeRecord(experiment, *it, status, usage, options.jobs);
       results.append(record);
       ++summary.ran;
       const std::string outcome = record.at("status").get<std::string>();
@@ -394,23 +449,10 @@ RunSummary runExperiment(const Experiment& experiment, const RunOptions& options
     display.tick();
   }
   if (gStop) {
-    // Interrupted: unfinished trials are not results; a resumed run redoes them.
-    for (Child& child : running) {
-      ::kill(child.pid, SIGKILL);
-      int status = 0;
-      ::waitpid(child.pid, &status, 0);
-      if (child.eventFd >= 0) {
-        ::close(child.eventFd);
-      }
-      if (child.errFd >= 0) {
-        ::close(child.errFd);
-      }
-    }
+    killRunning(running);
     summary.interrupted = true;
   }
   display.finish();
-  ::sigaction(SIGINT, &previousInt, nullptr);
-  ::sigaction(SIGTERM, &previousTerm, nullptr);
   return summary;
 }
 
