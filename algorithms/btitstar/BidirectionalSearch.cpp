@@ -342,39 +342,50 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
       policy_->onSuccessor(s, d, x, y, !pruned);
     }
     if (gOther < kInfinity && gy + gOther <= C) {  // Alg. 2 l. 14: y is in the other tree
-      if (improvingMeeting) {
-        VertexId join = kNoVertex;
-        std::vector<VertexId> path = meetingPath(y, join);
-        if (lazy_ && !validatePath(path, result)) {
-          if (aborted_) {
-            return ExpansionEnd::Aborted;  // the candidate is neither accepted nor rejected
-          }
-          ++result.lazyRepairs;  // the candidate had an invalid edge
-          if (options_.lazyRecovery == LazyRecovery::Rerun) {
-            return ExpansionEnd::CandidateRejected;  // LazySP: search again with what we know
-          }
-          const ExpansionEnd end = repair(result);
-          if (end != ExpansionEnd::Continue || !s.isClosed(d, x)) {
-            return end;  // x itself hung below the invalid edge: it is open again
-          }
-          continue;
-        }
-        acceptMeeting(std::move(path), join, result);  // Alg. 2 l. 17
-      }
-      bool stop = false;
-      {
-        HookTimer timer(hookClock_, kMeeting);
-        stop = policy_->onMeeting(s, d, x, y, gy + gOther, improvingMeeting);
-      }
-      if (stop && improvingMeeting) {
-        return ExpansionEnd::FirstIntersection;  // Alg. 2 l. 18-19
+      if (const auto end = meet(d, x, y, gy + gOther, improvingMeeting, result)) {
+        return *end;
       }
     }
   }
   return ExpansionEnd::Continue;
 }
 
-bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
+std::optional<BidirectionalSearch::ExpansionEnd> BidirectionalSearch::meet(Direction d, VertexId x,
+                                                                           VertexId y, double cost,
+                                                                           bool improving,
+                                                                           SearchResult& result) {
+  SearchState& s = *state_;
+  if (improving) {
+    VertexId join = kNoVertex;
+    std::vector<VertexId> path = meetingPath(y, join);
+    if (lazy_ && !validatePath(path, result)) {
+      if (aborted_) {
+        return ExpansionEnd::Aborted;  // the candidate is neither accepted nor rejected
+      }
+      ++result.lazyRepairs;  // the candidate had an invalid edge
+      if (options_.lazyRecovery == LazyRecovery::Rerun) {
+        return ExpansionEnd::CandidateRejected;  // LazySP: search again with what we know
+      }
+      const ExpansionEnd end = repair(result);
+      if (end != ExpansionEnd::Continue || !s.isClosed(d, x)) {
+        return end;  // x itself hung below the invalid edge: it is open again
+      }
+      return std::nullopt;
+    }
+    acceptMeeting(std::move(path), join, result);  // Alg. 2 l. 17
+  }
+  bool stop = false;
+  {
+    HookTimer timer(hookClock_, kMeeting);
+    stop = policy_->onMeeting(s, d, x, y, cost, improving);
+  }
+  if (stop && improving) {
+    return ExpansionEnd::FirstIntersection;  // Alg. 2 l. 18-19
+  }
+  return std::nullopt;
+}
+
+void BidirectionalSearch::beginSearch(double incumbent, SearchResult& result) {
   state_ = std::make_unique<SearchState>(graph_, options_.heuristicUpdate, incumbent,
                                          options_.inflation);
   SearchState& s = *state_;
@@ -400,42 +411,52 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
   if (s.root(Direction::Forward) == s.root(Direction::Backward) && 0.0 < s.incumbentCost()) {
     acceptMeeting({s.root(Direction::Forward)}, s.root(Direction::Forward), result);
   }
+}
 
+std::optional<StopReason> BidirectionalSearch::chooseSide(SideChoice& choice) {
+  const SearchState& s = *state_;
+  for (Direction d : kDirections) {
+    if (const QueueEntry* e = top(d)) {
+      choice.top[index(d)] = e->vertex;
+      choice.topKey[index(d)] = e->key;
+    }
+  }
+  if (choice.top[0] == kNoVertex && choice.top[1] == kNoVertex) {
+    return StopReason::QueuesEmpty;
+  }
+  if (!(s.incumbentCost() < kInfinity) &&
+      (choice.top[0] == kNoVertex || choice.top[1] == kNoVertex)) {
+    // No incumbent and no pruning yet: the empty side closed everything it reaches without
+    // meeting the other tree (which holds the other root), so this graph has no path
+    // (Alg. 1 l. 4 samples the next batch here). With C < inf pruning may have emptied it.
+    return StopReason::OneQueueEmpty;
+  }
+  // MEET_SPEC Sec. 1 "Choosing the side": smaller top key; tie: smaller g; then Forward.
+  const auto topG = [&](Direction d) {
+    return choice.top[index(d)] == kNoVertex ? kInfinity : s.costToCome(d, choice.top[index(d)]);
+  };
+  const bool forward =
+      choice.top[1] == kNoVertex ||
+      (choice.top[0] != kNoVertex && (choice.topKey[0] < choice.topKey[1] ||
+                                      (choice.topKey[0] == choice.topKey[1] &&
+                                       topG(Direction::Forward) <= topG(Direction::Backward))));
+  choice.side = forward ? Direction::Forward : Direction::Backward;
+  return std::nullopt;
+}
+
+bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
+  beginSearch(incumbent, result);
+  SearchState& s = *state_;
   while (true) {
     if (abortRequested()) {
       result.stopReason = StopReason::Aborted;
       return true;
     }
     SideChoice choice;
-    for (Direction d : kDirections) {
-      if (const QueueEntry* e = top(d)) {
-        choice.top[index(d)] = e->vertex;
-        choice.topKey[index(d)] = e->key;
-      }
-    }
-    if (choice.top[0] == kNoVertex && choice.top[1] == kNoVertex) {
-      result.stopReason = StopReason::QueuesEmpty;
+    if (const auto empty = chooseSide(choice)) {
+      result.stopReason = *empty;
       return true;
     }
-    if (!(s.incumbentCost() < kInfinity) &&
-        (choice.top[0] == kNoVertex || choice.top[1] == kNoVertex)) {
-      // No incumbent and no pruning yet: the empty side closed everything it reaches without
-      // meeting the other tree (which holds the other root), so this graph has no path
-      // (Alg. 1 l. 4 samples the next batch here). With C < inf pruning may have emptied it.
-      result.stopReason = StopReason::OneQueueEmpty;
-      return true;
-    }
-    // MEET_SPEC Sec. 1 "Choosing the side": smaller top key; tie: smaller g; then Forward.
-    const auto topG = [&](Direction d) {
-      return choice.top[index(d)] == kNoVertex ? kInfinity : s.costToCome(d, choice.top[index(d)]);
-    };
-    const bool forward =
-        choice.top[1] == kNoVertex ||
-        (choice.top[0] != kNoVertex && (choice.topKey[0] < choice.topKey[1] ||
-                                        (choice.topKey[0] == choice.topKey[1] &&
-                                         topG(Direction::Forward) <= topG(Direction::Backward))));
-    choice.side = forward ? Direction::Forward : Direction::Backward;
-
     ++result.terminationChecks;
     std::optional<StopReason> reason;
     {

@@ -192,9 +192,19 @@ class BidirectionalSearch {
   // One search from empty trees with incumbent C; false when (lazy) a candidate was rejected
   // and the search must be re-run with what it learned.
   bool search(double incumbent, SearchResult& result);
+  // The start of search(): a fresh state with incumbent C, the policy begun, both roots queued.
+  void beginSearch(double incumbent, SearchResult& result);
+  // Fills choice with both queues' tops and the side to expand; the reason to stop instead
+  // when both queues are empty, or one is while C = inf (Alg. 1 l. 4).
+  std::optional<StopReason> chooseSide(SideChoice& choice);
   void queue(Direction d, VertexId v);
   const QueueEntry* top(Direction d);
   ExpansionEnd expand(Direction d, SearchResult& result);
+  // Expanding x on d reached y, which the other tree holds, at total cost <= C (Alg. 2 l.
+  // 14-19): accepts an improving meeting (lazy: after validating its path) and asks the policy.
+  // How the expansion ends, or nullopt to go on with x's next arc.
+  std::optional<ExpansionEnd> meet(Direction d, VertexId x, VertexId y, double cost, bool improving,
+                                   SearchResult& result);
   // The path start .. goal through meeting vertex y along both parent chains, joined at the
   // shared vertex nearest the goal; join receives the vertex where the halves are joined.
   std::vector<VertexId> meetingPath(VertexId y, VertexId& join);
