@@ -18,30 +18,27 @@ descriptors and the command.
 """
 
 import argparse
-import gzip
 import json
 import os
 import statistics
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import trial_records  # noqa: E402
+
 
 def fail_input(message):
     print(f"budgets: {message}", file=sys.stderr)
-    raise SystemExit(2)
+    raise SystemExit(trial_records.EXIT_BAD_INPUT)
 
 
 def read_results(path):
     """(experiment name, trial records) of one results directory or trials.jsonl file."""
-    if os.path.isdir(path):
-        directory = path
-        file = os.path.join(path, "trials.jsonl")
-        if not os.path.exists(file) and os.path.exists(file + ".gz"):
-            file += ".gz"
-    else:
-        directory = os.path.dirname(path) or "."
-        file = path
-    if not os.path.exists(file):
-        fail_input(f"{file}: no such results file")
+    directory = path if os.path.isdir(path) else os.path.dirname(path) or "."
+    try:
+        file = trial_records.results_file(path)
+    except trial_records.TrialsError as error:
+        fail_input(str(error))
     name = os.path.basename(os.path.normpath(directory))
     descriptor = os.path.join(directory, "descriptor.json")
     if os.path.exists(descriptor):
@@ -50,22 +47,11 @@ def read_results(path):
                 name = json.load(stream).get("name", name)
         except (json.JSONDecodeError, AttributeError) as error:
             fail_input(f"{descriptor}: not a JSON object ({error})")
-    opener = gzip.open if file.endswith(".gz") else open
-    records = []
-    with opener(file, "rt", encoding="utf-8") as stream:
-        for number, line in enumerate(stream, 1):
-            if not line.strip():
-                continue
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError as error:
-                fail_input(f"{file}:{number}: not JSON ({error})")
-            if not isinstance(record, dict):
-                fail_input(f"{file}:{number}: not a JSON object")
-            for field in ("label", "time_limit"):
-                if field not in record:
-                    fail_input(f"{file}:{number}: field '{field}' missing")
-            records.append(record)
+    try:
+        records = [record for _, record in
+                   trial_records.read_trials(file, required=("label", "time_limit"))]
+    except trial_records.TrialsError as error:
+        fail_input(str(error))
     return name, records
 
 

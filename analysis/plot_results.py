@@ -34,7 +34,6 @@ on bad input, naming the file and the field; no output file is left behind then.
 
 import argparse
 import csv
-import gzip
 import json
 import math
 import os
@@ -43,6 +42,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import summarize  # noqa: E402
+import trial_records  # noqa: E402
 
 PROG = "plot_results.py"
 INF = float("inf")
@@ -66,19 +66,15 @@ def load(directories):
     for directory in directories:
         if not os.path.isdir(directory):
             raise InputError(f"{directory}: no such results directory")
-        file = os.path.join(directory, "trials.jsonl")
-        if not os.path.exists(file) and os.path.exists(file + ".gz"):
-            file += ".gz"
         try:
-            records = summarize.read_trials([directory])
-        except SystemExit as error:  # summarize's messages name the file and the line
-            raise InputError(str(error.code).removeprefix("summarize: ")) from None
-        opener = gzip.open if file.endswith(".gz") else open
-        with opener(file, "rt", encoding="utf-8") as stream:  # read_trials skips blank lines
-            numbers = [n for n, line in enumerate(stream, 1) if line.strip()]
-        for number, record in zip(numbers, records):
-            record["_source"] = f"{file}:{number}"
+            numbered = trial_records.read_trials(directory)
+        except trial_records.TrialsError as error:  # its messages name the file and the line
+            raise InputError(str(error)) from None
+        records = []
+        for source, record in numbered:
+            record["_source"] = source
             validate(record)
+            records.append(record)
         trials.extend(records)
         path = os.path.join(directory, "descriptor.json")
         descriptors[directory] = None

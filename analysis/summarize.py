@@ -17,11 +17,13 @@ Example:
 """
 
 import argparse
-import gzip
 import json
 import math
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import trial_records  # noqa: E402
 
 INF = float("inf")
 
@@ -69,29 +71,9 @@ def clopper_pearson(successes, n, confidence):
 
 
 def read_trials(paths):
-    """Trial records from results directories or trials.jsonl files, in file order."""
-    trials = []
-    for path in paths:
-        file = os.path.join(path, "trials.jsonl") if os.path.isdir(path) else path
-        if os.path.isdir(path) and not os.path.exists(file) and os.path.exists(file + ".gz"):
-            file += ".gz"  # committed results are compressed (paper/results)
-        if not os.path.exists(file):
-            raise SystemExit(f"summarize: {file}: no such results file")
-        opener = gzip.open if file.endswith(".gz") else open
-        with opener(file, "rt", encoding="utf-8") as stream:
-            for number, line in enumerate(stream, 1):
-                if not line.strip():
-                    continue
-                try:
-                    record = json.loads(line)
-                except json.JSONDecodeError as error:
-                    raise SystemExit(f"summarize: {file}:{number}: not JSON ({error})")
-                if not isinstance(record, dict):
-                    raise SystemExit(f"summarize: {file}:{number}: not a JSON object")
-                if "label" not in record:
-                    raise SystemExit(f"summarize: {file}:{number}: field 'label' missing")
-                trials.append(record)
-    return trials
+    """Trial records from results directories or trials.jsonl files, in file order (read by
+    trial_records; bad input raises trial_records.TrialsError naming the file and line)."""
+    return trial_records.records(paths)
 
 
 def summarise(trials, confidence):
@@ -168,9 +150,14 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if not 0.0 < args.confidence < 1.0:
         parser.error(f"--confidence: must be in (0, 1), got {args.confidence}")
-    rows = summarise(read_trials(args.results), args.confidence)
+    try:
+        rows = summarise(read_trials(args.results), args.confidence)
+    except trial_records.TrialsError as error:
+        print(f"summarize: {error}", file=sys.stderr)
+        return trial_records.EXIT_BAD_INPUT
     if not rows:
-        raise SystemExit("summarize: no trials in " + ", ".join(args.results))
+        print("summarize: no trials in " + ", ".join(args.results), file=sys.stderr)
+        return trial_records.EXIT_BAD_INPUT
     if args.json:
         json.dump(rows, sys.stdout, indent=1, default=lambda v: None)
         print()

@@ -25,6 +25,9 @@ import os
 import statistics
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import trial_records  # noqa: E402
+
 SECONDS = "termination seconds"
 CHECKS = "termination checks"
 EXPANSIONS = "vertex expansions"
@@ -38,7 +41,6 @@ class OverheadError(Exception):
 def read_results(path):
     """(lab, [records]) of one results directory (or a trials.jsonl beside descriptor.json)."""
     directory = path if os.path.isdir(path) else os.path.dirname(os.path.abspath(path))
-    trials = os.path.join(directory, "trials.jsonl") if os.path.isdir(path) else path
     descriptor = os.path.join(directory, "descriptor.json")
     lab = "unknown"
     if os.path.exists(descriptor):
@@ -49,18 +51,10 @@ def read_results(path):
             raise OverheadError(f"{descriptor}: malformed JSON: {e}") from e
         if isinstance(problem, str) and problem:
             lab = os.path.basename(problem).replace(".problem.json", "")
-    records = []
     try:
-        with open(trials, encoding="utf-8") as f:
-            for number, line in enumerate(f, 1):
-                if not line.strip():
-                    continue
-                try:
-                    records.append(json.loads(line))
-                except json.JSONDecodeError as e:
-                    raise OverheadError(f"{trials}:{number}: malformed JSON: {e}") from e
-    except OSError as e:
-        raise OverheadError(f"{trials}: cannot read: {e.strerror}") from e
+        records = [record for _, record in trial_records.read_trials(path, required=())]
+    except trial_records.TrialsError as error:
+        raise OverheadError(str(error)) from None
     return lab, records
 
 
@@ -132,7 +126,7 @@ def main(argv=None):
         rows, skipped = overhead_rows([read_results(p) for p in args.results])
     except OverheadError as e:
         print(f"termination_overhead: error: {e}", file=sys.stderr)
-        return 2
+        return trial_records.EXIT_BAD_INPUT
     if args.json:
         print(json.dumps({"rows": rows, "skipped": skipped}, indent=1))
     else:

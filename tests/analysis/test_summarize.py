@@ -118,7 +118,7 @@ class Summary(unittest.TestCase):
             path = os.path.join(folder, "trials.jsonl")
             with open(path, "w", encoding="utf-8") as out:
                 out.write(json.dumps(trial("A", 1, 1, 1)) + "\n{\"status\": \"solved\"}\n")
-            with self.assertRaises(SystemExit) as raised:
+            with self.assertRaises(sm.trial_records.TrialsError) as raised:
                 sm.read_trials([folder])
             self.assertIn(path + ":2", str(raised.exception))
             self.assertIn("label", str(raised.exception))
@@ -129,7 +129,7 @@ class Summary(unittest.TestCase):
                 path = os.path.join(folder, "trials.jsonl")
                 with open(path, "w", encoding="utf-8") as out:
                     out.write(json.dumps(trial("A", 1, 1, 1)) + "\n" + line + "\n")
-                with self.assertRaises(SystemExit) as raised:
+                with self.assertRaises(sm.trial_records.TrialsError) as raised:
                     sm.read_trials([folder])
                 self.assertIn(path + ":2: not a JSON object", str(raised.exception))
 
