@@ -16,7 +16,8 @@ namespace btit::runner {
 void exportOmplLog(const std::string& directory, std::ostream& log);
 
 /// One planner's best cost at each time of the grid res, 2 res, ... <= limit, from its
-/// improvement events ({time, cost}); infinity before the first solution.
+/// improvement events ({time, cost}); infinity before the first solution. analysis/plot_results.py
+/// computes its figures' grid itself (analysis/README.md says why the two differ and both exist).
 std::vector<std::pair<double, double>> costGrid(const nlohmann::json& improvements, double limit,
                                                 double resolution);
 
