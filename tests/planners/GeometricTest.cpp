@@ -145,6 +145,32 @@ std::shared_ptr<Planner> plannerFor(const Problem& problem,
   return planner;
 }
 
+// The tests that run both planners loop over which: BTIT* (0) and EIT* (1), not yet set up.
+ob::PlannerPtr plannerOf(int which, const ob::SpaceInformationPtr& si) {
+  if (which == 0) return std::make_shared<BTITstar>(si);
+  return std::make_shared<EITstar>(si);
+}
+
+// plannerFor of BTIT* (which = 0) or EIT* (1): params set, problem set, set up.
+ob::PlannerPtr plannerFor(int which, const Problem& problem,
+                          const std::map<std::string, std::string>& params) {
+  if (which == 0) return plannerFor<BTITstar>(problem, params);
+  return plannerFor<EITstar>(problem, params);
+}
+
+// A problem on si (configured and set up by the caller) from start to goal (coordinates of
+// the space's states, as ScopedState's operator[] numbers them), minimising path length.
+Problem lengthProblem(const ob::SpaceInformationPtr& si, const std::vector<double>& startAt,
+                      const std::vector<double>& goalAt) {
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  for (std::size_t i = 0; i < startAt.size(); ++i) start[i] = startAt[i];
+  for (std::size_t i = 0; i < goalAt.size(); ++i) goal[i] = goalAt[i];
+  pdef->setStartAndGoalStates(start, goal);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  return {si, pdef};
+}
+
 // Dijkstra on a planner's graph: its states, r-disc by si->distance within its last radius plus
 // the root pair, arcs priced by the objective and checked by si->checkMotion; from -> to.
 template <typename Planner>
@@ -251,12 +277,7 @@ Problem thinWall(double resolution) {
   });
   si->setStateValidityCheckingResolution(resolution);
   si->setup();
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> start(space), goal(space);
-  start[0] = 0.1, start[1] = 0.5, goal[0] = 0.9, goal[1] = 0.5;
-  pdef->setStartAndGoalStates(start, goal);
-  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-  return {si, pdef};
+  return lengthProblem(si, {0.1, 0.5}, {0.9, 0.5});
 }
 
 TEST(GeometricResolution, EdgeChecksAreTheStatesOfOmplsDiscreteMotionValidator) {
@@ -303,12 +324,7 @@ TEST(GeometricResolution, PlannersCrossAThinWallExactlyWhenTheResolutionLetsOmpl
       const ob::State* goal = problem.pdef->getGoal()->as<ob::GoalState>()->getState();
       const bool directValid = problem.si->checkMotion(start, goal);
       EXPECT_EQ(directValid, resolution > 0.01);
-      ob::PlannerPtr planner;
-      if (which == 0) {
-        planner = plannerFor<BTITstar>(problem, {{"max_batches", "6"}});
-      } else {
-        planner = plannerFor<EITstar>(problem, {{"max_batches", "6"}});
-      }
+      const ob::PlannerPtr planner = plannerFor(which, problem, {{"max_batches", "6"}});
       EXPECT_EQ(planner->solve(kNever), ob::PlannerStatus::EXACT_SOLUTION) << planner->getName();
       const auto path = problem.pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
       EXPECT_TRUE(path->check()) << planner->getName();
@@ -348,18 +364,9 @@ TEST(GeometricResolution, AUsersMotionValidatorHasTheLastWord) {
     si->setStateValidityChecker([](const ob::State*) { return true; });
     si->setMotionValidator(std::make_shared<GapLineValidator>(si));
     si->setup();
-    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-    ob::ScopedState<> start(space), goal(space);
-    start[0] = 0.1, start[1] = 0.1, goal[0] = 0.9, goal[1] = 0.1;
-    pdef->setStartAndGoalStates(start, goal);
-    pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-    const Problem problem{si, pdef};
-    ob::PlannerPtr planner;
-    if (which == 0) {
-      planner = plannerFor<BTITstar>(problem, {{"max_batches", "6"}});
-    } else {
-      planner = plannerFor<EITstar>(problem, {{"max_batches", "6"}});
-    }
+    const Problem problem = lengthProblem(si, {0.1, 0.1}, {0.9, 0.1});
+    const auto& pdef = problem.pdef;
+    const ob::PlannerPtr planner = plannerFor(which, problem, {{"max_batches", "6"}});
     EXPECT_EQ(planner->solve(kNever), ob::PlannerStatus::EXACT_SOLUTION) << planner->getName();
     const auto path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
     for (std::size_t i = 1; i < path->getStateCount(); ++i) {
@@ -392,12 +399,7 @@ TEST(GeometricSE2, BothPlannersFindValidPathsWhoseCostIsTheirLength) {
     pdef->setStartAndGoalStates(start, goal);
     const auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
     pdef->setOptimizationObjective(objective);
-    ob::PlannerPtr planner;
-    if (which == 0) {
-      planner = std::make_shared<BTITstar>(si);
-    } else {
-      planner = std::make_shared<EITstar>(si);
-    }
+    const ob::PlannerPtr planner = plannerOf(which, si);
     planner->params().setParam("max_batches", "10");
     planner->setProblemDefinition(pdef);
     planner->setup();
@@ -426,11 +428,7 @@ TEST(GeometricOmplPlanner, ParametersProgressTerminationAndApproximateSolutions)
       return !inWalls;
     });
     si->setup();
-    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-    ob::ScopedState<> start(space), goal(space);
-    start[0] = 0.1, start[1] = 0.1, goal[0] = 0.8, goal[1] = 0.8;
-    pdef->setStartAndGoalStates(start, goal);
-    pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+    const auto pdef = lengthProblem(si, {0.1, 0.1}, {0.8, 0.8}).pdef;
     ob::PlannerPtr planner;
     if (which == 0) {
       planner = std::make_shared<BTITstar>(si);
@@ -480,12 +478,7 @@ TEST(GeometricOmplPlanner, ASatisfiedObjectiveEndsSolveAsForOmplsPlanners) {
   for (int which = 0; which < 2; ++which) {
     const Problem problem = boxProblem(2, 21, false);
     problem.pdef->getOptimizationObjective()->setCostThreshold(ob::Cost(10.0));
-    ob::PlannerPtr planner;
-    if (which == 0) {
-      planner = plannerFor<BTITstar>(problem, {});
-    } else {
-      planner = plannerFor<EITstar>(problem, {});
-    }
+    const ob::PlannerPtr planner = plannerFor(which, problem, {});
     // No batch limit, a condition that never fires: only the satisfied objective stops it.
     EXPECT_EQ(planner->solve(kNever), ob::PlannerStatus::EXACT_SOLUTION) << planner->getName();
     EXPECT_TRUE(problem.pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->check());
@@ -517,12 +510,7 @@ struct BadCase {
 void expectRefused(const std::function<Problem()>& make, int which, const BadCase& expected) {
   SCOPED_TRACE(expected.name + (which == 0 ? " (btitstar)" : " (eitstar)"));
   const Problem problem = make();
-  ob::PlannerPtr planner;
-  if (which == 0) {
-    planner = std::make_shared<BTITstar>(problem.si);
-  } else {
-    planner = std::make_shared<EITstar>(problem.si);
-  }
+  const ob::PlannerPtr planner = plannerOf(which, problem.si);
   planner->setProblemDefinition(problem.pdef);
   Messages messages;
   planner->setup();
@@ -538,12 +526,7 @@ Problem plainR2(const std::function<void(ob::RealVectorStateSpace&)>& bounds) {
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([](const ob::State*) { return true; });
   si->setup();
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> start(space), goal(space);
-  start[0] = 0.1, start[1] = 0.1, goal[0] = 0.9, goal[1] = 0.9;
-  pdef->setStartAndGoalStates(start, goal);
-  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-  return {si, pdef};
+  return lengthProblem(si, {0.1, 0.1}, {0.9, 0.9});
 }
 
 const auto kUnitBounds = [](ob::RealVectorStateSpace& space) { space.setBounds(0.0, 1.0); };
@@ -601,12 +584,7 @@ TEST(GeometricBadInput, ProblemsThePlannersCannotHandleEndInAnOmplErrorAndAStatu
           auto si = std::make_shared<ob::SpaceInformation>(space);
           si->setStateValidityChecker([](const ob::State*) { return true; });
           si->setup();
-          auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-          ob::ScopedState<> start(space), goal(space);
-          start[0] = 0.0, goal[0] = 2.0;
-          pdef->setStartAndGoalStates(start, goal);
-          pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-          return Problem{si, pdef};
+          return lengthProblem(si, {0.0}, {2.0});
         },
         which, {"no informed sampler for SO(2)", ob::PlannerStatus::ABORT, "cannot sample"});
     expectRefused(
@@ -631,12 +609,7 @@ TEST(GeometricBadInput, ASpaceWithoutBoundsIsRefusedBySpaceInformationSetup) {
     ob::ScopedState<> start(space), goal(space);
     start[0] = 0.0, start[1] = 0.0, goal[0] = 0.0, goal[1] = 0.0;
     pdef->setStartAndGoalStates(start, goal);
-    ob::PlannerPtr planner;
-    if (which == 0) {
-      planner = std::make_shared<BTITstar>(si);
-    } else {
-      planner = std::make_shared<EITstar>(si);
-    }
+    const ob::PlannerPtr planner = plannerOf(which, si);
     planner->setProblemDefinition(pdef);
     try {
       planner->setup();
@@ -653,12 +626,7 @@ TEST(GeometricBadInput, NoObjectiveWarnsAndOptimisesPathLengthAsOmplsPlannersDo)
   for (int which = 0; which < 2; ++which) {
     Problem problem = plainR2(kUnitBounds);
     problem.pdef->setOptimizationObjective(nullptr);
-    ob::PlannerPtr planner;
-    if (which == 0) {
-      planner = std::make_shared<BTITstar>(problem.si);
-    } else {
-      planner = std::make_shared<EITstar>(problem.si);
-    }
+    const ob::PlannerPtr planner = plannerOf(which, problem.si);
     planner->params().setParam("max_batches", "1");
     planner->setProblemDefinition(problem.pdef);
     Messages messages;
@@ -676,11 +644,7 @@ TEST(GeometricBadInput, BTITstarWithUniformSamplingPlansWhereNoInformedSamplerEx
     return std::abs(s->as<ob::SO2StateSpace::StateType>()->value - 1.0) > 0.2;
   });
   si->setup();
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> start(space), goal(space);
-  start[0] = 0.0, goal[0] = 2.0;
-  pdef->setStartAndGoalStates(start, goal);
-  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  const auto pdef = lengthProblem(si, {0.0}, {2.0}).pdef;
   auto planner = std::make_shared<BTITstar>(si);
   planner->params().setParam("sampling", "uniform");
   planner->params().setParam("max_batches", "3");
