@@ -175,6 +175,196 @@ std::unique_ptr<btitstar::TerminationPolicy> makeBenchPolicy(const std::string& 
   return btitstar::makeTerminationPolicy(name);
 }
 
+// Builds a workload in three steps (tables, the initial open lists, the recorded expansions),
+// drawing from one random stream in that order, so that a seed gives one workload.
+class TerminationWorkload::Builder {
+ public:
+  Builder(TerminationWorkload& workload, const RecordedSearch& data, std::size_t openSize,
+          std::uint64_t seed)
+      : w_(workload),
+        data_(data),
+        openSize_(openSize),
+        random_(seed),
+        stepCount_(std::max<std::size_t>(8192, openSize / 8)),
+        vertices_(2 + openSize + stepCount_) {}
+
+  // Vertex ids in random order (0 and 1 are the roots, then the open vertices, then one new
+  // vertex per step), empty trees, and every vertex's h on each side from that side's
+  // recorded open lists (overwritten where a recorded pair or arc gives it).
+  void initialiseTables() {
+    ids_.resize(vertices_ - 2);
+    std::iota(ids_.begin(), ids_.end(), VertexId{2});
+    std::shuffle(ids_.begin(), ids_.end(), random_);
+    auto& h = w_.graph_->h;
+    for (std::size_t i = 0; i < 2; ++i) {
+      g_[i].assign(vertices_, kInfinity);
+      parent_[i].assign(vertices_, kNoVertex);
+      closed_[i].assign(vertices_, 0);
+      h[i].assign(vertices_, 0.0);
+      openPosition_[i].assign(vertices_, SIZE_MAX);
+    }
+    for (std::size_t v = 2; v < vertices_; ++v) {
+      for (std::size_t i = 0; i < 2; ++i) {
+        h[i][v] = data_.open[i][pick(data_.open[i].size())].second;
+      }
+    }
+    const double rootH = data_.incumbent / 2.0;
+    h[0][0] = rootH;  // start: h_F = an estimate of c*(start, goal), h_B = 0
+    h[1][1] = rootH;
+    h[1][0] = h[0][1] = 0.0;
+    g_[0][0] = g_[1][1] = 0.0;
+    closed_[0][0] = closed_[1][1] = 1;
+  }
+
+  // openCount_ open vertices per side, children of that side's root, g and h drawn from the
+  // recorded open lists.
+  void openInitialLists() {
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      for (std::size_t n = 0; n < w_.openCount_[i]; ++n) {
+        const VertexId v = ids_[next++];
+        const auto [gv, hv] = data_.open[i][pick(data_.open[i].size())];
+        g_[i][v] = gv * jitter_(random_);
+        w_.graph_->h[i][v] = hv;
+        parent_[i][v] = static_cast<VertexId>(i);  // the root of that side
+        queue(i, v);
+        w_.initialOpen_[i].push_back(v);
+      }
+    }
+  }
+
+  // The expansions: each step picks the side as the search does, closes its top and queues
+  // successors as the recorded search did.
+  void expandSteps() {
+    for (std::size_t t = 0; t < stepCount_; ++t) w_.steps_.push_back(step(t));
+  }
+
+  // C above every key: the search goes on and every condition is evaluated (a running search
+  // has queued nothing with k >= C anyway: pruning).
+  double incumbent() const { return 1.001 * std::max(maxKey_, meetingCost_); }
+
+ private:
+  struct Entry {
+    double key;
+    double g;
+    VertexId v;
+    bool operator>(const Entry& o) const { return key != o.key ? key > o.key : g > o.g; }
+  };
+  using Queue = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
+
+  std::size_t pick(std::size_t size) {
+    return std::uniform_int_distribution<std::size_t>(0, size - 1)(random_);
+  }
+
+  void queue(std::size_t i, VertexId v) {
+    const double gv = g_[i][v];
+    const double k = gv + std::max(w_.graph_->h[i][v], gv);  // heuristic update on: max(f, 2g)
+    maxKey_ = std::max(maxKey_, k);
+    queues_[i].push({k, gv, v});
+    if (openPosition_[i][v] == SIZE_MAX) {
+      openPosition_[i][v] = openIds_[i].size();
+      openIds_[i].push_back(v);
+    }
+  }
+
+  void unopen(std::size_t i, VertexId v) {
+    const std::size_t at = openPosition_[i][v];
+    openIds_[i][at] = openIds_[i].back();
+    openPosition_[i][openIds_[i][at]] = at;
+    openIds_[i].pop_back();
+    openPosition_[i][v] = SIZE_MAX;
+  }
+
+  // Both queues' live tops and the side the search would expand (MEET_SPEC Sec. 1).
+  btitstar::SideChoice chooseSide() {
+    btitstar::SideChoice choice;
+    for (std::size_t i = 0; i < 2; ++i) {
+      Queue& q = queues_[i];
+      while (!q.empty() && (closed_[i][q.top().v] || q.top().g != g_[i][q.top().v])) q.pop();
+      if (!q.empty()) {
+        choice.top[i] = q.top().v;
+        choice.topKey[i] = q.top().key;
+      }
+    }
+    const auto topG = [&](std::size_t i) {
+      return choice.top[i] == kNoVertex ? kInfinity : g_[i][choice.top[i]];
+    };
+    const bool forward = choice.top[1] == kNoVertex ||
+                         (choice.top[0] != kNoVertex &&
+                          (choice.topKey[0] < choice.topKey[1] ||
+                           (choice.topKey[0] == choice.topKey[1] && topG(0) <= topG(1))));
+    choice.side = forward ? Direction::Forward : Direction::Backward;
+    return choice;
+  }
+
+  // The meeting of the first step: its new vertex is already in the other tree (o). The state
+  // before this step is the one every replay starts from.
+  void placeMeeting(std::size_t o) {
+    const VertexId meetingVertex = ids_[openSize_];
+    g_[o][meetingVertex] = data_.open[o][pick(data_.open[o].size())].first;
+    parent_[o][meetingVertex] = static_cast<VertexId>(o);
+    closed_[o][meetingVertex] = 1;
+    w_.initialG_ = g_;
+    w_.initialParent_ = parent_;
+    w_.initialClosed_ = closed_;
+  }
+
+  Step step(std::size_t t) {
+    Step step;
+    step.choice = chooseSide();
+    const std::size_t i = index(step.choice.side);
+    const VertexId x = step.choice.top[i];
+    step.x = x;
+    if (t == 0) placeMeeting(1 - i);
+    closed_[i][x] = 1;
+    queues_[i].pop();
+    unopen(i, x);
+    step.begin = static_cast<std::uint32_t>(w_.successors_.size());
+    // One new vertex keeps the open list at its size; the recorded count says how many more
+    // successors this expansion queued, each an open vertex whose g improves.
+    const int queued = std::max(1, data_.queuedPerExpansion[pick(data_.queuedPerExpansion.size())]);
+    for (int s = 0; s < queued; ++s) {
+      const auto [dg, dh] = data_.arcs[i][pick(data_.arcs[i].size())];
+      const double gy = (g_[i][x] + std::max(dg, 1e-9)) * jitter_(random_);
+      VertexId y = kNoVertex;
+      if (s == 0) {
+        y = ids_[openSize_ + t];
+        w_.graph_->h[i][y] = std::max(0.0, w_.graph_->h[i][x] + dh);
+        if (t == 0) meetingCost_ = gy + g_[1 - i][y];
+      } else {
+        const VertexId z = openIds_[i][pick(openIds_[i].size())];
+        if (!(gy < g_[i][z])) continue;  // this arc does not improve z
+        y = z;
+      }
+      g_[i][y] = gy;
+      parent_[i][y] = x;
+      queue(i, y);
+      w_.successors_.push_back({y, gy, s == 0 && t == 0, meetingCost_});
+    }
+    step.end = static_cast<std::uint32_t>(w_.successors_.size());
+    return step;
+  }
+
+  TerminationWorkload& w_;
+  const RecordedSearch& data_;
+  const std::size_t openSize_;
+  std::mt19937_64 random_;
+  // Ties are broken by the search's order rules; a tiny jitter keeps resampled values distinct
+  // so that "g changed" (the lazy-deletion test of the queues and of mm's heaps) stays exact.
+  std::uniform_real_distribution<double> jitter_{1.0, 1.0 + 1e-9};
+  const std::size_t stepCount_;
+  const std::size_t vertices_;
+  std::vector<VertexId> ids_;
+  std::array<std::vector<double>, 2> g_;
+  std::array<std::vector<VertexId>, 2> parent_;
+  std::array<std::vector<char>, 2> closed_;
+  std::array<Queue, 2> queues_;
+  std::array<std::vector<VertexId>, 2> openIds_;
+  std::array<std::vector<std::size_t>, 2> openPosition_;
+  double maxKey_ = 0.0;
+  double meetingCost_ = 0.0;
+};
+
 TerminationWorkload::TerminationWorkload(const RecordedSearch& data, std::size_t openSize,
                                          std::uint64_t seed)
     : graph_(std::make_unique<Table>()) {
@@ -184,159 +374,17 @@ TerminationWorkload::TerminationWorkload(const RecordedSearch& data, std::size_t
         "got " +
         std::to_string(openSize));
   }
-  std::mt19937_64 random(seed);
-  const auto pick = [&random](std::size_t size) {
-    return std::uniform_int_distribution<std::size_t>(0, size - 1)(random);
-  };
-  // Ties are broken by the search's order rules; a tiny jitter keeps resampled values distinct
-  // so that "g changed" (the lazy-deletion test of the queues and of mm's heaps) stays exact.
-  std::uniform_real_distribution<double> jitter(1.0, 1.0 + 1e-9);
   const double shareForward = static_cast<double>(data.open[0].size()) /
                               static_cast<double>(data.open[0].size() + data.open[1].size());
   openCount_[0] = std::clamp<std::size_t>(
       static_cast<std::size_t>(std::llround(shareForward * static_cast<double>(openSize))), 1,
       openSize - 1);
   openCount_[1] = openSize - openCount_[0];
-  const std::size_t stepCount = std::max<std::size_t>(8192, openSize / 8);
-  const std::size_t vertices = 2 + openSize + stepCount;
-
-  // Vertex ids in random order: 0 and 1 are the roots, then the open vertices, then one new
-  // vertex per step.
-  std::vector<VertexId> ids(vertices - 2);
-  std::iota(ids.begin(), ids.end(), VertexId{2});
-  std::shuffle(ids.begin(), ids.end(), random);
-  std::array<std::vector<double>, 2> g;
-  std::array<std::vector<VertexId>, 2> parent;
-  std::array<std::vector<char>, 2> closed;
-  for (std::size_t i = 0; i < 2; ++i) {
-    g[i].assign(vertices, kInfinity);
-    parent[i].assign(vertices, kNoVertex);
-    closed[i].assign(vertices, 0);
-    graph_->h[i].assign(vertices, 0.0);
-  }
-  // Every vertex's h on each side from that side's recorded open lists (overwritten below
-  // where a recorded pair or arc gives it).
-  for (std::size_t v = 2; v < vertices; ++v) {
-    for (std::size_t i = 0; i < 2; ++i) {
-      graph_->h[i][v] = data.open[i][pick(data.open[i].size())].second;
-    }
-  }
-  const double rootH = data.incumbent / 2.0;
-  graph_->h[0][0] = rootH;  // start: h_F = an estimate of c*(start, goal), h_B = 0
-  graph_->h[1][1] = rootH;
-  graph_->h[1][0] = graph_->h[0][1] = 0.0;
-  g[0][0] = g[1][1] = 0.0;
-  closed[0][0] = closed[1][1] = 1;
-
-  struct Entry {
-    double key;
-    double g;
-    VertexId v;
-    bool operator>(const Entry& o) const { return key != o.key ? key > o.key : g > o.g; }
-  };
-  using Queue = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
-  std::array<Queue, 2> queues;
-  std::array<std::vector<VertexId>, 2> openIds;
-  std::array<std::vector<std::size_t>, 2> openPosition;
-  for (std::size_t i = 0; i < 2; ++i) openPosition[i].assign(vertices, SIZE_MAX);
-  const auto keyOf = [&](std::size_t i, VertexId v, double gv) {
-    return gv + std::max(graph_->h[i][v], gv);  // heuristic update on: max(f, 2g)
-  };
-  double maxKey = 0.0;
-  const auto queue = [&](std::size_t i, VertexId v) {
-    const double k = keyOf(i, v, g[i][v]);
-    maxKey = std::max(maxKey, k);
-    queues[i].push({k, g[i][v], v});
-    if (openPosition[i][v] == SIZE_MAX) {
-      openPosition[i][v] = openIds[i].size();
-      openIds[i].push_back(v);
-    }
-  };
-  const auto unopen = [&](std::size_t i, VertexId v) {
-    const std::size_t at = openPosition[i][v];
-    openIds[i][at] = openIds[i].back();
-    openPosition[i][openIds[i][at]] = at;
-    openIds[i].pop_back();
-    openPosition[i][v] = SIZE_MAX;
-  };
-  std::size_t next = 0;
-  for (std::size_t i = 0; i < 2; ++i) {
-    for (std::size_t n = 0; n < openCount_[i]; ++n) {
-      const VertexId v = ids[next++];
-      const auto [gv, hv] = data.open[i][pick(data.open[i].size())];
-      g[i][v] = gv * jitter(random);
-      graph_->h[i][v] = hv;
-      parent[i][v] = static_cast<VertexId>(i);  // the root of that side
-      queue(i, v);
-      initialOpen_[i].push_back(v);
-    }
-  }
-  const VertexId meetingVertex = ids[openSize];
-  double meetingCost = 0.0;
-
-  for (std::size_t t = 0; t < stepCount; ++t) {
-    Step step;
-    for (std::size_t i = 0; i < 2; ++i) {
-      Queue& q = queues[i];
-      while (!q.empty() && (closed[i][q.top().v] || q.top().g != g[i][q.top().v])) q.pop();
-      if (!q.empty()) {
-        step.choice.top[i] = q.top().v;
-        step.choice.topKey[i] = q.top().key;
-      }
-    }
-    const auto topG = [&](std::size_t i) {
-      return step.choice.top[i] == kNoVertex ? kInfinity : g[i][step.choice.top[i]];
-    };
-    const bool forward = step.choice.top[1] == kNoVertex ||
-                         (step.choice.top[0] != kNoVertex &&
-                          (step.choice.topKey[0] < step.choice.topKey[1] ||
-                           (step.choice.topKey[0] == step.choice.topKey[1] && topG(0) <= topG(1))));
-    step.choice.side = forward ? Direction::Forward : Direction::Backward;
-    const std::size_t i = index(step.choice.side);
-    const VertexId x = step.choice.top[i];
-    step.x = x;
-    if (t == 0) {
-      // The meeting of the first step: its new vertex is already in the other tree. The state
-      // before this step is the one every replay starts from.
-      const std::size_t o = 1 - i;
-      g[o][meetingVertex] = data.open[o][pick(data.open[o].size())].first;
-      parent[o][meetingVertex] = static_cast<VertexId>(o);
-      closed[o][meetingVertex] = 1;
-      initialG_ = g;
-      initialParent_ = parent;
-      initialClosed_ = closed;
-    }
-    closed[i][x] = 1;
-    queues[i].pop();
-    unopen(i, x);
-    step.begin = static_cast<std::uint32_t>(successors_.size());
-    // One new vertex keeps the open list at its size; the recorded count says how many more
-    // successors this expansion queued, each an open vertex whose g improves.
-    const int queued = std::max(1, data.queuedPerExpansion[pick(data.queuedPerExpansion.size())]);
-    for (int s = 0; s < queued; ++s) {
-      const auto [dg, dh] = data.arcs[i][pick(data.arcs[i].size())];
-      const double gy = (g[i][x] + std::max(dg, 1e-9)) * jitter(random);
-      VertexId y = kNoVertex;
-      if (s == 0) {
-        y = ids[openSize + t];
-        graph_->h[i][y] = std::max(0.0, graph_->h[i][x] + dh);
-        if (t == 0) meetingCost = gy + g[1 - i][y];
-      } else {
-        const VertexId z = openIds[i][pick(openIds[i].size())];
-        if (!(gy < g[i][z])) continue;  // this arc does not improve z
-        y = z;
-      }
-      g[i][y] = gy;
-      parent[i][y] = x;
-      queue(i, y);
-      successors_.push_back({y, gy, s == 0 && t == 0, meetingCost});
-    }
-    step.end = static_cast<std::uint32_t>(successors_.size());
-    steps_.push_back(step);
-  }
-  // C above every key: the search goes on and every condition is evaluated (a running search
-  // has queued nothing with k >= C anyway: pruning).
-  incumbent_ = 1.001 * std::max(maxKey, meetingCost);
+  Builder builder(*this, data, openSize, seed);
+  builder.initialiseTables();
+  builder.openInitialLists();
+  builder.expandSteps();
+  incumbent_ = builder.incumbent();
   state_ = std::make_unique<SearchState>(*graph_, /*heuristicUpdate=*/true, incumbent_);
 }
 

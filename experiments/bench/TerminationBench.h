@@ -88,6 +88,7 @@ class TerminationWorkload {
     std::uint32_t end;
   };
   class Table;
+  class Builder;  // the constructor's steps
 
   std::unique_ptr<Table> graph_;
   std::unique_ptr<btitstar::SearchState> state_;
