@@ -52,53 +52,59 @@ bool inside(const Box& box, const double* x) {
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The command line (see the file comment).
+struct Options {
   unsigned int dimension = 4, boxes = 0, trials = 50, worldSeed = 1, seed = 0;
   double seconds = 0.3;
   std::string log;
+};
+
+// The options of argv; false (after a message) on an unknown or incomplete option or a
+// missing or impossible value.
+bool parseOptions(int argc, char** argv, Options& options) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool value = i + 1 < argc;
     if (arg == "--dimension" && value)
-      dimension = static_cast<unsigned int>(std::stoul(argv[++i]));
+      options.dimension = static_cast<unsigned int>(std::stoul(argv[++i]));
     else if (arg == "--boxes" && value)
-      boxes = static_cast<unsigned int>(std::stoul(argv[++i]));
+      options.boxes = static_cast<unsigned int>(std::stoul(argv[++i]));
     else if (arg == "--trials" && value)
-      trials = static_cast<unsigned int>(std::stoul(argv[++i]));
+      options.trials = static_cast<unsigned int>(std::stoul(argv[++i]));
     else if (arg == "--time" && value)
-      seconds = std::stod(argv[++i]);
+      options.seconds = std::stod(argv[++i]);
     else if (arg == "--seed" && value)
-      seed = static_cast<unsigned int>(std::stoul(argv[++i]));
+      options.seed = static_cast<unsigned int>(std::stoul(argv[++i]));
     else if (arg == "--world-seed" && value)
-      worldSeed = static_cast<unsigned int>(std::stoul(argv[++i]));
+      options.worldSeed = static_cast<unsigned int>(std::stoul(argv[++i]));
     else if (!arg.empty() && arg[0] != '-')
-      log = arg;
+      options.log = arg;
     else {
       std::cerr << "btit_geometric_bench: error: unknown or incomplete option '" << arg << "'\n";
-      return 2;
+      return false;
     }
   }
-  if (log.empty() || dimension < 2 || trials == 0 || !(seconds > 0.0)) {
+  if (options.log.empty() || options.dimension < 2 || options.trials == 0 ||
+      !(options.seconds > 0.0)) {
     std::cerr << "usage: btit_geometric_bench --dimension D [--boxes B] [--trials N] [--time S] "
                  "[--world-seed K] [--seed S] LOG\n";
-    return 2;
+    return false;
   }
-  if (boxes == 0) boxes = 4 * dimension;
-  if (seed != 0) ompl::RNG::setSeed(seed);
+  if (options.boxes == 0) options.boxes = 4 * options.dimension;
+  return true;
+}
 
-  // The world: a central box [0.3, 0.7]^2 x [0, 1]^(D - 2), which blocks the diagonal from start
-  // to goal in every dimension, and random boxes with sides uniform in [0.1, 0.3], none
-  // containing the start or the goal.
+// The world: a central box [0.3, 0.7]^2 x [0, 1]^(D - 2), which blocks the diagonal from start
+// to goal in every dimension, and `boxes` random boxes with sides uniform in [0.1, 0.3], none
+// containing the start or the goal.
+std::vector<Box> makeWorld(unsigned int dimension, unsigned int boxes, unsigned int worldSeed,
+                           const std::vector<double>& start, const std::vector<double>& goal) {
   ompl::RNG world(worldSeed);
-  const std::vector<double> start(dimension, 0.1), goal(dimension, 0.9);
   Box central{std::vector<double>(dimension, 0.0), std::vector<double>(dimension, 1.0)};
   central.low[0] = central.low[1] = 0.3;
   central.high[0] = central.high[1] = 0.7;
   std::vector<Box> obstacles{central};
-  ++boxes;
-  while (obstacles.size() < boxes) {
+  while (obstacles.size() < boxes + 1) {
     Box box;
     for (unsigned int i = 0; i < dimension; ++i) {
       const double side = world.uniformReal(0.1, 0.3);
@@ -108,6 +114,19 @@ int main(int argc, char** argv) {
     }
     if (!inside(box, start.data()) && !inside(box, goal.data())) obstacles.push_back(box);
   }
+  return obstacles;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (!parseOptions(argc, argv, options)) return 2;
+  if (options.seed != 0) ompl::RNG::setSeed(options.seed);
+  const unsigned int dimension = options.dimension;
+  const std::vector<double> start(dimension, 0.1), goal(dimension, 0.9);
+  const std::vector<Box> obstacles =
+      makeWorld(dimension, options.boxes, options.worldSeed, start, goal);
 
   auto space = std::make_shared<ob::RealVectorStateSpace>(dimension);
   space->setBounds(0.0, 1.0);
@@ -128,8 +147,9 @@ int main(int argc, char** argv) {
 
   // ompl_benchmark_statistics keeps the experiment name's last word only: no spaces.
   ompl::tools::Benchmark benchmark(ss, "hypercube_R" + std::to_string(dimension) + "_central_box_" +
-                                           std::to_string(boxes - 1) + "_random_boxes_world_seed_" +
-                                           std::to_string(worldSeed));
+                                           std::to_string(options.boxes) +
+                                           "_random_boxes_world_seed_" +
+                                           std::to_string(options.worldSeed));
   const std::vector<ob::PlannerPtr> planners = {
       std::make_shared<btit::planners::BTITstar>(si), std::make_shared<btit::planners::EITstar>(si),
       std::make_shared<WithoutGraphCounts<og::BITstar>>(si),
@@ -139,9 +159,9 @@ int main(int argc, char** argv) {
       planner->params().setParam("use_k_nearest", "0");
     benchmark.addPlanner(planner);
   }
-  ompl::tools::Benchmark::Request request(seconds, 4096.0, trials);
+  ompl::tools::Benchmark::Request request(options.seconds, 4096.0, options.trials);
   request.displayProgress = false;
   request.timeBetweenUpdates = 0.002;
   benchmark.benchmark(request);
-  return benchmark.saveResultsToFile(log.c_str()) ? 0 : 1;
+  return benchmark.saveResultsToFile(options.log.c_str()) ? 0 : 1;
 }
