@@ -110,10 +110,8 @@ class RecordingPolicy : public TerminationPolicy {
   int queued_ = 0;
 };
 
-int run(int argc, char** argv) {
-  btit::bench::LabGraphOptions options;
-  options.problem = "environments/worlds/lab_dir.problem.json";
-  std::string out;
+// The options of the command line into options and out (the --out file, empty: stdout).
+void parseOptions(int argc, char** argv, btit::bench::LabGraphOptions& options, std::string& out) {
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (i + 1 >= argc) throw btit::InputError(flag + ": missing value");
@@ -143,6 +141,24 @@ int run(int argc, char** argv) {
       throw btit::InputError("unknown option " + flag);
     }
   }
+}
+
+// The record as one JSON line, into out or to stdout.
+void writeRecord(const json& record, const std::string& out) {
+  if (out.empty()) {
+    std::cout << record.dump() << "\n";
+  } else {
+    std::ofstream file(out);
+    file << record.dump() << "\n";
+    if (!file) throw btit::InputError("--out: cannot write " + out);
+  }
+}
+
+int run(int argc, char** argv) {
+  btit::bench::LabGraphOptions options;
+  options.problem = "environments/worlds/lab_dir.problem.json";
+  std::string out;
+  parseOptions(argc, argv, options, out);
   // Batch 1 (half the samples, no incumbent) gives C0, batch 2 looks for improvements.
   btit::bench::LabGraphOptions half = options;
   half.samples = options.samples / 2;
@@ -177,13 +193,7 @@ int run(int argc, char** argv) {
     throw btit::InputError(options.problem + ": the first batch of " +
                            std::to_string(half.samples) + " samples found no solution");
   }
-  if (out.empty()) {
-    std::cout << record.dump() << "\n";
-  } else {
-    std::ofstream file(out);
-    file << record.dump() << "\n";
-    if (!file) throw btit::InputError("--out: cannot write " + out);
-  }
+  writeRecord(record, out);
   std::cerr << options.problem << ": C0 " << r1.cost << ", C " << r2.cost << ", stop "
             << btit::btitstar::toString(r2.stopReason) << ", expansions " << r2.totalExpansions()
             << ", open " << recorder->open[0].size() << " + " << recorder->open[1].size()
