@@ -18,6 +18,7 @@
 #include "algorithms/planners/PlannerCommon.h"
 #include "algorithms/planners/RandomGeometricGraph.h"
 #include "common/Error.h"
+#include "common/Text.h"
 
 namespace btit::planners {
 
@@ -27,12 +28,6 @@ using btitstar::Direction;
 using btitstar::VertexId;
 
 namespace {
-
-std::string joined(const std::vector<std::string>& names, const std::string& separator = ", ") {
-  std::string text;
-  for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
-  return text;
-}
 
 std::string number(double value) {
   std::ostringstream out;
@@ -176,7 +171,8 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
     return [&value] { return std::to_string(value); };
   };
   addPlannerProgressProperty("best cost DOUBLE", [this] { return std::to_string(bestCost_); });
-  addPlannerProgressProperty("iterations INTEGER", count(iterations_));
+  // OMPL's "iterations" of BTIT* are its vertex expansions (one per turn of the search loop).
+  addPlannerProgressProperty("iterations INTEGER", count(expansions_));
   addPlannerProgressProperty("batches INTEGER", count(batches_));
   addPlannerProgressProperty("samples INTEGER",
                              [this] { return std::to_string(rgg_ ? rgg_->samples() : 0); });
@@ -371,7 +367,7 @@ void BTITstar::clear() {
   bestPath_.clear();
   bestCost_ = prunedAt_ = std::numeric_limits<double>::infinity();
   rootsSearched_ = false;
-  iterations_ = batches_ = expansions_ = edgesEvaluated_ = 0;
+  batches_ = expansions_ = edgesEvaluated_ = 0;
   atFirstSolution_ = {};
   terminationChecks_ = lazyRepairs_ = 0;
   terminationSeconds_ = 0.0;
@@ -454,7 +450,6 @@ void BTITstar::search(const ob::PlannerTerminationCondition& ptc) {
   search_->setInitialIncumbent(bestCost_);
   search_->setInflation(batchInflation());
   const btitstar::SearchResult result = search_->run();
-  iterations_ += result.totalExpansions();
   expansions_ += result.totalExpansions();
   edgesEvaluated_ += result.edgesEvaluated;
   terminationChecks_ += result.terminationChecks;
