@@ -12,7 +12,8 @@ policy over the BTIT* trials whose progress properties include `termination seco
 - vertex expansions to the first solution: the progress property
   `first solution expansions` when the planner reports it (median over solved trials), else "-".
 
-The lab is the problem file's name without `.problem.json` (descriptor.json "problem"); the policy
+The lab is the problem file's name without `.problem.json` (descriptor.json "problem"), or the
+world's name when descriptor.json is resolved (the problem inlined, as `btit run` writes it); the policy
 is the trial's `parameters.termination`. Trials without the properties are counted and skipped.
 
 Example:
@@ -51,6 +52,10 @@ def read_results(path):
             raise OverheadError(f"{descriptor}: malformed JSON: {e}") from e
         if isinstance(problem, str) and problem:
             lab = os.path.basename(problem).replace(".problem.json", "")
+        elif isinstance(problem, dict):  # a resolved descriptor (btit run): the world's name
+            world = problem.get("world")
+            if isinstance(world, dict) and isinstance(world.get("name"), str) and world["name"]:
+                lab = world["name"]
     try:
         records = [record for _, record in trial_records.read_trials(path, required=())]
     except trial_records.TrialsError as error:

@@ -139,7 +139,7 @@ void BidirectionalSearch::acceptMeeting(std::vector<VertexId> path, VertexId joi
   result.path = std::move(path);
   ++result.improvements;
   if (options_.onImprovement) {
-    options_.onImprovement(result.cost, result.path);
+    options_.onImprovement(result.cost, result.path, result.totalExpansions());
   }
 }
 

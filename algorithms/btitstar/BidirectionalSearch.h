@@ -39,9 +39,10 @@ struct SearchOptions {
   /// edge checks leaves only checked edges in the trees, so a later run() continues soundly.
   /// Empty: never abort.
   std::function<bool()> abort;
-  /// Called at every improving meeting with its cost and path (start .. goal); each is a
-  /// valid path, since edges are validated before g is set.
-  std::function<void(double, const std::vector<VertexId>&)> onImprovement;
+  /// Called at every improving meeting with its cost, its path (start .. goal) and the
+  /// expansions of this run so far (SearchResult::totalExpansions); each is a valid path,
+  /// since edges are validated before g is set.
+  std::function<void(double, const std::vector<VertexId>&, std::size_t)> onImprovement;
   /// Record every expansion in SearchResult::expanded (for tests and analysis).
   bool recordExpansions = false;
   /// What one search object keeps between run()s: nothing (restart) or its trees (persist:

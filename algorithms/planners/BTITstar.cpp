@@ -195,6 +195,8 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
                              count(atFirstSolution_.collisionChecks));
   addPlannerProgressProperty("first solution steering evaluations INTEGER",
                              count(atFirstSolution_.steeringEvaluations));
+  addPlannerProgressProperty("first solution expansions INTEGER",
+                             count(atFirstSolution_.expansions));
 }
 
 BTITstar::~BTITstar() {
@@ -441,8 +443,9 @@ void BTITstar::search(const ob::PlannerTerminationCondition& ptc) {
     options.edgeEvaluation = edgeEvaluation_;
     // The search object may outlive this solve() (persist): it reads the current condition.
     options.abort = [this] { return interrupted(); };
-    options.onImprovement = [this](double cost, const std::vector<VertexId>& path) {
-      recordImprovement(cost, path);
+    options.onImprovement = [this](double cost, const std::vector<VertexId>& path,
+                                   std::size_t expansions) {
+      recordImprovement(cost, path, expansions_ + expansions);
     };
     search_ = std::make_unique<btitstar::BidirectionalSearch>(*graph_, options);
   }
@@ -458,7 +461,8 @@ void BTITstar::search(const ob::PlannerTerminationCondition& ptc) {
   currentPtc_ = nullptr;
 }
 
-void BTITstar::recordImprovement(double cost, const std::vector<VertexId>& path) {
+void BTITstar::recordImprovement(double cost, const std::vector<VertexId>& path,
+                                 std::uint64_t expansions) {
   if (!(cost < bestCost_)) return;
   // Only a path whose every edge was checked valid is reported (lazy evaluation checks a
   // candidate's edges before it is accepted; this makes it a guarantee of the planner).
@@ -470,7 +474,8 @@ void BTITstar::recordImprovement(double cost, const std::vector<VertexId>& path)
     return;
   }
   if (!std::isfinite(bestCost_)) {
-    atFirstSolution_ = {batches_, rgg_->samples(), rgg_->edgeChecks(), rgg_->steeringEvaluations()};
+    atFirstSolution_ = {batches_, rgg_->samples(), rgg_->edgeChecks(), rgg_->steeringEvaluations(),
+                        expansions};
   }
   bestCost_ = cost;
   std::vector<const ob::State*> states;

@@ -125,7 +125,8 @@ class BTITstar : public ompl::base::Planner {
   // One search over the current graph (from the incumbent).
   void search(const ompl::base::PlannerTerminationCondition& ptc);
   void prune();
-  void recordImprovement(double cost, const std::vector<btitstar::VertexId>& path);
+  void recordImprovement(double cost, const std::vector<btitstar::VertexId>& path,
+                         std::uint64_t expansions);
 
   // Parameters (with the paper's defaults).
   std::string termination_ = "first-intersection-then-meet";
@@ -171,6 +172,7 @@ class BTITstar : public ompl::base::Planner {
     std::uint64_t samples = 0;
     std::uint64_t collisionChecks = 0;
     std::uint64_t steeringEvaluations = 0;
+    std::uint64_t expansions = 0;  // vertex expansions of every search so far, both directions
   } atFirstSolution_;
   double terminationSeconds_ = 0.0;
 };

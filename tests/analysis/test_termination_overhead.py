@@ -79,6 +79,15 @@ class Overhead(unittest.TestCase):
         self.assertIsNone(mm["first_solution_expansions"])  # the property is not reported
         self.assertAlmostEqual(rows[("lab_lq", "meet-safe")]["share_median"], 0.001)
 
+    def test_a_resolved_descriptor_names_the_lab_after_its_world(self):
+        resolved = os.path.join(self.tmp.name, "resolved")
+        write_results(resolved, {"world": {"name": "office_di"}, "system": "double_integrator_2d"},
+                      [record("meet-safe", 0.001, 1.0, 200, 100, first=40)])
+        result = subprocess.run([sys.executable, SCRIPT, resolved, "--json"],
+                                capture_output=True, text=True)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertEqual([r["lab"] for r in json.loads(result.stdout)["rows"]], ["office_di"])
+
     def test_markdown_table(self):
         result = subprocess.run([sys.executable, SCRIPT, self.dir], capture_output=True,
                                 text=True)

@@ -349,7 +349,7 @@ TEST(EdgeEvaluation, ImprovementsOnlyReportPathsWhoseEveryEdgePassedIsValid) {
           options.lazyRecovery = mode == 2 ? LazyRecovery::Rerun : LazyRecovery::Repair;
           options.treeReuse = reuse;
           double last = kInfinity;
-          options.onImprovement = [&](double cost, const std::vector<VertexId>& path) {
+          options.onImprovement = [&](double cost, const std::vector<VertexId>& path, std::size_t) {
             ++callbacks;
             for (std::size_t k = 0; k + 1 < path.size(); ++k) {
               ASSERT_TRUE(graph.passedValidation(path[k], path[k + 1]))

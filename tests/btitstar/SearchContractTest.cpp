@@ -75,9 +75,11 @@ TEST(Contract, ImprovementCallbackReportsStrictlyDecreasingValidPaths) {
     RandomInstance instance = makeRandomInstance(seed);
     for (const std::string& policy : terminationPolicyNames()) {
       double last = kInfinity;
+      std::size_t lastExpansions = 0;
       SearchOptions options;
       options.termination = policy;
-      options.onImprovement = [&](double cost, const std::vector<VertexId>& path) {
+      options.onImprovement = [&](double cost, const std::vector<VertexId>& path,
+                                  std::size_t expansions) {
         ++callbacks;
         std::string why;
         const double pathCost = checkedPathCost(instance.graph, path, &why);
@@ -85,9 +87,15 @@ TEST(Contract, ImprovementCallbackReportsStrictlyDecreasingValidPaths) {
         EXPECT_NEAR(pathCost, cost, 1e-9 * std::max(1.0, cost));
         EXPECT_LT(cost, last);
         last = cost;
+        // The expansions so far: at least one (a meeting is found by an expansion), never
+        // decreasing, and never more than the run's total.
+        EXPECT_GE(expansions, 1u);
+        EXPECT_GE(expansions, lastExpansions);
+        lastExpansions = expansions;
       };
       const SearchResult result = BidirectionalSearch(instance.graph, options).run();
       EXPECT_EQ(result.cost, last) << instance.description << ", " << policy;
+      EXPECT_LE(lastExpansions, result.totalExpansions());
     }
   }
   EXPECT_GT(callbacks, 300u);
