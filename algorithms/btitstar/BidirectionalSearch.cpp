@@ -1,6 +1,7 @@
 #include "algorithms/btitstar/BidirectionalSearch.h"
 
 #include <algorithm>
+#include <array>
 #include <utility>
 
 namespace btit::btitstar {
@@ -34,12 +35,29 @@ void BidirectionalSearch::setInflation(double e) {
   options_.inflation = e;
 }
 
+BidirectionalSearch::Clock::duration BidirectionalSearch::HookClock::readCost() {
+  // The median interval between two back-to-back clock reads, measured once per process: a
+  // timed hook call's interval holds the hook and about one read.
+  static const Clock::duration cost = [] {
+    std::array<Clock::duration, 101> intervals;
+    for (auto& interval : intervals) {
+      const auto t0 = Clock::now();
+      interval = Clock::now() - t0;
+    }
+    std::nth_element(intervals.begin(), intervals.begin() + 50, intervals.end());
+    return intervals[50];
+  }();
+  return cost;
+}
+
 double BidirectionalSearch::HookClock::estimateSeconds() const {
+  const double read = std::chrono::duration<double>(readCost()).count();
   double seconds = 0.0;
   for (std::size_t h = 0; h < kHooks; ++h) {
     if (timed[h] > 0) {
-      seconds += std::chrono::duration<double>(time[h]).count() * static_cast<double>(calls[h]) /
-                 static_cast<double>(timed[h]);
+      const double measured = std::chrono::duration<double>(time[h]).count();
+      const double hooks = std::max(0.0, measured - read * static_cast<double>(timed[h]));
+      seconds += hooks * static_cast<double>(calls[h]) / static_cast<double>(timed[h]);
     }
   }
   return seconds;

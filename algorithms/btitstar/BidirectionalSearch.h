@@ -157,13 +157,15 @@ class BidirectionalSearch {
   // A clock read costs ~30 ns of CPU here (60-80 ns wall on a loaded machine; README), often
   // more than a policy hook,
   // so every call is counted but only one in kHookSamplePeriod of each hook is timed;
-  // terminationSeconds scales each hook's timed share by its calls (an unbiased estimate).
+  // terminationSeconds scales each hook's timed share by its calls, after taking one clock
+  // read's cost (readCost) off each timed call, which the interval also holds.
   static constexpr std::uint32_t kHookSamplePeriod = 8;
   struct HookClock {
     std::array<std::uint64_t, kHooks> calls{};
     std::array<std::uint64_t, kHooks> timed{};
     std::array<Clock::duration, kHooks> time{};
     double estimateSeconds() const;
+    static Clock::duration readCost();
   };
   // Times the scope when this call of the hook falls in the sample.
   class HookTimer {
