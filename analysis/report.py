@@ -343,7 +343,11 @@ def configuration_table(trials, confidence):
 # (BTIT*: algorithms/planners/BTITstar.cpp); OMPL's planners record none of them.
 EFFORT = [("first solution batches", "batches"), ("first solution samples", "samples"),
           ("first solution collision checks", "edge checks"),
-          ("first solution steering evaluations", "steering evaluations")]
+          ("first solution steering evaluations", "steering evaluations"),
+          ("first solution expansions", "expansions")]
+# The first EFFORT_REQUIRED properties every BTIT* record has; "first solution expansions" came
+# later (results measured before it show "-").
+EFFORT_REQUIRED = 4
 
 
 def effort_lines(trials):
@@ -353,11 +357,15 @@ def effort_lines(trials):
     for label in labels:
         solved = [t for t in trials if t["label"] == label and t.get("status") == "solved"
                   and isinstance(t.get("progress"), dict)
-                  and all(isinstance(t["progress"].get(key), (int, float)) for key, _ in EFFORT)]
+                  and all(isinstance(t["progress"].get(key), (int, float))
+                          for key, _ in EFFORT[:EFFORT_REQUIRED])]
         if not solved:
             continue
         cells = []
         for key, _ in EFFORT:
+            if not all(isinstance(t["progress"].get(key), (int, float)) for t in solved):
+                cells.append("-")  # recorded by later versions of btit only
+                continue
             values = sorted(t["progress"][key] for t in solved)
             middle = len(values) // 2
             median = values[middle] if len(values) % 2 else 0.5 * (values[middle - 1] + values[middle])
@@ -484,6 +492,55 @@ def with_blank(lines):
 # -- the report -------------------------------------------------------------------------------
 
 
+# The world-family hypothesis of the headline (experiments/headline/enclosure_*.json): one DI lab
+# per start/goal door width, from no enclosure to 0.6 m.
+FAMILY_PREFIX = "headline-enclosure-"
+
+
+def family_key(name):
+    """Sort key of an enclosure experiment: no enclosure first, then doors from wide to narrow."""
+    suffix = name[len(FAMILY_PREFIX):]
+    return (0, 0.0) if suffix == "open" else (1, -float(suffix) if suffix.isdigit() else 0.0)
+
+
+def family_lines(experiments, confidence):
+    """The ABIT*/BTIT* and BIT*/BTIT* ratios of median initial times on each enclosure world."""
+    names = sorted((n for n in experiments if n.startswith(FAMILY_PREFIX)), key=family_key)
+    if not names:
+        return []
+    pct = f"{100 * confidence:g}%"
+    lines = ["## The headline against the world: enclosures around start and goal", "",
+             "The paper's lab has start and goal enclosures; `lab_dir`'s start is open. One DI "
+             "lab per door width (experiments/headline/, environments/worlds/enclosure_di_*), "
+             "the rest of the world fixed. \"x times faster\" is the other planner's median "
+             f"initial-solution time over BTIT*'s ({pct} percentile bootstrap of the ratio of "
+             "medians); the paper reports 3.6x for ABIT* and 8.1x for BIT* on its lab.", "",
+             f"| world | door | trials | BTIT* initial time, ms | ABIT* initial time, ms "
+             f"| ABIT* / BTIT* ({pct}) | BIT* / BTIT* ({pct}) |",
+             "|---|---|---|---|---|---|---|"]
+    for name in names:
+        _, _, trials, _, _ = experiments[name]
+        rows = rows_by_label(trials, confidence)
+        if "BTIT*" not in rows:
+            continue
+        suffix = name[len(FAMILY_PREFIX):]
+        door = "none" if suffix == "open" else (f"{int(suffix) / 100:.2f} m" if suffix.isdigit()
+                                                else suffix)
+        btit = initial_times(trials, "BTIT*")
+
+        def faster(label):
+            if label not in rows:
+                return "-"
+            value, lo, hi = median_ratio_interval(initial_times(trials, label), btit, confidence)
+            return f"{fmt_ratio(value)} [{fmt_ratio(lo)}, {fmt_ratio(hi)}]"
+
+        abit = fmt_triple(rows["ABIT*"]["initial_time"], 1, 1e3) if "ABIT*" in rows else "-"
+        lines.append(f"| `{name}` | {door} | {rows['BTIT*']['trials']} "
+                     f"| {fmt_triple(rows['BTIT*']['initial_time'], 1, 1e3)} | {abit} "
+                     f"| {faster('ABIT*')} | {faster('BIT*')} |")
+    return lines
+
+
 def report(root, figures, relative, theorem1, bench, confidence, setup=None, descriptors=None):
     experiments = read_results(root)
     out = ["# paper — the reproduction report", "",
@@ -516,6 +573,7 @@ def report(root, figures, relative, theorem1, bench, confidence, setup=None, des
         out += [""] + configuration_table(trials, confidence) + [""]
         out += with_blank(figure_lines(name, trials, figures, confidence, relative))
     out += [VERDICTS, ""]
+    out += with_blank(family_lines(experiments, confidence))
     others = [n for n in experiments if n not in CLAIMS]
     if others:
         out += ["## Ablations and hypotheses", "",

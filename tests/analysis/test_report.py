@@ -238,10 +238,28 @@ class Report(unittest.TestCase):
         btit_row = [l for l in section.splitlines() if l.startswith("| BTIT* |")][0]
         self.assertIn("reference | 2.00x", btit_row)  # twice ABIT*'s time
         work = [l for l in section.splitlines() if l.startswith("| BTIT* | 20 |") and "%" not in l]
-        self.assertEqual(work, ["| BTIT* | 20 | 2 | 400 | 3010 | 6000 |"])
+        self.assertEqual(work, ["| BTIT* | 20 | 2 | 400 | 3010 | 6000 | - |"])
         self.assertFalse(any(l.startswith("| ABIT* | 20 |") and "%" not in l
                              for l in section.splitlines()),
                          "ABIT* records no such progress properties")
+
+    def test_enclosure_family_table_orders_doors_and_gives_the_ratio_against_btit(self):
+        for suffix, abit_time in (("060", 0.040), ("open", 0.010), ("160", 0.020)):
+            records = []
+            for k in range(30):
+                records.append(record("BTIT*", "btitstar", k, 0.010, 27.0))
+                records.append(record("ABIT*", "abitstar", k, abit_time, 34.0))
+                records.append(record("BIT*", "bitstar", k, 0.050, 34.0))
+            write_experiment(self.root, "headline-enclosure-" + suffix, records)
+        result, text = self.run_report()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        section = text[text.index("## The headline against the world"):]
+        rows = [l for l in section.splitlines() if l.startswith("| `headline-enclosure-")]
+        # No enclosure first, then the doors from wide to narrow.
+        self.assertEqual([r.split("|")[2].strip() for r in rows], ["none", "1.60 m", "0.60 m"])
+        # ABIT* 4x slower than BTIT* behind the 0.6 m door, BIT* 5x everywhere.
+        self.assertIn("| 4.00x [4.00x, 4.00x] | 5.00x [5.00x, 5.00x] |", rows[2])
+        self.assertIn("| 1.00x [1.00x, 1.00x] |", rows[0])
 
 
 if __name__ == "__main__":
