@@ -29,6 +29,21 @@ if(BTIT_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
+# libFuzzer targets (scripts/fuzz.sh, into build-fuzz/; tests/fuzz/README.md): Debian's clang
+# with coverage instrumentation for the fuzzer (fuzzer-no-link: only the fuzz executables link
+# libFuzzer's main) and the same sanitizers and Eigen setting as BTIT_SANITIZE, every report
+# fatal. Only the fuzz targets are meant to be built in such a tree.
+option(BTIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(BTIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BTIT_FUZZ needs clang (scripts/fuzz.sh uses clang++-14), got "
+                        "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -O1 -fno-omit-frame-pointer -g1 -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
 # Third-party headers are included as SYSTEM so that their warnings do not hide ours.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)

@@ -1,7 +1,8 @@
 add_library(btit_dynamics
   LtiSystem.cpp
   Models.cpp
-  Steering.cpp)
+  Steering.cpp
+  CheckedSteering.cpp)
 target_link_libraries(btit_dynamics PUBLIC btit_common Eigen3::Eigen)
 
 # The Ceres verifier of steering optima is a separate library: only tests and tools link Ceres.

@@ -45,15 +45,26 @@ inline double horner(const double* a, int degree, double x) {
 }
 
 // The root of a polynomial that is monotone on [lo, hi] and changes sign there. Newton steps
-// are taken while they stay inside the bracket; when they leave it, or have shrunk by less
-// than half for three steps in a row (far from a root of a degree-K polynomial, Newton only
-// shrinks x by about (K - 1) / K), the bracket is bisected instead, geometrically when it
+// are taken while they stay inside the bracket; when they leave it, or have shrunk by half or
+// less for three steps in a row (far from a root of a degree-K polynomial, Newton
+// only shrinks x by about (K - 1) / K), the bracket is bisected instead, geometrically when it
 // spans orders of magnitude, since brackets from Cauchy's bound can be many decades wide.
 double bracketedRoot(const double* a, int degree, double lo, double hi, double fLo,
                      double start = std::numeric_limits<double>::quiet_NaN()) {
   const bool increasing = fLo < 0.0;
+  if (lo == 0.0) {
+    // From 0 neither bisection is geometric, and a root 1e-75 in a bracket of 1e150 (a cost
+    // term that underflowed, tests/dynamics/SteeringFuzzRegressionTest.cpp) is out of reach of
+    // the iteration limit. Every root r satisfies |r| >= |a0| / (|a0| + max_k |ak|) (Cauchy's
+    // bound for the reversed polynomial), and a0 = f(0) != 0 has the sign of fLo there.
+    double largest = 0.0;
+    for (int k = 1; k <= degree; ++k) largest = std::max(largest, std::abs(a[k]));
+    const double bound = std::abs(a[0]) / (std::abs(a[0]) + largest);
+    if (bound > 0.0 && bound < hi) lo = bound;
+  }
   const auto split = [&] {
-    return lo > 0.0 && hi > 8.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+    // sqrt(lo) sqrt(hi): lo * hi underflows for a bracket [1e-323, 1e-71].
+    return lo > 0.0 && hi > 8.0 * lo ? std::sqrt(lo) * std::sqrt(hi) : 0.5 * (lo + hi);
   };
   double x = start >= lo && start <= hi ? start : split();
   double lastStep = std::numeric_limits<double>::infinity();
@@ -69,8 +80,17 @@ double bracketedRoot(const double* a, int degree, double lo, double hi, double f
       hi = x;
     }
     double next = df != 0.0 ? x - f / df : x;
+    if (df != 0.0 && next == x) {
+      return x;  // a Newton step below x's resolution: converged (x may be the bracket's end)
+    }
     const double step = std::abs(next - x);
-    slowSteps = step > 0.5 * lastStep ? slowSteps + 1 : 0;
+    // Far from a root Newton shrinks x by (K - 1) / K >= 1/2 per step, so consecutive steps
+    // shrink by that ratio too; near a root they shrink quadratically. Steps that shrink by
+    // exactly 1/2 (K = 2, from x = 1 down to a root near 1e-153: a velocity of 1e80 over a
+    // displacement of 1e-300, tests/dynamics/SteeringFuzzRegressionTest.cpp) must count as
+    // slow, hence 0.45 rather than 0.5; a smaller factor would bisect, geometrically, away from
+    // Newton steps converging at a ratio near 0.3, down to where the polynomial underflows.
+    slowSteps = step > 0.45 * lastStep ? slowSteps + 1 : 0;
     if (!(next > lo && next < hi) || slowSteps >= 3) {
       next = split();
       slowSteps = 0;
@@ -103,7 +123,12 @@ int risingRoots(const double* q, int degree, double hi, double* minima) {
   double critical[kMaxCoeffs];
   int count = 0;
   {
-    const double* quad = derivatives[degree - 2];
+    // Scaled to a largest coefficient of 1: squaring a coefficient of 1e306 would overflow the
+    // discriminant and lose the roots.
+    const double* unscaled = derivatives[degree - 2];
+    const double largest =
+        std::max({std::abs(unscaled[0]), std::abs(unscaled[1]), std::abs(unscaled[2])});
+    const double quad[3] = {unscaled[0] / largest, unscaled[1] / largest, unscaled[2] / largest};
     const double discriminant = quad[1] * quad[1] - 4.0 * quad[2] * quad[0];
     if (discriminant >= 0.0) {
       const double half = -0.5 * (quad[1] + std::copysign(std::sqrt(discriminant), quad[1]));

@@ -1,14 +1,19 @@
 add_subdirectory(runner)
 
-add_executable(btit
-  cli/main.cpp
+# The subcommands and their parsers (experiments/cli/Options.h) as a library: the btit
+# executable is main.cpp over it, and the cli fuzz target calls the parsers directly.
+add_library(btit_cli
   cli/Parse.cpp
+  cli/Options.cpp
   cli/SteerCommand.cpp
   cli/PlanCommand.cpp
   cli/SolutionWriter.cpp
   cli/RunCommand.cpp
   cli/ResultsCommands.cpp)
-target_link_libraries(btit PRIVATE btit_runner btit_algorithms btit_dynamics btit_common)
+target_link_libraries(btit_cli PUBLIC btit_runner btit_algorithms btit_dynamics btit_common)
+
+add_executable(btit cli/main.cpp)
+target_link_libraries(btit PRIVATE btit_cli)
 set_target_properties(btit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_subdirectory(bench)

@@ -23,6 +23,7 @@
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "common/Error.h"
 #include "experiments/cli/Commands.h"
+#include "experiments/cli/Options.h"
 #include "experiments/cli/Parse.h"
 #include "experiments/cli/SolutionWriter.h"
 
@@ -52,9 +53,6 @@ constexpr const char* kUsage =
     "  valgrind; sanitizer builds always do). Exit status: 0 solved, 1 no solution within the\n"
     "  time limit, 2 bad input.\n";
 
-/// Longest --time accepted (s): about 11.6 days, far below the steady clock's range.
-constexpr double kMaxTimeLimit = 1e6;
-
 /// Refuses an --out path that cannot be written, before any planning time is spent.
 void checkWritable(const std::string& path) {
   namespace fs = std::filesystem;
@@ -72,100 +70,6 @@ void checkWritable(const std::string& path) {
   if (::access(exists ? path.c_str() : parent.c_str(), W_OK) != 0) {
     throw InputError(describeInput("--out", "", "'" + path + "' is not writable"));
   }
-}
-
-struct PlanOptions {
-  std::string problemPath;
-  std::string planner;
-  double timeLimit = 2.0;
-  std::optional<std::uint32_t> seed;
-  std::string out;
-  std::map<std::string, std::string> params;
-  int statesPerEdge = 200;
-  bool checkStateBounds = true;
-  bool listParams = false;
-  bool verbose = false;
-  bool steeringCache = true;
-  bool teardown = false;
-  std::optional<double> fullShare;     // unset: the system's default distribution
-  std::optional<double> restFraction;  // unset: the system's default distribution
-  double distanceWeight = 1.0;
-};
-
-PlanOptions parseOptions(const Args& args) {
-  PlanOptions options;
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    const std::string& flag = args[k];
-    if (flag == "--planner") {
-      options.planner = requireValue(args, k, flag);
-    } else if (flag == "--time") {
-      options.timeLimit = parseDouble(requireValue(args, k, flag), flag);
-      // Above the bound the deadline (now + limit on the steady clock) would overflow.
-      if (!(options.timeLimit > 0.0 && options.timeLimit <= kMaxTimeLimit)) {
-        throw InputError(describeInput(
-            flag, "", "must be in (0, " + formatDouble(kMaxTimeLimit) + "] s, got " + args[k]));
-      }
-    } else if (flag == "--seed") {
-      // OMPL refuses seed 0 (it would silently use 1 and report another seed).
-      options.seed = static_cast<std::uint32_t>(
-          parseInteger(requireValue(args, k, flag), flag, 1, 4294967295L));
-    } else if (flag == "--out") {
-      options.out = requireValue(args, k, flag);
-    } else if (flag == "--set") {
-      const std::string& assignment = requireValue(args, k, flag);
-      const auto equals = assignment.find('=');
-      if (equals == std::string::npos || equals == 0) {
-        throw InputError(describeInput(flag, "", "expects NAME=VALUE, got '" + assignment + "'"));
-      }
-      options.params[assignment.substr(0, equals)] = assignment.substr(equals + 1);
-    } else if (flag == "--states-per-edge") {
-      options.statesPerEdge =
-          static_cast<int>(parseInteger(requireValue(args, k, flag), flag, 1, 1000000));
-    } else if (flag == "--no-state-bounds") {
-      options.checkStateBounds = false;
-    } else if (flag == "--list-params") {
-      options.listParams = true;
-
-    } else if (flag == "--sampler-full-share") {
-      options.fullShare = parseDouble(requireValue(args, k, flag), flag);
-      if (!(*options.fullShare > 0.0 && *options.fullShare <= 1.0)) {
-        throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
-      }
-    } else if (flag == "--sampler-rest-fraction") {
-      options.restFraction = parseDouble(requireValue(args, k, flag), flag);
-      if (!(*options.restFraction > 0.0 && *options.restFraction <= 1.0)) {
-        throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
-      }
-    } else if (flag == "--distance-weight") {
-      options.distanceWeight = parseDouble(requireValue(args, k, flag), flag);
-      if (!(options.distanceWeight > 0.0 && std::isfinite(options.distanceWeight))) {
-        throw InputError(describeInput(flag, "", "must be positive, got " + args[k]));
-      }
-    } else if (flag == "--no-steering-cache") {
-      options.steeringCache = false;
-    } else if (flag == "--verbose") {
-      options.verbose = true;
-    } else if (flag == "--teardown") {
-      options.teardown = true;
-    } else if (!flag.empty() && flag[0] == '-') {
-      throw InputError("unknown option '" + flag + "' (see btit plan --help)");
-    } else if (options.problemPath.empty()) {
-      options.problemPath = flag;
-    } else {
-      throw InputError("unexpected argument '" + flag + "': one problem file only");
-    }
-  }
-  if (options.planner.empty()) {
-    std::string names;
-    for (const auto& name : algorithms::plannerNames()) {
-      names += (names.empty() ? "" : ", ") + name;
-    }
-    throw InputError("--planner: required (one of " + names + ")");
-  }
-  if (!options.listParams && options.problemPath.empty()) {
-    throw InputError("PROBLEM.json: required (see btit plan --help)");
-  }
-  return options;
 }
 
 int listParams(const std::string& planner) {
@@ -312,7 +216,7 @@ int runPlan(const Args& args) {
       return 0;
     }
   }
-  const PlanOptions options = parseOptions(args);
+  const PlanOptions options = parsePlanOptions(args);
   if (!options.out.empty()) {
     checkWritable(options.out);
   }

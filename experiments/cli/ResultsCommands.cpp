@@ -4,6 +4,7 @@
 
 #include "common/Error.h"
 #include "experiments/cli/Commands.h"
+#include "experiments/cli/Options.h"
 #include "experiments/cli/Parse.h"
 #include "experiments/runner/Merge.h"
 #include "experiments/runner/OmplExport.h"
@@ -24,15 +25,6 @@ constexpr const char* kExportUsage =
     "  `ompl_benchmark_statistics results.log -d results.db` turns into a Planner Arena\n"
     "  database (best cost over time on the descriptor's cost_resolution grid).\n";
 
-bool wantsHelp(const Args& args) {
-  for (const auto& arg : args) {
-    if (arg == "--help" || arg == "-h") {
-      return true;
-    }
-  }
-  return false;
-}
-
 }  // namespace
 
 int runMerge(const Args& args) {
@@ -40,24 +32,8 @@ int runMerge(const Args& args) {
     std::cout << kMergeUsage;
     return 0;
   }
-  std::vector<std::string> directories;
-  std::string out;
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    if (args[k] == "--out" || args[k] == "-o") {
-      out = requireValue(args, k, args[k]);
-    } else if (!args[k].empty() && args[k][0] == '-') {
-      throw InputError("unknown option '" + args[k] + "' (see btit merge --help)");
-    } else {
-      directories.push_back(args[k]);
-    }
-  }
-  if (out.empty()) {
-    throw InputError("--out: required (the merged results directory)");
-  }
-  if (directories.empty()) {
-    throw InputError("DIR: at least one results directory required");
-  }
-  runner::mergeResults(directories, out, std::cerr);
+  const MergeArgs parsed = parseMergeArgs(args);
+  runner::mergeResults(parsed.directories, parsed.out, std::cerr);
   return 0;
 }
 
@@ -66,30 +42,13 @@ int runExportOmpl(const Args& args) {
     std::cout << kExportUsage;
     return 0;
   }
-  std::string directory;
-  std::string out;
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    if (args[k] == "-o" || args[k] == "--out") {
-      out = requireValue(args, k, args[k]);
-    } else if (!args[k].empty() && args[k][0] == '-') {
-      throw InputError("unknown option '" + args[k] + "' (see btit export-ompl --help)");
-    } else if (directory.empty()) {
-      directory = args[k];
-    } else {
-      throw InputError("unexpected argument '" + args[k] + "': one results directory only");
-    }
-  }
-  if (directory.empty()) {
-    throw InputError("DIR: required (a results directory)");
-  }
-  if (out.empty()) {
-    throw InputError("-o: required (the OMPL log file to write)");
-  }
+  const ExportArgs parsed = parseExportArgs(args);
+  const std::string& out = parsed.out;
   std::ofstream file(out);
   if (!file) {
     throw InputError(describeInput(out, "", "cannot write the log file"));
   }
-  runner::exportOmplLog(directory, file);
+  runner::exportOmplLog(parsed.directory, file);
   file.close();
   if (!file) {
     throw InputError(describeInput(out, "", "writing the log file failed"));

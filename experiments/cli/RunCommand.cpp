@@ -6,6 +6,7 @@
 
 #include "common/Error.h"
 #include "experiments/cli/Commands.h"
+#include "experiments/cli/Options.h"
 #include "experiments/cli/Parse.h"
 #include "experiments/runner/Descriptor.h"
 #include "experiments/runner/Runner.h"
@@ -28,67 +29,6 @@ constexpr const char* kValidateUsage =
     "usage: btit validate DESCRIPTOR.json [--trials K] [--time S]\n"
     "  Resolves the descriptor over experiments/defaults.json, loads its problem, builds each\n"
     "  planner configuration once, and prints the resolved descriptor. Exit status 0 or 2.\n";
-
-bool wantsHelp(const Args& args) {
-  for (const auto& arg : args) {
-    if (arg == "--help" || arg == "-h") {
-      return true;
-    }
-  }
-  return false;
-}
-
-struct ExperimentArgs {
-  std::string descriptor;
-  runner::Overrides overrides;
-  runner::RunOptions run;
-  std::string progress = "auto";
-  bool jobsGiven = false;
-};
-
-ExperimentArgs parseExperimentArgs(const Args& args, bool running) {
-  ExperimentArgs parsed;
-  for (std::size_t k = 0; k < args.size(); ++k) {
-    const std::string& flag = args[k];
-    if (flag == "--trials") {
-      parsed.overrides.trials = parseInteger(requireValue(args, k, flag), flag, 1, 100000000);
-    } else if (flag == "--time") {
-      const double time = parseDouble(requireValue(args, k, flag), flag);
-      if (!(time > 0.0)) {
-        throw InputError(describeInput(flag, "", "must be positive, got " + args[k]));
-      }
-      parsed.overrides.time = time;
-    } else if (running && flag == "--out") {
-      parsed.run.out = requireValue(args, k, flag);
-    } else if (running && flag == "--jobs") {
-      parsed.run.jobs = parseInteger(requireValue(args, k, flag), flag, 1, 4096);
-      parsed.jobsGiven = true;
-    } else if (running && flag == "--shard") {
-      parsed.run.shard = runner::parseShard(requireValue(args, k, flag));
-    } else if (running && flag == "--progress") {
-      parsed.progress = requireValue(args, k, flag);
-      if (parsed.progress != "auto" && parsed.progress != "bar" && parsed.progress != "lines") {
-        throw InputError(
-            describeInput(flag, "", "expects auto, bar or lines, got '" + parsed.progress + "'"));
-      }
-    } else if (!flag.empty() && flag[0] == '-') {
-      throw InputError("unknown option '" + flag + "' (see btit " + (running ? "run" : "validate") +
-                       " --help)");
-    } else if (parsed.descriptor.empty()) {
-      parsed.descriptor = flag;
-    } else {
-      throw InputError("unexpected argument '" + flag + "': one descriptor only");
-    }
-  }
-  if (parsed.descriptor.empty()) {
-    throw InputError(std::string("DESCRIPTOR.json: required (see btit ") +
-                     (running ? "run" : "validate") + " --help)");
-  }
-  if (running && parsed.run.out.empty()) {
-    throw InputError("--out: required (the results directory)");
-  }
-  return parsed;
-}
 
 }  // namespace
 

@@ -1,0 +1,223 @@
+// The command-line parsers of experiments/cli/Options.h, moved out of the commands so that they
+// can be called (and fuzzed) without running anything.
+#include "experiments/cli/Options.h"
+
+#include <cmath>
+#include <iostream>
+
+#include "algorithms/PlannerRegistry.h"
+#include "common/Error.h"
+#include "experiments/cli/Parse.h"
+#include "experiments/runner/Shard.h"
+
+namespace btit::cli {
+
+bool wantsHelp(const Args& args) {
+  for (const auto& arg : args) {
+    if (arg == "--help" || arg == "-h") {
+      return true;
+    }
+  }
+  return false;
+}
+
+SteerOptions parseSteerOptions(const Args& args) {
+  SteerOptions options;
+  std::string systemName;
+  std::string& from = options.fromText;
+  std::string& to = options.toText;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& flag = args[k];
+    if (flag == "--help" || flag == "-h") {
+      options.help = true;
+      return options;
+    }
+    if (flag == "--system") {
+      systemName = requireValue(args, k, flag);
+    } else if (flag == "--from") {
+      from = requireValue(args, k, flag);
+    } else if (flag == "--to") {
+      to = requireValue(args, k, flag);
+    } else if (flag == "--at") {
+      options.at = parseDouble(requireValue(args, k, flag), flag);
+    } else {
+      throw InputError("unknown option '" + flag + "' (see btit steer --help)");
+    }
+  }
+  if (systemName.empty()) throw InputError("--system: required (e.g. double_integrator_2d)");
+  if (from.empty()) throw InputError("--from: required (comma-separated start state)");
+  if (to.empty()) throw InputError("--to: required (comma-separated end state)");
+  options.system = dynamics::makeSystem(systemName);
+  options.from = parseVector(from, "--from", options.system.stateDimension());
+  options.to = parseVector(to, "--to", options.system.stateDimension());
+  return options;
+}
+
+PlanOptions parsePlanOptions(const Args& args) {
+  PlanOptions options;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& flag = args[k];
+    if (flag == "--planner") {
+      options.planner = requireValue(args, k, flag);
+    } else if (flag == "--time") {
+      options.timeLimit = parseDouble(requireValue(args, k, flag), flag);
+      // Above the bound the deadline (now + limit on the steady clock) would overflow.
+      if (!(options.timeLimit > 0.0 && options.timeLimit <= kMaxTimeLimit)) {
+        throw InputError(describeInput(
+            flag, "", "must be in (0, " + formatDouble(kMaxTimeLimit) + "] s, got " + args[k]));
+      }
+    } else if (flag == "--seed") {
+      // OMPL refuses seed 0 (it would silently use 1 and report another seed).
+      options.seed = static_cast<std::uint32_t>(
+          parseInteger(requireValue(args, k, flag), flag, 1, 4294967295L));
+    } else if (flag == "--out") {
+      options.out = requireValue(args, k, flag);
+    } else if (flag == "--set") {
+      const std::string& assignment = requireValue(args, k, flag);
+      const auto equals = assignment.find('=');
+      if (equals == std::string::npos || equals == 0) {
+        throw InputError(describeInput(flag, "", "expects NAME=VALUE, got '" + assignment + "'"));
+      }
+      options.params[assignment.substr(0, equals)] = assignment.substr(equals + 1);
+    } else if (flag == "--states-per-edge") {
+      options.statesPerEdge =
+          static_cast<int>(parseInteger(requireValue(args, k, flag), flag, 1, 1000000));
+    } else if (flag == "--no-state-bounds") {
+      options.checkStateBounds = false;
+    } else if (flag == "--list-params") {
+      options.listParams = true;
+
+    } else if (flag == "--sampler-full-share") {
+      options.fullShare = parseDouble(requireValue(args, k, flag), flag);
+      if (!(*options.fullShare > 0.0 && *options.fullShare <= 1.0)) {
+        throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
+      }
+    } else if (flag == "--sampler-rest-fraction") {
+      options.restFraction = parseDouble(requireValue(args, k, flag), flag);
+      if (!(*options.restFraction > 0.0 && *options.restFraction <= 1.0)) {
+        throw InputError(describeInput(flag, "", "must be in (0, 1], got " + args[k]));
+      }
+    } else if (flag == "--distance-weight") {
+      options.distanceWeight = parseDouble(requireValue(args, k, flag), flag);
+      if (!(options.distanceWeight > 0.0 && std::isfinite(options.distanceWeight))) {
+        throw InputError(describeInput(flag, "", "must be positive, got " + args[k]));
+      }
+    } else if (flag == "--no-steering-cache") {
+      options.steeringCache = false;
+    } else if (flag == "--verbose") {
+      options.verbose = true;
+    } else if (flag == "--teardown") {
+      options.teardown = true;
+    } else if (!flag.empty() && flag[0] == '-') {
+      throw InputError("unknown option '" + flag + "' (see btit plan --help)");
+    } else if (options.problemPath.empty()) {
+      options.problemPath = flag;
+    } else {
+      throw InputError("unexpected argument '" + flag + "': one problem file only");
+    }
+  }
+  if (options.planner.empty()) {
+    std::string names;
+    for (const auto& name : algorithms::plannerNames()) {
+      names += (names.empty() ? "" : ", ") + name;
+    }
+    throw InputError("--planner: required (one of " + names + ")");
+  }
+  if (!options.listParams && options.problemPath.empty()) {
+    throw InputError("PROBLEM.json: required (see btit plan --help)");
+  }
+  algorithms::findPlanner(options.planner);  // throws for an unknown name
+  return options;
+}
+
+ExperimentArgs parseExperimentArgs(const Args& args, bool running) {
+  ExperimentArgs parsed;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& flag = args[k];
+    if (flag == "--trials") {
+      parsed.overrides.trials = parseInteger(requireValue(args, k, flag), flag, 1, 100000000);
+    } else if (flag == "--time") {
+      const double time = parseDouble(requireValue(args, k, flag), flag);
+      if (!(time > 0.0)) {
+        throw InputError(describeInput(flag, "", "must be positive, got " + args[k]));
+      }
+      parsed.overrides.time = time;
+    } else if (running && flag == "--out") {
+      parsed.run.out = requireValue(args, k, flag);
+    } else if (running && flag == "--jobs") {
+      parsed.run.jobs = parseInteger(requireValue(args, k, flag), flag, 1, 4096);
+      parsed.jobsGiven = true;
+    } else if (running && flag == "--shard") {
+      parsed.run.shard = runner::parseShard(requireValue(args, k, flag));
+    } else if (running && flag == "--progress") {
+      parsed.progress = requireValue(args, k, flag);
+      if (parsed.progress != "auto" && parsed.progress != "bar" && parsed.progress != "lines") {
+        throw InputError(
+            describeInput(flag, "", "expects auto, bar or lines, got '" + parsed.progress + "'"));
+      }
+    } else if (!flag.empty() && flag[0] == '-') {
+      throw InputError("unknown option '" + flag + "' (see btit " + (running ? "run" : "validate") +
+                       " --help)");
+    } else if (parsed.descriptor.empty()) {
+      parsed.descriptor = flag;
+    } else {
+      throw InputError("unexpected argument '" + flag + "': one descriptor only");
+    }
+  }
+  if (parsed.descriptor.empty()) {
+    throw InputError(std::string("DESCRIPTOR.json: required (see btit ") +
+                     (running ? "run" : "validate") + " --help)");
+  }
+  if (running && parsed.run.out.empty()) {
+    throw InputError("--out: required (the results directory)");
+  }
+  return parsed;
+}
+
+MergeArgs parseMergeArgs(const Args& args) {
+  MergeArgs parsed;
+  std::vector<std::string>& directories = parsed.directories;
+  std::string& out = parsed.out;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == "--out" || args[k] == "-o") {
+      out = requireValue(args, k, args[k]);
+    } else if (!args[k].empty() && args[k][0] == '-') {
+      throw InputError("unknown option '" + args[k] + "' (see btit merge --help)");
+    } else {
+      directories.push_back(args[k]);
+    }
+  }
+  if (out.empty()) {
+    throw InputError("--out: required (the merged results directory)");
+  }
+  if (directories.empty()) {
+    throw InputError("DIR: at least one results directory required");
+  }
+  return parsed;
+}
+
+ExportArgs parseExportArgs(const Args& args) {
+  ExportArgs parsed;
+  std::string& directory = parsed.directory;
+  std::string& out = parsed.out;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == "-o" || args[k] == "--out") {
+      out = requireValue(args, k, args[k]);
+    } else if (!args[k].empty() && args[k][0] == '-') {
+      throw InputError("unknown option '" + args[k] + "' (see btit export-ompl --help)");
+    } else if (directory.empty()) {
+      directory = args[k];
+    } else {
+      throw InputError("unexpected argument '" + args[k] + "': one results directory only");
+    }
+  }
+  if (directory.empty()) {
+    throw InputError("DIR: required (a results directory)");
+  }
+  if (out.empty()) {
+    throw InputError("-o: required (the OMPL log file to write)");
+  }
+  return parsed;
+}
+
+}  // namespace btit::cli

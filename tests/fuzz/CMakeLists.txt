@@ -1,0 +1,36 @@
+# Fuzz targets (tests/fuzz/README.md). With BTIT_FUZZ (clang, scripts/fuzz.sh) each becomes a
+# libFuzzer executable fuzz_<target>; in every other build each becomes a replay executable
+# fuzz_replay_<target> that CTest runs over the target's committed corpus and regressions.
+set(BTIT_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+# btit_fuzz_target(NAME SOURCE LIBRARIES...)
+function(btit_fuzz_target name source)
+  if(BTIT_FUZZ)
+    add_executable(fuzz_${name} ${source} FuzzSupport.cpp)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    set(executable fuzz_${name})
+    add_dependencies(fuzzers fuzz_${name})
+  else()
+    add_executable(fuzz_replay_${name} ${source} FuzzSupport.cpp ReplayMain.cpp)
+    set(executable fuzz_replay_${name})
+    set(inputs ${BTIT_FUZZ_DIR}/corpus/${name})
+    if(EXISTS ${BTIT_FUZZ_DIR}/regressions/${name})
+      list(APPEND inputs ${BTIT_FUZZ_DIR}/regressions/${name})
+    endif()
+    add_test(NAME fuzz.replay.${name} COMMAND fuzz_replay_${name} ${inputs})
+  endif()
+  target_link_libraries(${executable} PRIVATE ${ARGN})
+  target_include_directories(${executable} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${executable} PRIVATE ${BTIT_TEST_DEFINITIONS})
+  set_target_properties(${executable} PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                 ${PROJECT_BINARY_DIR}/fuzz)
+endfunction()
+
+if(BTIT_FUZZ)
+  add_custom_target(fuzzers)
+endif()
+btit_fuzz_target(steering SteeringFuzz.cpp btit_dynamics)
+btit_fuzz_target(world WorldFuzz.cpp btit_environments)
+btit_fuzz_target(problem ProblemFuzz.cpp btit_kinodynamic)
+btit_fuzz_target(descriptor DescriptorFuzz.cpp btit_runner)
+btit_fuzz_target(cli CliFuzz.cpp btit_cli)
