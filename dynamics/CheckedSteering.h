@@ -9,16 +9,23 @@
 
 namespace btit::dynamics {
 
-/// Smallest scale of a steering problem that checkedSolve answers: the largest of |x1 - x0| and
-/// of the coordinates of x0 that drive others. Its square, 1e-200, keeps every coefficient of the
-/// cost polynomial far from the subnormal range (below 2.2e-308).
+/// Range of the terms of a steering problem that checkedSolve answers: each difference x1 - x0
+/// and each coordinate of x0 that drives others (velocities, angles, rates) must be 0 or of a
+/// magnitude in [kSmallestResolvedScale, kLargestResolvedScale]. Below, the cost polynomial's
+/// coefficients (quadratic forms in those terms: 1e-200 at 1e-100) approach the subnormal range
+/// (below 2.2e-308) and lose precision; above, the root isolation's scaled polynomial (powers
+/// of the terms up to the 10th for the quadrotor) approaches overflow. The bounds are the fuzz
+/// target's findings (tests/fuzz/README.md) made safe with a margin; real problems have terms
+/// between 1e-9 and 1e3.
 inline constexpr double kSmallestResolvedScale = 1e-100;
+inline constexpr double kLargestResolvedScale = 1e50;
 
 /// Solves the steering problem from x0 to x1 and checks the result. Throws InputError (source
 /// names the input, e.g. "--from 0,0,0,0 --to 1,0,0,0") when a state has the wrong length or a
-/// non-finite entry, when the states differ (and drift) by less than kSmallestResolvedScale,
-/// when tau* or c* is beyond double range, or when two different states got cost 0. Otherwise tau*
-/// and c* are finite, and c* >= tau* > 0 unless x0 == x1, where both are 0.
+/// non-finite entry, when a term of the problem is outside [kSmallestResolvedScale,
+/// kLargestResolvedScale] (and not 0), when c* < tau* (its terms cancelled beyond double
+/// precision), when tau* or c* is beyond double range, or when two different states got cost 0.
+/// Otherwise tau* and c* are finite, and c* >= tau* > 0 unless x0 == x1, where both are 0.
 SteerResult checkedSolve(const Steering& steering, const Eigen::VectorXd& x0,
                          const Eigen::VectorXd& x1, const std::string& source);
 

@@ -110,8 +110,9 @@ TEST(SteeringFuzzRegression, FlatNewtonStepIsNotConvergence) {
   expectOptimum("linearized_quadrotor", x0, x1, clean.tau, clean.cost);
 }
 
-// crash-77010b2f: states whose differences and velocities are all below 1e-153: every cost
-// coefficient is subnormal and the optimum found is not the optimum. checkedSolve (what
+// crash-77010b2f and crash-dc2942c1: differences and velocities below 1e-153 (all of them, or
+// only a position difference of 1e-162 beside a velocity change of 8e-96): cost coefficients
+// are subnormal and the optimum found is not the optimum. checkedSolve (what
 // `btit steer` answers) refuses them as unresolvable.
 TEST(SteeringFuzzRegression, StatesBelowTheResolvedScaleAreRefused) {
   const Steering steering(makeSystem("double_integrator_2d"));
@@ -122,8 +123,55 @@ TEST(SteeringFuzzRegression, StatesBelowTheResolvedScaleAreRefused) {
   x1 << 6.013470028286515e-154, 6.013470016999068e-154, 6.013470016999068e-154,
       2.052268400649137e-289;
   EXPECT_THROW(checkedSolve(steering, x0, x1, "pair"), InputError);
-  // The same differences scaled up by 1e60 are answered.
-  EXPECT_NO_THROW(checkedSolve(steering, x0 * 1e60, x1 * 1e60, "pair"));
+  // One such term is enough; the same pair without it is answered.
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(4);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(4);
+  b(2) = 1.0;
+  EXPECT_GT(checkedSolve(steering, a, b, "pair").cost, 0.0);
+  b(0) = 1e-162;
+  EXPECT_THROW(checkedSolve(steering, a, b, "pair"), InputError);
+}
+
+// crash-120ecdfe: quadrotor angles of -1.4e86 rad. c* (1e274) is near overflow, and a duration
+// 1% longer was 3% cheaper: the scaled stationarity polynomial had lost its precision.
+// checkedSolve refuses terms above kLargestResolvedScale.
+TEST(SteeringFuzzRegression, StatesAboveTheResolvedScaleAreRefused) {
+  const Steering steering(makeSystem("linearized_quadrotor"));
+  Eigen::VectorXd x0(10);
+  Eigen::VectorXd x1(10);
+  x0 << 0.0, 1.2497855235478273e-221, 1.2497855238365512e-221, 2.2855476776616065e-320,
+      3.7771722591607459e-312, 3.4821951026877377e-310, -1.3844554999063466e+86,
+      -1.3847039131409743e+86, -1.3847039131409743e+86, 8.9190839063843227e-146;
+  x1 << 2.8925962666695119e-135, 2.1729236963989599e-311, -1.8596328611804641e-35,
+      -5.3623927283159493e-35, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0;
+  EXPECT_THROW(checkedSolve(steering, x0, x1, "pair"), InputError);
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(10);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(10);
+  b(0) = 1.0;
+  a(6) = 1e51;  // a roll angle beyond kLargestResolvedScale
+  EXPECT_THROW(checkedSolve(steering, a, b, "pair"), InputError);
+  a(6) = 0.5;
+  EXPECT_GT(checkedSolve(steering, a, b, "pair").cost, 0.0);
+  // Equal states are answered at any scale: their optimum is exactly 0.
+  EXPECT_EQ(checkedSolve(steering, x0, x0, "pair").cost, 0.0);
+}
+
+// crash-65b62c4f: states drifting at 2.26e6 m/s exactly into each other in tau = 1 s. The cost
+// polynomial's terms (1e13) cancel to about 1 and came out as c* = 0.984 < tau* = 1, which no
+// trajectory costs. checkedSolve refuses a cost below tau*.
+TEST(SteeringFuzzRegression, CostBelowTauIsRefused) {
+  const Steering steering(makeSystem("double_integrator_2d"));
+  Eigen::VectorXd x0(4);
+  Eigen::VectorXd x1(4);
+  x0 << 2.3763653171290597e-212, -2.9769054565245296e-309, 2261634.5098038912, 2261634.5098039214;
+  x1 << 2261634.5098039214, 2261634.5098039214, 2261634.5098039214, 2261634.5098039214;
+  const SteerResult raw = steering.solve(x0, x1);
+  if (raw.cost < raw.tau) {
+    EXPECT_THROW(checkedSolve(steering, x0, x1, "pair"), InputError);
+  } else {
+    const SteerResult checked = checkedSolve(steering, x0, x1, "pair");
+    EXPECT_GE(checked.cost, checked.tau);
+  }
 }
 
 }  // namespace

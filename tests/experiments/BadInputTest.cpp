@@ -167,6 +167,20 @@ std::vector<BadInput> catalogue() {
       steer("SteerFarBeyondDoublePrecision", "--from 0,0,0,0 --to 1e200,0,0,0", {"1e200"}),
       steer("SteerStatesBelowResolution", "--from 0,0,0,0 --to 1e-170,0,0,0", {"1e-170"}),
       steer("SteerAtOutsideTheMotion", "--from 0,0,0,0 --to 1,0,0,0 --at 99", {"--at", "99"}),
+      // Fuzz findings (tests/fuzz/regressions/steering/): states drifting at 2e6 m/s exactly
+      // into each other printed c* = 0.984 < tau* = 1 (crash-65b62c4f); quadrotor states 1e-300
+      // apart printed an infinite control at t = 0 (crash-c89cb7cd).
+      steer("SteerCostCancelsBelowTau",
+            "--from 2.3763653171290597e-212,-2.9769054565245296e-309,2261634.5098038912,"
+            "2261634.5098039214 --to 2261634.5098039214,2261634.5098039214,2261634.5098039214,"
+            "2261634.5098039214",
+            {"cancels beyond double precision", "< tau"}),
+      {"SteerQuadrotorTermsBelowResolution",
+       {},
+       "steer --system linearized_quadrotor --from 0,2.0755500155532431e-317,"
+       "2.9840565810449142e-315,0,1.791358289993493e-307,2.7516420536594796e-135,0,"
+       "1.4754501984055409e-314,0,0 --to 0,6.3659873728958169e-314,0,0,0,0,0,0,0,0 --at 0",
+       {"outside what steering resolves"}},
       // Experiment descriptors (`btit validate`, the same checks as `btit run`).
       {"DescriptorMissing", {}, "validate {S}/none.json", {"none.json"}},
       {"DescriptorIsADirectory", {}, "validate {S}", {"is a directory"}},
