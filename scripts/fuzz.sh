@@ -11,8 +11,9 @@
 #
 # New inputs go to build-fuzz/corpus/TARGET/, findings (crash-*, timeout-*, oom-*, leak-*)
 # to build-fuzz/findings/TARGET/, libFuzzer's log to build-fuzz/logs/TARGET.log. The script
-# exits 1 when any target had a finding. A finding becomes a regression as tests/fuzz/README.md
-# says. BTIT_FUZZ_BUILD_DIR overrides build-fuzz/, BTIT_JOBS the build's parallelism.
+# exits 1 when any target had a finding; a finding becomes a regression as tests/fuzz/README.md
+# says. It installs what it needs first (scripts/install-deps.sh). BTIT_FUZZ_BUILD_DIR
+# overrides build-fuzz/, BTIT_JOBS the build's parallelism.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 all_targets=(steering world problem descriptor cli)
@@ -26,7 +27,7 @@ while [ $# -gt 0 ]; do
       [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || { echo "fuzz.sh: error: --time expects whole seconds > 0, got '$seconds'" >&2; exit 2; }
       shift 2 ;;
     --merge) merge=1; shift ;;
-    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: error: unknown option '$1'" >&2; exit 2 ;;
     *)
       if [[ " ${all_targets[*]} " != *" $1 "* ]]; then
@@ -38,6 +39,7 @@ done
 [ ${#targets[@]} -gt 0 ] || targets=("${all_targets[@]}")
 
 build="${BTIT_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+"$root/scripts/install-deps.sh"
 command -v clang++-14 >/dev/null || { echo "fuzz.sh: error: clang++-14 not found (scripts/install-deps.sh installs it)" >&2; exit 2; }
 generator=()
 if command -v ninja >/dev/null 2>&1 && [ ! -f "$build/CMakeCache.txt" ]; then generator=(-G Ninja); fi
