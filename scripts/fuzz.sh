@@ -7,7 +7,8 @@
 #
 # --time S   seconds per target (default 600); TARGETs default to all of them:
 #            steering world problem descriptor cli.
-# --merge    afterwards minimise the committed corpus with what the run found (-merge=1).
+# --merge    afterwards minimise the committed corpus with what the run found (-merge=1, by
+#            coverage edges).
 #
 # New inputs go to build-fuzz/corpus/TARGET/, findings (crash-*, timeout-*, oom-*, leak-*)
 # to build-fuzz/findings/TARGET/, libFuzzer's log to build-fuzz/logs/TARGET.log. The script
@@ -27,7 +28,7 @@ while [ $# -gt 0 ]; do
       [[ "$seconds" =~ ^[1-9][0-9]*$ ]] || { echo "fuzz.sh: error: --time expects whole seconds > 0, got '$seconds'" >&2; exit 2; }
       shift 2 ;;
     --merge) merge=1; shift ;;
-    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: error: unknown option '$1'" >&2; exit 2 ;;
     *)
       if [[ " ${all_targets[*]} " != *" $1 "* ]]; then
@@ -92,7 +93,9 @@ for target in "${targets[@]}"; do
   if [ "$merge" -eq 1 ]; then
     merged="$build/merged/$target"
     rm -rf "$merged" && mkdir -p "$merged"
-    "$build/fuzz/fuzz_$target" -merge=1 -close_fd_mask=1 "$merged" "$corpus" "$work" \
+    # -use_counters=0: keep the inputs that add coverage edges (not hit-count buckets), which
+    # keeps every edge with a third of the files.
+    "$build/fuzz/fuzz_$target" -merge=1 -use_counters=0 -close_fd_mask=1 "$merged" "$corpus" "$work" \
       >"$build/logs/$target.merge.log" 2>&1
     rm -rf "$corpus" && cp -r "$merged" "$corpus"
     echo "fuzz.sh: $target: corpus minimised to $(ls "$corpus" | wc -l) files, $(du -sk "$corpus" | cut -f1) KB"
