@@ -98,7 +98,7 @@ for target in "${targets[@]}"; do
     "$build/fuzz/fuzz_$target" -merge=1 -use_counters=0 -close_fd_mask=1 "$merged" "$corpus" "$work" \
       >"$build/logs/$target.merge.log" 2>&1
     rm -rf "$corpus" && cp -r "$merged" "$corpus"
-    echo "fuzz.sh: $target: corpus minimised to $(ls "$corpus" | wc -l) files, $(du -sk "$corpus" | cut -f1) KB"
+    echo "fuzz.sh: $target: corpus minimised to $(ls "$corpus" | wc -l) files, $(cat "$corpus"/* | wc -c) bytes"
   fi
 done
 cat "$build/fuzz-summary.txt"
