@@ -19,7 +19,14 @@ int risingRoots(const double* q, int degree, double hi, double* minima) {
   double critical[kMaxPolynomialCoefficients];
   int count = 0;
   {
-    const double* quad = derivatives[degree - 2];
+    // Scaled to a largest coefficient of 1 when a coefficient is extreme: squaring one of 1e306
+    // would overflow the discriminant and lose the roots. (Only then, so that the roots of real
+    // problems are computed exactly as before.)
+    const double* unscaled = derivatives[degree - 2];
+    const double largest =
+        std::max({std::abs(unscaled[0]), std::abs(unscaled[1]), std::abs(unscaled[2])});
+    const double scale = largest > 1e100 || (largest > 0.0 && largest < 1e-100) ? largest : 1.0;
+    const double quad[3] = {unscaled[0] / scale, unscaled[1] / scale, unscaled[2] / scale};
     const double discriminant = quad[1] * quad[1] - 4.0 * quad[2] * quad[0];
     if (discriminant >= 0.0) {
       const double half = -0.5 * (quad[1] + std::copysign(std::sqrt(discriminant), quad[1]));

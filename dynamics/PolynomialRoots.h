@@ -3,6 +3,7 @@
 // the roots of its derivatives. Coefficients are stored lowest degree first: a[k] of x^k.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -31,16 +32,31 @@ inline void hornerWithDerivative(const double* a, int degree, double x, double& 
 
 /// The root of a polynomial a of the given degree that is monotone on [lo, hi] and changes sign
 /// there (fLo: its value at lo); start, when inside the bracket, is the first guess.
-// Newton steps
-// are taken while they stay inside the bracket; when they leave it, or have shrunk by less
-// than half for three steps in a row (far from a root of a degree-K polynomial, Newton only
-// shrinks x by about (K - 1) / K), the bracket is bisected instead, geometrically when it
+// Newton steps are taken while they stay inside the bracket; when they leave it, or have shrunk
+// by half or less for three steps in a row (far from a root of a degree-K polynomial, Newton
+// only shrinks x by about (K - 1) / K), the bracket is bisected instead, geometrically when it
 // spans orders of magnitude, since brackets from Cauchy's bound can be many decades wide.
 inline double bracketedRoot(const double* a, int degree, double lo, double hi, double fLo,
                             double start = std::numeric_limits<double>::quiet_NaN()) {
   const bool increasing = fLo < 0.0;
+  if (lo == 0.0) {
+    // From 0 neither bisection is geometric, and a root 1e-75 in a bracket of 1e150 (a cost
+    // term that underflowed, tests/dynamics/SteeringFuzzRegressionTest.cpp) is out of reach of
+    // the iteration limit. Every root r satisfies |r| >= |a0| / (|a0| + max_k |ak|) (Cauchy's
+    // bound for the reversed polynomial), and a0 = f(0) != 0 has the sign of fLo there. Only
+    // brackets that span more than 30 decades above that bound start from it, so the roots of
+    // every real problem are found exactly as before, bit for bit.
+    double largest = 0.0;
+    for (int k = 1; k <= degree; ++k) largest = std::max(largest, std::abs(a[k]));
+    const double bound = std::abs(a[0]) / (std::abs(a[0]) + largest);
+    if (bound > 0.0 && bound < 1e-30 * hi) lo = bound;
+  }
   const auto split = [&] {
-    return lo > 0.0 && hi > 8.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+    if (!(lo > 0.0 && hi > 8.0 * lo)) return 0.5 * (lo + hi);
+    // sqrt(lo) sqrt(hi) where lo * hi underflows or overflows (a bracket [1e-323, 1e-71]).
+    const double product = lo * hi;
+    return product > 0.0 && std::isfinite(product) ? std::sqrt(product)
+                                                   : std::sqrt(lo) * std::sqrt(hi);
   };
   double x = start >= lo && start <= hi ? start : split();
   double lastStep = std::numeric_limits<double>::infinity();
@@ -56,8 +72,17 @@ inline double bracketedRoot(const double* a, int degree, double lo, double hi, d
       hi = x;
     }
     double next = df != 0.0 ? x - f / df : x;
+    if (df != 0.0 && next == x) {
+      return x;  // a Newton step below x's resolution: converged (x may be the bracket's end)
+    }
     const double step = std::abs(next - x);
-    slowSteps = step > 0.5 * lastStep ? slowSteps + 1 : 0;
+    // Far from a root Newton shrinks x by (K - 1) / K >= 1/2 per step, so consecutive steps
+    // shrink by that ratio too; near a root they shrink quadratically. Steps that shrink by
+    // exactly 1/2 (K = 2, from x = 1 down to a root near 1e-153: a velocity of 1e80 over a
+    // displacement of 1e-300, tests/dynamics/SteeringFuzzRegressionTest.cpp) must count as
+    // slow, hence 0.45 rather than 0.5; a smaller factor would bisect, geometrically, away from
+    // Newton steps converging at a ratio near 0.3, down to where the polynomial underflows.
+    slowSteps = step > 0.45 * lastStep ? slowSteps + 1 : 0;
     if (!(next > lo && next < hi) || slowSteps >= 3) {
       next = split();
       slowSteps = 0;
