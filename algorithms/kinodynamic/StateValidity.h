@@ -21,6 +21,8 @@ class KinodynamicValidityChecker : public ompl::base::StateValidityChecker {
                              std::shared_ptr<const environments::CollisionChecker> collision,
                              bool checkStateBounds);
 
+  // OMPL's overloads with a clearance output stay visible (they call the one below).
+  using ompl::base::StateValidityChecker::isValid;
   /// See the class comment.
   bool isValid(const ompl::base::State* state) const override;
   /// The same test on raw coordinates (stateDimension values).
