@@ -65,8 +65,13 @@ const std::vector<PlannerEntry>& plannerEntries() {
        factory<ompl::geometric::BITstar>(std::string("kBITstar")), kRdisc},
       {"abitstar", "OMPL's Advanced BIT* (ABIT*)", HeuristicMode::Steering,
        factory<ompl::geometric::ABITstar>(std::string("kABITstar")), kRdisc},
-      {"aitstar", "OMPL's Adaptively Informed Trees (AIT*)", HeuristicMode::SymmetricPositionBound,
+      // AIT* needs a symmetric heuristic (algorithms/README.md, "The AIT* heuristic"): the
+      // tighter min(c*(a, b), c*(b, a)) solved lab_dir in 77% of 30 trials against 50% with
+      // the position bound, which stays registered for comparison.
+      {"aitstar", "OMPL's Adaptively Informed Trees (AIT*)", HeuristicMode::SymmetricSteering,
        factory<ompl::geometric::AITstar>(), kRdiscExactOnly},
+      {"aitstar-position-bound", "OMPL's AIT* with the symmetric position bound (looser)",
+       HeuristicMode::SymmetricPositionBound, factory<ompl::geometric::AITstar>(), kRdiscExactOnly},
       {"btitstar",
        "btit's Bidirectional Tight Informed Trees (BTIT*)",
        HeuristicMode::Steering,

@@ -12,11 +12,23 @@ enum class HeuristicMode {
   Steering,
   /// PositionLowerBound: symmetric and consistent, as AIT*'s reverse search requires.
   SymmetricPositionBound,
+  /// min(c*(x0, x1), c*(x1, x0)): symmetric and admissible in both directions, and never below
+  /// PositionLowerBound (a lower bound of both), but not consistent in general: a tighter
+  /// alternative for AIT* (algorithms/README.md, "The AIT* heuristic").
+  SymmetricSteering,
 };
 
-/// "steering" or "symmetric-position-bound", for logs and solution files.
+/// "steering", "symmetric-position-bound" or "symmetric-steering", for logs and solution files.
 inline std::string toString(HeuristicMode mode) {
-  return mode == HeuristicMode::Steering ? "steering" : "symmetric-position-bound";
+  switch (mode) {
+    case HeuristicMode::Steering:
+      return "steering";
+    case HeuristicMode::SymmetricPositionBound:
+      return "symmetric-position-bound";
+    case HeuristicMode::SymmetricSteering:
+      return "symmetric-steering";
+  }
+  return "unknown";
 }
 
 }  // namespace btit::algorithms::kinodynamic

@@ -32,10 +32,17 @@ KinodynamicObjective::KinodynamicObjective(const ompl::base::SpaceInformationPtr
   // asymmetric heuristic).
   const auto* goalValues = model_->problem().goal.data();
   setCostToGoHeuristic([this, goalValues](const ompl::base::State* state, const ompl::base::Goal*) {
-    if (mode_ == HeuristicMode::Steering) {
-      return ompl::base::Cost(model_->solve(valuesOf(state), goalValues).cost);
+    const double* x = valuesOf(state);
+    switch (mode_) {
+      case HeuristicMode::Steering:
+        return ompl::base::Cost(model_->solve(x, goalValues).cost);
+      case HeuristicMode::SymmetricSteering:
+        return ompl::base::Cost(
+            std::min(model_->solve(x, goalValues).cost, model_->solve(goalValues, x).cost));
+      case HeuristicMode::SymmetricPositionBound:
+        break;
     }
-    return ompl::base::Cost(bound_(valuesOf(state), goalValues));
+    return ompl::base::Cost(bound_(x, goalValues));
   });
 }
 
@@ -50,8 +57,13 @@ ompl::base::Cost KinodynamicObjective::motionCost(const ompl::base::State* s1,
 
 ompl::base::Cost KinodynamicObjective::motionCostHeuristic(const ompl::base::State* s1,
                                                            const ompl::base::State* s2) const {
-  if (mode_ == HeuristicMode::Steering) {
-    return motionCost(s1, s2);
+  switch (mode_) {
+    case HeuristicMode::Steering:
+      return motionCost(s1, s2);
+    case HeuristicMode::SymmetricSteering:
+      return ompl::base::Cost(std::min(motionCost(s1, s2).value(), motionCost(s2, s1).value()));
+    case HeuristicMode::SymmetricPositionBound:
+      break;
   }
   return ompl::base::Cost(bound_(valuesOf(s1), valuesOf(s2)));
 }

@@ -46,7 +46,8 @@ class KinodynamicObjective : public ompl::base::OptimizationObjective {
   /// c*(s1, s2), directed.
   ompl::base::Cost motionCost(const ompl::base::State* s1,
                               const ompl::base::State* s2) const override;
-  /// c*(s1, s2) in Steering mode, PositionLowerBound in SymmetricPositionBound mode.
+  /// c*(s1, s2) in Steering mode, PositionLowerBound in SymmetricPositionBound mode,
+  /// min(c*(s1, s2), c*(s2, s1)) in SymmetricSteering mode.
   ompl::base::Cost motionCostHeuristic(const ompl::base::State* s1,
                                        const ompl::base::State* s2) const override;
   /// The steering cost is directed.

@@ -148,6 +148,8 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
                             "informed,uniform");
   declareParam<std::string>("connection", this, &BTITstar::setConnection, &BTITstar::getConnection,
                             "r-disc,k-nearest");
+  declareParam<std::string>("radius", this, &BTITstar::setRadius, &BTITstar::getRadius,
+                            "prm-star,reference");
   declareParam<std::string>("tree_reuse", this, &BTITstar::setTreeReuse, &BTITstar::getTreeReuse,
                             joined(btitstar::treeReuseNames(), ","));
   declareParam<std::string>("edge_evaluation", this, &BTITstar::setEdgeEvaluation,
@@ -234,6 +236,14 @@ void BTITstar::setConnection(const std::string& value) {
   }
   useKNearest_ = value == "k-nearest";
   if (rgg_) rgg_->setUseKNearest(useKNearest_);
+}
+
+void BTITstar::setRadius(const std::string& value) {
+  if (value != "prm-star" && value != "reference") {
+    throw InputError("btitstar: radius: must be 'prm-star' or 'reference', got '" + value + "'");
+  }
+  referenceRadius_ = value == "reference";
+  if (rgg_) rgg_->setReferenceRadius(referenceRadius_);
 }
 
 void BTITstar::setTreeReuse(const std::string& value) {
@@ -354,6 +364,7 @@ void BTITstar::setup() {
   }
   rgg_->setRewireFactor(rewireFactor_);
   rgg_->setUseKNearest(useKNearest_);
+  rgg_->setReferenceRadius(referenceRadius_);
   rgg_->setChecks(checks_.get());
   graph_ = std::make_unique<Graph>(*this);
   setup_ = true;

@@ -65,6 +65,10 @@ class BTITstar : public ompl::base::Planner {
   /// Neighbours: "r-disc" or "k-nearest".
   void setConnection(const std::string& value);
   std::string getConnection() const { return useKNearest_ ? "k-nearest" : "r-disc"; }
+  /// The r-disc radius constant: "prm-star" (PRM*'s, the 2 outside the root, as OMPL's BIT*)
+  /// or "reference" (the authors' code: the 2 inside the root, a smaller radius).
+  void setRadius(const std::string& value);
+  std::string getRadius() const { return referenceRadius_ ? "reference" : "prm-star"; }
   /// Tree reuse across batches: "persist" (the paper's) or "restart".
   void setTreeReuse(const std::string& value);
   std::string getTreeReuse() const;
@@ -133,6 +137,7 @@ class BTITstar : public ompl::base::Planner {
   bool heuristicUpdate_ = true;
   bool informedSampling_ = true;
   bool useKNearest_ = false;
+  bool referenceRadius_ = false;
   btitstar::TreeReuse treeReuse_ = btitstar::TreeReuse::Persist;
   btitstar::EdgeEvaluation edgeEvaluation_ = btitstar::EdgeEvaluation::Eager;
   double inflation_ = 1.0;

@@ -23,6 +23,11 @@ double rdiscRadius(double rewireFactor, unsigned int dimension, double measure, 
          std::pow((1.0 + 1.0 / d) * (measure / unitBall) * (std::log(n) / n), 1.0 / d);
 }
 
+double referenceRdiscRadius(double rewireFactor, unsigned int dimension, double measure, double n) {
+  const double d = static_cast<double>(dimension);
+  return rdiscRadius(rewireFactor, dimension, measure, n) * std::pow(2.0, 1.0 / d) / 2.0;
+}
+
 unsigned int kNearest(double rewireFactor, unsigned int dimension, double n) {
   const double d = static_cast<double>(dimension);
   const double e = boost::math::constants::e<double>();

@@ -14,6 +14,12 @@ namespace btit::planners {
 /// measure in distance units, n the number of states.
 double rdiscRadius(double rewireFactor, unsigned int dimension, double measure, double n);
 
+/// The radius of the BTIT* authors' code: the 2 inside the root,
+/// r = eta [2 (1 + 1/d) (measure / zeta_d) (log n / n)]^(1/d), smaller than PRM*'s by the
+/// factor 2^(1/d) / 2 (0.59 for d = 4, 0.54 for d = 10). Kept for comparison only: below PRM*'s
+/// constant the asymptotic-optimality argument no longer holds.
+double referenceRdiscRadius(double rewireFactor, unsigned int dimension, double measure, double n);
+
 /// The k-nearest neighbour count k = ceil(eta (e + e/d) log n), the constant kept a float.
 unsigned int kNearest(double rewireFactor, unsigned int dimension, double n);
 

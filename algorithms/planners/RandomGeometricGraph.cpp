@@ -124,7 +124,9 @@ std::vector<RandomGeometricGraph::VertexId> RandomGeometricGraph::commitBatch(do
     measure = std::min(measure, informedSampler_->getInformedMeasure(ob::Cost(bestCost)));
   }
   const double n = densityCount();
-  radius_ = rdiscRadius(rewireFactor_, si_->getStateDimension(), measure, n);
+  radius_ = referenceRadius_
+                ? referenceRdiscRadius(rewireFactor_, si_->getStateDimension(), measure, n)
+                : rdiscRadius(rewireFactor_, si_->getStateDimension(), measure, n);
   // The constant e + e/d stays a float (OMPL truncates it).
   k_ = kNearest(rewireFactor_, si_->getStateDimension(), n);
   ++generation_;

@@ -72,6 +72,9 @@ class RandomGeometricGraph {
 
   /// Rewire factor eta >= 1 of the radius or k (takes effect at the next commit).
   void setRewireFactor(double factor) { rewireFactor_ = factor; }
+  /// The BTIT* authors' smaller r-disc radius (referenceRdiscRadius) instead of PRM*'s (takes
+  /// effect at the next commit).
+  void setReferenceRadius(bool reference) { referenceRadius_ = reference; }
   /// k-nearest (symmetrised) instead of r-disc neighbours (takes effect at the next commit).
   void setUseKNearest(bool kNearest) { useKNearest_ = kNearest; }
   /// Whether neighbours are k-nearest.
@@ -206,6 +209,7 @@ class RandomGeometricGraph {
   std::uint64_t version_ = 1;
   bool complete_ = true;
   double radius_ = std::numeric_limits<double>::infinity();
+  bool referenceRadius_ = false;
   unsigned int k_ = 0;
   // records_[a][b]: the record of a -> b. One small table per tail rather than one table of
   // every pair: a table rehashes all its entries when it grows, and one of every pair held

@@ -7,18 +7,16 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BTIT_DEFAULTS_J
 file(READ ${BTIT_DEFAULTS_JSON} BTIT_DEFAULTS_TEXT)
 configure_file(DefaultsText.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/DefaultsText.cpp @ONLY)
 
-# The build's git description, for version.json (the runtime one is read again when possible).
-find_package(Git QUIET)
-set(BTIT_GIT_DESCRIBE "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --tags
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE BTIT_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                  ERROR_QUIET RESULT_VARIABLE BTIT_GIT_RESULT)
-  if(NOT BTIT_GIT_RESULT EQUAL 0)
-    set(BTIT_GIT_DESCRIBE "unknown")
-  endif()
-endif()
+# The build's git description, for version.json (the runtime one is read again when possible):
+# read at every build, not at configure time, so that it names the commit the binary is built
+# from; the header is rewritten only when the description changes.
+set(BTIT_GIT_DESCRIBE_HEADER ${CMAKE_CURRENT_BINARY_DIR}/GitDescribe.h)
+add_custom_target(btit_git_describe
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${BTIT_GIT_DESCRIBE_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitDescribe.cmake
+  BYPRODUCTS ${BTIT_GIT_DESCRIBE_HEADER}
+  COMMENT "Reading git describe"
+  VERBATIM)
 
 add_library(btit_runner
   ${CMAKE_CURRENT_BINARY_DIR}/DefaultsText.cpp
@@ -35,5 +33,6 @@ add_library(btit_runner
 target_link_libraries(btit_runner PUBLIC btit_algorithms btit_common nlohmann_json::nlohmann_json)
 target_compile_definitions(btit_runner PRIVATE
   BTIT_VERSION="${PROJECT_VERSION}"
-  BTIT_GIT_DESCRIBE="${BTIT_GIT_DESCRIBE}"
   BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(btit_runner PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(btit_runner btit_git_describe)

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <ctime>
 
+#include "GitDescribe.h"  // BTIT_GIT_DESCRIBE, written at build time
+
 namespace btit::runner {
 
 namespace {

@@ -5,6 +5,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -406,6 +407,58 @@ TEST(Objective, HeuristicModes) {
   EXPECT_LT(h, cost);
   EXPECT_DOUBLE_EQ(h, symmetricSetup.objective()->motionCostHeuristic(b.get(), a.get()).value());
   EXPECT_DOUBLE_EQ(symmetricSetup.objective()->motionCost(a.get(), b.get()).value(), cost);
+}
+
+TEST(Objective, SymmetricSteeringIsTheSmallerDirectionAndBoundsThePositionBoundFromAbove) {
+  // min(c*(a, b), c*(b, a)): symmetric, admissible in both directions (it equals one of them),
+  // at least the position bound, and strictly tighter than it on most random pairs; the
+  // cost-to-go heuristic is the same function against the goal.
+  const Eigen::Vector4d from(1.0, 2.0, 0.5, -0.3);
+  const Eigen::Vector4d to(7.0, 6.0, -1.0, 1.2);
+  const auto problem = makeProblem("double_integrator_2d", emptyWorld2d(10, 10), from, to);
+  AdapterOptions steeringMin;
+  steeringMin.heuristic = HeuristicMode::SymmetricSteering;
+  AdapterOptions positionBound;
+  positionBound.heuristic = HeuristicMode::SymmetricPositionBound;
+  KinodynamicSetup minSetup(problem, steeringMin);
+  KinodynamicSetup boundSetup(problem, positionBound);
+  const auto& objective = *minSetup.objective();
+  const auto& steering = minSetup.model()->steering();
+  const auto& system = minSetup.model()->problem().system;
+  ompl::RNG rng(17);
+  const auto randomState = [&] {
+    Eigen::Vector4d x;
+    for (int i = 0; i < 4; ++i) x(i) = rng.uniformReal(system.lower(i), system.upper(i));
+    return x;
+  };
+  int tighter = 0;
+  int reversedSmaller = 0;
+  const int pairs = 500;
+  for (int trial = 0; trial < pairs; ++trial) {
+    const Eigen::Vector4d x = randomState();
+    const Eigen::Vector4d y = randomState();
+    const auto a = stateOf(minSetup, x);
+    const auto b = stateOf(minSetup, y);
+    const double forward = steering.solve(x, y).cost;
+    const double backward = steering.solve(y, x).cost;
+    const double h = objective.motionCostHeuristic(a.get(), b.get()).value();
+    EXPECT_EQ(h, objective.motionCostHeuristic(b.get(), a.get()).value());
+    EXPECT_LE(h, forward);
+    EXPECT_LE(h, backward);
+    EXPECT_EQ(h, std::min(forward, backward));
+    const double bound = boundSetup.objective()->motionCostHeuristic(a.get(), b.get()).value();
+    EXPECT_GE(h, bound);
+    tighter += h > 1.01 * bound ? 1 : 0;
+    reversedSmaller += backward < forward ? 1 : 0;
+    const double toGo =
+        objective.costToGo(a.get(), minSetup.problemDefinition()->getGoal().get()).value();
+    EXPECT_EQ(toGo, std::min(steering.solve(x, to).cost, steering.solve(to, x).cost));
+  }
+  // Not vacuous: both directions are the smaller one for many pairs, and the position bound
+  // is beaten by more than 1% almost everywhere.
+  EXPECT_GT(reversedSmaller, pairs / 10);
+  EXPECT_LT(reversedSmaller, pairs - pairs / 10);
+  EXPECT_GT(tighter, pairs * 9 / 10);
 }
 
 // The quadrotor of empty_lq (10D), with the given options.

@@ -29,17 +29,19 @@ namespace {
 // One problem every registered planner must solve: a fixed budget of motion checks (the
 // planner's work, deterministic unlike wall time) and fixed seeds.
 // A converged planner may stop checking motions (all its samples rejected by the informed
-// set), so steering requests, which every sample and edge costs, bound the run as well.
+// set), so steering solves, which every new sample and edge costs, bound the run as well
+// (solves, not requests: a heuristic evaluated in both directions, as AIT*'s, requests the same
+// pairs again and again from the cache).
 struct ProblemCase {
   std::string problem;           // repository-relative problem file
   std::uint64_t motionBudget;    // motion checks for the whole run (first solution and after)
-  std::uint64_t steeringBudget;  // steering requests (cache hits included) for the whole run
+  std::uint64_t steeringBudget;  // steering problems solved (cache hits excluded) for the run
   std::uint32_t seed = 1;        // OMPL's global seed and the samplers' own seed
 };
 
 void PrintTo(const ProblemCase& c, std::ostream* out) {
   *out << c.problem << " (" << c.motionBudget << " motion checks, " << c.steeringBudget
-       << " steering requests, seed " << c.seed << ")";
+       << " steering solves, seed " << c.seed << ")";
 }
 
 using RegistryCase = std::tuple<std::string, ProblemCase>;
@@ -48,7 +50,9 @@ std::string caseName(const ::testing::TestParamInfo<RegistryCase>& info) {
   std::string problem = std::get<1>(info.param).problem;
   problem = problem.substr(problem.rfind('/') + 1);
   problem = problem.substr(0, problem.find('.'));
-  return std::get<0>(info.param) + "_" + problem;
+  std::string name = std::get<0>(info.param) + "_" + problem;
+  std::replace(name.begin(), name.end(), '-', '_');  // gtest names: letters, digits, _
+  return name;
 }
 
 class RegisteredPlanner : public ::testing::TestWithParam<RegistryCase> {};
@@ -76,7 +80,7 @@ TEST_P(RegisteredPlanner, SolvesWithinBudgetNeverWorsensAndPassesRecheck) {
   const ompl::base::PlannerTerminationCondition limit([&] {
     const bool hang = std::chrono::steady_clock::now() - started > std::chrono::seconds(60);
     return hang || validator->motionChecks() >= param.motionBudget ||
-           model->steeringCalls() >= param.steeringBudget;
+           model->steeringSolves() >= param.steeringBudget;
   });
   const RunOutcome outcome = runPlanner(setup, planner, limit);
 
@@ -130,7 +134,9 @@ TEST(PlannerRegistry, KnowsTheOmplPlannersAndTheirHeuristics) {
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   }
   EXPECT_EQ(names[0], "bitstar");
-  EXPECT_EQ(findPlanner("aitstar").heuristic, kinodynamic::HeuristicMode::SymmetricPositionBound);
+  EXPECT_EQ(findPlanner("aitstar").heuristic, kinodynamic::HeuristicMode::SymmetricSteering);
+  EXPECT_EQ(findPlanner("aitstar-position-bound").heuristic,
+            kinodynamic::HeuristicMode::SymmetricPositionBound);
   EXPECT_EQ(findPlanner("bitstar").heuristic, kinodynamic::HeuristicMode::Steering);
   EXPECT_EQ(findPlanner("rrtstar").heuristic, kinodynamic::HeuristicMode::Steering);
 }

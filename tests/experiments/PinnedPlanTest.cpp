@@ -5,7 +5,8 @@
 // changes the cost, the waypoints or the counters and fails here. The files leave out what the
 // clock measured (planning_time, the improvements' times) and the re-steered trajectory (a
 // function of the waypoints, 2,600 states; scripts/same_plans.sh compares it between two
-// binaries). To pin a new plan: run it with --out, drop those fields, commit the file.
+// binaries). To pin a new plan: run it with --out, drop those fields, commit the file. A
+// parameter added later goes into the files with its default (BTIT*'s `radius`: prm-star).
 #include <gtest/gtest.h>
 
 #include <fstream>

@@ -284,6 +284,7 @@ TEST(BTITstarParameters, BadValuesNameTheParameterAndTheAllowedValues) {
   expectRefused("samples_per_batch", "0", "samples_per_batch: must be >= 1");
   expectRefused("rewire_factor", "0.5", "rewire_factor: must be a finite number >= 1");
   expectRefused("collision_states", "0", "collision_states: must be >= 1");
+  expectRefused("radius", "small", "radius: must be 'prm-star' or 'reference', got 'small'");
   expectRefused("tree_reuse", "keep", "tree_reuse: must be one of restart, persist, got 'keep'");
   expectRefused("edge_evaluation", "lazier",
                 "edge_evaluation: must be one of eager, lazy, got 'lazier'");
@@ -303,6 +304,7 @@ TEST(BTITstarParameters, StringParametersListTheirAllowedValues) {
   EXPECT_EQ(params.at("edge_evaluation")->getRangeSuggestion(), "eager,lazy");
   EXPECT_EQ(params.at("sampling")->getRangeSuggestion(), "informed,uniform");
   EXPECT_EQ(params.at("connection")->getRangeSuggestion(), "r-disc,k-nearest");
+  EXPECT_EQ(params.at("radius")->getRangeSuggestion(), "prm-star,reference");
   EXPECT_EQ(params.at("heuristic_update")->getRangeSuggestion(), "on,off");
   std::string policies;
   for (const auto& name : btitstar::terminationPolicyNames()) {

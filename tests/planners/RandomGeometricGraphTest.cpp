@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "algorithms/Problem.h"
@@ -259,6 +260,41 @@ TEST(RandomGeometricGraph, OnAGeometricSpaceARecordIsCompleteAtItsEdgesOwnNumber
   EXPECT_GT(validEdges, 0);
   EXPECT_GT(invalidEdges, 0);
   EXPECT_GT(sizes.size(), 5u);  // many different N
+}
+
+TEST(RandomGeometricGraph, TheReferenceRadiusIsPrmStarsTimesTwoToTheOneOverDOverTwo) {
+  // The BTIT* authors' code puts PRM*'s 2 inside the root; on the same samples the radius
+  // shrinks by 2^(1/d) / 2 and every neighbour set is the distance scan at that radius.
+  Fixture prm(false);
+  Fixture reference(false);
+  reference.graph.setReferenceRadius(true);
+  const double inf = std::numeric_limits<double>::infinity();
+  ASSERT_TRUE(prm.graph.sampleBatch(80, inf, kNever));
+  ASSERT_TRUE(reference.graph.sampleBatch(80, inf, kNever));
+  prm.graph.commitBatch(inf);
+  reference.graph.commitBatch(inf);
+  const double d = static_cast<double>(prm.setup.spaceInformation()->getStateDimension());
+  ASSERT_TRUE(std::isfinite(prm.graph.radius()));
+  EXPECT_NEAR(reference.graph.radius() / prm.graph.radius(), std::pow(2.0, 1.0 / d) / 2.0, 1e-12);
+  const auto si = reference.setup.spaceInformation();
+  std::size_t prmPairs = 0;
+  std::size_t referencePairs = 0;
+  for (VertexId v = 0; v < reference.graph.vertexCount(); ++v) {
+    std::set<VertexId> scan;
+    for (VertexId y = 0; y < reference.graph.vertexCount(); ++y) {
+      if (y != v && si->distance(reference.graph.state(v), reference.graph.state(y)) <=
+                        reference.graph.radius()) {
+        scan.insert(y);
+      }
+    }
+    const auto& near = reference.graph.neighbours(v);
+    EXPECT_EQ(std::set<VertexId>(near.begin(), near.end()), scan) << v;
+    referencePairs += near.size();
+    prmPairs += prm.graph.neighbours(v).size();
+  }
+  // Same seed, same samples: the smaller radius must drop some neighbours, and keep some.
+  EXPECT_GT(referencePairs, 0u);
+  EXPECT_LT(referencePairs, prmPairs);
 }
 
 }  // namespace
