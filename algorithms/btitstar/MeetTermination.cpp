@@ -26,9 +26,7 @@ void MeetTermination::begin(const SearchState& state) {
   tc6Blocked_ = false;
   lastExpansionBeforeMidpoint_ = {false, false};
   lastMinKey_ = {kInfinity, kInfinity};
-  for (auto& p : post_) {
-    p.assign((state.vertexCount() + 63) / 64, 0);
-  }
+  state.clearPolicyMarks();  // post(v), kept in the search's vertex records
   otherTopKey_ = kInfinity;
   otherTopPivotal_ = false;
 }
@@ -88,7 +86,7 @@ void MeetTermination::onSuccessor(const SearchState& state, Direction d, VertexI
   if (!(C < kInfinity)) {
     return;
   }
-  post_[index(d)][y / 64] |= std::uint64_t{1} << (y % 64);  // post(y): improved once C < inf
+  state.setPolicyMark(d, y);  // post(y): improved once C < inf
   // s*: smallest key; a tie keeps the first unless !over, k = C, y not pivotal, h <= oG.
   if (!hasBestSuccessor_ || ky < bestSuccessorKey_ ||
       (ky == bestSuccessorKey_ && snapshot_.valid && !snapshot_.pastMidpoint && ky == C && !pivY &&
@@ -185,7 +183,7 @@ std::optional<StopReason> MeetTermination::testCertificates(const SearchState& s
   const bool dom = gx >= snapshot_.parentG && hx >= snapshot_.parentH;
   const bool sdom = dom && (gx > snapshot_.parentG || hx > snapshot_.parentH);
   const bool eq = gx == snapshot_.parentG && hx == snapshot_.parentH;
-  const bool post = ((post_[index(d)][x / 64] >> (x % 64)) & 1U) != 0;
+  const bool post = state.policyMark(d, x);
   const bool refined = refine_[index(d)];
   const double Ko = otherTopKey_;
   if (post && Ko < C && bestSuccessorKey_ < C) {

@@ -111,10 +111,10 @@ class MeetTermination : public TerminationPolicy {
   // lowPrev[D]: the last expansion on D was of a vertex before the midpoint (g < h).
   std::array<bool, 2> lastExpansionBeforeMidpoint_{false, false};
   std::array<double, 2> lastMinKey_{kInfinity, kInfinity};  // lastMinKey[D]
-  // post(v) per direction (Spt_), one bit per vertex: the flag is written at every successor's
-  // random place, and a byte table of a 1e6-vertex graph (1 MB per side) misses the cache
-  // where a bit table (125 kB) stays in L2 (experiments/bench: Termination/meet/1e6).
-  std::array<std::vector<std::uint64_t>, 2> post_;
+  // post(v) per direction (Spt_) is SearchState::policyMark: the flag is written at every
+  // successor's random place, and a table of its own (a byte or a bit per vertex) missed the
+  // cache on a 1e6-vertex graph where the vertex's record, just written by the search, does not
+  // (experiments/bench: Termination/meet/1e6).
   double otherTopKey_ = kInfinity;  // Ko
   bool otherTopPivotal_ = false;    // Po
   // Per expansion.

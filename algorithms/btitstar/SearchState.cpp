@@ -21,6 +21,12 @@ SearchState::SearchState(const SearchGraph& graph, bool heuristicUpdate, double 
   }
 }
 
+void SearchState::clearPolicyMarks() const {
+  for (const auto& side : records_) {
+    for (const Record& r : side) r.policyMark = false;
+  }
+}
+
 double SearchState::keyFor(Direction d, VertexId v, double g) const {
   // ABIT*-style inflation of h only; with e = 1 the product is exact, so the keys (and the
   // expansion order) are those of the uninflated search bit for bit.

@@ -53,6 +53,17 @@ class SearchState {
   /// The graph's lower bound on arc costs (epsilon of MM and of MEET's TC2).
   double minimumArcCost() const { return minimumArcCost_; }
 
+  /// A per-vertex, per-side flag that the termination policy of the search may keep (MEET's
+  /// post(v)). It lives in the vertex's record, which the search touches whenever the policy
+  /// would: a table of its own costs a cache miss per successor on large graphs (MEET's check at
+  /// 1e6 open vertices took 71 ns with a bit table against 14-25 ns below 1e5). Only the policy
+  /// running the search may use it, and it clears the flags in begin().
+  bool policyMark(Direction d, VertexId v) const { return records_[index(d)][v].policyMark; }
+  /// Sets the policy flag of v on d (the flag is policy scratch, not search state: const).
+  void setPolicyMark(Direction d, VertexId v) const { records_[index(d)][v].policyMark = true; }
+  /// Clears every policy flag (O(vertices), as a policy's begin() would clear its own table).
+  void clearPolicyMarks() const;
+
  private:
   friend class BidirectionalSearch;
   friend class SearchStateEditor;  // experiments/bench: builds open lists for benchmarks
@@ -66,6 +77,7 @@ class SearchState {
     double h = 0.0;
     VertexId parent = kNoVertex;
     bool closed = false;
+    mutable bool policyMark = false;  // see policyMark()
   };
   /// The record of v on d, for the search's writes.
   Record& record(Direction d, VertexId v) { return records_[index(d)][v]; }
