@@ -541,6 +541,144 @@ def family_lines(experiments, confidence):
     return lines
 
 
+# The headline hypotheses (issue 12, item 2): why BTIT*'s first solutions on lab_dir are not
+# 3.6x sooner than ABIT*'s. Each names the experiment that tests it and the two configurations
+# whose median initial times it compares: `variant` (the hypothesis) against `reference`, on the
+# BTIT* side ("btit": the paper's BTIT* may have run like the variant) or on the ABIT* side
+# ("rival": the paper's ABIT* may have run like the variant), or a whole world ("world": every
+# planner in it, BTIT* against ABIT*).
+HYPOTHESES = [
+    {"text": "lazy instead of eager edge checks", "experiment": "ablation-edge-evaluation-dir",
+     "side": "btit", "variant": "BTIT* edge_evaluation=lazy",
+     "reference": "BTIT* edge_evaluation=eager"},
+    {"text": "trees restarted at every batch instead of persistent",
+     "experiment": "ablation-tree-reuse-dir", "side": "btit",
+     "variant": "BTIT* tree_reuse=restart", "reference": "BTIT* tree_reuse=persist"},
+    {"text": "the authors' smaller r-disc radius (the 2 inside the root)",
+     "experiment": "headline-reference-radius-dir", "side": "btit",
+     "variant": "BTIT* radius=reference", "reference": "BTIT*"},
+    {"text": "ABIT* at OMPL's defaults (k-nearest, 100 per batch, rewire factor 1.1)",
+     "experiment": "headline-baseline-settings-dir", "side": "rival",
+     "variant": "ABIT* OMPL defaults", "reference": "ABIT*"},
+    {"text": "ABIT* at 100 samples per batch", "experiment": "headline-baseline-settings-dir",
+     "side": "rival", "variant": "ABIT* 100 per batch", "reference": "ABIT*"},
+    {"text": "only positions checked along edges (the authors' code)",
+     "experiment": "headline-position-only-dir", "side": "world"},
+    {"text": "start and goal enclosed (0.8 m doors)", "experiment": "headline-enclosure-080",
+     "side": "world"},
+    {"text": "start and goal enclosed (0.6 m doors)", "experiment": "headline-enclosure-060",
+     "side": "world"},
+]
+PAPER_SPEEDUP = 3.6  # the paper's ABIT* / BTIT* on its DI lab
+
+
+def effect_verdict(side, low, high):
+    """What the variant's effect on its own side says about the gap."""
+    if low is None or high is None:
+        return "undecided (too few solved trials)"
+    sooner, later = high < 1.0, low > 1.0
+    if side == "btit":
+        return ("BTIT* sooner: in the paper's direction" if sooner else
+                "BTIT* later: against it" if later else "no measurable effect")
+    return ("ABIT* later: in the paper's direction" if later else
+            "ABIT* sooner: against it" if sooner else "no measurable effect")
+
+
+def gap_verdict(low, high):
+    """What ABIT* / BTIT* under the hypothesis says (the paper: 3.6x)."""
+    if low is None or high is None:
+        return "undecided"
+    if low <= PAPER_SPEEDUP <= high:
+        return f"reproduces {PAPER_SPEEDUP:g}x"
+    if low > 1.0:
+        return "BTIT* sooner, less than the paper" if high < PAPER_SPEEDUP else "BTIT* sooner"
+    if high < 1.0:
+        return "ABIT* sooner"
+    return "no measurable difference"
+
+
+def hypothesis_results(experiments, confidence):
+    """(hypothesis, trials per configuration, effect, gap, verdict, helps) per hypothesis whose
+    experiment is in the results; effect and gap are (ratio, low, high) or None; helps says
+    whether the data put the hypothesis in the paper's direction."""
+    results = []
+    for h in HYPOTHESES:
+        if h["experiment"] not in experiments:
+            continue
+        trials = experiments[h["experiment"]][2]
+        labels = set(t["label"] for t in trials)
+
+        def interval(numerator, denominator):
+            if numerator not in labels or denominator not in labels:
+                return None
+            return median_ratio_interval(initial_times(trials, numerator),
+                                         initial_times(trials, denominator), confidence)
+
+        if h["side"] == "world":
+            effect = None
+            gap = interval("ABIT*", "BTIT*")
+            verdict = gap_verdict(*gap[1:]) if gap else "not measured"
+            helps = gap is not None and gap[1] is not None and gap[1] > 1.0
+        else:
+            if h["variant"] not in labels or h["reference"] not in labels:
+                continue
+            effect = interval(h["variant"], h["reference"])
+            btit = h["variant"] if h["side"] == "btit" else "BTIT*"
+            rival = h["variant"] if h["side"] == "rival" else "ABIT*"
+            gap = interval(rival, btit)
+            verdict = effect_verdict(h["side"], *effect[1:])
+            helps = "paper's direction" in verdict
+            if gap:
+                verdict += "; " + gap_verdict(*gap[1:])
+        n = min(sum(1 for t in trials if t["label"] == label) for label in labels)
+        results.append((h, n, effect, gap, verdict, helps))
+    return results
+
+
+def shown_interval(triple):
+    if triple is None:
+        return "-"
+    value, low, high = triple
+    return f"{fmt_ratio(value)} [{fmt_ratio(low)}, {fmt_ratio(high)}]"
+
+
+def hypothesis_lines(experiments, confidence):
+    """One row per headline hypothesis whose experiment is in the results."""
+    pct = f"{100 * confidence:g}%"
+    rows = []
+    for h, n, effect, gap, verdict, _ in hypothesis_results(experiments, confidence):
+        effect_text = ("the whole world" if h["side"] == "world" else
+                       f"`{h['variant']}` / `{h['reference']}`: {shown_interval(effect)}")
+        rows.append(f"| {h['text']} | `{h['experiment']}` ({n}) | {effect_text} "
+                    f"| {shown_interval(gap)} | {verdict} |")
+    if not rows:
+        return []
+    return (["## The headline hypotheses", "",
+             "Why BTIT*'s first solutions on `lab_dir` are not 3.6x sooner than ABIT*'s: one "
+             "experiment per hypothesis. \"effect\" is the hypothesis' configuration over the "
+             "paper's, as a ratio of median initial-solution times (below 1: sooner); \"ABIT* / "
+             "BTIT*\" is the gap with the hypothesis applied (the paper: 3.6x; `paper-dir` "
+             "above for btit's own). Intervals: " + pct + " percentile bootstrap of the ratio of "
+             "medians (the trials per configuration in brackets after the experiment).", "",
+             f"| hypothesis | experiment (trials) | effect ({pct}) | ABIT* / BTIT* ({pct}) "
+             "| verdict |",
+             "|---|---|---|---|---|"] + rows)
+
+
+def pointer_lines(experiments, confidence):
+    """Below the DI claims: which hypotheses the data point to, from the hypotheses' verdicts."""
+    results = hypothesis_results(experiments, confidence)
+    if not results:
+        return []
+    helping = [h["text"] for h, _, _, _, _, helps in results if helps]
+    others = [h["text"] for h, _, _, _, _, helps in results if not helps]
+    text = ("Where the DI first-solution ratios differ from the paper's, the data point to "
+            + ("; ".join(helping) if helping else "none of the hypotheses measured so far")
+            + (" (in the paper's direction), and not to " + "; ".join(others) if others else "")
+            + " (\"The headline hypotheses\" below).")
+    return [text]
+
+
 def report(root, figures, relative, theorem1, bench, confidence, setup=None, descriptors=None):
     experiments = read_results(root)
     out = ["# paper — the reproduction report", "",
@@ -570,9 +708,12 @@ def report(root, figures, relative, theorem1, bench, confidence, setup=None, des
         for claim in CLAIMS[name]:
             text, paper, measured, verdict = claim_row(claim, trials, rows, confidence)
             out.append(f"| {text} | {paper} | {measured} | {verdict} |")
+        pointers = pointer_lines(experiments, confidence) if name == "paper-dir" else []
+        out += ([""] + pointers) if pointers else []
         out += [""] + configuration_table(trials, confidence) + [""]
         out += with_blank(figure_lines(name, trials, figures, confidence, relative))
     out += [VERDICTS, ""]
+    out += with_blank(hypothesis_lines(experiments, confidence))
     out += with_blank(family_lines(experiments, confidence))
     others = [n for n in experiments if n not in CLAIMS]
     if others:

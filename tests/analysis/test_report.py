@@ -261,6 +261,49 @@ class Report(unittest.TestCase):
         self.assertIn("| 4.00x [4.00x, 4.00x] | 5.00x [5.00x, 5.00x] |", rows[2])
         self.assertIn("| 1.00x [1.00x, 1.00x] |", rows[0])
 
+    def test_hypotheses_table_gives_each_effect_its_direction_and_the_gap_with_it_applied(self):
+        # The radius variant makes BTIT* 2x sooner (the paper's direction) and ABIT* / BTIT*
+        # 2x -> 4x (contains 3.6x? no: exactly 4x, outside); ABIT* at OMPL's defaults is 0.5x
+        # as slow (against it); an enclosed world where ABIT* is 3.6x slower reproduces it.
+        radius, settings, world = [], [], []
+        for k in range(30):
+            radius += [record("BTIT*", "btitstar", k, 0.010, 27.0),
+                       record("BTIT* radius=reference", "btitstar", k, 0.005, 28.0),
+                       record("ABIT*", "abitstar", k, 0.020, 30.0)]
+            settings += [record("BTIT*", "btitstar", k, 0.010, 27.0),
+                         record("ABIT*", "abitstar", k, 0.020, 30.0),
+                         record("ABIT* OMPL defaults", "abitstar", k, 0.010, 30.0),
+                         record("ABIT* 100 per batch", "abitstar", k, 0.020 * (1 + k % 3), 30.0)]
+            world += [record("BTIT*", "btitstar", k, 0.010 * (1 + 0.01 * k), 27.0),
+                      record("ABIT*", "abitstar", k, 0.036 * (1 + 0.01 * k), 30.0)]
+        write_experiment(self.root, "headline-reference-radius-dir", radius)
+        write_experiment(self.root, "headline-baseline-settings-dir", settings)
+        write_experiment(self.root, "headline-enclosure-060", world)  # paper-dir: setUp
+        result, text = self.run_report()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        section = text[text.index("## The headline hypotheses"):]
+        section = section[:section.index("\n## ", 5)]
+        rows = {l.split("|")[1].strip(): l for l in section.splitlines()
+                if l.startswith("| ") and "`headline-" in l}
+        self.assertEqual(len(rows), 4)  # experiments not in the results are left out
+        radius_row = rows["the authors' smaller r-disc radius (the 2 inside the root)"]
+        self.assertIn("0.50x [0.50x, 0.50x]", radius_row)
+        self.assertIn("| 4.00x [4.00x, 4.00x] |", radius_row)
+        self.assertIn("BTIT* sooner: in the paper's direction; BTIT* sooner |", radius_row)
+        defaults_row = [r for k, r in rows.items() if k.startswith("ABIT* at OMPL's")][0]
+        self.assertIn("ABIT* sooner: against it; no measurable difference |", defaults_row)
+        batch_row = rows["ABIT* at 100 samples per batch"]
+        self.assertIn("ABIT* later: in the paper's direction", batch_row)
+        world_row = rows["start and goal enclosed (0.6 m doors)"]
+        self.assertIn("| the whole world |", world_row)
+        self.assertIn("reproduces 3.6x |", world_row)
+        # Below the DI claims, the pointer names the hypotheses in the paper's direction first.
+        claims = text[text.index("## Claims: `paper-dir`"):text.index("## The headline hypotheses")]
+        self.assertIn("the data point to the authors' smaller r-disc radius (the 2 inside the "
+                      "root); ABIT* at 100 samples per batch; start and goal enclosed (0.6 m "
+                      "doors) (in the paper's direction), and not to ABIT* at OMPL's defaults",
+                      claims)
+
 
 if __name__ == "__main__":
     unittest.main()
