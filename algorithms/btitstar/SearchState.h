@@ -55,9 +55,10 @@ class SearchState {
 
   /// A per-vertex, per-side flag that the termination policy of the search may keep (MEET's
   /// post(v)). It lives in the vertex's record, which the search touches whenever the policy
-  /// would: a table of its own costs a cache miss per successor on large graphs (MEET's check at
-  /// 1e6 open vertices took 71 ns with a bit table against 14-25 ns below 1e5). Only the policy
-  /// running the search may use it, and it clears the flags in begin().
+  /// would: a table of its own costs a cache miss per successor on large graphs (moving MEET's
+  /// flags here from a bit table took its check at 1e6 open vertices from about 70 to 53 ns,
+  /// experiments/bench/NOTES.md). Only the policy running the search may use it, and it clears
+  /// the flags in begin().
   bool policyMark(Direction d, VertexId v) const { return records_[index(d)][v].policyMark; }
   /// Sets the policy flag of v on d (the flag is policy scratch, not search state: const).
   void setPolicyMark(Direction d, VertexId v) const { records_[index(d)][v].policyMark = true; }
