@@ -17,6 +17,7 @@
 #include "algorithms/planners/MotionChecks.h"
 #include "algorithms/planners/PlannerCommon.h"
 #include "algorithms/planners/RandomGeometricGraph.h"
+#include "algorithms/planners/SortedArcs.h"
 #include "common/Error.h"
 #include "common/Text.h"
 
@@ -58,42 +59,33 @@ class BTITstar::Graph : public btitstar::SearchGraph {
     if (cache.size() < rgg.vertexCount()) cache.resize(rgg.vertexCount());
     Cached& entry = cache[v];
     if (entry.version != rgg.version()) {
-      entry.version = rgg.version();
-      entry.arcs.clear();
       const bool forward = d == Direction::Forward;
-      // A cost is a steering solve, and a vertex may have a thousand neighbours before the
-      // first solution: the condition is checked every few costs. When it fires the arcs so
-      // far are returned but not cached (their costs are, in the graph's records): the search
-      // relaxes them, asks the same condition before its next edge check or expansion, and
-      // stops; a later run computes the whole set.
-      std::size_t sinceCheck = 0;
-      for (VertexId y : rgg.neighbours(v)) {
-        if (++sinceCheck == kCostsPerCheck) {
-          sinceCheck = 0;
-          if (planner_.interrupted()) {
-            entry.version = 0;
-            break;
-          }
-        }
-        entry.arcs.push_back({y, rgg.trueCost(forward ? v : y, forward ? y : v)});
-      }
       // Most promising successor first (smallest c + h): the search checks the edges it would
       // improve in generation order, so a direct edge to the other root (h = 0, and by the
       // triangle inequality no detour is cheaper) is validated first instead of after every
       // other neighbour, which matters for first-intersection stops and in 10D, where the
-      // r-disc neighbourhood holds most samples.
-      // The keys are computed once per arc, not at every comparison (each reads h at the
-      // target's random place: the comparator-side reads took 10% of a 2 s run on lab_dir).
-      keyed_.clear();
-      for (std::size_t k = 0; k < entry.arcs.size(); ++k) {
-        keyed_.push_back({entry.arcs[k].cost + heuristic(d, entry.arcs[k].target), k});
-      }
-      std::sort(keyed_.begin(), keyed_.end());
-      sorted_.clear();
-      for (const auto& [key, k] : keyed_) sorted_.push_back(entry.arcs[k]);
-      entry.arcs.swap(sorted_);
+      // r-disc neighbourhood holds most samples. After a batch the arcs still in the
+      // neighbourhood keep their costs and places, and only the new ones are costed and
+      // merged in (SortedArcs: rebuilding every list took about 40% of a 2 s run on lab_dir).
+      // A cost is a steering solve, and a vertex may have a thousand neighbours before the
+      // first solution: the condition is checked every few costs. When it fires the arcs so
+      // far are returned but the entry stays stale: the search relaxes them, asks the same
+      // condition before its next edge check or expansion, and stops; a later call adds the
+      // missing arcs.
+      const bool complete = sorter_.update(
+          entry.arcs, rgg.neighbours(v), rgg.vertexCount(),
+          [&](VertexId y) { return rgg.trueCost(forward ? v : y, forward ? y : v); },
+          [&](const Arc& arc) { return arc.cost + heuristic(d, arc.target); },
+          [&] { return planner_.interrupted(); }, kCostsPerCheck);
+      entry.version = complete ? rgg.version() : 0;
     }
     out = entry.arcs;
+  }
+
+  /// Forgets every cached arc (the graph was cleared: vertex ids start again from 0).
+  void clear() {
+    for (auto& cache : arcs_) cache.clear();
+    sorter_.clear();
   }
 
   /// Frees the cached arcs of pruned vertices (a tombstone is never expanded again).
@@ -120,8 +112,7 @@ class BTITstar::Graph : public btitstar::SearchGraph {
     std::uint64_t version = 0;  // RandomGeometricGraph::version() the arcs belong to (0: none)
     std::vector<Arc> arcs;
   };
-  std::vector<std::pair<double, std::size_t>> keyed_;  // scratch of neighbours(): (c + h, arc)
-  std::vector<Arc> sorted_;                            // scratch of neighbours()
+  SortedArcs sorter_;  // scratch of neighbours()
   // Steering solves between two checks of the condition (a check costs far less than one).
   static constexpr std::size_t kCostsPerCheck = 8;
   BTITstar& planner_;
@@ -374,6 +365,7 @@ void BTITstar::clear() {
   ob::Planner::clear();
   search_.reset();
   if (rgg_) rgg_->clear();
+  if (graph_) graph_->clear();  // its cached arcs name vertices of the cleared graph
   costToGoal_.clear();
   costFromStart_.clear();
   for (ob::State* s : bestPath_) si_->freeState(s);

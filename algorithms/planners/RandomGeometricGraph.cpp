@@ -180,15 +180,18 @@ const std::vector<RandomGeometricGraph::VertexId>& RandomGeometricGraph::neighbo
   Near& entry = near_[v];
   if (entry.generation == generation_) return entry.ids;
   if (states_[v] == nullptr) {
+    entry.dist.clear();
     entry.ids.clear();  // a tombstone has no neighbours (its state is gone)
     return entry.ids;
   }
   if (!complete_ && useKNearest_) {
     // Added after this batch's symmetrisation (a root between batches): in no k-nearest set.
     entry.ids.clear();
+    entry.dist.clear();
     entry.radius = -1.0;
   } else if (complete_) {
     entry.ids.clear();
+    entry.dist.clear();
     for (VertexId y = 0; y < count; ++y) {
       if (y != v && states_[y] != nullptr) entry.ids.push_back(y);
     }
@@ -196,21 +199,41 @@ const std::vector<RandomGeometricGraph::VertexId>& RandomGeometricGraph::neighbo
   } else if (entry.generation != 0 && entry.radius >= radius_) {
     // A set of an earlier graph with a radius at least as large holds every old neighbour
     // within the new radius; the rest can only be vertices added since. The same set as a
-    // query (r-disc is symmetric by itself), for a few distance evaluations.
-    const auto within = [&](VertexId y) {
-      return states_[y] != nullptr && si_->distance(states_[v], states_[y]) <= radius_;
-    };
-    entry.ids.erase(
-        std::remove_if(entry.ids.begin(), entry.ids.end(), [&](VertexId y) { return !within(y); }),
-        entry.ids.end());
+    // query (r-disc is symmetric by itself), for a few distance evaluations: the old members'
+    // distances are kept with the set, so only the vertices added since are measured.
+    std::vector<VertexId>& ids = entry.ids;
+    std::vector<double>& dist = entry.dist;
+    if (dist.size() != ids.size()) {
+      dist.resize(ids.size());
+      for (std::size_t k = 0; k < ids.size(); ++k) {
+        const ob::State* y = states_[ids[k]];
+        dist[k] = y == nullptr ? kInfinity : si_->distance(states_[v], y);
+      }
+    }
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      if (states_[ids[k]] != nullptr && dist[k] <= radius_) {
+        ids[kept] = ids[k];
+        dist[kept] = dist[k];
+        ++kept;
+      }
+    }
+    ids.resize(kept);
+    dist.resize(kept);
     for (auto y = static_cast<VertexId>(entry.limit); y < count; ++y) {
-      if (y != v && within(y)) entry.ids.push_back(y);
+      if (y == v || states_[y] == nullptr) continue;
+      const double d = si_->distance(states_[v], states_[y]);
+      if (d <= radius_) {
+        ids.push_back(y);
+        dist.push_back(d);
+      }
     }
     entry.radius = radius_;
   } else {
     ++nearestCalls_;
     nearest_->nearestR(v, radius_, entry.ids);
     entry.ids.erase(std::remove(entry.ids.begin(), entry.ids.end(), v), entry.ids.end());
+    entry.dist.clear();
     entry.radius = radius_;
   }
   entry.generation = generation_;
@@ -247,9 +270,16 @@ void RandomGeometricGraph::forget(const std::vector<VertexId>& removed) {
   // Tombstones leave the cached neighbour sets at once (a search may still ask before the
   // next commit) and their records go (ids are never reused, so this only frees memory).
   for (Near& entry : near_) {
-    entry.ids.erase(std::remove_if(entry.ids.begin(), entry.ids.end(),
-                                   [&](VertexId y) { return states_[y] == nullptr; }),
-                    entry.ids.end());
+    const bool withDistances = entry.dist.size() == entry.ids.size();
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < entry.ids.size(); ++k) {
+      if (states_[entry.ids[k]] == nullptr) continue;
+      entry.ids[kept] = entry.ids[k];
+      if (withDistances) entry.dist[kept] = entry.dist[k];
+      ++kept;
+    }
+    entry.ids.resize(kept);
+    entry.dist.resize(withDistances ? kept : 0);
   }
   std::vector<VertexId> touched;
   for (VertexId v : removed) {

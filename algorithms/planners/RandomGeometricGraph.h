@@ -181,6 +181,11 @@ class RandomGeometricGraph {
     double radius = -1.0;          // its r-disc radius (infinity: complete; < 0: k-nearest)
     std::size_t limit = 0;         // ids below this existed when it was computed
     std::vector<VertexId> ids;
+    // dist[k]: the distance to ids[k], or empty (not known: k-nearest, complete and GNAT sets
+    // until a later batch re-tests them). An r-disc set re-tested after a batch reads the
+    // distances of its old members from here instead of computing them again (perf: 8% of a
+    // 2 s BTIT* run on lab_dir went into those distances).
+    std::vector<double> dist;
   };
 
   VertexId addVertex(ompl::base::State* state, bool root);

@@ -39,6 +39,19 @@ class SearchStateEditor {
   /// the parent, and the reads every search makes there whatever its policy: y's key for the
   /// pruning test and the queue (h_d(y)), and g on the other side for the meeting test
   /// (BidirectionalSearch::expand). Returns their sum, so the reads are not optimised away.
+  /// The search's own reads when it finds the tops (BidirectionalSearch::chooseSide): the
+  /// lazy-deletion test of each queue's top entry (liveTop, SearchState::isLive) reads the
+  /// top's closed flag and g on its side, every iteration whatever the policy, so the record
+  /// of the side not expanded is in the cache when beforeExpansion reads it. Returns the sum of
+  /// what it read.
+  static double readTops(const SearchState& state, const SideChoice& choice) {
+    double read = 0.0;
+    for (Direction d : kDirections) {
+      const VertexId top = choice.top[index(d)];
+      if (top != kNoVertex && !state.isClosed(d, top)) read += state.costToCome(d, top);
+    }
+    return read;
+  }
   static double improve(SearchState& state, Direction d, VertexId x, VertexId y, double g) {
     state.record(d, y).g = g;
     state.record(d, y).parent = x;
@@ -414,7 +427,7 @@ int TerminationWorkload::step(btitstar::TerminationPolicy& policy, std::size_t t
   const Direction d = s.choice.side;
   SearchState& state = *state_;
   int stops = 0;
-  double searchReads = 0.0;
+  double searchReads = SearchStateEditor::readTops(state, s.choice);
   if (policy.beforeExpansion(state, s.choice)) ++stops;
   SearchStateEditor::close(state, d, s.x);
   policy.onExpansionStart(state, d, s.x);

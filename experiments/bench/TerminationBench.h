@@ -49,10 +49,12 @@ std::unique_ptr<btitstar::TerminationPolicy> makeBenchPolicy(const std::string& 
 /// condition is evaluated in full.
 ///
 /// step() makes exactly the policy calls the search makes in one iteration, and the search's
-/// own work at each successor that every policy shares: the writes to g, parents and closed
-/// sets, and the reads of the successor's key and its g on the other side (the pruning and
-/// meeting tests). The search's queue work is not in it (every policy needs the tops, which
-/// the search computes anyway).
+/// own work that every policy shares: the live-top test of both queues' tops (their closed flag
+/// and g, read when the search finds the tops), and at each successor the writes to g, parents
+/// and closed sets and the reads of the successor's key and its g on the other side (the
+/// pruning and meeting tests). The heap operations of the search's queues are not in it (every
+/// policy needs the tops, which the search computes anyway; `Expansion/queue/...` measures
+/// them).
 class TerminationWorkload {
  public:
   /// Builds the open lists and the trace; seed fixes every random draw.

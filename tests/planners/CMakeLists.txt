@@ -7,6 +7,7 @@ add_executable(test_planners
   GeometricTest.cpp
   MotionChecksTest.cpp
   RandomGeometricGraphTest.cpp
+  SortedArcsTest.cpp
   VertexMapTest.cpp
   PlannerTestSupport.cpp
   ${PROJECT_SOURCE_DIR}/tests/algorithms/TestSupport.cpp)
