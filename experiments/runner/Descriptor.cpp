@@ -453,4 +453,16 @@ bool sameExperiment(const json& a, const json& b) {
   return left == right;
 }
 
+nlohmann::json withoutTrials(const json& descriptor) {
+  json copy = descriptor;
+  if (copy.is_object()) {
+    copy.erase("trials");
+  }
+  return copy;
+}
+
+bool sameExperimentButTrials(const json& a, const json& b) {
+  return sameExperiment(withoutTrials(a), withoutTrials(b));
+}
+
 }  // namespace btit::runner

@@ -81,4 +81,12 @@ nlohmann::json adapterToJson(const algorithms::kinodynamic::AdapterOptions& adap
 /// and "problem_source", which only label it.
 bool sameExperiment(const nlohmann::json& a, const nlohmann::json& b);
 
+/// The same experiment up to its number of trials: a results directory grows when a run asks
+/// for more trials of it (trial k is the same trial whatever the count: its seeds and its place
+/// in the runner's order depend on k and the configurations only).
+bool sameExperimentButTrials(const nlohmann::json& a, const nlohmann::json& b);
+
+/// a and b without their "trials" (for comparing and naming differences other than the count).
+nlohmann::json withoutTrials(const nlohmann::json& descriptor);
+
 }  // namespace btit::runner

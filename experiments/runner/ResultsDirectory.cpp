@@ -116,6 +116,7 @@ ResultsDirectory::ResultsDirectory(const std::string& directory, const json& res
   const fs::path descriptorPath = root / "descriptor.json";
   const fs::path trialsPath = root / "trials.jsonl";
   bool fresh = true;
+  json grown;  // the recorded descriptor with the larger trial count of this run, if it grows
   // Every check comes before the first write: a refused directory is left exactly as it was.
   if (fs::exists(root)) {
     if (!fs::is_directory(root)) {
@@ -123,11 +124,18 @@ ResultsDirectory::ResultsDirectory(const std::string& directory, const json& res
     }
     if (fs::exists(descriptorPath)) {
       const json recorded = readDescriptor(directory);
-      if (!sameExperiment(resolved, recorded)) {
-        throw InputError(describeInput(descriptorPath.string(), "",
-                                       "holds a different experiment (" +
-                                           firstDifference(resolved, recorded) +
-                                           "); choose another --out directory"));
+      if (!sameExperimentButTrials(resolved, recorded)) {
+        throw InputError(
+            describeInput(descriptorPath.string(), "",
+                          "holds a different experiment (" +
+                              firstDifference(withoutTrials(resolved), withoutTrials(recorded)) +
+                              "); choose another --out directory"));
+      }
+      // More trials of the same experiment: the directory grows and its descriptor says so
+      // (fewer: the run does the first ones, which are there, and the descriptor keeps its count).
+      if (resolved.value("trials", 0L) > recorded.value("trials", 0L)) {
+        grown = recorded;
+        grown["trials"] = resolved.at("trials");
       }
       fresh = false;
     } else if (!fs::is_empty(root)) {
@@ -149,6 +157,8 @@ ResultsDirectory::ResultsDirectory(const std::string& directory, const json& res
   if (fresh) {
     writeFileAtomically(descriptorPath.string(), resolved.dump(2) + "\n");
     writeFileAtomically((root / "version.json").string(), versionInfo().dump(2) + "\n");
+  } else if (!grown.is_null()) {
+    writeFileAtomically(descriptorPath.string(), grown.dump(2) + "\n");
   }
   fd_ = ::open(trialsPath.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) {

@@ -83,6 +83,12 @@ TEST(Descriptor, ResolvingTwiceGivesTheSameExperiment) {
   c = b;
   c["name"] = "renamed";
   EXPECT_TRUE(sameExperiment(a, c)) << "the name only labels an experiment";
+  c = b;
+  c["trials"] = b.at("trials").get<long>() + 10;
+  EXPECT_FALSE(sameExperiment(a, c));
+  EXPECT_TRUE(sameExperimentButTrials(a, c)) << "more trials of the same experiment";
+  c["seed"] = 8;
+  EXPECT_FALSE(sameExperimentButTrials(a, c));
 }
 
 TEST(Descriptor, MinimalDescriptorIsValid) {

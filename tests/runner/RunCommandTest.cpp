@@ -97,13 +97,19 @@ TEST(RunCommand, OverridesAreRecordedAndADifferentExperimentIsRefused) {
   EXPECT_EQ(testing::trialRecords(out).size(), 2u);
   const std::string before = testing::readText(out + "/trials.jsonl");
   const std::string descriptorBefore = testing::readText(out + "/descriptor.json");
-  const auto refused = shell(btit("run '" + kTiny + "' --out '" + out + "' --trials 2 --time 0.1"));
+  const auto refused = shell(btit("run '" + kTiny + "' --out '" + out + "' --trials 2 --time 0.2"));
   EXPECT_EQ(refused.status, 2);
   EXPECT_NE(refused.err.find("descriptor.json"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("different experiment"), std::string::npos) << refused.err;
-  EXPECT_NE(refused.err.find("/trials"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("/time"), std::string::npos) << refused.err;
   EXPECT_EQ(testing::readText(out + "/trials.jsonl"), before);
   EXPECT_EQ(testing::readText(out + "/descriptor.json"), descriptorBefore);
+  // More trials of the same experiment grow it: the first trials stay as they were.
+  const auto grown = shell(btit("run '" + kTiny + "' --out '" + out + "' --trials 2 --time 0.1"));
+  EXPECT_EQ(grown.status, 0) << grown.err;
+  EXPECT_EQ(testing::readText(out + "/trials.jsonl").substr(0, before.size()), before);
+  EXPECT_EQ(testing::trialRecords(out).size(), 4u);
+  EXPECT_EQ(json::parse(testing::readText(out + "/descriptor.json"))["trials"], 2);
 }
 
 TEST(RunCommand, BadInputExitsTwoNamingTheProblem) {
