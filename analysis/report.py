@@ -79,9 +79,9 @@ CLAIMS = {
 }
 
 VERDICTS = """Verdicts: a ratio claim is *reproduced* when the paper's value lies inside the measured
-ratio's interval, *exceeded* when the whole interval lies above it, *weaker* when the interval
-lies between 1 and the paper's value, *contradicted* when the interval lies below 1 (the claimed
-winner is slower); *undecided* when the interval contains 1 but not the paper's value. A success
+ratio's interval and 1 does not, *exceeded* when the whole interval lies above it, *weaker* when
+the interval lies between 1 and the paper's value, *contradicted* when the interval lies below 1
+(the claimed winner is slower); *undecided* when the interval contains 1. A success
 claim is *reproduced* when the paper's rate lies inside the Clopper-Pearson interval, *higher* or
 *lower* otherwise; "fails" is *reproduced* when at most 10% of the trials solve. A convergence
 claim is *reproduced* when BTIT*'s median final cost interval lies below every other planner's,
@@ -203,7 +203,7 @@ def speedup_verdict(paper, low, high):
     if low is None or high is None:
         return "undecided (too few solved trials)"
     if low <= paper <= high:
-        return "reproduced"
+        return "reproduced" if low > 1.0 else "undecided"
     if low > paper:
         return "exceeded"
     if high < 1.0:
@@ -541,35 +541,48 @@ def family_lines(experiments, confidence):
     return lines
 
 
-# The headline hypotheses (issue 12, item 2): why BTIT*'s first solutions on lab_dir are not
-# 3.6x sooner than ABIT*'s. Each names the experiment that tests it and the two configurations
-# whose median initial times it compares: `variant` (the hypothesis) against `reference`, on the
-# BTIT* side ("btit": the paper's BTIT* may have run like the variant) or on the ABIT* side
-# ("rival": the paper's ABIT* may have run like the variant), or a whole world ("world": every
-# planner in it, BTIT* against ABIT*).
-HYPOTHESES = [
-    {"text": "lazy instead of eager edge checks", "experiment": "ablation-edge-evaluation-dir",
-     "side": "btit", "variant": "BTIT* edge_evaluation=lazy",
-     "reference": "BTIT* edge_evaluation=eager"},
-    {"text": "trees restarted at every batch instead of persistent",
-     "experiment": "ablation-tree-reuse-dir", "side": "btit",
-     "variant": "BTIT* tree_reuse=restart", "reference": "BTIT* tree_reuse=persist"},
-    {"text": "the authors' smaller r-disc radius (the 2 inside the root)",
-     "experiment": "headline-reference-radius-dir", "side": "btit",
-     "variant": "BTIT* radius=reference", "reference": "BTIT*"},
-    {"text": "ABIT* at OMPL's defaults (k-nearest, 100 per batch, rewire factor 1.1)",
-     "experiment": "headline-baseline-settings-dir", "side": "rival",
-     "variant": "ABIT* OMPL defaults", "reference": "ABIT*"},
-    {"text": "ABIT* at 100 samples per batch", "experiment": "headline-baseline-settings-dir",
-     "side": "rival", "variant": "ABIT* 100 per batch", "reference": "ABIT*"},
-    {"text": "only positions checked along edges (the authors' code)",
-     "experiment": "headline-position-only-dir", "side": "world"},
-    {"text": "start and goal enclosed (0.8 m doors)", "experiment": "headline-enclosure-080",
-     "side": "world"},
-    {"text": "start and goal enclosed (0.6 m doors)", "experiment": "headline-enclosure-060",
-     "side": "world"},
-]
-PAPER_SPEEDUP = 3.6  # the paper's ABIT* / BTIT* on its DI lab
+# The headline hypotheses (issue 12, item 2): why BTIT*'s first solutions are not as much sooner
+# than ABIT*'s as the paper says (3.6x on the DI lab, 1.48x on the quadrotor lab). Each names
+# its lab, the experiment that tests it and the two configurations whose median initial times it
+# compares: `variant` (the hypothesis) against `reference`, on the BTIT* side ("btit": the
+# paper's BTIT* may have run like the variant) or on the ABIT* side ("rival": the paper's ABIT*
+# may have run like the variant), or a whole world ("world": every planner in it, BTIT* against
+# ABIT*).
+def _component_hypotheses(lab):
+    return [
+        {"lab": lab, "text": "lazy instead of eager edge checks",
+         "experiment": f"ablation-edge-evaluation-{lab}", "side": "btit",
+         "variant": "BTIT* edge_evaluation=lazy", "reference": "BTIT* edge_evaluation=eager"},
+        {"lab": lab, "text": "trees restarted at every batch instead of persistent",
+         "experiment": f"ablation-tree-reuse-{lab}", "side": "btit",
+         "variant": "BTIT* tree_reuse=restart", "reference": "BTIT* tree_reuse=persist"},
+        {"lab": lab, "text": "the authors' smaller r-disc radius (the 2 inside the root)",
+         "experiment": f"headline-reference-radius-{lab}", "side": "btit",
+         "variant": "BTIT* radius=reference", "reference": "BTIT*"},
+        {"lab": lab, "text": "ABIT* at OMPL's defaults (k-nearest, 100 per batch, rewire factor 1.1)",
+         "experiment": f"headline-baseline-settings-{lab}", "side": "rival",
+         "variant": "ABIT* OMPL defaults", "reference": "ABIT*"},
+        {"lab": lab, "text": "ABIT* at 100 samples per batch",
+         "experiment": f"headline-baseline-settings-{lab}", "side": "rival",
+         "variant": "ABIT* 100 per batch", "reference": "ABIT*"},
+        {"lab": lab, "text": "only positions checked along edges (the authors' code)",
+         "experiment": f"headline-position-only-{lab}", "side": "world"},
+    ]
+
+
+HYPOTHESES = _component_hypotheses("dir") + [
+    {"lab": "dir", "text": "start and goal enclosed (0.8 m doors)",
+     "experiment": "headline-enclosure-080", "side": "world"},
+    {"lab": "dir", "text": "start and goal enclosed (0.6 m doors)",
+     "experiment": "headline-enclosure-060", "side": "world"},
+] + _component_hypotheses("lq")
+# Per lab: the paper's ABIT* / BTIT*, the claims experiment, and how the report names the lab.
+HEADLINE = {
+    "dir": {"speedup": 3.6, "claims": "paper-dir", "world": "`lab_dir`", "short": "DI",
+            "heading": "## The headline hypotheses"},
+    "lq": {"speedup": 1.48, "claims": "paper-lq", "world": "`lab_lq`", "short": "quadrotor",
+           "heading": "## The quadrotor headline hypotheses"},
+}
 
 
 def effect_verdict(side, low, high):
@@ -584,26 +597,28 @@ def effect_verdict(side, low, high):
             "ABIT* sooner: against it" if sooner else "no measurable effect")
 
 
-def gap_verdict(low, high):
-    """What ABIT* / BTIT* under the hypothesis says (the paper: 3.6x)."""
+def gap_verdict(low, high, paper=HEADLINE["dir"]["speedup"]):
+    """What ABIT* / BTIT* under the hypothesis says, against the paper's value."""
     if low is None or high is None:
         return "undecided"
-    if low <= PAPER_SPEEDUP <= high:
-        return f"reproduces {PAPER_SPEEDUP:g}x"
+    if low <= paper <= high:
+        return (f"reproduces {paper:g}x" if low > 1.0 else
+                f"undecided: consistent with {paper:g}x and with no difference")
     if low > 1.0:
-        return "BTIT* sooner, less than the paper" if high < PAPER_SPEEDUP else "BTIT* sooner"
+        return "BTIT* sooner, less than the paper" if high < paper else "BTIT* sooner"
     if high < 1.0:
         return "ABIT* sooner"
     return "no measurable difference"
 
 
-def hypothesis_results(experiments, confidence):
-    """(hypothesis, trials per configuration, effect, gap, verdict, helps) per hypothesis whose
-    experiment is in the results; effect and gap are (ratio, low, high) or None; helps says
-    whether the data put the hypothesis in the paper's direction."""
+def hypothesis_results(experiments, confidence, lab="dir"):
+    """(hypothesis, trials per configuration, effect, gap, verdict, helps) per hypothesis of lab
+    whose experiment is in the results; effect and gap are (ratio, low, high) or None; helps
+    says whether the data put the hypothesis in the paper's direction."""
+    paper = HEADLINE[lab]["speedup"]
     results = []
     for h in HYPOTHESES:
-        if h["experiment"] not in experiments:
+        if h["lab"] != lab or h["experiment"] not in experiments:
             continue
         trials = experiments[h["experiment"]][2]
         labels = set(t["label"] for t in trials)
@@ -617,7 +632,7 @@ def hypothesis_results(experiments, confidence):
         if h["side"] == "world":
             effect = None
             gap = interval("ABIT*", "BTIT*")
-            verdict = gap_verdict(*gap[1:]) if gap else "not measured"
+            verdict = gap_verdict(*gap[1:], paper) if gap else "not measured"
             helps = gap is not None and gap[1] is not None and gap[1] > 1.0
         else:
             if h["variant"] not in labels or h["reference"] not in labels:
@@ -629,7 +644,7 @@ def hypothesis_results(experiments, confidence):
             verdict = effect_verdict(h["side"], *effect[1:])
             helps = "paper's direction" in verdict
             if gap:
-                verdict += "; " + gap_verdict(*gap[1:])
+                verdict += "; " + gap_verdict(*gap[1:], paper)
         n = min(sum(1 for t in trials if t["label"] == label) for label in labels)
         results.append((h, n, effect, gap, verdict, helps))
     return results
@@ -642,41 +657,63 @@ def shown_interval(triple):
     return f"{fmt_ratio(value)} [{fmt_ratio(low)}, {fmt_ratio(high)}]"
 
 
-def hypothesis_lines(experiments, confidence):
-    """One row per headline hypothesis whose experiment is in the results."""
+def hypothesis_lines(experiments, confidence, lab="dir"):
+    """One row per headline hypothesis of lab whose experiment is in the results."""
     pct = f"{100 * confidence:g}%"
+    where = HEADLINE[lab]
     rows = []
-    for h, n, effect, gap, verdict, _ in hypothesis_results(experiments, confidence):
+    for h, n, effect, gap, verdict, _ in hypothesis_results(experiments, confidence, lab):
         effect_text = ("the whole world" if h["side"] == "world" else
                        f"`{h['variant']}` / `{h['reference']}`: {shown_interval(effect)}")
         rows.append(f"| {h['text']} | `{h['experiment']}` ({n}) | {effect_text} "
                     f"| {shown_interval(gap)} | {verdict} |")
     if not rows:
         return []
-    return (["## The headline hypotheses", "",
-             "Why BTIT*'s first solutions on `lab_dir` are not 3.6x sooner than ABIT*'s: one "
-             "experiment per hypothesis. \"effect\" is the hypothesis' configuration over the "
-             "paper's, as a ratio of median initial-solution times (below 1: sooner); \"ABIT* / "
-             "BTIT*\" is the gap with the hypothesis applied (the paper: 3.6x; `paper-dir` "
-             "above for btit's own). Intervals: " + pct + " percentile bootstrap of the ratio of "
-             "medians (the trials per configuration in brackets after the experiment).", "",
+    return ([where["heading"], "",
+             f"Why BTIT*'s first solutions on {where['world']} are not {where['speedup']:g}x "
+             "sooner than ABIT*'s: one experiment per hypothesis. \"effect\" is the hypothesis' "
+             "configuration over the paper's, as a ratio of median initial-solution times "
+             "(below 1: sooner); \"ABIT* / BTIT*\" is the gap with the hypothesis applied (the "
+             f"paper: {where['speedup']:g}x; `{where['claims']}` above for btit's own). "
+             "Intervals: " + pct + " percentile bootstrap of the ratio of medians (the trials "
+             "per configuration in brackets after the experiment).", "",
              f"| hypothesis | experiment (trials) | effect ({pct}) | ABIT* / BTIT* ({pct}) "
              "| verdict |",
              "|---|---|---|---|---|"] + rows)
 
 
-def pointer_lines(experiments, confidence):
-    """Below the DI claims: which hypotheses the data point to, from the hypotheses' verdicts."""
-    results = hypothesis_results(experiments, confidence)
+def pointer_lines(experiments, confidence, lab="dir"):
+    """Below a lab's claims: which hypotheses the data point to, from the hypotheses' verdicts."""
+    results = hypothesis_results(experiments, confidence, lab)
     if not results:
         return []
+    where = HEADLINE[lab]
     helping = [h["text"] for h, _, _, _, _, helps in results if helps]
     others = [h["text"] for h, _, _, _, _, helps in results if not helps]
-    text = ("Where the DI first-solution ratios differ from the paper's, the data point to "
+    heading = where["heading"].lstrip("# ")
+    text = (f"Where the {where['short']} first-solution ratios differ from the paper's, the "
+            "data point to "
             + ("; ".join(helping) if helping else "none of the hypotheses measured so far")
             + (" (in the paper's direction), and not to " + "; ".join(others) if others else "")
-            + " (\"The headline hypotheses\" below).")
+            + f" (\"{heading[0].upper() + heading[1:]}\" below).")
     return [text]
+
+
+def failure_pointer_lines(name, rows):
+    """Below a lab's claims: the "fails" claims that did not reproduce, with what the setups say;
+    rows are rows_by_label of the claims experiment."""
+    solving = [f"{claim['label']} {100 * rows[claim['label']]['success']:.0f}%"
+               for claim in CLAIMS.get(name, [])
+               if claim["kind"] == "fails" and claim["label"] in rows
+               and rows[claim["label"]]["success"] > 0.10]
+    if not solving:
+        return []
+    return ["Where the paper has planners fail, btit's solve (" + ", ".join(solving)
+            + " of the trials); no experiment here isolates why. The setups differ in three "
+            "ways that bear on it (\"What differs from the paper's setup\" above): every "
+            "planner draws the quadrotor's samples from the same rest-biased mixture, AIT* runs "
+            "on the symmetric steering heuristic, and EIT* is btit's own implementation of the "
+            "algorithm."]
 
 
 def report(root, figures, relative, theorem1, bench, confidence, setup=None, descriptors=None):
@@ -708,12 +745,16 @@ def report(root, figures, relative, theorem1, bench, confidence, setup=None, des
         for claim in CLAIMS[name]:
             text, paper, measured, verdict = claim_row(claim, trials, rows, confidence)
             out.append(f"| {text} | {paper} | {measured} | {verdict} |")
-        pointers = pointer_lines(experiments, confidence) if name == "paper-dir" else []
+        lab = name[len("paper-"):]
+        pointers = pointer_lines(experiments, confidence, lab)
+        failures = failure_pointer_lines(name, rows)
+        pointers += ([""] if pointers and failures else []) + failures
         out += ([""] + pointers) if pointers else []
         out += [""] + configuration_table(trials, confidence) + [""]
         out += with_blank(figure_lines(name, trials, figures, confidence, relative))
     out += [VERDICTS, ""]
-    out += with_blank(hypothesis_lines(experiments, confidence))
+    for lab in HEADLINE:
+        out += with_blank(hypothesis_lines(experiments, confidence, lab))
     out += with_blank(family_lines(experiments, confidence))
     others = [n for n in experiments if n not in CLAIMS]
     if others:

@@ -6,8 +6,8 @@
 #   scripts/reproduce.sh           each descriptor at its own trials and budget, into
 #                                  paper/results/NAME/ (trials.jsonl.gz, descriptor.json,
 #                                  version.json, machine.json), then paper/README.md and
-#                                  paper/figures/. About 12.4 h of trials at --jobs 1 (the sum of
-#                                  trials x budget, 44,700 s, plus about 2% process overhead).
+#                                  paper/figures/. About 13.3 h of trials at --jobs 1 (the sum of
+#                                  trials x budget, 47,895 s, plus about 2% process overhead).
 #   scripts/reproduce.sh --quick   2 trials of each at a short budget (0.5 s, 2 s for the
 #                                  quadrotor's 10 s experiments) into results/quick/, and the
 #                                  report results/quick/README.md: a few minutes.

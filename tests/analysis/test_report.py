@@ -93,6 +93,16 @@ class Verdicts(unittest.TestCase):
         self.assertEqual(rp.speedup_verdict(3.6, 1.2, 2.0), "weaker")
         self.assertEqual(rp.speedup_verdict(3.6, 0.4, 0.8), "contradicted")
         self.assertEqual(rp.speedup_verdict(3.6, 0.8, 1.3), "undecided")
+        # The paper's value inside, but so is 1: no speed-up is as consistent with the data.
+        self.assertEqual(rp.speedup_verdict(1.48, 0.9, 1.6), "undecided")
+
+    def test_gap_verdicts(self):
+        self.assertEqual(rp.gap_verdict(2.2, 8.4, 3.6), "reproduces 3.6x")
+        self.assertEqual(rp.gap_verdict(0.39, 1.96, 1.48),
+                         "undecided: consistent with 1.48x and with no difference")
+        self.assertEqual(rp.gap_verdict(1.1, 1.7, 3.6), "BTIT* sooner, less than the paper")
+        self.assertEqual(rp.gap_verdict(0.3, 0.6, 3.6), "ABIT* sooner")
+        self.assertEqual(rp.gap_verdict(0.5, 1.4, 3.6), "no measurable difference")
 
 
 class Report(unittest.TestCase):
@@ -303,6 +313,58 @@ class Report(unittest.TestCase):
                       "root); ABIT* at 100 samples per batch; start and goal enclosed (0.6 m "
                       "doors) (in the paper's direction), and not to ABIT* at OMPL's defaults",
                       claims)
+
+    def test_quadrotor_hypotheses_have_their_own_section_against_1_48x_and_a_pointer(self):
+        # paper-lq: ABIT* twice as fast as BTIT* (the paper: BTIT* 1.48x sooner), AIT* solving
+        # 30% and EIT* every trial where the paper has both fail. The authors' radius would make
+        # BTIT* 1.48x sooner than ABIT* (reproduces 1.48x, not the DI's 3.6x); restarting the
+        # trees makes BTIT* later (against it).
+        rng = random.Random(5)
+        jitter = lambda: math.exp(rng.gauss(0, 0.05))  # noqa: E731
+        lq, radius, reuse = [], [], []
+        for k in range(30):
+            solved = k % 10 < 3
+            lq += [record("BTIT*", "btitstar", k, 0.2 * jitter(), 25.0, 10.0),
+                   record("ABIT*", "abitstar", k, 0.1 * jitter(), 28.0, 10.0),
+                   record("BIT*", "bitstar", k, 0.3 * jitter(), 27.0, 10.0),
+                   record("AIT*", "aitstar", k, 5.0 if solved else None,
+                          30.0 if solved else None, 10.0),
+                   record("EIT*", "eitstar", k, 0.7 * jitter(), 30.0, 10.0)]
+            radius += [record("BTIT*", "btitstar", k, 0.2 * jitter(), 25.0),
+                       record("BTIT* radius=reference", "btitstar", k, 0.1 / 1.48 * jitter(), 26.0),
+                       record("ABIT*", "abitstar", k, 0.1 * jitter(), 28.0)]
+            reuse += [record("BTIT* tree_reuse=persist", "btitstar", k, 0.2 * jitter(), 25.0),
+                      record("BTIT* tree_reuse=restart", "btitstar", k, 0.4 * jitter(), 25.0)]
+        write_experiment(self.root, "paper-lq", lq)
+        write_experiment(self.root, "headline-reference-radius-lq", radius)
+        write_experiment(self.root, "ablation-tree-reuse-lq", reuse)
+        result, text = self.run_report()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        # The DI section holds none of the quadrotor's experiments (setUp's DI ablation has no
+        # hypothesis' labels, so the DI section is absent or free of them).
+        if "## The headline hypotheses" in text:
+            di = text[text.index("## The headline hypotheses"):]
+            self.assertNotIn("-lq`", di[:di.index("\n## ", 5)])
+        section = text[text.index("## The quadrotor headline hypotheses"):]
+        section = section[:section.index("\n## ", 5)]
+        self.assertIn("on `lab_lq` are not 1.48x sooner", section)
+        rows = {l.split("|")[1].strip(): l for l in section.splitlines()
+                if l.startswith("| ") and "-lq`" in l}
+        self.assertEqual(len(rows), 2)
+        self.assertIn("BTIT* sooner: in the paper's direction; reproduces 1.48x |",
+                      rows["the authors' smaller r-disc radius (the 2 inside the root)"])
+        self.assertIn("| - | BTIT* later: against it |",
+                      rows["trees restarted at every batch instead of persistent"])
+        claims = text[text.index("## Claims: `paper-lq`"):]
+        claims = claims[:claims.index("\n## ", 5)]
+        self.assertIn("Where the quadrotor first-solution ratios differ from the paper's, the data "
+                      "point to the authors' smaller r-disc radius (the 2 inside the root) (in "
+                      "the paper's direction), and not to trees restarted at every batch instead "
+                      "of persistent (\"The quadrotor headline hypotheses\" below).", claims)
+        self.assertIn("btit's solve (AIT* 30%, EIT* 100% of the trials)", claims)
+        # paper-dir's claims have no failure pointer: its claims are success rates, not failures.
+        di_claims = text[text.index("## Claims: `paper-dir`"):text.index("## Claims: `paper-lq`")]
+        self.assertNotIn("btit's solve", di_claims)
 
 
 if __name__ == "__main__":
