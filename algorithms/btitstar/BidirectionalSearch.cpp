@@ -341,11 +341,15 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
     } else if (inPreviousTree(tail, head)) {
       ++result.reWalkedEdges;  // persist: re-walked without a collision check (Alg. 2 l. 5-7)
     } else {
-      if (abortRequested()) {
+      // An edge whose validity the graph already knows costs no termination check: a
+      // persistent search re-walks its trees after every batch over arcs checked before, and
+      // the condition (a clock read) then took more time than the edges (4% of a 2 s run).
+      const std::optional<bool> known = graph_.knownValidity(d, x, y);
+      if (!known && abortRequested()) {
         return ExpansionEnd::Aborted;  // x stays closed; only checked edges are in the trees
       }
       ++result.edgesEvaluated;
-      if (!graph_.isValid(d, x, y)) {
+      if (!(known ? *known : graph_.isValid(d, x, y))) {
         continue;  // Alg. 2 l. 9-10: non-lazy, before g is set
       }
     }

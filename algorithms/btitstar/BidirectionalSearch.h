@@ -34,7 +34,8 @@ struct SearchOptions {
   /// Skip successors whose key reaches C (MEET_SPEC Sec. 1 "Pruning"), unless the policy
   /// forbids it (mm).
   bool prune = true;
-  /// Checked before every expansion and before every edge check (isValid); returning true ends
+  /// Checked before every expansion and before every edge check (isValid; not before an edge
+  /// whose validity the graph already knows, SearchGraph::knownValidity); returning true ends
   /// the search (the planner's termination condition). An expansion interrupted between two
   /// edge checks leaves only checked edges in the trees, so a later run() continues soundly.
   /// Empty: never abort.

@@ -52,7 +52,9 @@ class SearchGraph {
   /// What is already known, without a collision check, about the validity of the edge an arc
   /// stands for (Forward v -> y, Backward y -> v): true / false once checked (a cache hit),
   /// nullopt when unknown. Lazy evaluation reads it to skip known-invalid arcs and to avoid
-  /// re-checking known-valid ones; it must be cheap. Default: nothing is known.
+  /// re-checking known-valid ones; eager evaluation reads it before isValid, and a known edge
+  /// then needs neither isValid nor a termination check. It must be cheap and must agree with
+  /// isValid. Default: nothing is known.
   virtual std::optional<bool> knownValidity(Direction d, VertexId v, VertexId y) {
     (void)d, (void)v, (void)y;
     return std::nullopt;

@@ -75,17 +75,22 @@ class BTITstar::Graph : public btitstar::SearchGraph {
       const bool complete = sorter_.update(
           entry.arcs, rgg.neighbours(v), rgg.vertexCount(),
           [&](VertexId y) { return rgg.trueCost(forward ? v : y, forward ? y : v); },
-          [&](const Arc& arc) { return arc.cost + heuristic(d, arc.target); },
+          [&](const KnownArc& arc) { return arc.cost + heuristic(d, arc.target); },
           [&] { return planner_.interrupted(); }, kCostsPerCheck);
       entry.version = complete ? rgg.version() : 0;
     }
-    out = entry.arcs;
+    out.resize(entry.arcs.size());
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      out[k] = Arc{entry.arcs[k].target, entry.arcs[k].cost};
+    }
+    last_ = {d, v, 0};
   }
 
   /// Forgets every cached arc (the graph was cleared: vertex ids start again from 0).
   void clear() {
     for (auto& cache : arcs_) cache.clear();
     sorter_.clear();
+    last_ = {};
   }
 
   /// Frees the cached arcs of pruned vertices (a tombstone is never expanded again).
@@ -95,24 +100,90 @@ class BTITstar::Graph : public btitstar::SearchGraph {
         if (v < cache.size()) cache[v] = Cached();
       }
     }
+    last_ = {};
   }
 
+  /// Forgets the validity kept with the arcs (the graph's checks were replaced: what was known
+  /// of an edge's validity is void).
+  void forgetValidity() {
+    for (auto& cache : arcs_) {
+      for (Cached& entry : cache) {
+        for (KnownArc& arc : entry.arcs) arc.validity = KnownArc::kUnknown;
+      }
+    }
+  }
+
+  // The validity of an arc of the list neighbours() gave last comes from the arc itself once
+  // known: a persistent search re-walks its trees after every batch over arcs whose edges were
+  // checked before, and looking each one's record up in the graph's per-vertex tables
+  // (RandomGeometricGraph::record from checkFully) took 17% of a 2 s run on lab_dir, a cache
+  // miss per arc on the backward side, whose records are kept by the arc's other end. The
+  // search asks in arc order (knownValidity, then isValid when unknown), so a cursor finds the
+  // arc; any other call (a lazy search's path check) asks the graph's records.
   bool isValid(Direction d, VertexId v, VertexId y) override {
     const bool forward = d == Direction::Forward;
-    return planner_.rgg_->checkFully(forward ? v : y, forward ? y : v);
+    KnownArc* arc = lastArc(d, v, y);
+    if (arc != nullptr && arc->validity != KnownArc::kUnknown) {
+      return arc->validity == KnownArc::kValid;
+    }
+    const bool valid = planner_.rgg_->checkFully(forward ? v : y, forward ? y : v);
+    if (arc != nullptr) arc->validity = valid ? KnownArc::kValid : KnownArc::kInvalid;
+    return valid;
   }
 
   std::optional<bool> knownValidity(Direction d, VertexId v, VertexId y) override {
     const bool forward = d == Direction::Forward;
-    return planner_.rgg_->knownValidity(forward ? v : y, forward ? y : v);
+    KnownArc* arc = lastArc(d, v, y);
+    if (arc != nullptr && arc->validity != KnownArc::kUnknown) {
+      return arc->validity == KnownArc::kValid;
+    }
+    // Known from the record (e.g. checked through the edge's other end's list): kept with the
+    // arc, so this list asks the record once.
+    const std::optional<bool> known =
+        planner_.rgg_->knownValidity(forward ? v : y, forward ? y : v);
+    if (arc != nullptr && known) arc->validity = *known ? KnownArc::kValid : KnownArc::kInvalid;
+    return known;
   }
 
  private:
+  // An arc and what is known of its edge's validity (the same as the edge's record says).
+  struct KnownArc {
+    static constexpr std::int8_t kUnknown = 0;
+    static constexpr std::int8_t kValid = 1;
+    static constexpr std::int8_t kInvalid = 2;
+    VertexId target = btitstar::kNoVertex;
+    double cost = 0.0;
+    std::int8_t validity = kUnknown;
+  };
   struct Cached {
     std::uint64_t version = 0;  // RandomGeometricGraph::version() the arcs belong to (0: none)
-    std::vector<Arc> arcs;
+    std::vector<KnownArc> arcs;
   };
-  SortedArcs sorter_;  // scratch of neighbours()
+  // The list neighbours() gave last, and where in it the next isValid call is looked for.
+  struct Last {
+    Direction direction = Direction::Forward;
+    VertexId vertex = btitstar::kNoVertex;
+    std::size_t cursor = 0;
+  };
+
+  // The arc of the last list to y, when (d, v) is that list's and y comes at or after the
+  // cursor (the search's order); nullptr otherwise.
+  KnownArc* lastArc(Direction d, VertexId v, VertexId y) {
+    if (last_.vertex != v || last_.direction != d) return nullptr;
+    std::vector<Cached>& cache = arcs_[btitstar::index(d)];
+    if (v >= cache.size()) return nullptr;
+    std::vector<KnownArc>& arcs = cache[v].arcs;
+    for (std::size_t k = last_.cursor; k < arcs.size(); ++k) {
+      if (arcs[k].target == y) {
+        last_.cursor = k;  // isValid may follow knownValidity for the same arc
+        return &arcs[k];
+      }
+    }
+    return nullptr;
+  }
+
+  SortedArcsOf<KnownArc> sorter_;  // scratch of neighbours()
+  Last last_;
   // Steering solves between two checks of the condition (a check costs far less than one).
   static constexpr std::size_t kCostsPerCheck = 8;
   BTITstar& planner_;
@@ -311,6 +382,7 @@ void BTITstar::setCollisionStates(unsigned int states) {
   if (checks_) {
     checks_ = std::make_unique<MotionChecks>(si_, static_cast<int>(collisionStates_));
     if (rgg_) rgg_->setChecks(checks_.get());
+    if (graph_) graph_->forgetValidity();
   }
 }
 

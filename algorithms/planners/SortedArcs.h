@@ -26,9 +26,14 @@ namespace btit::planners {
 /// a kept arc must not change between calls (BTIT*: c(a, b) is computed once per ordered pair
 /// and h is fixed per vertex), and ids must name the same vertices as the targets of the kept
 /// arcs (after the graph is cleared, start over from an empty list).
-class SortedArcs {
+///
+/// ArcType is an aggregate whose first two members are `target` and `cost` (btitstar::Arc, or a
+/// graph's own arc that carries more, e.g. what it knows of the edge's validity): a kept arc
+/// keeps every member, a new one is made as ArcType{target, cost} (the others value-initialised).
+template <class ArcType>
+class SortedArcsOf {
  public:
-  using Arc = btitstar::Arc;
+  using Arc = ArcType;
   using VertexId = btitstar::VertexId;
 
   /// Updates arcs (sorted by key(arc) on entry, e.g. empty) to the neighbour ids, each below
@@ -98,5 +103,8 @@ class SortedArcs {
   std::vector<Arc> fresh_;
   std::vector<Arc> merged_;
 };
+
+/// SortedArcsOf over the search's own arcs.
+using SortedArcs = SortedArcsOf<btitstar::Arc>;
 
 }  // namespace btit::planners

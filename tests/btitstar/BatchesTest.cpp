@@ -427,6 +427,37 @@ TEST(EdgeEvaluation, LazyNeverChecksAnEdgeTheGraphAlreadyKnows) {
   EXPECT_GT(skipped, 50u);
 }
 
+// The same for eager evaluation: an edge the graph already knows is neither checked again nor
+// preceded by a termination check (abort is asked only before real checks and expansions), and
+// the second search gives the first one's result.
+TEST(EdgeEvaluation, EagerNeverChecksAnEdgeTheGraphAlreadyKnowsNorAsksTheConditionForIt) {
+  std::size_t repeatedWithKnownEdges = 0;
+  for (std::uint32_t seed = 0; seed < 500; ++seed) {
+    RandomInstance instance = makeRandomInstance(seed);
+    ExplicitGraph& graph = instance.graph;
+    graph.setCachesValidity(true);
+    std::size_t conditionCalls = 0;
+    SearchOptions options;
+    options.termination = "meet-safe";
+    options.abort = [&] {
+      ++conditionCalls;
+      return false;
+    };
+    const SearchResult first = BidirectionalSearch(graph, options).run();  // fills the cache
+    const std::size_t checksAfterFirst = graph.validityChecks();
+    conditionCalls = 0;
+    const SearchResult second = BidirectionalSearch(graph, options).run();
+    ASSERT_EQ(second.cost, first.cost) << instance.description;
+    ASSERT_EQ(second.path, first.path) << instance.description;
+    ASSERT_EQ(second.edgesEvaluated, first.edgesEvaluated) << instance.description;
+    ASSERT_EQ(graph.validityChecks(), checksAfterFirst) << instance.description;
+    // Before each expansion only: none before the (known) edges.
+    ASSERT_LE(conditionCalls, second.totalExpansions() + 1) << instance.description;
+    if (second.edgesEvaluated > 0) ++repeatedWithKnownEdges;
+  }
+  EXPECT_GT(repeatedWithKnownEdges, 300u);
+}
+
 // Issue 10 item 3. Keys g + max(e h, g) (update on) or g + e h (off), no reopening: with a
 // sound policy min(C0, cost) <= e * C*, and the returned path is valid and never cheaper.
 TEST(Inflation, SoundPoliciesReturnAtMostTheFactorTimesDijkstra) {
