@@ -22,6 +22,23 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // A vertex's table moves, never copies, when the vector of tables grows.
 static_assert(std::is_nothrow_move_constructible_v<VertexMap<RandomGeometricGraph::EdgeRecord>>);
+
+// Keeps the members ids[k] of a neighbour set for which keep(k) holds, in order, with their
+// distances dist[k] when the set has them (dist.size() == ids.size(); otherwise dist is empty).
+template <class Keep>
+void keepMembers(std::vector<RandomGeometricGraph::VertexId>& ids, std::vector<double>& dist,
+                 Keep&& keep) {
+  const bool withDistances = dist.size() == ids.size();
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (!keep(k)) continue;
+    ids[kept] = ids[k];
+    if (withDistances) dist[kept] = dist[k];
+    ++kept;
+  }
+  ids.resize(kept);
+  dist.resize(withDistances ? kept : 0);
+}
 }  // namespace
 
 RandomGeometricGraph::RandomGeometricGraph(ob::SpaceInformationPtr si,
@@ -210,16 +227,8 @@ const std::vector<RandomGeometricGraph::VertexId>& RandomGeometricGraph::neighbo
         dist[k] = y == nullptr ? kInfinity : si_->distance(states_[v], y);
       }
     }
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      if (states_[ids[k]] != nullptr && dist[k] <= radius_) {
-        ids[kept] = ids[k];
-        dist[kept] = dist[k];
-        ++kept;
-      }
-    }
-    ids.resize(kept);
-    dist.resize(kept);
+    keepMembers(ids, dist,
+                [&](std::size_t k) { return states_[ids[k]] != nullptr && dist[k] <= radius_; });
     for (auto y = static_cast<VertexId>(entry.limit); y < count; ++y) {
       if (y == v || states_[y] == nullptr) continue;
       const double d = si_->distance(states_[v], states_[y]);
@@ -270,16 +279,8 @@ void RandomGeometricGraph::forget(const std::vector<VertexId>& removed) {
   // Tombstones leave the cached neighbour sets at once (a search may still ask before the
   // next commit) and their records go (ids are never reused, so this only frees memory).
   for (Near& entry : near_) {
-    const bool withDistances = entry.dist.size() == entry.ids.size();
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < entry.ids.size(); ++k) {
-      if (states_[entry.ids[k]] == nullptr) continue;
-      entry.ids[kept] = entry.ids[k];
-      if (withDistances) entry.dist[kept] = entry.dist[k];
-      ++kept;
-    }
-    entry.ids.resize(kept);
-    entry.dist.resize(withDistances ? kept : 0);
+    keepMembers(entry.ids, entry.dist,
+                [&](std::size_t k) { return states_[entry.ids[k]] != nullptr; });
   }
   std::vector<VertexId> touched;
   for (VertexId v : removed) {
