@@ -427,19 +427,33 @@ int TerminationWorkload::step(btitstar::TerminationPolicy& policy, std::size_t t
   const Direction d = s.choice.side;
   SearchState& state = *state_;
   int stops = 0;
-  double searchReads = SearchStateEditor::readTops(state, s.choice);
-  if (policy.beforeExpansion(state, s.choice)) ++stops;
-  SearchStateEditor::close(state, d, s.x);
-  policy.onExpansionStart(state, d, s.x);
+  // The vertices of this step through the previous step's reads (chain_ is always 0, but
+  // computed from them): in a search the next tops come out of queues keyed by what the last
+  // expansion read, so a step's loads cannot start before the last step's have arrived.
+  // Without it the trace's ids let the processor run ahead into the next steps' cache misses,
+  // which a search cannot do, and a policy whose hooks add instructions to the loop shortens
+  // that run-ahead and pays for misses that are the search's.
+  const VertexId z = chain_;
+  btitstar::SideChoice choice = s.choice;
+  for (VertexId& top : choice.top) {
+    if (top != kNoVertex) top ^= z;
+  }
+  const VertexId x = s.x ^ z;
+  double searchReads = SearchStateEditor::readTops(state, choice);
+  if (policy.beforeExpansion(state, choice)) ++stops;
+  SearchStateEditor::close(state, d, x);
+  policy.onExpansionStart(state, d, x);
   for (std::uint32_t k = s.begin; k < s.end; ++k) {
     const Successor& y = successors_[k];
-    searchReads += SearchStateEditor::improve(state, d, s.x, y.vertex, y.g);
-    policy.onQueued(state, d, y.vertex);
-    policy.onSuccessor(state, d, s.x, y.vertex, true);
-    if (y.meeting) policy.onMeeting(state, d, s.x, y.vertex, y.meetingCost, true);
+    const VertexId v = y.vertex ^ z;
+    searchReads += SearchStateEditor::improve(state, d, x, v, y.g);
+    policy.onQueued(state, d, v);
+    policy.onSuccessor(state, d, x, v, true);
+    if (y.meeting) policy.onMeeting(state, d, x, v, y.meetingCost, true);
   }
-  if (policy.afterExpansion(state, d, s.x)) ++stops;
+  if (policy.afterExpansion(state, d, x)) ++stops;
   searchReads_ += searchReads;
+  chain_ = static_cast<VertexId>(searchReads < 0.0);  // keys and g are never negative
   return stops;
 }
 

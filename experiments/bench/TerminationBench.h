@@ -54,7 +54,9 @@ std::unique_ptr<btitstar::TerminationPolicy> makeBenchPolicy(const std::string& 
 /// and closed sets and the reads of the successor's key and its g on the other side (the
 /// pruning and meeting tests). The heap operations of the search's queues are not in it (every
 /// policy needs the tops, which the search computes anyway; `Expansion/queue/...` measures
-/// them).
+/// them). Each step's vertex ids pass through a value computed from the previous step's reads,
+/// as a search's next tops depend on what its last expansion read: steps are latency-bound as
+/// a search's iterations are, not overlapped by the processor running ahead in the trace.
 class TerminationWorkload {
  public:
   /// Builds the open lists and the trace; seed fixes every random draw.
@@ -104,7 +106,8 @@ class TerminationWorkload {
   double incumbent_ = 0.0;
   std::vector<Step> steps_;
   std::vector<Successor> successors_;
-  double searchReads_ = 0.0;  // sum of what step() read as the search does (kept observable)
+  double searchReads_ = 0.0;      // sum of what step() read as the search does (kept observable)
+  btitstar::VertexId chain_ = 0;  // 0, from the last step's reads (step() says why)
 };
 
 }  // namespace btit::bench
