@@ -74,7 +74,7 @@ class BTITstar::Graph : public btitstar::SearchGraph {
       // missing arcs.
       const bool complete = sorter_.update(
           entry.arcs, rgg.neighbours(v), rgg.vertexCount(),
-          [&](VertexId y) { return rgg.trueCost(forward ? v : y, forward ? y : v); },
+          [&](VertexId y) { return rgg.edgeCost(forward ? v : y, forward ? y : v); },
           [&](const KnownArc& arc) { return arc.cost + heuristic(d, arc.target); },
           [&] { return planner_.interrupted(); }, kCostsPerCheck);
       entry.version = complete ? rgg.version() : 0;

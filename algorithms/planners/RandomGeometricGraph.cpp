@@ -354,6 +354,12 @@ double RandomGeometricGraph::trueCost(VertexId a, VertexId b) {
   return entry.cost;
 }
 
+double RandomGeometricGraph::edgeCost(VertexId a, VertexId b) {
+  if (findRecord(a, b) != nullptr) return trueCost(a, b);
+  ++steeringEvaluations_;
+  return objective_->motionCost(states_[a], states_[b]).value();
+}
+
 int RandomGeometricGraph::statesPerEdge(VertexId a, VertexId b) const {
   // Fixed on btit's adapter, the space's resolution per edge otherwise (MotionChecks).
   return checks_->statesPerEdge(states_[a], states_[b]);

@@ -7,6 +7,11 @@
 // function of the waypoints, 2,600 states; scripts/same_plans.sh compares it between two
 // binaries). To pin a new plan: run it with --out, drop those fields, commit the file. A
 // parameter added later goes into the files with its default (BTIT*'s `radius`: prm-star).
+// The two BTIT* files' steering counters were updated once since, with no decision changed:
+// BTIT*'s arc costs stopped going through the graph's edge records (RandomGeometricGraph::
+// edgeCost), so an edge costed by two arc lists asks the steering model twice (its cache
+// answers most: steering_calls +0.1% and +43%, steering_solves +0.02% and +2.7%); the cost,
+// the waypoints, the improvements and every check counter stayed equal.
 #include <gtest/gtest.h>
 
 #include <fstream>
