@@ -407,8 +407,12 @@ std::optional<BidirectionalSearch::ExpansionEnd> BidirectionalSearch::meet(Direc
 }
 
 void BidirectionalSearch::beginSearch(double incumbent, SearchResult& result) {
-  state_ = std::make_unique<SearchState>(graph_, options_.heuristicUpdate, incumbent,
-                                         options_.inflation);
+  if (state_) {
+    state_->reset(graph_, options_.heuristicUpdate, incumbent, options_.inflation);
+  } else {
+    state_ = std::make_unique<SearchState>(graph_, options_.heuristicUpdate, incumbent,
+                                           options_.inflation);
+  }
   SearchState& s = *state_;
   aborted_ = false;
   for (Queue& q : queues_) {

@@ -5,18 +5,24 @@
 namespace btit::btitstar {
 
 SearchState::SearchState(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent,
-                         double inflation)
-    : roots_{graph.root(Direction::Forward), graph.root(Direction::Backward)},
-      heuristicUpdate_(heuristicUpdate),
-      inflation_(inflation),
-      incumbentCost_(initialIncumbent),
-      minimumArcCost_(graph.minimumArcCost()) {
+                         double inflation) {
+  reset(graph, heuristicUpdate, initialIncumbent, inflation);
+}
+
+void SearchState::reset(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent,
+                        double inflation) {
+  roots_ = {graph.root(Direction::Forward), graph.root(Direction::Backward)};
+  heuristicUpdate_ = heuristicUpdate;
+  inflation_ = inflation;
+  incumbentCost_ = initialIncumbent;
+  minimumArcCost_ = graph.minimumArcCost();
   const std::size_t n = graph.vertexCount();
   for (Direction d : kDirections) {
-    const std::size_t i = index(d);
-    records_[i].assign(n, Record{});
+    std::vector<Record>& side = records_[index(d)];
+    if (side.capacity() < n) side.reserve(std::max(n, 2 * side.capacity()));
+    side.assign(n, Record{});
     for (std::size_t v = 0; v < n; ++v) {
-      records_[i][v].h = graph.heuristic(d, static_cast<VertexId>(v));
+      side[v].h = graph.heuristic(d, static_cast<VertexId>(v));
     }
   }
 }

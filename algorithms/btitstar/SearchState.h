@@ -18,6 +18,11 @@ class SearchState {
   /// inflation e >= 1 scales h in the keys (see keyFor).
   SearchState(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent,
               double inflation = 1.0);
+  /// The state a new SearchState(graph, ...) would be, in this one's memory: a planner searches
+  /// a graph that grows by a batch at a time, and a fresh state per search faulted in its pages
+  /// again every batch (3.5% of a 2 s BTIT* run on lab_dir). The tables grow geometrically.
+  void reset(const SearchGraph& graph, bool heuristicUpdate, double initialIncumbent,
+             double inflation = 1.0);
 
   /// Number of vertices.
   std::size_t vertexCount() const { return records_[0].size(); }

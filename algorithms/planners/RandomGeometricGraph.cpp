@@ -355,7 +355,6 @@ double RandomGeometricGraph::trueCost(VertexId a, VertexId b) {
 }
 
 double RandomGeometricGraph::edgeCost(VertexId a, VertexId b) {
-  if (findRecord(a, b) != nullptr) return trueCost(a, b);
   ++steeringEvaluations_;
   return objective_->motionCost(states_[a], states_[b]).value();
 }

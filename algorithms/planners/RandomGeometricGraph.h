@@ -151,12 +151,13 @@ class RandomGeometricGraph {
   /// True cost c(a, b), computed once (objective->motionCost; when the objective's heuristic is
   /// its cost, the same value as heuristicCost).
   double trueCost(VertexId a, VertexId b);
-  /// c(a, b) for a caller that keeps the cost itself (BTIT*'s arc lists): from the record when
-  /// a -> b has one (as trueCost), else computed without making a record. Why: a record costs
-  /// an insertion into a's table and b's partner list (page faults as they grow), and once the
+  /// c(a, b) for a caller that keeps the cost itself (BTIT*'s arc lists): computed (the same
+  /// value as trueCost), neither read from nor kept in a record. Why: a record costs an
+  /// insertion into a's table and b's partner list (page faults as they grow), and once the
   /// arc lists kept their costs across batches, only 0.15% (lab_dir) and 1.4% (lab_lq) of the
   /// records made for a cost were ever read again, while making them took 9% and 17% of
-  /// BTIT*'s time. Counted as a steering evaluation when computed.
+  /// BTIT*'s time; looking a record up first cost 5% for those few hits. The steering model's
+  /// cache answers most repeated asks. Counted as a steering evaluation.
   double edgeCost(VertexId a, VertexId b);
   /// N(a, b), the number of ranks of a -> b (MotionChecks::statesPerEdge(from, to)); needs
   /// the checks set.
