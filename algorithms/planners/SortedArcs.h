@@ -77,16 +77,22 @@ class SortedArcsOf {
     }
     if (fresh_.empty()) return complete;
     std::sort(keyed_.begin(), keyed_.end());
-    // Merge: the kept arcs are sorted by key already; on equal keys the kept one comes first.
-    merged_.clear();
-    merged_.reserve(arcs.size() + fresh_.size());
-    std::size_t i = 0;
-    for (const auto& [k, at] : keyed_) {
-      while (i < arcs.size() && !(k < key(arcs[i]))) merged_.push_back(arcs[i++]);
-      merged_.push_back(fresh_[at]);
+    // Merge in place from the back (the kept arcs are sorted by key already; on equal keys the
+    // kept one comes first): a merge into a second buffer swapped with the list allocated a
+    // buffer at almost every update (malloc and page faults: 4% of a 2 s run on lab_dir).
+    std::size_t i = arcs.size();    // kept arcs not yet placed: [0, i)
+    std::size_t j = keyed_.size();  // new arcs not yet placed: keyed_[0, j)
+    arcs.resize(arcs.size() + fresh_.size());
+    std::size_t out = arcs.size();
+    while (j > 0) {
+      const auto& [k, at] = keyed_[j - 1];
+      if (i > 0 && k < key(arcs[i - 1])) {
+        arcs[--out] = arcs[--i];
+      } else {
+        arcs[--out] = fresh_[at];
+        --j;
+      }
     }
-    merged_.insert(merged_.end(), arcs.begin() + static_cast<std::ptrdiff_t>(i), arcs.end());
-    arcs.swap(merged_);
     return complete;
   }
 
@@ -101,7 +107,6 @@ class SortedArcsOf {
   std::uint64_t stamp_ = 0;
   std::vector<std::pair<double, std::size_t>> keyed_;  // (key, index in fresh_) of new arcs
   std::vector<Arc> fresh_;
-  std::vector<Arc> merged_;
 };
 
 /// SortedArcsOf over the search's own arcs.
