@@ -506,19 +506,46 @@ def btit_version():
         return "unknown"
 
 
-def run_suite(bin_dir, min_time, bench_filter):
-    runs = []
-    context = f"cpu_model={cpu_model().replace(',', ';')},btit_version={btit_version()}"
+# The termination families in one bench_search invocation of their own, with repetitions.
+TERMINATION_FILTER = "^Termination"
+
+
+def suite_commands(bin_dir, min_time, bench_filter, repetitions):
+    """(binary, extra arguments) of each invocation --run makes. The termination checks differ
+    by a few ns at 1e5-1e6 open vertices, where one run on a shared VM varies by 25%, so with
+    repetitions > 1 they run apart from the rest of bench_search, each benchmark that many times
+    in random interleaved order (Google Benchmark's own), and the report reads the medians."""
+    commands = []
     for name in SUITE:
         binary = os.path.join(bin_dir, name)
+        base = [f"--benchmark_min_time={min_time}"]
+        if name != "bench_search":
+            commands.append((binary, base))
+            continue
+        repeated = base + [f"--benchmark_repetitions={repetitions}",
+                           "--benchmark_enable_random_interleaving=true",
+                           "--benchmark_report_aggregates_only=true"]
+        if bench_filter:
+            commands.append((binary, (repeated if repetitions > 1 else base) +
+                             [f"--benchmark_filter={bench_filter}"]))
+        elif repetitions > 1:
+            commands.append((binary, base + [f"--benchmark_filter=-{TERMINATION_FILTER}"]))
+            commands.append((binary, repeated + [f"--benchmark_filter={TERMINATION_FILTER}"]))
+        else:
+            commands.append((binary, base))
+    return commands
+
+
+def run_suite(bin_dir, min_time, bench_filter, repetitions=1):
+    runs = []
+    context = f"cpu_model={cpu_model().replace(',', ';')},btit_version={btit_version()}"
+    for binary, extra in suite_commands(bin_dir, min_time, bench_filter, repetitions):
         if not os.access(binary, os.X_OK):
             raise ReportError(f"--run: {binary}: not an executable (build it first)")
         with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as tmp:
             out = tmp.name
         command = [binary, f"--benchmark_out={out}", "--benchmark_out_format=json",
-                   f"--benchmark_context={context}", f"--benchmark_min_time={min_time}"]
-        if bench_filter and name == "bench_search":
-            command.append(f"--benchmark_filter={bench_filter}")
+                   f"--benchmark_context={context}"] + extra
         print("running:", " ".join(command), file=sys.stderr)
         subprocess.run(command, check=True, stdout=sys.stderr)
         runs += load_runs([out])
@@ -540,6 +567,9 @@ def main(argv=None):
                         help="where the benchmarks are (default build/bin)")
     parser.add_argument("--min-time", default="0.2", help="--benchmark_min_time for --run")
     parser.add_argument("--filter", default="", help="--benchmark_filter for bench_search")
+    parser.add_argument("--repetitions", type=int, default=5,
+                        help="for --run: interleaved repetitions of each termination benchmark "
+                        "(the report shows their median; 1: one run like the rest)")
     parser.add_argument("--save", help="write the combined run (JSON) here")
     parser.add_argument("-o", "--output", required=True, help="the report (Markdown)")
     parser.add_argument("--plot", help="the plot (PNG); default: termination.png beside -o")
@@ -549,7 +579,10 @@ def main(argv=None):
     try:
         if not args.run and not args.runs:
             raise ReportError("give saved runs or --run")
-        runs = run_suite(args.bin, args.min_time, args.filter) if args.run else []
+        if args.repetitions < 1:
+            raise ReportError(f"--repetitions: must be >= 1, got {args.repetitions}")
+        runs = run_suite(args.bin, args.min_time, args.filter, args.repetitions) \
+            if args.run else []
         runs += load_runs(args.runs)
         if args.save:
             with open(args.save, "w", encoding="utf-8") as f:
@@ -568,6 +601,8 @@ def main(argv=None):
             raise ReportError(f"--notes: {args.notes}: no such file")
         shown = ["/usr/bin/python3 analysis/bench_report.py"] + \
             (["--run", "--min-time", args.min_time] if args.run else []) + \
+            (["--repetitions", str(args.repetitions)] if args.run and args.repetitions != 5
+             else []) + \
             ([f"--filter '{args.filter}'"] if args.run and args.filter else []) + \
             [shown_path(p) for p in args.runs] + \
             (["--save", shown_path(args.save)] if args.save else []) + \

@@ -94,6 +94,37 @@ class Report(unittest.TestCase):
         self.assertEqual(br.benchmark_times([run])["Termination/meet/100"]["cpu_ns"], 20.0)
 
 
+    def test_an_aggregate_median_is_used_and_mean_and_stddev_are_not(self):
+        rows = [{"name": "Termination/meet/100_" + agg, "run_name": "Termination/meet/100",
+                 "run_type": "aggregate", "aggregate_name": agg, "cpu_time": t, "real_time": t,
+                 "time_unit": "ns", "iterations": 5}
+                for agg, t in (("mean", 40.0), ("median", 25.0), ("stddev", 9.0))]
+        run = {"context": {}, "benchmarks": rows}
+        self.assertEqual(br.benchmark_times([run])["Termination/meet/100"]["cpu_ns"], 25.0)
+
+    def test_the_termination_benchmarks_run_apart_with_interleaved_repetitions(self):
+        commands = br.suite_commands("/b", "0.2", "", 5)
+        search = [extra for binary, extra in commands if binary.endswith("bench_search")]
+        self.assertEqual(len(search), 2)
+        rest, termination = search
+        self.assertIn("--benchmark_filter=-^Termination", rest)
+        self.assertFalse(any("repetitions" in a for a in rest))
+        self.assertIn("--benchmark_filter=^Termination", termination)
+        self.assertIn("--benchmark_repetitions=5", termination)
+        self.assertIn("--benchmark_enable_random_interleaving=true", termination)
+        # Every other benchmark program runs once; one repetition is one plain run.
+        self.assertEqual(len(commands), len(br.SUITE) + 1)
+        single = br.suite_commands("/b", "0.2", "", 1)
+        self.assertEqual(len(single), len(br.SUITE))
+        self.assertFalse(any("repetitions" in a for _, extra in single for a in extra))
+        # A filter is one invocation (with the repetitions asked for).
+        filtered = [e for b, e in br.suite_commands("/b", "0.2", "^Scaling", 3)
+                    if b.endswith("bench_search")]
+        self.assertEqual(len(filtered), 1)
+        self.assertIn("--benchmark_filter=^Scaling", filtered[0])
+        self.assertIn("--benchmark_repetitions=3", filtered[0])
+
+
 class CommandLine(unittest.TestCase):
     def test_the_saved_small_run_makes_a_report_with_every_section_and_a_plot(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -121,6 +152,16 @@ class CommandLine(unittest.TestCase):
                                      os.path.join(tmp, "R.md")], capture_output=True, text=True)
             self.assertEqual(result.returncode, 2)
             self.assertIn("bad.json", result.stderr)
+
+    def test_zero_repetitions_is_an_error_naming_the_option_and_writes_nothing(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "R.md")
+            result = subprocess.run([sys.executable, SCRIPT, "--run", "--repetitions", "0",
+                                     "--bin", tmp, "-o", out], capture_output=True, text=True)
+            self.assertEqual(result.returncode, 2)
+            self.assertIn("--repetitions", result.stderr)
+            self.assertIn("got 0", result.stderr)
+            self.assertFalse(os.path.exists(out))
 
 
 if __name__ == "__main__":
