@@ -81,13 +81,14 @@ def benchmark_times(runs):
                      "counters": {k: v for k, v in b.items() if isinstance(v, (int, float))}}
             if b.get("run_type") == "aggregate":
                 if b.get("aggregate_name") == "median":
+                    entry["repetitions"] = int(b.get("repetitions", 1))
                     medians[base_name(b["run_name"])] = entry
                 continue
             grouped.setdefault(base_name(b.get("run_name", b["name"])), []).append(entry)
     result = {}
     for name, entries in grouped.items():
         entries.sort(key=lambda e: e["cpu_ns"])
-        result[name] = entries[len(entries) // 2]
+        result[name] = dict(entries[len(entries) // 2], repetitions=len(entries))
     result.update(medians)
     return result
 
@@ -173,6 +174,16 @@ def machine_section(runs):
     return "\n".join(lines)
 
 
+def repetitions_note(entries):
+    """' Each value is the median of N repetitions ...' when the entries were repeated."""
+    counts = sorted({e.get("repetitions", 1) for e in entries})
+    if counts == [1] or not counts:
+        return ""
+    shown = str(counts[0]) if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
+    return (f" Each value is the median of {shown} repetitions (run in random interleaved "
+            "order by `--run`).")
+
+
 def termination_section(times, prefix, title, plot_name):
     data = family(times, prefix)
     if not data:
@@ -193,7 +204,7 @@ def termination_section(times, prefix, title, plot_name):
             "expansion, the hooks during it, the check after it; two checks), per open-list "
             "size (both directions together). `exhaustive` is the harness alone (no-op hooks): "
             "subtract it for a policy's own cost. Slope: least-squares exponent of time "
-            "against size (0 = constant, 1 = linear).", "",
+            "against size (0 = constant, 1 = linear)." + repetitions_note(data.values()), "",
             table(["policy"] + [size_label(s) for s in sizes] + ["log-log slope"], rows)]
     if plot_name:
         text += ["", f"![check cost against open-list size]({plot_name})"]

@@ -99,8 +99,18 @@ class Report(unittest.TestCase):
                  "run_type": "aggregate", "aggregate_name": agg, "cpu_time": t, "real_time": t,
                  "time_unit": "ns", "iterations": 5}
                 for agg, t in (("mean", 40.0), ("median", 25.0), ("stddev", 9.0))]
+        for row in rows:
+            row["repetitions"] = 5
         run = {"context": {}, "benchmarks": rows}
-        self.assertEqual(br.benchmark_times([run])["Termination/meet/100"]["cpu_ns"], 25.0)
+        times = br.benchmark_times([run])
+        self.assertEqual(times["Termination/meet/100"]["cpu_ns"], 25.0)
+        self.assertEqual(times["Termination/meet/100"]["repetitions"], 5)
+        section, _ = br.termination_section(times, "Termination", "T", None)
+        self.assertIn("median of 5 repetitions", section)
+        single = br.benchmark_times([run_of([("Termination/meet/100", 10.0, {})])])
+        plain, _ = br.termination_section(single, "Termination", "T", None)
+        self.assertIn("| `meet` | 10 ns |", plain)
+        self.assertNotIn("repetitions (run", plain)
 
     def test_the_termination_benchmarks_run_apart_with_interleaved_repetitions(self):
         commands = br.suite_commands("/b", "0.2", "", 5)
