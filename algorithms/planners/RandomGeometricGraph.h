@@ -42,8 +42,9 @@ class MotionChecks;
 /// MotionChecks order are known valid, whether one was found invalid). An edge's number of
 /// ranks N is MotionChecks::statesPerEdge(a, b): fixed on btit's kinodynamic adapter, the
 /// space's validity-checking resolution per edge in any other OMPL program; a record is
-/// complete when its valid ranks reach that edge's N. Costs are computed once;
-/// ranks are checked once. Records of pruned vertices are dropped.
+/// complete when its valid ranks reach that edge's N. Costs asked through heuristicCost and
+/// trueCost are computed once (edgeCost computes without a record, for a caller that keeps its
+/// costs); ranks are checked once. Records of pruned vertices are dropped.
 class RandomGeometricGraph {
  public:
   /// Vertex identifier (the same type as the search cores' VertexId).
