@@ -39,8 +39,9 @@ std::string number(double value) {
 }  // namespace
 
 // The search's view of the shared random geometric graph: BTIT*'s roots, its per-vertex
-// heuristics (h_F = c*(x, goal), h_B = c*(start, x)), directed arcs with costs cached per
-// ordered pair, and full (non-sparse) edge checks recorded per ordered pair.
+// heuristics (h_F = c*(x, goal), h_B = c*(start, x)), directed arcs whose costs (and known
+// validity) are kept with each vertex's arc list, and full (non-sparse) edge checks recorded
+// per ordered pair.
 class BTITstar::Graph : public btitstar::SearchGraph {
  public:
   explicit Graph(BTITstar& planner) : planner_(planner) {}

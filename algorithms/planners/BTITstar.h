@@ -26,7 +26,7 @@ class MotionChecks;
 /// informed sampling (C3).
 ///
 /// Departures from the authors' code (docs/BTIT_REFERENCE.md): edges are directed (forward
-/// c*(x, n), backward c*(n, x)) with costs and checks recorded per directed edge; a found
+/// c*(x, n), backward c*(n, x)), each costed once per arc list and checked once; a found
 /// solution is never discarded (each batch's search starts from the incumbent and only looks
 /// for cheaper paths); the returned path has no repeated state; k-nearest neighbour sets are
 /// symmetrised, so both searches see one graph. tree_reuse = persist (the paper's, the
