@@ -28,6 +28,13 @@ std::uint64_t hashEdge(const double* x0, const double* x1, int n) {
   return hash ^ (hash >> 31);
 }
 
+// One more on a counter that only this model's planner thread writes: a plain load and store,
+// still atomic for readers on other threads. A fetch_add is a locked instruction on x86, and
+// the two per call took about half of this function's own time on lab_lq (perf annotate).
+void bump(std::atomic<std::uint64_t>& counter) {
+  counter.store(counter.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+}
+
 }  // namespace
 
 SteeringModel::SteeringModel(Problem problem, std::size_t cacheSize)
@@ -40,31 +47,37 @@ SteeringModel::SteeringModel(Problem problem, std::size_t cacheSize)
     slots <<= 1;
   }
   mask_ = slots - 1;
-  keys_.assign(slots * 2 * static_cast<std::size_t>(stateDimension()), 0.0);
-  results_.resize(slots);
-  filled_.assign(slots, 0);
+  const std::size_t bytes =
+      sizeof(SlotHead) + 2 * static_cast<std::size_t>(stateDimension()) * sizeof(double);
+  linesPerSlot_ = (bytes + sizeof(Line) - 1) / sizeof(Line);
+  lines_.assign(slots * linesPerSlot_, Line{});  // every tag 0: empty
 }
 
 dynamics::SteerResult SteeringModel::solve(const double* x0, const double* x1) const {
-  calls_.fetch_add(1, std::memory_order_relaxed);
-  if (filled_.empty()) {
-    solves_.fetch_add(1, std::memory_order_relaxed);
+  bump(calls_);
+  if (lines_.empty()) {
+    bump(solves_);
     return steering_.solve(x0, x1);
   }
   const int n = stateDimension();
-  const std::size_t slot = hashEdge(x0, x1, n) & mask_;
-  double* key = keys_.data() + slot * 2 * static_cast<std::size_t>(n);
+  const std::uint64_t hash = hashEdge(x0, x1, n);
+  const std::uint64_t tag = hash | 1;
+  unsigned char* slot = lines_[(hash & mask_) * linesPerSlot_].bytes;
+  unsigned char* keys = slot + sizeof(SlotHead);
   const std::size_t bytes = static_cast<std::size_t>(n) * sizeof(double);
-  if (filled_[slot] && std::memcmp(key, x0, bytes) == 0 && std::memcmp(key + n, x1, bytes) == 0) {
-    return results_[slot];
+  SlotHead head;
+  std::memcpy(&head, slot, sizeof head);
+  // The tag only filters; a hit is exact: both states' values equal the stored ones.
+  if (head.tag == tag && std::memcmp(keys, x0, bytes) == 0 &&
+      std::memcmp(keys + bytes, x1, bytes) == 0) {
+    return head.result;
   }
-  solves_.fetch_add(1, std::memory_order_relaxed);
-  const auto result = steering_.solve(x0, x1);
-  std::copy(x0, x0 + n, key);
-  std::copy(x1, x1 + n, key + n);
-  results_[slot] = result;
-  filled_[slot] = 1;
-  return result;
+  bump(solves_);
+  head = {tag, steering_.solve(x0, x1)};
+  std::memcpy(slot, &head, sizeof head);
+  std::memcpy(keys, x0, bytes);
+  std::memcpy(keys + bytes, x1, bytes);
+  return head.result;
 }
 
 }  // namespace btit::algorithms::kinodynamic

@@ -53,10 +53,20 @@ class SteeringModel {
  private:
   Problem problem_;
   dynamics::Steering steering_;
-  std::size_t mask_ = 0;              // cache slots - 1; no cache when filled_ is empty
-  mutable std::vector<double> keys_;  // per slot: x0 then x1 (2 n values)
-  mutable std::vector<dynamics::SteerResult> results_;
-  mutable std::vector<std::uint8_t> filled_;
+  // A slot: its tag (the edge's hash with the low bit set; 0 while empty), the result, then x0
+  // and x1 (2 n values), padded to whole cache lines, so a lookup reads one place. Lookups took
+  // about a fifth of a run on lab_lq (perf); with flags, keys and results in three arrays the
+  // run had 21% more L2 misses (cachegrind, 6 batches of 300).
+  struct SlotHead {
+    std::uint64_t tag;
+    dynamics::SteerResult result;
+  };
+  struct alignas(64) Line {
+    unsigned char bytes[64];
+  };
+  std::size_t mask_ = 0;  // cache slots - 1; no cache when lines_ is empty
+  std::size_t linesPerSlot_ = 0;
+  mutable std::vector<Line> lines_;  // slot k: lines [k * linesPerSlot_, (k + 1) * linesPerSlot_)
   mutable std::atomic<std::uint64_t> calls_{0};
   mutable std::atomic<std::uint64_t> solves_{0};
 };
