@@ -1,7 +1,11 @@
 #include "algorithms/kinodynamic/SteeringModel.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <utility>
 
 namespace btit::algorithms::kinodynamic {
@@ -47,22 +51,40 @@ SteeringModel::SteeringModel(Problem problem, std::size_t cacheSize)
     slots <<= 1;
   }
   mask_ = slots - 1;
+  constexpr std::size_t kLine = 64;
+  constexpr std::size_t kHugePage = std::size_t{2} << 20;
   const std::size_t bytes =
       sizeof(SlotHead) + 2 * static_cast<std::size_t>(stateDimension()) * sizeof(double);
-  linesPerSlot_ = (bytes + sizeof(Line) - 1) / sizeof(Line);
-  lines_.assign(slots * linesPerSlot_, Line{});  // every tag 0: empty
+  slotBytes_ = (bytes + kLine - 1) / kLine * kLine;
+  const std::size_t total = slots * slotBytes_;
+  const std::size_t alignment = total >= kHugePage ? kHugePage : kLine;
+  const std::size_t rounded = (total + alignment - 1) / alignment * alignment;
+  table_.reset(static_cast<unsigned char*>(std::aligned_alloc(alignment, rounded)));
+  if (!table_) {
+    throw std::bad_alloc();
+  }
+#ifdef MADV_HUGEPAGE
+  if (alignment == kHugePage) {
+    madvise(table_.get(), rounded, MADV_HUGEPAGE);  // a hint: without it, 4 KiB pages
+  }
+#endif
+  std::memset(table_.get(), 0, rounded);  // every tag 0: every slot empty
+}
+
+void SteeringModel::FreeTable::operator()(unsigned char* table) const {
+  std::free(table);
 }
 
 dynamics::SteerResult SteeringModel::solve(const double* x0, const double* x1) const {
   bump(calls_);
-  if (lines_.empty()) {
+  if (!table_) {
     bump(solves_);
     return steering_.solve(x0, x1);
   }
   const int n = stateDimension();
   const std::uint64_t hash = hashEdge(x0, x1, n);
   const std::uint64_t tag = hash | 1;
-  unsigned char* slot = lines_[(hash & mask_) * linesPerSlot_].bytes;
+  unsigned char* slot = table_.get() + (hash & mask_) * slotBytes_;
   unsigned char* keys = slot + sizeof(SlotHead);
   const std::size_t bytes = static_cast<std::size_t>(n) * sizeof(double);
   SlotHead head;

@@ -4,7 +4,7 @@
 
 #include <atomic>
 #include <cstdint>
-#include <vector>
+#include <memory>
 
 #include "algorithms/Problem.h"
 #include "dynamics/Steering.h"
@@ -61,12 +61,15 @@ class SteeringModel {
     std::uint64_t tag;
     dynamics::SteerResult result;
   };
-  struct alignas(64) Line {
-    unsigned char bytes[64];
+  struct FreeTable {
+    void operator()(unsigned char* table) const;
   };
-  std::size_t mask_ = 0;  // cache slots - 1; no cache when lines_ is empty
-  std::size_t linesPerSlot_ = 0;
-  mutable std::vector<Line> lines_;  // slot k: lines [k * linesPerSlot_, (k + 1) * linesPerSlot_)
+  std::size_t mask_ = 0;       // cache slots - 1; no cache when table_ is null
+  std::size_t slotBytes_ = 0;  // a multiple of 64, the slots aligned to 64
+  // The slots, on huge pages where the system grants them: a lookup goes to a random slot of a
+  // table of 8 MB (DI) to 12 MB (quadrotor), and with 4 KiB pages nearly every lookup missed the
+  // TLB as well.
+  std::unique_ptr<unsigned char[], FreeTable> table_;
   mutable std::atomic<std::uint64_t> calls_{0};
   mutable std::atomic<std::uint64_t> solves_{0};
 };
