@@ -6,6 +6,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -68,6 +69,20 @@ class KinodynamicStateSpace : public ompl::base::RealVectorStateSpace {
 
   /// Euclidean distance with the non-position coordinates scaled by nonPositionWeight.
   double distance(const ompl::base::State* state1, const ompl::base::State* state2) const override;
+  /// The same distance between two states' values (stateDimension values each); distance()
+  /// computes it here, so both give the same bits. For callers that keep states' values in an
+  /// array of their own (RandomGeometricGraph's neighbour queries).
+  double distance(const double* a, const double* b) const {
+    double positions = 0.0;
+    double others = 0.0;
+    for (int i = 0; i < positions_; ++i) {
+      positions += (a[i] - b[i]) * (a[i] - b[i]);
+    }
+    for (unsigned int i = static_cast<unsigned int>(positions_); i < dimension_; ++i) {
+      others += (a[i] - b[i]) * (a[i] - b[i]);
+    }
+    return std::sqrt(positions + weight_ * weight_ * others);
+  }
   /// Product of the state-bound widths in distance units.
   double getMeasure() const override;
   /// Diagonal of the state bounds in distance units.

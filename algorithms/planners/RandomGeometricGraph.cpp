@@ -1,6 +1,7 @@
 #include "algorithms/planners/RandomGeometricGraph.h"
 
 #include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <type_traits>
 
 #include "algorithms/kinodynamic/KinodynamicObjective.h"
+#include "algorithms/kinodynamic/KinodynamicStateSpace.h"
 #include "algorithms/planners/MotionChecks.h"
 #include "algorithms/planners/PlannerCommon.h"
 
@@ -55,9 +57,11 @@ RandomGeometricGraph::RandomGeometricGraph(ob::SpaceInformationPtr si,
   // seed sequence when it is made, and this order keeps the planners' runs identical to those
   // before the graph was shared. The uniform sampler is made only when needed.
   nearest_ = std::make_shared<ompl::NearestNeighborsGNATNoThreadSafety<VertexId>>();
-  nearest_->setDistanceFunction([this](const VertexId& a, const VertexId& b) {
-    return si_->distance(states_[a], states_[b]);
-  });
+  space_ = dynamic_cast<const algorithms::kinodynamic::KinodynamicStateSpace*>(
+      si_->getStateSpace().get());
+  valuesPerState_ = si_->getStateDimension();
+  nearest_->setDistanceFunction(
+      [this](const VertexId& a, const VertexId& b) { return distance(a, b); });
   // Bounded draws: each call of the informed sampler gives up after at most 100 tries. A
   // sampler that cannot be made is an error now (the planner's setup() reports it), not a
   // crash at the first batch. The uniform sampler is made here only when it is the one used.
@@ -87,9 +91,21 @@ void RandomGeometricGraph::setChecks(MotionChecks* checks) {
   }
 }
 
+double RandomGeometricGraph::distance(VertexId a, VertexId b) const {
+  if (space_ != nullptr) {
+    return space_->distance(values_.data() + a * valuesPerState_,
+                            values_.data() + b * valuesPerState_);
+  }
+  return si_->distance(states_[a], states_[b]);
+}
+
 RandomGeometricGraph::VertexId RandomGeometricGraph::addVertex(ob::State* state, bool root) {
   const auto id = static_cast<VertexId>(states_.size());
   states_.push_back(state);
+  if (space_ != nullptr) {
+    const double* x = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    values_.insert(values_.end(), x, x + valuesPerState_);
+  }
   roots_.push_back(root);
   records_.emplace_back();
   partners_.emplace_back();
@@ -223,15 +239,14 @@ const std::vector<RandomGeometricGraph::VertexId>& RandomGeometricGraph::neighbo
     if (dist.size() != ids.size()) {
       dist.resize(ids.size());
       for (std::size_t k = 0; k < ids.size(); ++k) {
-        const ob::State* y = states_[ids[k]];
-        dist[k] = y == nullptr ? kInfinity : si_->distance(states_[v], y);
+        dist[k] = states_[ids[k]] == nullptr ? kInfinity : distance(v, ids[k]);
       }
     }
     keepMembers(ids, dist,
                 [&](std::size_t k) { return states_[ids[k]] != nullptr && dist[k] <= radius_; });
     for (auto y = static_cast<VertexId>(entry.limit); y < count; ++y) {
       if (y == v || states_[y] == nullptr) continue;
-      const double d = si_->distance(states_[v], states_[y]);
+      const double d = distance(v, y);
       if (d <= radius_) {
         ids.push_back(y);
         dist.push_back(d);
@@ -410,6 +425,7 @@ void RandomGeometricGraph::clear() {
   }
   for (ob::State* s : pending_) si_->freeState(s);
   states_.clear();
+  values_.clear();
   roots_.clear();
   pending_.clear();
   near_.clear();

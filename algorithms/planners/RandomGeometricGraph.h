@@ -18,6 +18,10 @@
 
 #include "algorithms/planners/VertexMap.h"
 
+namespace btit::algorithms::kinodynamic {
+class KinodynamicStateSpace;
+}
+
 namespace btit::planners {
 
 class MotionChecks;
@@ -198,6 +202,8 @@ class RandomGeometricGraph {
   };
 
   VertexId addVertex(ompl::base::State* state, bool root);
+  /// The space's distance between two vertices (on the kinodynamic space from values_).
+  double distance(VertexId a, VertexId b) const;
   void symmetriseKNearest();
   void rebuildNearest();
   void forget(const std::vector<VertexId>& removed);
@@ -214,6 +220,13 @@ class RandomGeometricGraph {
   std::shared_ptr<ompl::NearestNeighbors<VertexId>> nearest_;
 
   std::vector<ompl::base::State*> states_;
+  // On btit's kinodynamic space: every vertex's values, n per vertex, in id order (kept for
+  // tombstones too). The neighbour queries measure distances here: through states_ each
+  // distance followed two pointers to two heap blocks, and those distances took 15% of a
+  // 150-batch lab_dir plan (perf). The same bits (KinodynamicStateSpace::distance).
+  const algorithms::kinodynamic::KinodynamicStateSpace* space_ = nullptr;
+  std::vector<double> values_;
+  std::size_t valuesPerState_ = 0;
   std::vector<bool> roots_;
   std::size_t live_ = 0;
   std::size_t rootCount_ = 0;

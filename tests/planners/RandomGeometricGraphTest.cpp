@@ -123,6 +123,40 @@ TEST(RandomGeometricGraph, IdsAreStablePrunedVerticesVanishAndNeighboursAreSymme
   }
 }
 
+// r-disc sets brought up to date from the last batch's (old members' kept distances, a scan of
+// the vertices added since) equal a scan of every vertex with the space's own distance, batch
+// after batch and across pruning: the graph measures distances on its own copy of the states'
+// values, and they must be the space's.
+TEST(RandomGeometricGraph, RDiscSetsKeptAcrossBatchesEqualADistanceScan) {
+  Fixture f(false);
+  RandomGeometricGraph& graph = f.graph;
+  const auto si = f.setup.spaceInformation();
+  double previousRadius = std::numeric_limits<double>::infinity();
+  int updatedSets = 0;  // sets of an earlier batch brought up to date under a smaller radius
+  for (int batch = 0; batch < 5; ++batch) {
+    ASSERT_TRUE(graph.sampleBatch(60, std::numeric_limits<double>::infinity(), kNever));
+    graph.commitBatch(std::numeric_limits<double>::infinity());
+    if (batch == 2) graph.prune([](VertexId v) { return v % 4 == 0; });
+    const bool shrank = graph.radius() <= previousRadius;  // earlier sets are brought up to date
+    for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+      if (graph.state(v) == nullptr) continue;
+      std::set<VertexId> scan;
+      for (VertexId y = 0; y < graph.vertexCount(); ++y) {
+        if (y != v && graph.state(y) != nullptr &&
+            si->distance(graph.state(v), graph.state(y)) <= graph.radius()) {
+          scan.insert(y);
+        }
+      }
+      const auto& near = graph.neighbours(v);
+      EXPECT_EQ(near.size(), scan.size()) << "batch " << batch << ", vertex " << v;
+      EXPECT_EQ(std::set<VertexId>(near.begin(), near.end()), scan) << "batch " << batch;
+      if (batch > 0 && shrank && v < static_cast<VertexId>(2 + 60 * batch)) ++updatedSets;
+    }
+    previousRadius = graph.radius();
+  }
+  EXPECT_GT(updatedSets, 150);
+}
+
 // Pruning drops exactly the records that involve a pruned vertex (both directions), found
 // through the per-vertex partner lists rather than a sweep over every record, and keeps every
 // other record with its contents; pruning twice, and pruning after new records, stays exact.
