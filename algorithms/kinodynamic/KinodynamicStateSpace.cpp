@@ -116,17 +116,7 @@ void KinodynamicStateSpace::interpolate(const ompl::base::State* from, const omp
 
 double KinodynamicStateSpace::distance(const ompl::base::State* state1,
                                        const ompl::base::State* state2) const {
-  const double* a = state1->as<StateType>()->values;
-  const double* b = state2->as<StateType>()->values;
-  double positions = 0.0;
-  double others = 0.0;
-  for (int i = 0; i < positions_; ++i) {
-    positions += (a[i] - b[i]) * (a[i] - b[i]);
-  }
-  for (unsigned int i = static_cast<unsigned int>(positions_); i < dimension_; ++i) {
-    others += (a[i] - b[i]) * (a[i] - b[i]);
-  }
-  return std::sqrt(positions + weight_ * weight_ * others);
+  return distance(state1->as<StateType>()->values, state2->as<StateType>()->values);
 }
 
 double KinodynamicStateSpace::getMeasure() const {
