@@ -67,8 +67,8 @@ class SteeringModel {
   std::size_t mask_ = 0;       // cache slots - 1; no cache when table_ is null
   std::size_t slotBytes_ = 0;  // a multiple of 64, the slots aligned to 64
   // The slots, on huge pages where the system grants them: a lookup goes to a random slot of a
-  // table of 8 MB (DI) to 12 MB (quadrotor), and with 4 KiB pages nearly every lookup missed the
-  // TLB as well.
+  // table of 8 MB (DI) to 12 MB (quadrotor), 2,000 to 3,000 pages of 4 KiB, more than a TLB
+  // holds; 2 MiB pages make that 4 to 6.
   std::unique_ptr<unsigned char[], FreeTable> table_;
   mutable std::atomic<std::uint64_t> calls_{0};
   mutable std::atomic<std::uint64_t> solves_{0};
