@@ -186,16 +186,75 @@ void RandomGeometricGraph::symmetriseKNearest() {
   // k-nearest is not symmetric: y is a neighbour of x when either is among the other's k
   // nearest, so a forward search (arcs x -> y) and a backward search (arcs y -> x) over the
   // batch see one graph, and a reverse search runs on the forward graph's exact transpose.
-  near_.assign(states_.size(), {});
+  //
+  // Each vertex's own k + 1 nearest (itself included, as GNAT's nearestK(v, k + 1) returns them)
+  // come from its list of the last commit where that list still holds them: the vertices added
+  // since are measured against it (one distance each) and enter where they are nearer than its
+  // last member. Only new vertices, and lists left shorter than k + 1 by pruning or by a larger
+  // k, ask GNAT, for kSlack more than needed so that k can grow a little before the next query.
+  // Re-querying every vertex at every batch took about 80% of a k-nearest BTIT* run on lab_dir
+  // (perf, 50 batches of 200) and grew as n log n per batch with a large constant.
+  constexpr std::size_t kSlack = 4;
+  const std::size_t count = states_.size();
+  const std::size_t want = static_cast<std::size_t>(k_) + 1;
+  const std::size_t firstNew = std::min(knnLimit_, count);
+  if (knn_.size() < count) knn_.resize(count);
+  const auto nearer = [](const Nearest::Member& a, const Nearest::Member& b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.id < b.id);
+  };
   std::vector<VertexId> found;
-  for (VertexId v = 0; v < states_.size(); ++v) {
-    near_[v].generation = generation_;
-    near_[v].radius = -1.0;  // never reused as an r-disc set
-    near_[v].limit = states_.size();
-    if (states_[v] == nullptr) continue;
-    ++nearestCalls_;
-    nearest_->nearestK(v, k_ + 1, found);
-    for (VertexId y : found) {
+  for (VertexId v = 0; v < count; ++v) {
+    Nearest& list = knn_[v];
+    if (states_[v] == nullptr) {
+      std::vector<Nearest::Member>().swap(list.members);
+      continue;
+    }
+    auto& members = list.members;
+    members.erase(
+        std::remove_if(members.begin(), members.end(),
+                       [&](const Nearest::Member& m) { return states_[m.id] == nullptr; }),
+        members.end());
+    const bool kept = v < firstNew && !members.empty() && (list.complete || members.size() >= want);
+    if (kept) {
+      // A complete list takes every new vertex; any other only those nearer than its last
+      // member (an old non-member may be nearer than the rest). Beyond the capacity the farthest
+      // member goes, and the list is no longer complete.
+      for (VertexId y = static_cast<VertexId>(firstNew); y < count; ++y) {
+        if (states_[y] == nullptr) continue;
+        const Nearest::Member candidate{distance(v, y), y};
+        if (!list.complete && !nearer(candidate, members.back())) continue;
+        members.insert(std::upper_bound(members.begin(), members.end(), candidate, nearer),
+                       candidate);
+        if (members.size() > want + kSlack) {
+          members.pop_back();
+          list.complete = false;
+        }
+      }
+    } else {
+      ++nearestCalls_;
+      nearest_->nearestK(v, want + kSlack, found);
+      members.clear();
+      for (VertexId y : found) members.push_back({distance(v, y), y});
+      std::sort(members.begin(), members.end(), nearer);
+      list.complete = members.size() < want + kSlack;
+    }
+  }
+  knnLimit_ = count;
+
+  if (near_.size() < count) near_.resize(count);
+  for (VertexId v = 0; v < count; ++v) {
+    Near& entry = near_[v];
+    entry.generation = generation_;
+    entry.radius = -1.0;  // never reused as an r-disc set
+    entry.limit = count;
+    entry.ids.clear();
+    entry.dist.clear();
+  }
+  for (VertexId v = 0; v < count; ++v) {
+    const auto& members = knn_[v].members;
+    const std::size_t n = std::min(members.size(), want);
+    for (std::size_t i = 0; i < n; ++i) {
+      const VertexId y = members[i].id;
       if (y == v) continue;
       near_[v].ids.push_back(y);
       near_[y].ids.push_back(v);
@@ -205,6 +264,14 @@ void RandomGeometricGraph::symmetriseKNearest() {
     std::sort(entry.ids.begin(), entry.ids.end());
     entry.ids.erase(std::unique(entry.ids.begin(), entry.ids.end()), entry.ids.end());
   }
+}
+
+std::vector<RandomGeometricGraph::VertexId> RandomGeometricGraph::nearestList(VertexId v) const {
+  std::vector<VertexId> ids;
+  if (v < knn_.size()) {
+    for (const Nearest::Member& m : knn_[v].members) ids.push_back(m.id);
+  }
+  return ids;
 }
 
 const std::vector<RandomGeometricGraph::VertexId>& RandomGeometricGraph::neighbours(VertexId v) {
@@ -429,6 +496,8 @@ void RandomGeometricGraph::clear() {
   roots_.clear();
   pending_.clear();
   near_.clear();
+  knn_.clear();
+  knnLimit_ = 0;
   records_.clear();
   partners_.clear();
   if (nearest_) nearest_->clear();

@@ -182,6 +182,9 @@ class RandomGeometricGraph {
   std::uint64_t edgeChecks() const { return edgeChecks_; }
   /// Nearest-neighbour queries made.
   std::uint64_t nearestCalls() const { return nearestCalls_; }
+  /// k-nearest connections: v's own list of nearest vertices as the last commit left it, nearest
+  /// first (v itself included); its first k() + 1 make v's k-nearest set. For tests.
+  std::vector<VertexId> nearestList(VertexId v) const;
   /// Draws made by sampleBatch (valid or not).
   std::uint64_t draws() const { return draws_; }
 
@@ -199,6 +202,20 @@ class RandomGeometricGraph {
     // distances of its old members from here instead of computing them again (perf: 8% of a
     // 2 s BTIT* run on lab_dir went into those distances).
     std::vector<double> dist;
+  };
+
+  // One vertex's nearest vertices (itself first), nearest first, kept across batches for
+  // k-nearest connections: the members are the members.size() nearest live vertices among the
+  // ids below knnLimit_ (all of them when fewer, complete). A pruned member leaves the list, which
+  // keeps the property for one fewer; vertices added since can only enter where they are nearer
+  // than the last member.
+  struct Nearest {
+    struct Member {
+      double distance;
+      VertexId id;
+    };
+    std::vector<Member> members;
+    bool complete = false;  // every live vertex below knnLimit_ is a member
   };
 
   VertexId addVertex(ompl::base::State* state, bool root);
@@ -238,6 +255,10 @@ class RandomGeometricGraph {
   double radius_ = std::numeric_limits<double>::infinity();
   bool referenceRadius_ = false;
   unsigned int k_ = 0;
+  // k-nearest lists of every vertex (Nearest), brought up to date at each commit; ids at or above
+  // knnLimit_ were added since.
+  std::vector<Nearest> knn_;
+  std::size_t knnLimit_ = 0;
   // records_[a][b]: the record of a -> b. One small table per tail rather than one table of
   // every pair: a table rehashes all its entries when it grows, and one of every pair held
   // hundreds of thousands after a second on lab_dir, so one insertion stalled the planner for

@@ -157,6 +157,67 @@ TEST(RandomGeometricGraph, RDiscSetsKeptAcrossBatchesEqualADistanceScan) {
   EXPECT_GT(updatedSets, 150);
 }
 
+// k-nearest sets kept across batches (each vertex's own nearest list measured against the
+// vertices added since, GNAT asked only for new vertices and for lists that pruning or a larger
+// k left too short) equal the symmetric k-nearest sets of a scan over every live vertex with
+// the space's own distance, batch after batch, across prunes that remove list members and
+// while k grows. Counted: lists that were kept (no GNAT query), and kept lists at a commit whose
+// k had grown, so that neither path can pass vacuously.
+TEST(RandomGeometricGraph, KNearestSetsKeptAcrossBatchesEqualAScan) {
+  Fixture f(true);
+  RandomGeometricGraph& graph = f.graph;
+  const auto si = f.setup.spaceInformation();
+  const auto state = [&](std::size_t i) { return graph.state(static_cast<VertexId>(i)); };
+  std::size_t keptLists = 0, keptWhileKGrew = 0, prunedMembers = 0;
+  unsigned int previousK = 0;
+  for (int batch = 0; batch < 12; ++batch) {
+    if (batch == 4) prunedMembers += graph.prune([](VertexId v) { return v % 4 == 0; }).size();
+    if (batch == 8) prunedMembers += graph.prune([](VertexId v) { return v % 3 == 1; }).size();
+    ASSERT_TRUE(graph.sampleBatch(40, std::numeric_limits<double>::infinity(), kNever));
+    const std::size_t oldLive = graph.liveCount();
+    const std::uint64_t callsBefore = graph.nearestCalls();
+    graph.commitBatch(std::numeric_limits<double>::infinity());
+    const std::uint64_t queried = graph.nearestCalls() - callsBefore;
+    // Every new vertex is queried; the old ones not queried kept their lists.
+    ASSERT_GE(queried, 40u);
+    const std::size_t kept = oldLive - std::min<std::size_t>(oldLive, queried - 40);
+    if (batch > 0) {
+      keptLists += kept;
+      if (graph.k() > previousK) keptWhileKGrew += kept;
+    }
+    previousK = graph.k();
+    const auto scan = testing::symmetricKNearest(graph.vertexCount(), state, graph.k(), si);
+    for (VertexId v = 0; v < graph.vertexCount(); ++v) {
+      if (graph.state(v) == nullptr) continue;
+      // The kept list itself: v's nearest live vertices, a prefix of a scan by distance, at
+      // least k + 1 long unless it holds every live vertex (its tail is what a larger k uses).
+      std::vector<std::pair<double, VertexId>> byDistance;
+      for (VertexId y = 0; y < graph.vertexCount(); ++y) {
+        if (graph.state(y) != nullptr) byDistance.push_back({si->distance(state(v), state(y)), y});
+      }
+      std::sort(byDistance.begin(), byDistance.end());
+      const auto list = graph.nearestList(v);
+      ASSERT_TRUE(list.size() >= graph.k() + 1u || list.size() == byDistance.size())
+          << "batch " << batch << ", vertex " << v;
+      ASSERT_LE(list.size(), byDistance.size());
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        EXPECT_EQ(list[i], byDistance[i].second)
+            << "batch " << batch << ", vertex " << v << ", " << i;
+      }
+      const auto& near = graph.neighbours(v);
+      std::set<VertexId> expected;
+      for (VertexId y = 0; y < graph.vertexCount(); ++y) {
+        if (scan[v][y]) expected.insert(y);
+      }
+      EXPECT_EQ(std::set<VertexId>(near.begin(), near.end()), expected)
+          << "batch " << batch << ", vertex " << v << ", k " << graph.k();
+    }
+  }
+  EXPECT_GT(prunedMembers, 100u);
+  EXPECT_GT(keptLists, 1000u);
+  EXPECT_GT(keptWhileKGrew, 100u);
+}
+
 // Pruning drops exactly the records that involve a pruned vertex (both directions), found
 // through the per-vertex partner lists rather than a sweep over every record, and keeps every
 // other record with its contents; pruning twice, and pruning after new records, stays exact.
