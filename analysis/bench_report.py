@@ -260,12 +260,19 @@ def targets_section(times, term):
         pts = sorted((n, e["cpu_ns"]) for (m, n), e in scaling.items() if m == system)
         fit = fit_loglog(pts)
         if fit:
-            # n log n over [a, b] has the log-log slope 1 + (ln ln b - ln ln a) / (ln b - ln a).
             a, b = pts[0][0], pts[-1][0]
-            nlogn = 1 + (math.log(math.log(b)) - math.log(math.log(a))) / math.log(b / a)
+            nlogn = nlogn_slope(a, b)
             rows.append([f"time per batch grows no faster than n log n ({system})",
                          f"fitted exponent {fit[0]:.2f} (n log n: {nlogn:.2f})",
                          verdict(fit[0] <= nlogn)])
+    for system, pts in run_batch_points(times).items():
+        fit = fit_loglog([(x, y) for x, y, _ in pts])
+        if fit:
+            a, b = pts[0][0], pts[-1][0]
+            nlogn = nlogn_slope(a, b)
+            rows.append([f"time per batch in a run grows no faster than n log n ({system})",
+                         f"fitted exponent {fit[0]:.2f} over {a:.0f}-{b:.0f} samples "
+                         f"(n log n: {nlogn:.2f})", verdict(fit[0] <= nlogn)])
     shares = [(n, e["counters"].get("hook_share")) for n, e in times.items()
               if n.startswith("InSitu/") and n.split("/")[2] in ("meet", "meet-safe",
                                                                  "first-intersection-then-meet")]
@@ -421,6 +428,74 @@ def scaling_section(times):
         "this range): " + "; ".join(fits) + "."])
 
 
+def nlogn_slope(a, b):
+    """The log-log slope of n log n between a and b: 1 + (ln ln b - ln ln a) / (ln b - ln a)."""
+    return 1 + (math.log(math.log(b)) - math.log(math.log(a))) / math.log(b / a)
+
+
+def run_batch_points(times):
+    """{variant: [(samples in the graph, cpu ns per batch, entry)]} of RunBatches/, by samples.
+    The x of a point is the graph's measured size (the `samples` counter), not the nominal one."""
+    out = {}
+    for (system, _), e in family(times, "RunBatches").items():
+        samples = e["counters"].get("samples")
+        if samples:
+            out.setdefault(system, []).append((samples, e["cpu_ns"], e))
+    return {system: sorted(pts, key=lambda p: p[0]) for system, pts in sorted(out.items())}
+
+
+def run_batches_section(times):
+    data = run_batch_points(times)
+    if not data:
+        return ""
+    rows, fits = [], []
+    for system, pts in data.items():
+        for samples, ns, e in pts:
+            c = e["counters"]
+            steering = c.get("steering", 0)
+            rows.append([system, f"{samples:.0f}", f"{c.get('batch', 0):.0f}", fmt_ns(ns),
+                         f"{c.get('expansions', 0):.0f}", f"{steering:.0f}",
+                         fmt_ns(ns / steering) if steering else "-",
+                         "yes" if c.get("solved") else "no"])
+        fit = fit_loglog([(x, y) for x, y, _ in pts])
+        work = fit_loglog([(x, e["counters"]["steering"]) for x, _, e in pts
+                           if e["counters"].get("steering")])
+        if fit:
+            text = (f"{system}: time {fit[0]:.2f} (n log n over {pts[0][0]:.0f}-{pts[-1][0]:.0f}: "
+                    f"{nlogn_slope(pts[0][0], pts[-1][0]):.2f}")
+            fits.append(text + (f"; steering evaluations {work[0]:.2f})" if work else ")"))
+    return "\n".join([
+        "## Time per batch in a run (scaling)", "",
+        "One BTIT* run (seed 1) as the paper's experiments run it: 200 samples per batch on "
+        "lab_dir, 300 on lab_lq, the other parameters at their defaults (`-knn`: `connection` "
+        "k-nearest), batch after batch on one growing graph (persistent trees searched again, "
+        "informed samples, pruning). Once the graph holds the row's size, three batches are "
+        "timed one by one (pruning, sampling, the search with its steering and edge checks): "
+        "CPU time per batch against the samples in the graph after it (`samples`, live "
+        "vertices without the roots; mean of the three), the first timed batch, and the work "
+        "per batch. The previous section is one batch of n samples from nothing; this one is "
+        "what a batch costs when the graph has grown to n.", "",
+        table(["variant", "samples", "batch", "time per batch", "expansions",
+               "steering evaluations", "time per evaluation", "solved"], rows), "",
+        "Fitted exponents against the samples in the graph (log-log least squares): " +
+        "; ".join(fits) + "."])
+
+
+def errors_section(runs):
+    """Benchmarks that ended with an error (SkipWithError): listed, never silently left out."""
+    rows = []
+    for run in runs:
+        for b in run["benchmarks"]:
+            if b.get("error_occurred"):
+                rows.append([f"`{base_name(b.get('run_name', b['name']))}`",
+                             b.get("error_message", "")])
+    if not rows:
+        return ""
+    return "\n".join(["## Benchmarks that reported an error", "",
+                      "Left out of every table above.", "",
+                      table(["benchmark", "error"], rows)])
+
+
 def steering_collision_section(times):
     rows = []
     for name, entry in sorted(times.items()):
@@ -486,8 +561,8 @@ def render(runs, plot_path=None, notes=None, command=None):
         parts += ["", "## Termination checks"]
         parts += [t for t in ("", dir_text, "", lq_text) if t is not None]
     for section in (insitu_section(times), expansion_section(times), neighbours_section(times),
-                    scaling_section(times),
-                    steering_collision_section(times)):
+                    scaling_section(times), run_batches_section(times),
+                    steering_collision_section(times), errors_section(runs)):
         if section:
             parts += ["", section]
     if notes:

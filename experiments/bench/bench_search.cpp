@@ -13,6 +13,9 @@
 //   Scaling/<system>/<samples>             one BTIT* batch of that many samples (ms), r-disc;
 //                                          mean over sampler seeds 1-3
 //   Scaling/<system>-knn/<samples>         the same with k-nearest connections
+//   RunBatches/<system>[-knn]/<samples>    the batches of one BTIT* run (200 samples per batch on
+//                                          lab_dir, 300 on lab_lq, as experiments/paper) once
+//                                          its graph holds that many samples (ms per batch)
 // system: di = environments/worlds/lab_dir.problem.json, lq = lab_lq.problem.json.
 // Run: build/bin/bench_search [--benchmark_filter=^Termination/] [--benchmark_min_time=0.5]
 // analysis/bench_report.py runs it and writes experiments/bench/README.md.
@@ -40,6 +43,7 @@
 #include "algorithms/Problem.h"
 #include "algorithms/btitstar/BidirectionalSearch.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
+#include "algorithms/planners/BTITstar.h"
 #include "experiments/bench/LabGraph.h"
 #include "experiments/bench/TerminationBench.h"
 
@@ -423,6 +427,83 @@ void benchScaling(benchmark::State& state, std::string system, std::string conne
   state.counters["solved"] = solved / n;  // share of the seeds whose batch found a solution
 }
 
+// Time per batch inside a run: BTIT* as the paper's experiments run it (experiments/paper: 200
+// samples per batch on lab_dir, 300 on lab_lq, the other parameters at their defaults), batch
+// after batch on one growing graph (persistent trees re-walked, informed samples, pruning), so the
+// time of a batch is measured against the samples the graph holds when it runs. The batches until
+// the graph holds `samples` are not timed; each iteration then times one more batch (pruning,
+// sampling and the search). A run that stops adding batches (the solution at its lower bound) or
+// never reaches the size ends with an error naming where it stopped, not with a wrong row.
+constexpr std::uint32_t kRunBatchesTimed = 3;
+
+unsigned int runBatchSize(const std::string& system) {
+  return system == "di" ? 200u : 300u;
+}
+
+void benchRunBatches(benchmark::State& state, std::string system, std::string connection,
+                     unsigned int samples) {
+  btit::algorithms::kinodynamic::AdapterOptions options;
+  options.sampler.seed = kSeed;
+  btit::algorithms::kinodynamic::KinodynamicSetup setup(
+      btit::algorithms::loadProblem(btit::bench::sourcePath(problemOf(system))), options);
+  const unsigned int perBatch = runBatchSize(system);
+  const auto planner = btit::algorithms::makePlanner(
+      "btitstar", setup.spaceInformation(),
+      {{"samples_per_batch", std::to_string(perBatch)}, {"connection", connection}});
+  planner->setProblemDefinition(setup.problemDefinition());
+  planner->setup();
+  const auto properties = planner->getPlannerProgressProperties();
+  const auto read = [&](const std::string& name) { return std::stod(properties.at(name)()); };
+  const auto* btit = dynamic_cast<const btit::planners::BTITstar*>(planner.get());
+  if (btit == nullptr) {
+    state.SkipWithError("the registry's btitstar is not btit::planners::BTITstar");
+    return;
+  }
+  // The samples in the graph: live vertices without the two roots (pruned ones are gone).
+  const auto graphSize = [&] { return static_cast<double>(btit->liveVertexCount()) - 2.0; };
+  const ompl::base::PlannerTerminationCondition never([] { return false; });
+  // One more batch: max_batches is read at every turn of solve()'s batch loop.
+  const auto oneBatch = [&] {
+    const double before = read("batches INTEGER");
+    planner->params().setParam("max_batches", std::to_string(static_cast<long>(before) + 1));
+    planner->solve(never);
+    return read("batches INTEGER") > before;
+  };
+  // Pruning can hold the graph below a size for a while, not for ever: give up after 4x the
+  // batches that many samples take without pruning.
+  const double cap = 4.0 * samples / perBatch + 10.0;
+  while (graphSize() < samples) {
+    if (!oneBatch() || read("batches INTEGER") >= cap) {
+      state.SkipWithError(("the run stopped with " + std::to_string(graphSize()) +
+                           " samples in its graph after " + properties.at("batches INTEGER")() +
+                           " batches")
+                              .c_str());
+      return;
+    }
+  }
+  const double expansions0 = read("vertex expansions INTEGER");
+  const double steering0 = read("steering evaluations INTEGER");
+  const double first = read("batches INTEGER") + 1;
+  double graphSamples = 0.0;
+  bool progressed = true;
+  for (auto _ : state) {
+    progressed = oneBatch() && progressed;
+    state.PauseTiming();
+    graphSamples += graphSize();
+    state.ResumeTiming();
+  }
+  if (!progressed) {
+    state.SkipWithError("a timed solve() added no batch (the solution reached its lower bound)");
+    return;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["samples"] = graphSamples / n;  // the graph's samples after each timed batch
+  state.counters["batch"] = first;               // the first timed batch (1 = the first batch)
+  state.counters["expansions"] = (read("vertex expansions INTEGER") - expansions0) / n;
+  state.counters["steering"] = (read("steering evaluations INTEGER") - steering0) / n;
+  state.counters["solved"] = std::isfinite(read("best cost DOUBLE")) ? 1.0 : 0.0;
+}
+
 void registerAll() {
   const std::vector<std::string> policies = {
       "exhaustive", "first-intersection",          "meet", "meet-tc2", "meet-safe", "mm",
@@ -489,6 +570,20 @@ void registerAll() {
         const std::string name = "Scaling/" + label + "/" + std::to_string(samples);
         benchmark::RegisterBenchmark(name.c_str(), benchScaling, system, connection, samples)
             ->Iterations(kScalingSeeds)
+            ->Unit(benchmark::kMillisecond);
+      }
+    }
+  }
+  // RunBatches/<system>[-knn]/<samples>: one run's batches at that graph size (seed 1), three
+  // consecutive batches timed.
+  for (const char* system : {"di", "lq"}) {
+    for (const char* connection : {"r-disc", "k-nearest"}) {
+      const std::string label =
+          std::string(system) + (std::string(connection) == "k-nearest" ? "-knn" : "");
+      for (unsigned int samples : {300u, 1000u, 3000u, 10000u}) {
+        const std::string name = "RunBatches/" + label + "/" + std::to_string(samples);
+        benchmark::RegisterBenchmark(name.c_str(), benchRunBatches, system, connection, samples)
+            ->Iterations(kRunBatchesTimed)
             ->Unit(benchmark::kMillisecond);
       }
     }

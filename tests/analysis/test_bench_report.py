@@ -89,6 +89,45 @@ class Report(unittest.TestCase):
         self.assertRegex(text, r"n log n \(lq\) \| fitted exponent 2.00 \(n log n: [0-9.]+\) \| "
                                r"\*\*not met\*\*")
 
+    def test_time_per_batch_in_a_run_is_fitted_against_the_measured_graph_size(self):
+        # The graph holds 500 more samples than the row's nominal size: time is linear in what
+        # the graph holds (exponent 1.00), not in the nominal size (whose fit would be below 1).
+        rows = [(f"RunBatches/di/{n}/iterations:3", 2e3 * (n + 500),
+                 {"samples": n + 500, "batch": n // 200 + 1, "expansions": 10,
+                  "steering": 4 * (n + 500), "solved": 1.0})
+                for n in (300, 1000, 3000, 10000)]
+        rows += [(f"RunBatches/lq-knn/{n}/iterations:3", 1e3 * (n + 600) ** 1.6,
+                  {"samples": n + 600, "batch": 2, "expansions": 5, "steering": 0,
+                   "solved": 0.0})
+                 for n in (300, 10000)]
+        text = self.render([run_of(rows)], plotted=False)
+        self.assertIn("## Time per batch in a run (scaling)", text)
+        self.assertIn("di: time 1.00 (n log n over 800-10500: 1.13; steering evaluations 1.00)",
+                      text)
+        self.assertRegex(text, r"\| di \| 3500 \| 16 \| 7 ms \| 10 \| 14000 \| 500 ns \| yes \|")
+        self.assertRegex(text, r"\| lq-knn \| 900 \| 2 \| [^|]+ \| 5 \| 0 \| - \| no \|")
+        self.assertRegex(text, r"in a run grows no faster than n log n \(di\) \| fitted exponent "
+                               r"1.00 over 800-10500 samples \(n log n: 1.13\) \| met")
+        self.assertRegex(text, r"in a run grows no faster than n log n \(lq-knn\) \| fitted "
+                               r"exponent 1.60 over 900-10600 samples \(n log n: [0-9.]+\) \| "
+                               r"\*\*not met\*\*")
+
+    def test_a_benchmark_that_ended_with_an_error_is_listed_not_dropped(self):
+        run = run_of([("RunBatches/di/1000/iterations:3", 5e6, {"samples": 1400.0})])
+        run["benchmarks"].append({"name": "RunBatches/lq/10000/iterations:3",
+                                  "run_name": "RunBatches/lq/10000/iterations:3",
+                                  "run_type": "iteration", "error_occurred": True,
+                                  "error_message": "the run stopped with 812 samples",
+                                  "iterations": 0, "real_time": 0, "cpu_time": 0,
+                                  "time_unit": "ms"})
+        text = self.render([run], plotted=False)
+        self.assertIn("## Benchmarks that reported an error", text)
+        self.assertIn("| `RunBatches/lq/10000` | the run stopped with 812 samples |", text)
+        self.assertNotIn("| lq | ", text)
+        clean = self.render([run_of([("RunBatches/di/1000/iterations:3", 5e6,
+                                      {"samples": 1400.0})])], plotted=False)
+        self.assertNotIn("reported an error", clean)
+
     def test_median_of_repetitions_is_used(self):
         run = run_of([("Termination/meet/100", t, {}) for t in (10.0, 50.0, 20.0)])
         self.assertEqual(br.benchmark_times([run])["Termination/meet/100"]["cpu_ns"], 20.0)
