@@ -121,4 +121,21 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/btitConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/btitConfig.cmake ${PROJECT_BINARY_DIR}/btitConfigVersion.cmake
         DESTINATION ${BTIT_INSTALL_CMAKEDIR})
 add_subdirectory(experiments)
+
+# The programs and what they read, so that a machine without the source tree (a cluster node)
+# runs studies from the prefix alone: bin/btit and bin/btit_theorem1; under share/btit/ the
+# experiment descriptors and the worlds at their repository paths (descriptors name their
+# problems relative to themselves) and the analysis scripts.
+install(TARGETS btit btit_theorem1 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(BTIT_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/btit)
+file(GLOB_RECURSE BTIT_INSTALL_DATA CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}
+     experiments/*.json environments/*.json)
+# Benchmark outputs, not inputs.
+list(FILTER BTIT_INSTALL_DATA EXCLUDE REGEX "^experiments/bench/data/")
+foreach(file ${BTIT_INSTALL_DATA})
+  cmake_path(GET file PARENT_PATH folder)
+  install(FILES ${file} DESTINATION ${BTIT_INSTALL_DATADIR}/${folder})
+endforeach()
+file(GLOB BTIT_INSTALL_ANALYSIS CONFIGURE_DEPENDS analysis/*.py)
+install(PROGRAMS ${BTIT_INSTALL_ANALYSIS} DESTINATION ${BTIT_INSTALL_DATADIR}/analysis)
 add_subdirectory(tests)

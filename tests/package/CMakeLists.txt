@@ -1,6 +1,7 @@
-# The installed package end to end: install into a temporary prefix, check find_package's
-# version handling, configure and build examples/ompl_program against the prefix, run it, and
-# read its benchmark log with ompl_benchmark_statistics into a SQLite database.
+# The installed package end to end: install into a temporary prefix, run the installed btit on
+# an installed descriptor and summarize.py on its results, check find_package's version
+# handling, configure and build examples/ompl_program against the prefix, run it, and read its
+# benchmark log with ompl_benchmark_statistics into a SQLite database.
 find_program(BTIT_OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics)
 add_test(NAME package.install_example_benchmark
          COMMAND ${CMAKE_COMMAND}

@@ -36,6 +36,28 @@ foreach(leak ${SOURCE_DIR} ${BUILD_DIR} ompl-1.5)
   endif()
 endforeach()
 
+# The programs, run from the prefix alone: an installed descriptor (its problem and world found
+# beside it under share/btit/), its trials recorded, and an installed analysis script reading them.
+foreach(file bin/btit bin/btit_theorem1 share/btit/experiments/paper/dir.json
+             share/btit/environments/worlds/lab_dir.problem.json share/btit/analysis/summarize.py)
+  if(NOT EXISTS ${prefix}/${file})
+    message(FATAL_ERROR "not installed: ${prefix}/${file}")
+  endif()
+endforeach()
+set(results ${WORK_DIR}/results)
+run("the installed btit" ${prefix}/bin/btit run ${prefix}/share/btit/experiments/paper/dir.json
+    --out ${results} --trials 1 --time 0.05 --jobs 2 --progress lines)
+file(STRINGS ${results}/trials.jsonl records)
+list(LENGTH records count)
+if(NOT count EQUAL 5)
+  message(FATAL_ERROR "the installed btit recorded ${count} trials of paper/dir.json, not 5")
+endif()
+run("the installed summarize.py" /usr/bin/python3 ${prefix}/share/btit/analysis/summarize.py
+    ${results})
+if(NOT output MATCHES "BTIT\\*")
+  message(FATAL_ERROR "summarize.py from the prefix did not list BTIT*:\n${output}")
+endif()
+
 # 2. Versions: the installed one is found, a newer minor version is refused with CMake's message.
 set(probe ${WORK_DIR}/version)
 file(WRITE ${probe}/CMakeLists.txt
