@@ -390,8 +390,27 @@ def setup_lines(name, directory, descriptor, trials, version, machine):
         lines.append(f"btit {version.get('btit', '?')} (git {version.get('git_describe_build', '?')}),"
                      f" host {version.get('host', '?')}, run started {version.get('created', '?')}.")
     if machine:
-        lines.append("Machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()).rstrip(".") + ".")
+        lines.append(machine_line(machine))
     return lines
+
+
+def machine_line(machine):
+    """machine.json in one sentence: its top-level facts (a hand-written note too); for a
+    merge of shards (`btit merge`), each machine with the trials it ran; the runs' --jobs."""
+    facts = {k: v for k, v in machine.items() if k not in ("runs", "machines", "merged", "mixed")}
+    text = "Machine: " + ", ".join(f"{k} {v}" for k, v in facts.items()).rstrip(".") + "."
+    machines = machine.get("machines")
+    if isinstance(machines, list) and machines:
+        text += (" Mixed CPU models (merged with --allow-mixed)." if machine.get("mixed") else "")
+        text += " Ran on " + "; ".join(
+            f"{m.get('host', '?')} ({m.get('cpu', '?')}, {m.get('cores', '?')} cores): "
+            f"{m.get('trials', '?')} trials" for m in machines if isinstance(m, dict)) + "."
+    runs = [r for r in machine.get("runs") or [] if isinstance(r, dict)]
+    if runs:
+        jobs = sorted({r.get("jobs") for r in runs if isinstance(r.get("jobs"), int)})
+        text += (f" {len(runs)} run{'s' if len(runs) > 1 else ''}"
+                 + (f", --jobs {', '.join(map(str, jobs))}" if jobs else "") + ".")
+    return text
 
 
 def figure_lines(name, trials, figures, confidence, relative):

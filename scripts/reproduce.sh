@@ -54,30 +54,6 @@ fi
 mkdir -p "$out"
 cd "$root"
 
-# The machine, recorded beside each experiment's results.
-machine_json() {
-  "$py" - "$jobs" <<'EOF'
-import json, os, platform, sys
-cpu = "unknown"
-try:
-    for line in open("/proc/cpuinfo"):
-        if line.startswith("model name"):
-            cpu = line.split(":", 1)[1].strip()
-            break
-except OSError:
-    pass
-memory = "unknown"
-try:
-    for line in open("/proc/meminfo"):
-        if line.startswith("MemTotal"):
-            memory = "%.1f GiB" % (int(line.split()[1]) / 1048576)
-except OSError:
-    pass
-print(json.dumps({"cpu": cpu, "cores": os.cpu_count(), "memory": memory,
-                  "system": platform.platform(), "jobs": int(sys.argv[1])}, indent=1))
-EOF
-}
-
 # The study's folders of experiments/, as analysis/report.py lists them (report.STUDY).
 groups="$("$py" -c 'import sys; sys.path.insert(0, "analysis"); import report; print(" ".join(report.STUDY))')"
 descriptors=()
@@ -104,10 +80,6 @@ if [ "$report_only" = 0 ]; then
       gzip -dkc "$dir/trials.jsonl.gz" > "$dir/trials.jsonl"
     fi
     "$btit/btit" run "$file" --out "$dir" --jobs "$jobs" --progress lines "${overrides[@]}"
-    # Written once, after the first run into the directory (the runner wants it empty or its own).
-    if [ ! -f "$dir/machine.json" ]; then
-      machine_json > "$dir/machine.json"
-    fi
     # Packed without a name or a time stamp, so that the same trials give the same bytes.
     gzip -9nf "$dir/trials.jsonl"
   done

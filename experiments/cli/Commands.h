@@ -22,8 +22,12 @@ int runRun(const Args& args);
 /// `btit validate DESCRIPTOR`: resolve and check a descriptor, print it, run nothing.
 int runValidate(const Args& args);
 
-/// `btit merge DIR... --out OUT`: join results directories (shards) of one experiment.
+/// `btit merge DIR... --out OUT [--allow-mixed]`: join results directories (shards) of one
+/// experiment.
 int runMerge(const Args& args);
+
+/// `btit status DIR... [--shard I/N]`: trials recorded and missing (exit status 1 if any).
+int runStatus(const Args& args);
 
 /// `btit export-ompl DIR -o LOG`: write a results directory as an OMPL benchmark log.
 int runExportOmpl(const Args& args);

@@ -181,6 +181,8 @@ MergeArgs parseMergeArgs(const Args& args) {
   for (std::size_t k = 0; k < args.size(); ++k) {
     if (args[k] == "--out" || args[k] == "-o") {
       out = requireValue(args, k, args[k]);
+    } else if (args[k] == "--allow-mixed") {
+      parsed.allowMixed = true;
     } else if (!args[k].empty() && args[k][0] == '-') {
       throw InputError("unknown option '" + args[k] + "' (see btit merge --help)");
     } else {
@@ -192,6 +194,28 @@ MergeArgs parseMergeArgs(const Args& args) {
   }
   if (directories.empty()) {
     throw InputError("DIR: at least one results directory required");
+  }
+  return parsed;
+}
+
+StatusArgs parseStatusArgs(const Args& args) {
+  StatusArgs parsed;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == "--shard") {
+      parsed.shard = runner::parseShard(requireValue(args, k, args[k]));
+    } else if (!args[k].empty() && args[k][0] == '-') {
+      throw InputError("unknown option '" + args[k] + "' (see btit status --help)");
+    } else {
+      parsed.directories.push_back(args[k]);
+    }
+  }
+  if (parsed.directories.empty()) {
+    throw InputError("DIR: at least one results directory required");
+  }
+  if (parsed.shard && parsed.directories.size() > 1) {
+    throw InputError(describeInput(
+        "--shard", "",
+        "applies to one directory only, got " + std::to_string(parsed.directories.size())));
   }
   return parsed;
 }

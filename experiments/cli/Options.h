@@ -75,9 +75,18 @@ ExperimentArgs parseExperimentArgs(const Args& args, bool running);
 struct MergeArgs {
   std::vector<std::string> directories;  ///< The results directories to join (at least one).
   std::string out;                       ///< The merged directory.
+  bool allowMixed = false;               ///< --allow-mixed: different CPU models are fine.
 };
 /// Parses `btit merge` arguments.
 MergeArgs parseMergeArgs(const Args& args);
+
+/// `btit status DIR... [--shard I/N]` arguments.
+struct StatusArgs {
+  std::vector<std::string> directories;  ///< Results directories of one experiment.
+  std::optional<runner::Shard> shard;    ///< --shard: the one directory's part.
+};
+/// Parses `btit status` arguments.
+StatusArgs parseStatusArgs(const Args& args);
 
 /// `btit export-ompl DIR -o LOG` arguments.
 struct ExportArgs {

@@ -1,4 +1,4 @@
-// `btit merge` and `btit export-ompl`: operations on results directories.
+// `btit merge`, `btit status` and `btit export-ompl`: operations on results directories.
 #include <fstream>
 #include <iostream>
 
@@ -8,16 +8,28 @@
 #include "experiments/cli/Parse.h"
 #include "experiments/runner/Merge.h"
 #include "experiments/runner/OmplExport.h"
+#include "experiments/runner/Status.h"
 
 namespace btit::cli {
 
 namespace {
 
 constexpr const char* kMergeUsage =
-    "usage: btit merge DIR... --out OUT\n"
+    "usage: btit merge DIR... --out OUT [--allow-mixed]\n"
     "  Joins results directories of the same experiment (e.g. shards) into OUT, which must be\n"
-    "  absent or empty. Refuses directories of different experiments and trials recorded twice\n"
+    "  absent or empty, with a machine.json naming the machines they ran on. Refuses\n"
+    "  directories of different experiments, trials recorded twice, and directories whose\n"
+    "  machine.json names different CPU models (timings not comparable) unless --allow-mixed\n"
     "  (exit status 2).\n";
+
+constexpr const char* kStatusUsage =
+    "usage: btit status DIR... [--shard I/N]\n"
+    "  How far the results directories of one experiment (one directory, or the shards of a\n"
+    "  run) are: trials recorded per configuration (crashed and overran among them), per\n"
+    "  directory recorded and missing of its shard (--shard for one directory, else the shards\n"
+    "  its machine.json records, else the whole experiment), and trials recorded twice.\n"
+    "  Exit status: 0 when every trial of the directories' shards is recorded exactly once,\n"
+    "  1 when some are missing or recorded twice, 2 on bad input.\n";
 
 constexpr const char* kExportUsage =
     "usage: btit export-ompl DIR -o results.log\n"
@@ -33,8 +45,19 @@ int runMerge(const Args& args) {
     return 0;
   }
   const MergeArgs parsed = parseMergeArgs(args);
-  runner::mergeResults(parsed.directories, parsed.out, std::cerr);
+  runner::mergeResults(parsed.directories, parsed.out, std::cerr, parsed.allowMixed);
   return 0;
+}
+
+int runStatus(const Args& args) {
+  if (wantsHelp(args)) {
+    std::cout << kStatusUsage;
+    return 0;
+  }
+  const StatusArgs parsed = parseStatusArgs(args);
+  const runner::ResultsStatus status = runner::resultsStatus(parsed.directories, parsed.shard);
+  runner::printStatus(status, std::cout);
+  return status.complete() ? 0 : 1;
 }
 
 int runExportOmpl(const Args& args) {

@@ -22,7 +22,8 @@ const std::map<std::string, Command>& commands() {
        {btit::cli::runExportOmpl,
         "export-ompl DIR -o results.log   results as an OMPL benchmark log (Planner Arena)"}},
       {"merge",
-       {btit::cli::runMerge, "merge DIR... --out OUT   join results directories (shards)"}},
+       {btit::cli::runMerge,
+        "merge DIR... --out OUT [--allow-mixed]   join results directories (shards)"}},
       {"plan",
        {btit::cli::runPlan,
         "plan PROBLEM.json --planner NAME [--time S] [--seed N] [--out FILE]   plan (see plan "
@@ -31,6 +32,9 @@ const std::map<std::string, Command>& commands() {
        {btit::cli::runRun,
         "run DESCRIPTOR.json --out DIR [--jobs N] [--trials K] [--time S] [--shard I/N]   run an "
         "experiment"}},
+      {"status",
+       {btit::cli::runStatus,
+        "status DIR... [--shard I/N]   trials recorded and missing per configuration and shard"}},
       {"steer",
        {btit::cli::runSteer,
         "steer --system NAME --from X0 --to X1 [--at T]   optimal steering as JSON"}},

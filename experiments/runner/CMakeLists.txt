@@ -28,7 +28,9 @@ add_library(btit_runner
   Trial.cpp
   Runner.cpp
   Progress.cpp
+  Machine.cpp
   Merge.cpp
+  Status.cpp
   OmplExport.cpp)
 target_link_libraries(btit_runner PUBLIC btit_algorithms btit_common nlohmann_json::nlohmann_json)
 target_compile_definitions(btit_runner PRIVATE

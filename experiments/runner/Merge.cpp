@@ -7,6 +7,7 @@
 
 #include "common/Error.h"
 #include "experiments/runner/Descriptor.h"
+#include "experiments/runner/Machine.h"
 #include "experiments/runner/ResultsDirectory.h"
 #include "experiments/runner/Version.h"
 
@@ -15,8 +16,38 @@ namespace btit::runner {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+
+// Timings of different CPU models are not comparable: refused unless allowMixed.
+void checkMachines(const std::vector<std::string>& directories, const std::vector<json>& machines,
+                   bool allowMixed, std::ostream& log) {
+  std::map<std::string, std::string> firstDirectory;  // CPU model -> the first directory with it
+  for (std::size_t k = 0; k < directories.size(); ++k) {
+    for (const std::string& model : cpuModels(machines[k]))
+      firstDirectory.emplace(model, directories[k]);
+  }
+  if (firstDirectory.size() < 2) {
+    return;
+  }
+  std::string listed;
+  for (const auto& [model, directory] : firstDirectory) {
+    listed += (listed.empty() ? "" : ", ") + ("'" + model + "' (" + directory + ")");
+  }
+  if (!allowMixed) {
+    throw InputError(
+        "merge: the directories ran on different CPU models, whose timings are not "
+        "comparable: " +
+        listed +
+        " ('unknown': no machine.json); pass --allow-mixed "
+        "to merge them anyway");
+  }
+  log << "merge: mixing CPU models (--allow-mixed): " << listed << "\n";
+}
+
+}  // namespace
+
 void mergeResults(const std::vector<std::string>& directories, const std::string& out,
-                  std::ostream& log) {
+                  std::ostream& log, bool allowMixed) {
   if (directories.empty()) {
     throw InputError("merge: needs at least one results directory");
   }
@@ -26,8 +57,10 @@ void mergeResults(const std::vector<std::string>& directories, const std::string
   const json descriptor = readDescriptor(directories.front());
   std::map<TrialKey, std::string> seen;
   std::vector<json> records;
+  std::vector<json> machines;
   json sources = json::array();
   for (const auto& directory : directories) {
+    machines.push_back(readMachine(directory));
     const json other = readDescriptor(directory);
     if (!sameExperiment(other, descriptor)) {
       throw InputError(describeInput((fs::path(directory) / "descriptor.json").string(), "",
@@ -57,6 +90,7 @@ void mergeResults(const std::vector<std::string>& directories, const std::string
   std::stable_sort(records.begin(), records.end(), [](const json& a, const json& b) {
     return a.value("ordinal", 0L) < b.value("ordinal", 0L);
   });
+  checkMachines(directories, machines, allowMixed, log);
 
   fs::create_directories(out);
   writeFileAtomically((fs::path(out) / "descriptor.json").string(), descriptor.dump(2) + "\n");
@@ -67,6 +101,8 @@ void mergeResults(const std::vector<std::string>& directories, const std::string
   for (const auto& record : records) {
     text += record.dump() + "\n";
   }
+  writeFileAtomically((fs::path(out) / "machine.json").string(),
+                      mergedMachine(directories, machines, records).dump(1) + "\n");
   writeFileAtomically((fs::path(out) / "trials.jsonl").string(), text);
 
   const Experiment experiment = experimentFromResolved(descriptor, directories.front());

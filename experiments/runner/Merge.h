@@ -7,10 +7,13 @@
 
 namespace btit::runner {
 
-/// Merges the trials of directories into out (absent or empty), ordered by trial ordinal.
-/// Throws InputError (out untouched) when a directory holds a different experiment, when two
-/// record the same (label, trial), or when out is not empty. Reports counts to log.
+/// Merges the trials of directories into out (absent or empty), ordered by trial ordinal, with
+/// a machine.json naming the machines they ran on (mergedMachine). Throws InputError (out
+/// untouched) when a directory holds a different experiment, when two record the same (label,
+/// trial), when out is not empty, or, unless allowMixed, when their machine.json files name
+/// different CPU models (a directory without one counts as the model "unknown"). Reports counts
+/// to log.
 void mergeResults(const std::vector<std::string>& directories, const std::string& out,
-                  std::ostream& log);
+                  std::ostream& log, bool allowMixed = false);
 
 }  // namespace btit::runner

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/Error.h"
+#include "experiments/runner/Machine.h"
 #include "experiments/runner/Progress.h"
 #include "experiments/runner/ResultsDirectory.h"
 #include "experiments/runner/Seeds.h"
@@ -414,6 +415,7 @@ void killRunning(std::list<Child>& running) {
 RunSummary runExperiment(const Experiment& experiment, const RunOptions& options,
                          std::ostream& progress) {
   ResultsDirectory results(options.out, experiment.resolved);
+  MachineRecord machine(options.out, options.shard, options.jobs);
   RunSummary summary;
   std::deque<PendingTrial> pending = pendingTrials(experiment, options, results, summary);
   const StopSignals signals;
@@ -453,6 +455,7 @@ RunSummary runExperiment(const Experiment& experiment, const RunOptions& options
     summary.interrupted = true;
   }
   display.finish();
+  machine.finish(summary.ran, summary.interrupted);
   return summary;
 }
 

@@ -64,6 +64,22 @@ def paper_dir_trials(n=40, seed=3):
     return out
 
 
+class MachineLine(unittest.TestCase):
+    def test_a_hand_written_machine_is_printed_key_by_key(self):
+        self.assertEqual(rp.machine_line({"cpu": "AMD EPYC", "cores": 2, "note": "idle."}),
+                         "Machine: cpu AMD EPYC, cores 2, note idle.")
+
+    def test_a_merge_names_each_machine_with_its_trials_and_the_runs_jobs(self):
+        machine = {"cpu": "A + B", "merged": True, "mixed": True,
+                   "machines": [{"host": "n1", "cpu": "A", "cores": 8, "trials": 30},
+                                {"host": "n2", "cpu": "B", "cores": 4, "trials": 10}],
+                   "runs": [{"jobs": 1, "host": "n1"}, {"jobs": 1, "host": "n2"}]}
+        self.assertEqual(rp.machine_line(machine),
+                         "Machine: cpu A + B. Mixed CPU models (merged with --allow-mixed). "
+                         "Ran on n1 (A, 8 cores): 30 trials; n2 (B, 4 cores): 10 trials. "
+                         "2 runs, --jobs 1.")
+
+
 class RatioInterval(unittest.TestCase):
     def test_contains_the_true_ratio_of_scaled_samples(self):
         rng = random.Random(1)

@@ -7,7 +7,8 @@ add_executable(test_runner
   PartsTest.cpp
   ResultsDirectoryTest.cpp
   RunCommandTest.cpp
-  ShardMergeExportTest.cpp)
+  ShardMergeExportTest.cpp
+  MachineStatusTest.cpp)
 target_link_libraries(test_runner PRIVATE btit_runner GTest::gtest_main)
 target_compile_definitions(test_runner PRIVATE ${BTIT_TEST_DEFINITIONS} BTIT_BINARY="$<TARGET_FILE:btit>")
 add_dependencies(test_runner btit)
