@@ -6,6 +6,14 @@
 
 namespace btit::btitstar {
 
+namespace {
+
+SearchSide sideOf(Direction d) {
+  return d == Direction::Forward ? SearchSide::Forward : SearchSide::Backward;
+}
+
+}  // namespace
+
 bool BidirectionalSearch::LaterEntry::operator()(const QueueEntry& a, const QueueEntry& b) const {
   // std::priority_queue pops the greatest element: "a later than b" puts b first. Order: key,
   // then smaller g (BTIT*'s {g + h', g} key, MEET_SPEC Sec. 5.1), then smaller h, then FIFO.
@@ -138,6 +146,9 @@ bool BidirectionalSearch::validatePath(const std::vector<VertexId>& path, Search
       ++result.edgesEvaluated;
       valid = graph_.isValid(Direction::Forward, tail, head);
       learned_[edgeKey(tail, head)] = valid;
+      if (options_.events) {
+        options_.events->edgeChecked(SearchSide::Forward, tail, head, valid);
+      }
     }
     if (!valid) {
       invalidTail_ = tail;
@@ -156,6 +167,9 @@ void BidirectionalSearch::acceptMeeting(std::vector<VertexId> path, VertexId joi
   result.cost = s.incumbentCost_;
   result.path = std::move(path);
   ++result.improvements;
+  if (options_.events) {
+    options_.events->improved(result.cost, result.path);
+  }
   if (options_.onImprovement) {
     options_.onImprovement(result.cost, result.path, result.totalExpansions());
   }
@@ -194,6 +208,9 @@ void BidirectionalSearch::resetSubtree(Direction d, std::vector<VertexId>& chang
       r.parent = kNoVertex;
       r.closed = false;  // reopened: its g came through the invalid edge
       changed.push_back(v);
+      if (options_.events) {
+        options_.events->detached(sideOf(d), v);
+      }
     }
   }
 }
@@ -228,6 +245,9 @@ void BidirectionalSearch::rederive(Direction d, VertexId v) {
   }
   s.record(d, v).g = best;
   s.record(d, v).parent = bestParent;
+  if (options_.events) {
+    options_.events->reached(sideOf(d), v, bestParent, best);
+  }
   if (!pruned) {
     queue(d, v);
   }
@@ -270,6 +290,9 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::repair(SearchResult& resu
       resetAndRederive();  // v's path used the new invalid edge, so v is re-tested too
       continue;
     }
+    if (options_.events) {
+      options_.events->met(sideOf(d), s.parent(d, v), v, g + gOther, true);
+    }
     acceptMeeting(std::move(path), join, result);
     bool stop = false;
     {
@@ -291,12 +314,17 @@ bool BidirectionalSearch::inPreviousTree(VertexId tail, VertexId head) const {
   return (head < pF.size() && pF[head] == tail) || (tail < pB.size() && pB[tail] == head);
 }
 
+template <bool kRecord>
 BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, SearchResult& result) {
   SearchState& s = *state_;
   const Direction other = opposite(d);
   const std::size_t i = index(d);
   const bool forward = d == Direction::Forward;
-  const VertexId x = top(d)->vertex;
+  const QueueEntry* entry = top(d);
+  const VertexId x = entry->vertex;
+  if constexpr (kRecord) {
+    options_.events->expanded(sideOf(d), x, s.costToCome(d, x), entry->key);
+  }
   queues_[i].pop();
   s.record(d, x).closed = true;  // Alg. 2 l. 1: x joins the tree of d for good (no reopening)
   ++result.expansions[i];
@@ -349,12 +377,24 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::expand(Direction d, Searc
         return ExpansionEnd::Aborted;  // x stays closed; only checked edges are in the trees
       }
       ++result.edgesEvaluated;
-      if (!(known ? *known : graph_.isValid(d, x, y))) {
+      bool valid = false;
+      if (known) {
+        valid = *known;
+      } else {
+        valid = graph_.isValid(d, x, y);
+        if constexpr (kRecord) {
+          options_.events->edgeChecked(sideOf(d), tail, head, valid);
+        }
+      }
+      if (!valid) {
         continue;  // Alg. 2 l. 9-10: non-lazy, before g is set
       }
     }
     s.record(d, y).g = gy;  // Alg. 2 l. 11-13
     s.record(d, y).parent = x;
+    if constexpr (kRecord) {
+      options_.events->reached(sideOf(d), y, x, gy);
+    }
     if (!pruned) {
       queue(d, y);  // Alg. 2 l. 21-22
     }
@@ -376,6 +416,9 @@ std::optional<BidirectionalSearch::ExpansionEnd> BidirectionalSearch::meet(Direc
                                                                            bool improving,
                                                                            SearchResult& result) {
   SearchState& s = *state_;
+  if (options_.events) {
+    options_.events->met(sideOf(d), x, y, cost, improving);
+  }
   if (improving) {
     VertexId join = kNoVertex;
     std::vector<VertexId> path = meetingPath(y, join);
@@ -406,6 +449,23 @@ std::optional<BidirectionalSearch::ExpansionEnd> BidirectionalSearch::meet(Direc
   return std::nullopt;
 }
 
+void BidirectionalSearch::recordCheck(CheckPhase phase, const SideChoice& choice,
+                                      const std::optional<StopReason>& reason) {
+  CheckValues values;
+  policy_->explainCheck(*state_, choice, phase, values);
+  TerminationCheckEvent check;
+  check.afterExpansion = phase == CheckPhase::AfterExpansion;
+  check.side = sideOf(choice.side);
+  check.top = choice.top;
+  check.topKey = choice.topKey;
+  check.incumbent = state_->incumbentCost();
+  check.stop = reason ? toString(*reason) : nullptr;
+  check.count = values.count;
+  check.names = values.names.data();
+  check.values = values.values.data();
+  options_.events->terminationChecked(check);
+}
+
 void BidirectionalSearch::beginSearch(double incumbent, SearchResult& result) {
   if (state_) {
     state_->reset(graph_, options_.heuristicUpdate, incumbent, options_.inflation);
@@ -422,8 +482,16 @@ void BidirectionalSearch::beginSearch(double incumbent, SearchResult& result) {
   positionInPath_.assign(graph_.vertexCount(), kNotOnPath);
   prune_ = options_.prune && policy_->permitsPruning();
 
+  if (options_.events) {
+    options_.events->searchStarted(incumbent);
+    options_.events->treeCleared(SearchSide::Forward);
+    options_.events->treeCleared(SearchSide::Backward);
+  }
   for (Direction d : kDirections) {  // Alg. 1 l. 6: Q_F <- {start}, Q_B <- {goal}
     s.record(d, s.root(d)).g = 0.0;
+    if (options_.events) {
+      options_.events->reached(sideOf(d), s.root(d), kNoVertex, 0.0);
+    }
   }
   {
     HookTimer timer(hookClock_, kBegin);
@@ -488,11 +556,15 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
       HookTimer timer(hookClock_, kBefore);
       reason = policy_->beforeExpansion(s, choice);
     }
+    if (options_.events) {
+      recordCheck(CheckPhase::BeforeExpansion, choice, reason);
+    }
     if (reason) {
       result.stopReason = *reason;
       return true;
     }
-    const ExpansionEnd end = expand(choice.side, result);
+    const ExpansionEnd end =
+        options_.events ? expand<true>(choice.side, result) : expand<false>(choice.side, result);
     if (end == ExpansionEnd::CandidateRejected) {
       return false;
     }
@@ -508,6 +580,9 @@ bool BidirectionalSearch::search(double incumbent, SearchResult& result) {
     {
       HookTimer timer(hookClock_, kAfter);
       reason = policy_->afterExpansion(s, choice.side, choice.top[index(choice.side)]);
+    }
+    if (options_.events) {
+      recordCheck(CheckPhase::AfterExpansion, choice, reason);
     }
     if (reason) {
       result.stopReason = *reason;
@@ -532,7 +607,11 @@ SearchResult BidirectionalSearch::run() {
   while (true) {
     ++result.lazySearches;
     const std::size_t before = result.totalExpansions();
-    if (search(incumbent, result)) {
+    const bool ended = search(incumbent, result);
+    if (options_.events) {
+      options_.events->searchEnded(ended ? toString(result.stopReason) : "candidate-rejected");
+    }
+    if (ended) {
       break;
     }
     result.reRunExpansions += result.totalExpansions() - before;

@@ -19,6 +19,7 @@
 #include "algorithms/btitstar/SearchModes.h"
 #include "algorithms/btitstar/SearchState.h"
 #include "algorithms/btitstar/TerminationPolicy.h"
+#include "common/SearchEvents.h"
 
 namespace btit::btitstar {
 
@@ -58,6 +59,11 @@ struct SearchOptions {
   double inflation = 1.0;
   /// Lazy: repair the trees after a rejected candidate (default, measured cheaper) or re-run.
   LazyRecovery lazyRecovery = LazyRecovery::Repair;
+  /// Receives every event of the search for a recording (expansions, edge checks, tree edges,
+  /// meetings, incumbents, termination checks with what the policy compared); must outlive the
+  /// search. Null (the default): nothing is recorded, and the expansion loop is the one
+  /// compiled without any recording code.
+  SearchEvents* events = nullptr;
 };
 
 /// One expansion: the side, the vertex and its g when it was expanded.
@@ -131,6 +137,8 @@ class BidirectionalSearch {
   SearchResult run();
   /// Sets the initial incumbent C0 of the next run() (per batch: the planner's best cost).
   void setInitialIncumbent(double c0) { options_.initialIncumbent = c0; }
+  /// Sets the receiver of the next run()s' events (null: none; see SearchOptions::events).
+  void setEvents(SearchEvents* events) { options_.events = events; }
   /// Sets the inflation factor of the next run() (per batch); InputError if < 1 or not finite.
   void setInflation(double e);
   /// The policy in use.
@@ -203,7 +211,13 @@ class BidirectionalSearch {
   std::optional<StopReason> chooseSide(SideChoice& choice);
   void queue(Direction d, VertexId v);
   const QueueEntry* top(Direction d);
+  // kRecord: tell options_.events (chosen once per expansion, so the arc loop of a search that
+  // is not recorded holds no recording code at all).
+  template <bool kRecord>
   ExpansionEnd expand(Direction d, SearchResult& result);
+  // Tells options_.events about the check of phase just made with choice and its outcome.
+  void recordCheck(CheckPhase phase, const SideChoice& choice,
+                   const std::optional<StopReason>& reason);
   // Expanding x on d reached y, which the other tree holds, at total cost <= C (Alg. 2 l.
   // 14-19): accepts an improving meeting (lazy: after validating its path) and asks the policy.
   // How the expansion ends, or nullopt to go on with x's next arc.

@@ -46,4 +46,12 @@ std::optional<StopReason> FirstIntersectionThenMeetTermination::afterExpansion(
   return meet_.afterExpansion(state, d, x);
 }
 
+void FirstIntersectionThenMeetTermination::explainCheck(const SearchState& state,
+                                                        const SideChoice& choice, CheckPhase phase,
+                                                        CheckValues& out) {
+  if (!firstIntersection_) {
+    meet_.explainCheck(state, choice, phase, out);
+  }
+}
+
 }  // namespace btit::btitstar

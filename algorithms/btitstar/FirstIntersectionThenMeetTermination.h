@@ -36,6 +36,10 @@ class FirstIntersectionThenMeetTermination : public TerminationPolicy {
   /// Delegates to MEET in the MEET phase.
   std::optional<StopReason> afterExpansion(const SearchState& state, Direction d,
                                            VertexId x) override;
+  /// MEET's values in the MEET phase; nothing in the first-intersection phase (it compares
+  /// nothing: the first improving meeting ends the search).
+  void explainCheck(const SearchState& state, const SideChoice& choice, CheckPhase phase,
+                    CheckValues& out) override;
 
  private:
   bool firstIntersection_ = true;  // the phase: no incumbent when this search began

@@ -11,4 +11,11 @@ std::optional<StopReason> MeetSafeTermination::beforeExpansion(const SearchState
   return std::nullopt;
 }
 
+void MeetSafeTermination::explainCheck(const SearchState& state, const SideChoice& choice,
+                                       CheckPhase phase, CheckValues& out) {
+  if (phase == CheckPhase::BeforeExpansion && state.incumbentCost() < kInfinity) {
+    out.add("k_min", choice.minKey());
+  }
+}
+
 }  // namespace btit::btitstar

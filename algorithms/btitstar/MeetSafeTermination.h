@@ -20,6 +20,9 @@ class MeetSafeTermination : public TerminationPolicy {
   /// MEET_SPEC Sec. 3 TC1a.
   std::optional<StopReason> beforeExpansion(const SearchState& state,
                                             const SideChoice& choice) override;
+  /// TC1a's smaller top key "k_min" (before an expansion, once C < inf).
+  void explainCheck(const SearchState& state, const SideChoice& choice, CheckPhase phase,
+                    CheckValues& out) override;
 };
 
 }  // namespace btit::btitstar

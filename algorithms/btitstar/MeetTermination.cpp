@@ -248,4 +248,35 @@ std::optional<StopReason> MeetTermination::afterExpansion(const SearchState& sta
   return reason;
 }
 
+void MeetTermination::explainCheck(const SearchState& state, const SideChoice& choice,
+                                   CheckPhase phase, CheckValues& out) {
+  const double C = state.incumbentCost();
+  if (!(C < kInfinity)) {
+    return;
+  }
+  if (phase == CheckPhase::BeforeExpansion) {
+    out.add("k_min", choice.minKey());
+    if (conditions_.tc1b) {
+      out.add("k_other", otherTopKey_);
+      out.add("other_pivotal", otherTopPivotal_ ? 1.0 : 0.0);
+    }
+    const VertexId tF = choice.top[0];
+    const VertexId tB = choice.top[1];
+    if (conditions_.tc2 && tF != kNoVertex && tB != kNoVertex) {
+      out.add("gF+gB+eps", state.costToCome(Direction::Forward, tF) +
+                               state.costToCome(Direction::Backward, tB) + epsilon_);
+    }
+    return;
+  }
+  // afterExpansion tested the certificates only without a meeting in this expansion, with a
+  // snapshot and a best successor (the same test as there).
+  if (candidate_.valid || !snapshot_.valid || !hasBestSuccessor_ || !conditions_.any3to6()) {
+    return;
+  }
+  out.add("Sk", bestSuccessorKey_);
+  out.add("Sf", bestSuccessorF_);
+  out.add("past_midpoint", snapshot_.pastMidpoint ? 1.0 : 0.0);
+  out.add("refined", refine_[index(choice.side)] ? 1.0 : 0.0);
+}
+
 }  // namespace btit::btitstar

@@ -28,21 +28,43 @@ double MmTermination::minimum(const SearchState& state, Direction d, Measure m) 
   return top != nullptr ? top->value : kInfinity;
 }
 
+MmTermination::Bound MmTermination::bound(const SearchState& state) {
+  const Direction F = Direction::Forward;
+  const Direction B = Direction::Backward;
+  Bound b{};
+  b.cPr = std::min(minimum(state, F, kPr), minimum(state, B, kPr));
+  b.fMinF = minimum(state, F, kF);
+  b.fMinB = minimum(state, B, kF);
+  b.gSum = minimum(state, F, kG) + minimum(state, B, kG) + epsilon_;
+  b.value = std::max({b.cPr, b.fMinF, b.fMinB, b.gSum});
+  return b;
+}
+
 std::optional<StopReason> MmTermination::beforeExpansion(const SearchState& state,
                                                          const SideChoice&) {
   const double U = state.incumbentCost();
   if (!(U < kInfinity)) {
     return std::nullopt;
   }
-  const Direction F = Direction::Forward;
-  const Direction B = Direction::Backward;
-  const double cPr = std::min(minimum(state, F, kPr), minimum(state, B, kPr));
-  const double bound = std::max({cPr, minimum(state, F, kF), minimum(state, B, kF),
-                                 minimum(state, F, kG) + minimum(state, B, kG) + epsilon_});
-  if (U <= bound) {
+  if (U <= bound(state).value) {
     return StopReason::MmBound;
   }
   return std::nullopt;
+}
+
+void MmTermination::explainCheck(const SearchState& state, const SideChoice&, CheckPhase phase,
+                                 CheckValues& out) {
+  // Only where beforeExpansion computed the bound: its heaps' tops are live then, so reading
+  // them again pops nothing and changes nothing the policy decides later.
+  if (phase != CheckPhase::BeforeExpansion || !(state.incumbentCost() < kInfinity)) {
+    return;
+  }
+  const Bound b = bound(state);
+  out.add("C_pr", b.cPr);
+  out.add("fmin_F", b.fMinF);
+  out.add("fmin_B", b.fMinB);
+  out.add("gmin_F+gmin_B+eps", b.gSum);
+  out.add("bound", b.value);
 }
 
 }  // namespace btit::btitstar

@@ -34,6 +34,10 @@ class MmTermination : public TerminationPolicy {
   /// MM's rule.
   std::optional<StopReason> beforeExpansion(const SearchState& state,
                                             const SideChoice& choice) override;
+  /// The terms of MM's bound before an expansion, once U < inf: "C_pr", "fmin_F", "fmin_B",
+  /// "gmin_F+gmin_B+eps" and their maximum "bound", compared with U = C.
+  void explainCheck(const SearchState& state, const SideChoice& choice, CheckPhase phase,
+                    CheckValues& out) override;
 
  private:
   struct Entry {
@@ -48,6 +52,11 @@ class MmTermination : public TerminationPolicy {
   enum Measure { kPr, kF, kG, kMeasures };
 
   double minimum(const SearchState& state, Direction d, Measure m);
+  // The terms of the bound and their maximum (the tops made live by beforeExpansion).
+  struct Bound {
+    double cPr, fMinF, fMinB, gSum, value;
+  };
+  Bound bound(const SearchState& state);
 
   double epsilon_ = 0.0;
   std::array<std::array<Heap, kMeasures>, 2> heaps_;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,6 +43,34 @@ struct SideChoice {
   std::array<double, 2> topKey{kInfinity, kInfinity};
   /// The smaller top key, k-underbar of MEET_SPEC Sec. 3.
   double minKey() const { return std::min(topKey[0], topKey[1]); }
+};
+
+/// Which of the two termination checks of one turn of the search loop (MEET_SPEC Sec. 2).
+enum class CheckPhase {
+  BeforeExpansion,  ///< TerminationPolicy::beforeExpansion
+  AfterExpansion,   ///< TerminationPolicy::afterExpansion
+};
+
+/// The values a termination check compared with the incumbent cost C, by name (e.g. TC1a's
+/// smaller top key "k_min"), as a policy explains them for a recording (`btit plan --record`).
+/// Names are string literals; a policy adds at most kCapacity values (more are dropped).
+struct CheckValues {
+  /// The most values one check may explain.
+  static constexpr std::size_t kCapacity = 6;
+  /// The names of the values, in the order added.
+  std::array<const char*, kCapacity> names{};
+  /// The values.
+  std::array<double, kCapacity> values{};
+  /// How many were added.
+  std::size_t count = 0;
+  /// Adds one named value (ignored beyond kCapacity).
+  void add(const char* name, double value) {
+    if (count < kCapacity) {
+      names[count] = name;
+      values[count] = value;
+      ++count;
+    }
+  }
 };
 
 /// A termination policy: small hooks around the one search loop (the shape of Crocoddyl's
@@ -100,6 +129,14 @@ class TerminationPolicy {
                                                    VertexId x) {
     (void)state, (void)d, (void)x;
     return std::nullopt;
+  }
+  /// What the check of phase just made (beforeExpansion with choice, or afterExpansion of
+  /// choice.side's top) compared with C, for a recording: called only by a recorded search,
+  /// right after that check, with the state it saw. It must not change what the policy decides
+  /// later. Default: nothing compared (exhaustive, first-intersection).
+  virtual void explainCheck(const SearchState& state, const SideChoice& choice, CheckPhase phase,
+                            CheckValues& out) {
+    (void)state, (void)choice, (void)phase, (void)out;
   }
 };
 

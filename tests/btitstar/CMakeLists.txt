@@ -6,7 +6,8 @@ add_executable(test_btitstar
   OracleTest.cpp
   SpecGraphsTest.cpp
   SearchContractTest.cpp
-  BatchesTest.cpp)
+  BatchesTest.cpp
+  RecordingTest.cpp)
 target_link_libraries(test_btitstar PRIVATE btit_search btit_test_fixtures GTest::gtest_main)
 target_compile_definitions(test_btitstar PRIVATE ${BTIT_TEST_DEFINITIONS})
 gtest_discover_tests(test_btitstar TEST_PREFIX "btitstar." DISCOVERY_TIMEOUT 60)
