@@ -434,6 +434,13 @@ RunSummary runExperiment(const Experiment& experiment, const RunOptions& options
         ++it;
         continue;
       }
+      // SIGINT or SIGTERM that reached a trial first (Ctrl-C signals the whole process group,
+      // Slurm's scancel and time limit every process of the job) stops the run: the trial was
+      // cut off, it did not crash, and is not a result.
+      if (!it->killed && WIFSIGNALED(status) &&
+          (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM)) {
+        gStop = 1;
+      }
       if (gStop) {
         it = running.erase(it);
         continue;

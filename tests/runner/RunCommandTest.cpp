@@ -249,5 +249,22 @@ TEST(RunCommand, InterruptRecordsNoUnfinishedTrialAndResumes) {
   EXPECT_EQ(keys(testing::trialRecords(out)).size(), 8u);
 }
 
+TEST(RunCommand, ATrialEndedBySigtermStopsTheRunAndIsNotRecorded) {
+  ScratchDirectory scratch;
+  const std::string out = scratch / "out";
+  // Trial 0 of BIT* (the first) hangs after its start; its 2 s budget leaves 3 s to signal it
+  // alone, as Slurm's scancel may reach a trial before the runner. machine.json is written
+  // once the descriptor is checked, so the runner's one child is then that trial.
+  const auto run = shell("BTIT_RUNNER_FAULT='hang:BIT*:0' " +
+                         btit("run '" + kTiny + "' --out '" + out +
+                              "' --time 2 --jobs 1 --progress lines & pid=$!; i=0; "
+                              "while [ -z \"$(pgrep -P $pid)\" ] || [ ! -s '" + out +
+                              "/machine.json' ]; do [ $i -lt 1200 ] || break; sleep 0.02; "
+                              "i=$((i+1)); done; kill -TERM $(pgrep -P $pid); wait $pid"));
+  EXPECT_EQ(run.status, 130) << run.err;
+  EXPECT_NE(run.err.find("interrupted"), std::string::npos) << run.err;
+  EXPECT_TRUE(testing::trialRecords(out).empty()) << testing::readText(out + "/trials.jsonl");
+}
+
 }  // namespace
 }  // namespace btit::runner
