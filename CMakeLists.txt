@@ -125,7 +125,8 @@ add_subdirectory(experiments)
 # The programs and what they read, so that a machine without the source tree (a cluster node)
 # runs studies from the prefix alone: bin/btit and bin/btit_theorem1; under share/btit/ the
 # experiment descriptors and the worlds at their repository paths (descriptors name their
-# problems relative to themselves) and the analysis scripts.
+# problems relative to themselves), the analysis scripts, and the Slurm scripts
+# (experiments/README.md, "On a cluster").
 install(TARGETS btit btit_theorem1 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set(BTIT_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/btit)
 file(GLOB_RECURSE BTIT_INSTALL_DATA CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}
@@ -138,4 +139,6 @@ foreach(file ${BTIT_INSTALL_DATA})
 endforeach()
 file(GLOB BTIT_INSTALL_ANALYSIS CONFIGURE_DEPENDS analysis/*.py)
 install(PROGRAMS ${BTIT_INSTALL_ANALYSIS} DESTINATION ${BTIT_INSTALL_DATADIR}/analysis)
+install(FILES analysis/sizing.json DESTINATION ${BTIT_INSTALL_DATADIR}/analysis)
+install(PROGRAMS scripts/slurm.sh scripts/slurm-local.sh DESTINATION ${BTIT_INSTALL_DATADIR}/scripts)
 add_subdirectory(tests)

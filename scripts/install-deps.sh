@@ -13,6 +13,8 @@ packages=(
   python3 python3-numpy python3-scipy python3-matplotlib
   sqlite3 parallel
   clang-format
+  # scripts/slurm-local.sh and the Slurm test (tests/slurm/): a single-node cluster
+  slurm-wlm munge
   # scripts/fuzz.sh: clang++-14, libFuzzer and the sanitizer runtimes, llvm-symbolizer
   clang-14 libclang-rt-14-dev llvm-14
 )

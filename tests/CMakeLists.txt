@@ -19,6 +19,7 @@ add_subdirectory(experiments)
 add_subdirectory(runner)
 add_subdirectory(bench)
 add_subdirectory(package)
+add_subdirectory(slurm)
 add_subdirectory(fuzz)
 
 # The Python analysis tools (render.py, worldcheck.py) with Debian's interpreter and packages.

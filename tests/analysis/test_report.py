@@ -192,6 +192,18 @@ class Report(unittest.TestCase):
             self.assertEqual(svg, f.read())
         self.assertIn("](figures/paper-dir.png)", first)
 
+    def test_a_report_beside_its_results_reads_its_figures_folder_as_no_experiment(self):
+        figures = os.path.join(self.root, "figures")  # as scripts/slurm.sh writes it
+        out = os.path.join(self.root, "README.md")
+        os.makedirs(figures)  # as an earlier report left it
+        result, text = self.run_report("--figures", figures, out=out)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("](figures/paper-dir.png)", text)
+        os.makedirs(os.path.join(self.root, "stray"))
+        result, _ = self.run_report("--figures", figures, out=out)
+        self.assertEqual(result.returncode, 2, "any other folder is still read as an experiment")
+        self.assertIn("stray/descriptor.json", result.stderr)
+
     def test_bad_input_names_the_file_and_writes_nothing(self):
         bad = os.path.join(self.root, "broken")
         os.makedirs(bad)

@@ -1,0 +1,79 @@
+"""Tests of analysis/sizing.py: the model from results, what --plan asks a cluster for, and
+that the committed model and the table of experiments/README.md are the committed results'.
+
+Run: /usr/bin/python3 -m unittest discover -s tests/analysis
+"""
+
+import gzip
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+SIZING = os.path.join(ROOT, "analysis", "sizing.py")
+sys.path.insert(0, os.path.join(ROOT, "analysis"))
+import sizing  # noqa: E402
+
+
+def write_experiment(root, name, system, budget, walls_and_peaks):
+    directory = os.path.join(root, name)
+    os.makedirs(directory)
+    with open(os.path.join(directory, "descriptor.json"), "w") as f:
+        json.dump({"name": name, "time": budget, "problem": {"system": system},
+                   "planners": [{"planner": "btitstar"}]}, f)
+    with gzip.open(os.path.join(directory, "trials.jsonl.gz"), "wt") as f:
+        for k, (wall, peak) in enumerate(walls_and_peaks):
+            f.write(json.dumps({"label": "BTIT*", "trial": k, "time_limit": budget,
+                                "wall_time": wall, "peak_memory_kib": peak}) + "\n")
+
+
+class Model(unittest.TestCase):
+    def setUp(self):
+        self.root = tempfile.mkdtemp()
+        write_experiment(self.root, "a-dir", "double_integrator_2d", 2.0,
+                         [(2.05, 100 * 1024), (2.5, 120 * 1024)])
+        write_experiment(self.root, "b-dir", "double_integrator_2d", 1.0, [(1.1, 150 * 1024)])
+        write_experiment(self.root, "c-lq", "linearized_quadrotor", 10.0, [(10.3, 400 * 1024)])
+        self.model = sizing.model_of(sizing.measured(self.root))
+
+    def test_takes_each_systems_largest_peak_and_the_largest_overhead(self):
+        self.assertEqual(self.model["systems"]["double_integrator_2d"],
+                         {"peak_mib": 150, "budget_s": 1.0, "experiment": "b-dir"})
+        self.assertEqual(self.model["systems"]["linearized_quadrotor"]["peak_mib"], 400)
+        self.assertEqual(self.model["overhead_s"], 0.5)
+
+    def test_plans_memory_time_and_shards(self):
+        # 1.5 x 400 + 64 = 664 -> 704 MiB; 100 trials of 10.5 s in tasks of about 30 minutes.
+        self.assertEqual(sizing.plan(self.model, "linearized_quadrotor", 10.0, 100),
+                         (1, 704, 27))
+        self.assertEqual(sizing.plan(self.model, "linearized_quadrotor", 10.0, 500)[0], 3)
+        # A budget 4 times the measured one: the peak scaled by 2 (1.5 x 800 + 64 -> 1280).
+        self.assertEqual(sizing.plan(self.model, "linearized_quadrotor", 40.0, 1)[1], 1280)
+        # A shorter budget keeps the measured peak; never more shards than trials.
+        self.assertEqual(sizing.plan(self.model, "double_integrator_2d", 0.5, 3, shards=8),
+                         (3, 320, 6))
+        self.assertEqual(sizing.plan(self.model, "my_system", 1.0, 1)[1],
+                         sizing.UNKNOWN_SYSTEM_MIB)
+
+    def test_plan_on_the_command_line_and_bad_input(self):
+        run = subprocess.run([sys.executable, SIZING, "--plan", "linearized_quadrotor", "10",
+                              "500", "--shards", "4"], capture_output=True, text=True)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        self.assertRegex(run.stdout, r"^shards=4 mem=\d+ minutes=\d+$")
+        bad = subprocess.run([sys.executable, SIZING, "--plan", "linearized_quadrotor", "ten",
+                              "500"], capture_output=True, text=True)
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("--plan", bad.stderr)
+
+
+class Committed(unittest.TestCase):
+    def test_the_model_and_the_readme_table_are_the_committed_results(self):
+        run = subprocess.run([sys.executable, SIZING, "--check"], capture_output=True, text=True)
+        self.assertEqual(run.returncode, 0, run.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()

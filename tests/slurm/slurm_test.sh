@@ -1,0 +1,158 @@
+#!/usr/bin/env bash
+# The cluster path against a real Slurm (CTest label `slurm`): installs btit into a scratch
+# prefix, starts a single-node cluster there with the installed scripts/slurm-local.sh (own
+# directory, own ports: two runs at once do not meet), and through the installed
+# scripts/slurm.sh
+#   1. submits tests/slurm/data/array.json as a 4-task array, waits, and checks that the merged
+#      trial set equals a serial run's (labels, trials, seeds; the costs of the batch-limited
+#      configurations), that each shard ran in its own Slurm task with the installed binary,
+#      and that the dependent report job wrote the report;
+#   2. submits it again into another root, cancels task 2 while its fourth trial runs (the
+#      runner's fault hook holds that trial), checks that shard 2 is listed as failed and that
+#      the cut-off trial was not recorded, resubmits, and checks that only shard 2 ran again and
+#      the set is complete without duplicates;
+#   3. stops the daemons by their recorded PIDs and checks that they are gone.
+# Fails, with the reason, when Slurm cannot start. An EXIT trap (and the cluster's watchdog, if
+# this script is killed outright) stops the daemons.
+#
+#   tests/slurm/slurm_test.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+source_dir="$(cd "${1:?SOURCE_DIR}" && pwd)"
+build_dir="$(cd "${2:?BUILD_DIR}" && pwd)"
+py=/usr/bin/python3
+scratch="$(mktemp -d /tmp/btit-slurm-test-XXXXXX)"
+chmod 755 "$scratch"  # munged, running as user munge, reaches its socket and key below it
+cluster="$scratch/cluster"
+started="$(date +%s.%N)"
+local_sh=""
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+step() { echo "== $* ($(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN {printf "%.1f", b - a}') s)"; }
+cleanup() {
+  local status=$?
+  if [ -n "$local_sh" ]; then "$local_sh" stop --dir "$cluster" || true; fi
+  if [ "$status" != 0 ]; then
+    for log in "$cluster"/log/*.log; do
+      [ -s "$log" ] && { echo "--- $log"; tail -n 20 "$log"; }
+    done >&2 || true
+  fi
+  rm -rf "$scratch"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+step "install into $scratch/prefix"
+cmake --install "$build_dir" --prefix "$scratch/prefix" > "$scratch/install.log" \
+  || fail "cmake --install failed: $(tail -n 5 "$scratch/install.log")"
+btit="$scratch/prefix/bin/btit"
+share="$scratch/prefix/share/btit"
+slurm="$share/scripts/slurm.sh"
+local_sh="$share/scripts/slurm-local.sh"
+for file in "$btit" "$slurm" "$local_sh"; do [ -x "$file" ] || fail "not installed: $file"; done
+descriptor="$source_dir/tests/slurm/data/array.json"
+
+step "start a single-node cluster"
+environment="$("$local_sh" start --dir "$cluster" --owner $$)" \
+  || fail "Slurm did not start on this machine (the reason is above); the Slurm test cannot pass without it"
+eval "$environment"
+[ "$(sinfo -h -o %T)" = idle ] || fail "the node is not idle: $(sinfo)"
+
+step "serial run"
+"$btit" run "$descriptor" --out "$scratch/serial" --jobs 2 --progress lines 2> "$scratch/serial.log" \
+  || fail "the serial run failed: $(tail -n 5 "$scratch/serial.log")"
+
+# Compares two results directories' trial sets: (label, trial, seed) of every trial, and the
+# first and final costs of the batch-limited configurations (max_batches set), which stop
+# after the same iterations whatever the process, shard and machine load.
+same_trials() {
+  "$py" - "$1" "$2" <<'EOF'
+import json, sys
+def read(directory):
+    records = [json.loads(line) for line in open(directory + "/trials.jsonl")]
+    keys = [(r["label"], r["trial"]) for r in records]
+    if len(keys) != len(set(keys)):
+        sys.exit(f"{directory}: trials recorded twice")
+    return {(r["label"], r["trial"]): r for r in records}
+a, b = read(sys.argv[1]), read(sys.argv[2])
+if {k: r["seed"] for k, r in a.items()} != {k: r["seed"] for k, r in b.items()}:
+    sys.exit(f"different trials or seeds: {sorted(set(a) ^ set(b))}")
+limited = 0
+for key, record in a.items():
+    if int(record["parameters"].get("max_batches") or 0) == 0:
+        continue
+    limited += 1
+    costs = [(r["first_solution"] or {}).get("cost") for r in (record, b[key])]
+    finals = [r["final_cost"] for r in (record, b[key])]
+    if costs[0] != costs[1] or finals[0] != finals[1] or finals[0] is None:
+        sys.exit(f"{key}: first and final costs {costs[0]}, {finals[0]} here, "
+                 f"{costs[1]}, {finals[1]} there")
+bad = [k for k, r in a.items() if r["status"] in ("crashed", "overran")]
+if limited < 16 or bad:
+    sys.exit(f"{limited} batch-limited trials compared (expected 16), failed trials {bad}")
+print(f"{len(a)} trials, the same; {limited} batch-limited costs equal")
+EOF
+}
+
+step "1. a 4-task array through slurm.sh, the merge and the report"
+"$slurm" submit "$descriptor" --out "$scratch/out" --shards 4 --wait > "$scratch/submit.log" 2>&1 \
+  || fail "slurm.sh submit --wait failed: $(cat "$scratch/submit.log")"
+merged="$scratch/out/slurm-array"
+same_trials "$merged" "$scratch/serial" || fail "the merged trial set differs from the serial run's"
+"$py" - "$merged/machine.json" "$btit" <<'EOF' || fail "machine.json does not record the 4 Slurm tasks"
+import json, os, sys
+machine = json.load(open(sys.argv[1]))
+runs = machine["runs"]
+tasks = sorted(int(r["slurm"]["array_task"]) for r in runs if r.get("slurm"))
+assert tasks == [1, 2, 3, 4], tasks
+assert {r["shard"] for r in runs} == {"1/4", "2/4", "3/4", "4/4"}, runs
+assert all(r["binary"]["path"] == os.path.realpath(sys.argv[2]) for r in runs), runs
+assert all(r["jobs"] == 1 and r["ran"] == 6 for r in runs), runs
+assert machine["merged"] and sum(m["trials"] for m in machine["machines"]) == 24, machine
+EOF
+grep -q "slurm-array" "$scratch/out/README.md" && grep -q "Ran on" "$scratch/out/README.md" \
+  || fail "the report job did not write $scratch/out/README.md naming the experiment and machine"
+"$btit" status "$merged" > /dev/null || fail "btit status: the merged directory is incomplete"
+
+step "2. cancel task 2 mid-run, resubmit"
+# EIT* trial 4 (ordinal 13: shard 2's fourth trial) hangs until its deadline, 6 s after it starts.
+BTIT_RUNNER_FAULT='hang:EIT*:4' "$slurm" submit "$descriptor" --out "$scratch/out2" --shards 4 \
+  --no-report > "$scratch/submit2.log" 2>&1 || fail "slurm.sh submit failed: $(cat "$scratch/submit2.log")"
+work="$scratch/out2.slurm/slurm-array"
+array="$(head -n 1 "$work/jobs")"
+shard2="$work/shard-2/trials.jsonl"
+for ((i = 0; i < 600; i++)); do
+  [ "$(cat "$shard2" 2> /dev/null | wc -l)" -ge 3 ] && break
+  sleep 0.1
+done
+[ "$(wc -l < "$shard2")" = 3 ] || fail "shard 2 did not reach its held trial in 60 s: $(cat "$shard2" 2>&1)"
+scancel "${array}_2"
+for ((i = 0; i < 600; i++)); do
+  [ -z "$(squeue -h -o %i)" ] && break
+  sleep 0.1
+done
+[ -z "$(squeue -h -o %i)" ] || fail "jobs still queued 60 s after the cancel: $(squeue)"
+[ "$(wc -l < "$shard2")" = 3 ] || fail "the cancelled task recorded its cut-off trial: $(tail -n 1 "$shard2")"
+grep -q "failed task: shard 2/4" "$work/collect.status" \
+  || fail "the merge job does not list shard 2 as failed: $(cat "$work/collect.status")"
+if "$slurm" status --out "$scratch/out2" > "$scratch/status.log" 2>&1; then
+  fail "slurm.sh status calls the cancelled study complete: $(cat "$scratch/status.log")"
+fi
+grep -q "shard 2/4 incomplete" "$scratch/status.log" || fail "slurm.sh status: $(cat "$scratch/status.log")"
+"$slurm" submit "$descriptor" --out "$scratch/out2" --no-report --wait > "$scratch/resubmit.log" 2>&1 \
+  || fail "the resubmission failed: $(cat "$scratch/resubmit.log")"
+grep -q "shards 2 of 4 submitted" "$scratch/resubmit.log" \
+  || fail "the resubmission did not run shard 2 alone: $(cat "$scratch/resubmit.log")"
+same_trials "$scratch/out2/slurm-array" "$scratch/serial" \
+  || fail "after the resubmission the trial set differs from the serial run's"
+grep -q "^complete" "$work/collect.status" || fail "collect.status: $(cat "$work/collect.status")"
+
+step "3. stop the daemons by their PIDs"
+pids="$(awk '{print $2}' "$cluster/pids")"
+[ "$(echo "$pids" | wc -w)" = 4 ] || fail "expected munged, slurmctld, slurmd and the watchdog in $cluster/pids: $pids"
+"$local_sh" stop --dir "$cluster"
+for pid in $pids; do
+  state="$(sed 's/.*) //' "/proc/$pid/stat" 2> /dev/null | cut -d' ' -f1 || true)"
+  [ -z "$state" ] || [ "$state" = Z ] || fail "process $pid of the cluster still runs after stop"
+done
+local_sh=""
+step "passed"
