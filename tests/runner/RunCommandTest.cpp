@@ -258,7 +258,8 @@ TEST(RunCommand, ATrialEndedBySigtermStopsTheRunAndIsNotRecorded) {
   const auto run = shell("BTIT_RUNNER_FAULT='hang:BIT*:0' " +
                          btit("run '" + kTiny + "' --out '" + out +
                               "' --time 2 --jobs 1 --progress lines & pid=$!; i=0; "
-                              "while [ -z \"$(pgrep -P $pid)\" ] || [ ! -s '" + out +
+                              "while [ -z \"$(pgrep -P $pid)\" ] || [ ! -s '" +
+                              out +
                               "/machine.json' ]; do [ $i -lt 1200 ] || break; sleep 0.02; "
                               "i=$((i+1)); done; kill -TERM $(pgrep -P $pid); wait $pid"));
   EXPECT_EQ(run.status, 130) << run.err;
