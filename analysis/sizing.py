@@ -5,6 +5,7 @@ Usage:
     /usr/bin/python3 analysis/sizing.py [--results paper/results] [--descriptors experiments]
         [--write | --check]
     /usr/bin/python3 analysis/sizing.py --plan SYSTEM BUDGET TRIALS [--shards N] [--task-minutes M]
+    /usr/bin/python3 analysis/sizing.py --spent ROOT
 
 --write regenerates, from the committed results and the study's descriptors, the sizing model
 analysis/sizing.json (per system the largest peak memory of a trial and the budget it ran at;
@@ -21,10 +22,15 @@ memory grows more slowly than its budget: experiments/README.md, "On a cluster",
 measured 60 s runs), 2048 MiB for a system without measurements; a time limit of the largest
 task's trials x (budget + the largest measured overhead) x 1.25 + 5 minutes.
 
+--spent says what a study that ran used (ROOT holds its experiments, as scripts/slurm.sh
+merges them): trials, core-hours (the sum of the trials' wall times) and the wall time from the
+first run's start to the last run's end recorded in their machine.json.
+
 Needs only Python's standard library (a cluster's login node has Python, not always numpy).
 """
 
 import argparse
+import datetime
 import json
 import math
 import os
@@ -203,6 +209,38 @@ def table(experiments, study, model):
     return lines
 
 
+def spent(root):
+    """What a study that ran used: its trials, core-hours (the sum of the trials' wall times:
+    each trial has a core to itself), and the span from the first run's start to the last run's
+    end in the experiments' machine.json (UTC)."""
+    starts, ends, seconds, count = [], [], 0.0, 0
+    for entry in sorted(os.listdir(root)):
+        directory = os.path.join(root, entry)
+        if not os.path.isfile(os.path.join(directory, "descriptor.json")):
+            continue
+        try:
+            records = [record for _, record in trial_records.read_trials(directory)]
+        except trial_records.TrialsError as error:
+            raise InputError(str(error)) from None
+        seconds += sum(r.get("wall_time") or 0.0 for r in records)
+        count += len(records)
+        path = os.path.join(directory, "machine.json")
+        runs = read_json(path).get("runs", []) if os.path.exists(path) else []
+        for run in runs:
+            if isinstance(run, dict) and run.get("started") and run.get("finished"):
+                starts.append(run["started"])  # ISO 8601 UTC: ordered as text
+                ends.append(run["finished"])
+    if not count:
+        raise InputError(f"{root}: no trials recorded")
+    text = f"{count} trials, {seconds / 3600:.2f} core-hours (the sum of their wall times)"
+    if starts:
+        first = datetime.datetime.strptime(min(starts), "%Y-%m-%dT%H:%M:%SZ")
+        last = datetime.datetime.strptime(max(ends), "%Y-%m-%dT%H:%M:%SZ")
+        text += (f"; ran from {min(starts)} to {max(ends)}: "
+                 f"{(last - first).total_seconds() / 3600:.2f} h wall")
+    return text
+
+
 def readme_with(text, lines):
     start, end = text.find(BEGIN), text.find(END)
     if start < 0 or end < start:
@@ -217,6 +255,8 @@ def main(argv=None):
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--write", action="store_true", help="regenerate sizing.json and the table")
     mode.add_argument("--check", action="store_true", help="exit 1 when they are not current")
+    mode.add_argument("--spent", metavar="ROOT",
+                      help="trials, core-hours and wall time of the study under ROOT")
     mode.add_argument("--plan", nargs=3, metavar=("SYSTEM", "BUDGET", "TRIALS"),
                       help="shards, memory and time limit of one experiment's tasks")
     parser.add_argument("--shards", type=int, help="with --plan: this many tasks")
@@ -237,6 +277,9 @@ def main(argv=None):
             shards, mib, minutes = plan(read_json(MODEL), system, budget, trials, args.shards,
                                         args.task_minutes)
             print(f"shards={shards} mem={mib} minutes={minutes}")
+            return 0
+        if args.spent:
+            print(spent(args.spent))
             return 0
         experiments = measured(args.results)
         model = model_of(experiments)

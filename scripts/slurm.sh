@@ -7,7 +7,8 @@
 #   scripts/slurm.sh study --out ROOT [options]     every descriptor scripts/reproduce.sh runs,
 #                                                   btit_theorem1, and the study's report
 #   scripts/slurm.sh status --out ROOT [--work DIR] each experiment: shards done, queued jobs,
-#                                                   failed tasks with their logs
+#                                                   failed tasks with their logs; the trials,
+#                                                   core-hours and wall time so far
 #   scripts/slurm.sh cancel --out ROOT [--work DIR] scancel every job submitted for ROOT
 #
 # ROOT/NAME/ receives each experiment's merged results (descriptor.json, trials.jsonl,
@@ -231,6 +232,9 @@ if [ "$command" = status ] || [ "$command" = cancel ]; then
     ) || complete=0
   done
   [ "$found" = 1 ] || die "$work: no experiments submitted from here"
+  if [ "$command" = status ]; then
+    "$pyj" "$data/analysis/sizing.py" --spent "$out" 2> /dev/null || true
+  fi
   if [ "$command" = status ] && [ -f "$work/report.env" ]; then
     if [ -f "$work/report.done" ]; then echo "report: $out/README.md"
     else echo "report: not written yet (logs: $work/report-*.out)"; complete=0; fi

@@ -69,6 +69,21 @@ class Model(unittest.TestCase):
         self.assertIn("--plan", bad.stderr)
 
 
+class Spent(unittest.TestCase):
+    def test_core_hours_and_wall_of_a_study_that_ran(self):
+        root = tempfile.mkdtemp()
+        write_experiment(root, "a-dir", "double_integrator_2d", 2.0, [(1800.0, 1024)] * 3)
+        write_experiment(root, "b-dir", "double_integrator_2d", 2.0, [(900.0, 1024)] * 2)
+        for name, start, end in (("a-dir", "2026-12-24T10:00:00Z", "2026-12-24T11:00:00Z"),
+                                 ("b-dir", "2026-12-24T10:30:00Z", "2026-12-24T12:30:00Z")):
+            with open(os.path.join(root, name, "machine.json"), "w") as f:
+                json.dump({"runs": [{"started": start, "finished": end}]}, f)
+        os.makedirs(os.path.join(root, "figures"))  # not an experiment
+        self.assertEqual(sizing.spent(root),
+                         "5 trials, 2.00 core-hours (the sum of their wall times); ran from "
+                         "2026-12-24T10:00:00Z to 2026-12-24T12:30:00Z: 2.50 h wall")
+
+
 class Committed(unittest.TestCase):
     def test_the_model_and_the_readme_table_are_the_committed_results(self):
         run = subprocess.run([sys.executable, SIZING, "--check"], capture_output=True, text=True)

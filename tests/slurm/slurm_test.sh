@@ -137,7 +137,8 @@ grep -q "failed task: shard 2/4" "$work/collect.status" \
 if "$slurm" status --out "$scratch/out2" > "$scratch/status.log" 2>&1; then
   fail "slurm.sh status calls the cancelled study complete: $(cat "$scratch/status.log")"
 fi
-grep -q "shard 2/4 incomplete" "$scratch/status.log" || fail "slurm.sh status: $(cat "$scratch/status.log")"
+grep -q "shard 2/4 incomplete" "$scratch/status.log" && grep -q "core-hours" "$scratch/status.log" \
+  || fail "slurm.sh status: $(cat "$scratch/status.log")"
 "$slurm" submit "$descriptor" --out "$scratch/out2" --no-report --wait > "$scratch/resubmit.log" 2>&1 \
   || fail "the resubmission failed: $(cat "$scratch/resubmit.log")"
 grep -q "shards 2 of 4 submitted" "$scratch/resubmit.log" \
