@@ -256,11 +256,16 @@ def plot(series, colours, outputs, confidence, log_time, title, name=None):
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 7.5),
                                       gridspec_kw={"height_ratios": [2.2, 1]})
     pct = f"{100 * confidence:g}%"
-    for label, c, row in series:
+    # A label with fewer trials than the smallest n that gives the median an interval has no band:
+    # its legend entry says so, and the axis claims a band only when some label has one.
+    smallest = summarize.smallest_n(confidence)
+    banded = [row["trials"] >= smallest for _, _, row in series]
+    for (label, c, row), band in zip(series, banded):
         colour = colours[label]
         t = np.array(c["t"])
         median, lower, upper = (np.array(_drawable(c[k])) for k in ("median", "lower", "upper"))
-        top.plot(t, median, color=colour, lw=1.8, label=label, drawstyle="steps-post")
+        entry = label if band else f"{label}: {summarize.too_small(confidence)}"
+        top.plot(t, median, color=colour, lw=1.8, label=entry, drawstyle="steps-post")
         both = np.isfinite(lower) & np.isfinite(upper)
         top.fill_between(t, lower, upper, where=both, color=colour, alpha=0.18, lw=0,
                          step="post")
@@ -279,7 +284,8 @@ def plot(series, colours, outputs, confidence, log_time, title, name=None):
                             step="post")
     if log_time:
         bottom.set_xscale("log")
-    top.set_ylabel(f"median solution cost ({pct} CI)")
+    top.set_ylabel(f"median solution cost ({pct} CI)" if any(banded) else
+                   "median solution cost (no interval)")
     top.grid(True, which="both", alpha=0.3)
     top.legend(loc="lower left", fontsize=9)
     bottom.set_ylabel(f"success rate % ({pct} CI)")

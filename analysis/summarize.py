@@ -8,7 +8,9 @@ per configuration label, a Markdown table (or JSON with --json):
 - initial-solution time and cost, and final cost: medians with the confidence interval of
   PDT's convention (docs/ARCHITECTURE.md, Statistics): the median of n sorted values is at
   0-based index ceil(0.5 (n - 1)); its interval [x_l, x_u] is the narrowest symmetric widening [i - o, i + o]
-  whose binomial coverage F(u) - F(l), F the Binomial(n, 1/2) CDF, reaches the confidence.
+  whose binomial coverage F(u) - F(l), F the Binomial(n, 1/2) CDF, reaches the confidence; below the
+  smallest n that gives one (7 at 95%) the table says so ("n too small for a 95% interval;
+  n >= 7 gives one") instead of printing bounds.
   Unsolved trials count as infinite time and cost, so a median is infinite when half of the
   trials or more did not solve, exactly as in the cost-over-time plots.
 
@@ -52,6 +54,21 @@ def median_interval(values, confidence):
         if cdf[high] - cdf[low] >= confidence:
             return ordered[i], ordered[low], ordered[high]
     return ordered[i], None, None
+
+
+def smallest_n(confidence):
+    """The smallest number of values whose median has an interval at this level (7 at 95%):
+    below it median_interval's bounds are None."""
+    n = 1
+    while median_interval(list(range(n)), confidence)[1] is None:
+        n += 1
+    return n
+
+
+def too_small(confidence):
+    """What a table or a figure says instead of an interval n is too small to give."""
+    return (f"n too small for a {100 * confidence:g}% interval; "
+            f"n >= {smallest_n(confidence)} gives one")
 
 
 def beta_quantile(q, a, b):
@@ -120,8 +137,11 @@ def fmt(value, scale=1.0, digits=2):
     return f"{value * scale:.{digits}f}"
 
 
-def fmt_median(triple, scale=1.0, digits=2):
+def fmt_median(triple, confidence, scale=1.0, digits=2):
+    """"median [lower, upper]", or the median and why it has no interval."""
     median, low, high = triple
+    if median is not None and low is None and high is None:
+        return f"{fmt(median, scale, digits)} ({too_small(confidence)})"
     return f"{fmt(median, scale, digits)} [{fmt(low, scale, digits)}, {fmt(high, scale, digits)}]"
 
 
@@ -136,8 +156,9 @@ def markdown(rows, confidence):
         low, high = r["success_interval"]
         lines.append(
             f"| {r['label']} | {r['trials']} | {100 * r['success']:.0f}% "
-            f"[{100 * low:.0f}, {100 * high:.0f}] | {fmt_median(r['initial_time'], 1e3, 1)} "
-            f"| {fmt_median(r['initial_cost'])} | {fmt_median(r['final_cost'])} |"
+            f"[{100 * low:.0f}, {100 * high:.0f}] | {fmt_median(r['initial_time'], confidence, 1e3, 1)} "
+            f"| {fmt_median(r['initial_cost'], confidence)} "
+            f"| {fmt_median(r['final_cost'], confidence)} |"
         )
     return "\n".join(lines)
 

@@ -256,6 +256,27 @@ class CommandLine(unittest.TestCase):
         self.assertEqual(sorted(os.listdir(os.path.join(self.dir, "out"))),
                          ["f.csv", "f.png", "f.svg"])  # no temporary files left
 
+    def test_the_legend_says_which_labels_have_too_few_trials_for_a_band(self):
+        d = self.results("r", self.sample() + [trial("C", [(0.1, 5.0)])] * 7)
+        svg = os.path.join(self.dir, "out", "legend.svg")
+        matplotlib.rcParams["svg.fonttype"] = "none"  # text stays text
+        status, err = self.main(d, "-o", svg)
+        self.assertEqual(status, 0, err)
+        with open(svg) as f:
+            text = f.read()
+        # A (4 trials) and B (2) have no band, C (7) has one: the axis still claims the band.
+        self.assertIn("A: n too small for a 95% interval; n &gt;= 7 gives one", text)
+        self.assertIn("B: n too small for a 95% interval; n &gt;= 7 gives one", text)
+        self.assertNotIn("C: n too small", text)
+        self.assertIn("median solution cost (95% CI)", text)
+        few = self.results("few", self.sample())
+        status, err = self.main(few, "-o", svg)
+        self.assertEqual(status, 0, err)
+        with open(svg) as f:
+            text = f.read()
+        self.assertIn("median solution cost (no interval)", text)
+        self.assertNotIn("(95% CI)</text>", text.split("success rate")[0])
+
     def test_resolution_and_labels_select_and_order(self):
         d = self.results("r", self.sample())
         table = os.path.join(self.dir, "t.csv")

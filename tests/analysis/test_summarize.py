@@ -99,6 +99,18 @@ class Summary(unittest.TestCase):
         self.assertEqual((b["trials"], b["solved"]), (3, 1))
         self.assertTrue(math.isinf(b["initial_time"][0]))
 
+    def test_the_smallest_n_with_an_interval_and_what_the_table_says_below_it(self):
+        self.assertEqual(sm.smallest_n(0.95), 7)
+        self.assertEqual(sm.smallest_n(0.99), 9)
+        for n in range(7, 200):  # every larger n has one too
+            self.assertIsNotNone(sm.median_interval(list(range(n)), 0.95)[1], n)
+        rows = sm.summarise([trial("A", 0.01 * i, 30, 20) for i in range(1, 4)], 0.95)
+        table = sm.markdown(rows, 0.95)
+        self.assertNotIn("?", table)
+        self.assertIn("20.0 (n too small for a 95% interval; n >= 7 gives one)", table)
+        rows = sm.summarise([trial("A", 0.01 * i, 30, 20) for i in range(1, 8)], 0.95)
+        self.assertNotIn("too small", sm.markdown(rows, 0.95))
+
     def test_command_line_prints_a_table_and_rejects_a_missing_file(self):
         with tempfile.TemporaryDirectory() as folder:
             with open(os.path.join(folder, "trials.jsonl"), "w", encoding="utf-8") as out:
