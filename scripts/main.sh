@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # btit's main job on a fresh Debian 12 machine: installs, builds, plans on the paper's DI lab
 # with every registered planner (solution files and pictures), then runs the paper's DI
-# experiment through the runner and exports it for OMPL's Planner Arena, and ends with the quick
-# reproduction report (scripts/reproduce.sh --quick, results/quick/README.md). Outputs go to
-# results/main/. BTIT_TRIALS (default 10; the paper: 100) sets the trials per planner,
-# BTIT_LQ=1 adds the LQ lab experiment (10 s trials).
+# experiment through the runner and exports it for OMPL's Planner Arena, and ends with a quick
+# study's replication of the committed one (scripts/reproduce.sh --quick into
+# results/main/quick/: README.md, REPLICATION.md). Outputs go to results/main/. BTIT_TRIALS
+# (default 10; the paper: 100) sets the trials per planner, BTIT_LQ=1 adds the LQ lab
+# experiment (10 s trials).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
@@ -46,9 +47,13 @@ for name in "${experiments[@]}"; do
 done
 
 # The whole study in miniature: two short trials of every experiment descriptor (0.5 s, 2 s for
-# the quadrotor's), Theorem 1 on 100 graphs per system, and the report made from those results
-# (the full study: scripts/reproduce.sh; the committed report: paper/README.md).
+# the quadrotor's), Theorem 1 on 100 graphs per system, the report made from those results and
+# their replication of the committed study (the full study: scripts/reproduce.sh; the committed
+# report: paper/README.md). A new study each time: an earlier run's is main.sh's own output.
+quick="$out/quick"
+rm -rf "$quick"
 echo "== scripts/reproduce.sh --quick (2 short trials of every experiment, a few minutes)"
-"$root/scripts/reproduce.sh" --quick --jobs "$(nproc)" > "$out/reproduce_quick.log"
-echo "   results/quick/README.md (figures in results/quick/figures/); its claims:"
-sed -n '/^## Claims/,/^| configuration/p' results/quick/README.md | grep -v '^| configuration'
+"$root/scripts/reproduce.sh" --quick --jobs "$(nproc)" --out "$quick" > "$out/reproduce_quick.log"
+echo "   $quick/README.md (figures in $quick/figures/); its replication of the committed study,"
+echo "   exploratory (2 trials per configuration give no verdicts):"
+sed -n '/^## Replication/,/^| claim or hypothesis/p' "$quick/REPLICATION.md" | grep -v '^| claim or hypothesis'

@@ -1,21 +1,32 @@
 #!/usr/bin/env bash
-# The whole study in one command: every experiment descriptor under experiments/ (paper,
-# headline, components, ablations, baselines) run into raw results, then the report written
-# from those results and nothing else (analysis/report.py).
+# A new study in one command: every experiment descriptor of the study's folders of
+# experiments/ (paper, headline, components, ablations, baselines) run from this commit into a
+# fresh directory, the report written from those results and nothing else, and its replication
+# of the committed study (paper/results), claim by claim.
 #
-#   scripts/reproduce.sh           each descriptor at its own trials and budget, into
-#                                  paper/results/NAME/ (trials.jsonl.gz, descriptor.json,
-#                                  version.json, machine.json), then paper/README.md and
-#                                  paper/figures/. About 13.3 h of trials at --jobs 1 (the sum of
-#                                  trials x budget, 47,895 s, plus about 2% process overhead).
+#   scripts/reproduce.sh           each descriptor at its own trials and budget into
+#                                  results/reproduce/COMMIT/ (COMMIT: git describe of this tree),
+#                                  then COMMIT/README.md (the report), COMMIT/REPLICATION.md and
+#                                  COMMIT/figures/. About 15 h at --jobs 1 at the descriptors'
+#                                  counts (53,100 s: the sum of trials x budget over every
+#                                  configuration, plus about 2% process overhead).
 #   scripts/reproduce.sh --quick   2 trials of each at a short budget (0.5 s, 2 s for the
-#                                  quadrotor's 10 s experiments) into results/quick/, and the
-#                                  report results/quick/README.md: a few minutes.
+#                                  quadrotor's 10 s experiments) into results/reproduce/COMMIT-quick/:
+#                                  a few minutes; its report gives no verdicts (too few trials)
+#                                  and its replication is headed exploratory.
+#
+# Nothing tracked is written: the target is a new directory (--out DIR to name it, never under
+# paper/), and a non-empty one is refused unless --resume (continue a study that was cut off:
+# finished trials are kept). Only --commit-results writes into paper/: it copies the finished
+# study's experiments over paper/results/ (the experiments it holds; the others stay, and the
+# report marks them stale), writes paper/replication.md (the new study against the committed
+# one it replaces) and regenerates paper/README.md and paper/figures/.
 #
 # Options: --jobs N (default 1: times are the measurement; two trials on two cores share a
-# machine), --only REGEX (descriptor paths matching it), --report-only (no trials, only the
-# report from what is there), --out DIR. A run resumes: the finished trials of each experiment
-# are kept (a committed trials.jsonl.gz is unpacked first and packed again afterwards).
+# machine), --only REGEX (descriptor paths matching it), --out DIR, --resume, --report-only
+# (no trials: only the analysis of what is in the target), --against DIR (the study the
+# replication compares with; default paper/results), --commit-results (above; with
+# --report-only and no --out: regenerate the committed report from paper/results alone).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 py=/usr/bin/python3
@@ -24,6 +35,10 @@ jobs=1
 only=""
 report_only=0
 out=""
+resume=0
+commit_results=0
+against="paper/results"
+command_line="scripts/reproduce.sh $*"
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) quick=1 ;;
@@ -31,28 +46,112 @@ while [ $# -gt 0 ]; do
     --only) only="${2:?--only needs a regular expression}"; shift ;;
     --report-only) report_only=1 ;;
     --out) out="${2:?--out needs a directory}"; shift ;;
-    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --resume) resume=1 ;;
+    --against) against="${2:?--against needs a results directory}"; shift ;;
+    --commit-results) commit_results=1 ;;
+    -h|--help) sed -n '2,32p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "reproduce.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
 done
-case "$jobs" in ''|*[!0-9]*|0) echo "reproduce.sh: error: --jobs: expected a positive integer, got '$jobs'" >&2; exit 2 ;; esac
-
-if [ "$quick" = 1 ]; then
-  out="${out:-results/quick}"
-  report="$out/README.md"
-  figures="$out/figures"
-else
-  out="${out:-paper/results}"
-  report="paper/README.md"
-  figures="paper/figures"
+fail() { echo "reproduce.sh: error: $*" >&2; exit 2; }
+case "$jobs" in ''|*[!0-9]*|0) fail "--jobs: expected a positive integer, got '$jobs'" ;; esac
+if [ "$quick" = 1 ] && [ "$commit_results" = 1 ]; then
+  fail "--quick --commit-results: a quick study is never committed"
 fi
-btit="${BTIT_BUILD_DIR:-$root/build}/bin"
-if [ ! -x "$btit/btit" ]; then
-  "$root/scripts/build.sh"
+cd "$root"
+
+report_args=(--bench experiments/bench/README.md --setup paper/setup.md --descriptors experiments)
+
+# The committed report alone, from the committed results (what tests/analysis regenerates).
+commit_report() {
+  local replication=()
+  if [ -f paper/replication.md ]; then replication=(--replication paper/replication.md); fi
+  "$py" analysis/report.py paper/results -o paper/README.md --figures paper/figures \
+    --theorem1 paper/results/theorem1.json "${report_args[@]}" "${replication[@]}"
+}
+if [ "$commit_results" = 1 ] && [ "$report_only" = 1 ] && [ -z "$out" ]; then
+  echo "== report -> paper/README.md (from the committed results)"
+  commit_report
+  exit 0
+fi
+
+describe="$(git -C "$root" describe --always --dirty --tags 2>/dev/null || echo unknown)"
+if [ -z "$out" ]; then
+  out="results/reproduce/$describe"
+  if [ "$quick" = 1 ]; then out="$out-quick"; fi
+fi
+mkdir -p "$(dirname "$out")"
+absolute="$(cd "$(dirname "$out")" && pwd)/$(basename "$out")"
+case "$absolute/" in
+  "$root/paper/"*) fail "--out $out: a new study never goes into paper/ (see --commit-results)" ;;
+esac
+if git -C "$root" ls-files --error-unmatch -- "$absolute" >/dev/null 2>&1; then
+  fail "--out $out: tracked by git; a new study goes into a fresh directory"
+fi
+if [ "$report_only" = 0 ] && [ -d "$out" ] && [ -n "$(ls -A "$out")" ] && [ "$resume" = 0 ]; then
+  fail "$out is not empty (an earlier study?): --resume continues it, --out names another"
+fi
+if [ "$report_only" = 1 ] && [ ! -d "$out" ]; then
+  fail "--report-only: $out holds no study"
 fi
 mkdir -p "$out"
-cd "$root"
+
+# The binary is this tree's: built (incrementally) unless BTIT_BUILD_DIR names another build.
+if [ -z "${BTIT_BUILD_DIR:-}" ] && [ "$report_only" = 0 ]; then
+  "$root/scripts/build.sh"
+fi
+btit="${BTIT_BUILD_DIR:-$root/build}/bin"
+
+# study.json: how the study was run. `commit` is the one build every trial record names (null
+# when the records name several: a study resumed with another build), `tag` the tag at it.
+study_json() {
+  "$py" - "$out" "$command_line" "$jobs" "$quick" "$1" <<'EOF'
+import datetime, json, os, subprocess, sys
+sys.path.insert(0, "analysis")
+import provenance
+import report
+out, command, jobs, quick, phase = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1", sys.argv[5]
+path = os.path.join(out, "study.json")
+study = json.load(open(path)) if os.path.exists(path) else {}
+now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+runs = study.get("runs", [])
+if phase == "start":
+    runs.append({"command": command, "jobs": jobs, "started": now})
+else:
+    runs[-1]["finished"] = now
+builds = {}
+for counts in provenance.experiment_builds(out).values():
+    for build, n in counts.items():
+        builds[build] = builds.get(build, 0) + (n or 0)
+commit = next(iter(builds)) if len(builds) == 1 else None
+tag = None
+if commit and not commit.endswith("-dirty"):
+    result = subprocess.run(["git", "describe", "--tags", "--exact-match",
+                             provenance.parse_describe(commit)[0]], capture_output=True, text=True)
+    tag = result.stdout.strip() or None
+how = "; ".join(f"{r['command']} (--jobs {r['jobs']}, {r['started']} to {r.get('finished', '?')})"
+                for r in runs)
+# The machine: the top-level facts `btit run` wrote into each experiment's machine.json.
+machines = []
+for directory in report.experiment_directories(out):
+    path = os.path.join(directory, "machine.json")
+    if os.path.exists(path):
+        facts = {k: v for k, v in json.load(open(path)).items()
+                 if k in ("host", "cpu", "cores", "memory", "system")}
+        if facts and facts not in machines:
+            machines.append(facts)
+study.update({"commit": commit, "tag": tag, "builds": builds, "quick": quick, "runs": runs,
+              "how": how, "machine": machines[0] if len(machines) == 1 else None,
+              "machines": machines})
+study.setdefault("started", runs[0]["started"])
+study["finished"] = runs[-1].get("finished")
+with open(path + ".tmp", "w") as stream:
+    json.dump(study, stream, indent=1, sort_keys=True)
+    stream.write("\n")
+os.replace(path + ".tmp", path)
+EOF
+}
 
 # The study's folders of experiments/, as analysis/report.py lists them (report.STUDY).
 groups="$("$py" -c 'import sys; sys.path.insert(0, "analysis"); import report; print(" ".join(report.STUDY))')"
@@ -65,6 +164,7 @@ for group in $groups; do
 done
 
 if [ "$report_only" = 0 ]; then
+  study_json start
   for file in "${descriptors[@]}"; do
     name="$("$py" -c 'import json,sys; print(json.load(open(sys.argv[1]))["name"])' "$file")"
     dir="$out/$name"
@@ -89,9 +189,55 @@ if [ "$report_only" = 0 ]; then
   else
     "$btit/btit_theorem1" --json "$out/theorem1.json" > "$out/theorem1.md"
   fi
+  study_json finish
 fi
 
-echo "== report -> $report"
-"$py" analysis/report.py "$out" -o "$report" --figures "$figures" \
-  --theorem1 "$out/theorem1.json" --bench experiments/bench/README.md \
-  --setup paper/setup.md --descriptors experiments
+# Which experiments are what their descriptors describe, and which are stale against the
+# study's build (none, for a study run by one build; study.json has no single commit otherwise).
+echo "== conformance and provenance of $out"
+"$py" analysis/conformance.py "$out" --btit "$btit/btit" >/dev/null
+provenance=1
+"$py" analysis/provenance.py "$out" >/dev/null || provenance=0
+if [ "$provenance" = 0 ]; then
+  rm -f "$out/provenance.json"
+  echo "   (no provenance marks: the trials of $out come from several builds; study.json lists them)"
+fi
+replication=()
+if [ -d "$against" ] && [ "$(cd "$against" && pwd)" != "$(cd "$out" && pwd)" ]; then
+  echo "== replication of $against -> $out/REPLICATION.md"
+  exploratory=()
+  if [ "$quick" = 1 ]; then exploratory=(--exploratory); fi
+  "$py" analysis/replicate.py "$out" --against "$against" -o "$out/REPLICATION.md" "${exploratory[@]}" >/dev/null
+  replication=(--replication "$out/REPLICATION.md")
+fi
+theorem1=()
+if [ -f "$out/theorem1.json" ]; then theorem1=(--theorem1 "$out/theorem1.json"); fi
+echo "== report -> $out/README.md"
+"$py" analysis/report.py "$out" -o "$out/README.md" --figures "$out/figures" "${theorem1[@]}" \
+  "${report_args[@]}" "${replication[@]}"
+
+if [ "$commit_results" = 1 ]; then
+  echo "== committing $out into paper/results"
+  previous="$(mktemp -d)"
+  trap 'rm -rf "$previous"' EXIT
+  cp -a paper/results "$previous/committed"
+  for dir in "$out"/*/; do
+    name="$(basename "$dir")"
+    if [ "$name" = figures ] || [ ! -f "$dir/descriptor.json" ]; then continue; fi
+    rm -rf "paper/results/$name"
+    mkdir -p "paper/results/$name"
+    cp "$dir"/descriptor.json "$dir"/version.json "$dir"/machine.json "$dir"/trials.jsonl.gz \
+      "paper/results/$name/"
+  done
+  cp "$out/study.json" paper/results/study.json
+  if [ -f "$out/theorem1.json" ]; then cp "$out/theorem1.json" paper/results/theorem1.json; fi
+  "$py" analysis/conformance.py paper/results --btit "$btit/btit" >/dev/null
+  if ! "$py" analysis/provenance.py paper/results >/dev/null; then
+    fail "paper/results/study.json names no single build: provenance.py needs --against REV"
+  fi
+  "$py" analysis/replicate.py paper/results --against "$previous/committed" \
+    --against-name "paper/results at $(git -C "$root" rev-parse --short HEAD)" \
+    -o paper/replication.md >/dev/null
+  commit_report
+  echo "   paper/results, paper/replication.md, paper/README.md: review and commit them"
+fi

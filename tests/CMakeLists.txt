@@ -27,6 +27,20 @@ add_test(NAME analysis.python
          COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/analysis
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# Every committed result is what its committed descriptor describes, or paper/results/
+# conformance.json says how it differs (the report marks it "not as described"): the test fails
+# when an experiment listed there conforms or an unlisted one does not (analysis/conformance.py).
+add_test(NAME paper.conformance
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/analysis/conformance.py paper/results
+                 --check --btit $<TARGET_FILE:btit>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# scripts/reproduce.sh --quick in a clean export makes a new study and writes nothing tracked.
+add_test(NAME repository.reproduce
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_reproduce.py
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(repository.reproduce PROPERTIES TIMEOUT 900)
+
 # The repository stands alone: no file reads, links or cites a path outside it.
 add_test(NAME repository.standalone
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_standalone.py

@@ -31,15 +31,16 @@ class CommittedReport(unittest.TestCase):
         with tempfile.TemporaryDirectory() as scratch:
             out = os.path.join(scratch, "paper", "README.md")
             os.makedirs(os.path.dirname(out))
-            rewritten = []
+            # The report and its figures go to a scratch copy of paper/; the header, which
+            # records the command as given, then names the scratch paths instead of the
+            # committed ones, and only those.
+            scratch_paths = {"-o": out, "--figures": os.path.join(scratch, "paper", "figures")}
+            rewritten, back = [], []
             k = 0
             while k < len(args):
-                if args[k] == "-o":
-                    rewritten += ["-o", out]
-                    k += 2
-                    continue
-                if args[k] == "--figures":
-                    rewritten += ["--figures", os.path.join(scratch, "paper", "figures")]
+                if args[k] in scratch_paths:
+                    rewritten += [args[k], scratch_paths[args[k]]]
+                    back.append((f"{args[k]} {scratch_paths[args[k]]}", f"{args[k]} {args[k + 1]}"))
                     k += 2
                     continue
                 rewritten.append(args[k])
@@ -49,9 +50,12 @@ class CommittedReport(unittest.TestCase):
             self.assertEqual(run.returncode, 0, run.stderr)
             with open(out, encoding="utf-8") as stream:
                 regenerated = stream.read()
+            for scratch_text, committed_text in back:
+                self.assertEqual(regenerated.count(scratch_text), 1, scratch_text)
+                regenerated = regenerated.replace(scratch_text, committed_text)
         self.assertEqual(regenerated, committed,
                          "paper/README.md differs from what report.py makes of paper/results: "
-                         "run ./scripts/reproduce.sh --report-only")
+                         "run ./scripts/reproduce.sh --report-only --commit-results")
 
     def test_every_committed_experiment_is_in_the_report(self):
         with open(README, encoding="utf-8") as stream:

@@ -102,6 +102,48 @@ class RatioInterval(unittest.TestCase):
         self.assertIsNone(low)
 
 
+class Holm(unittest.TestCase):
+    class Fake:
+        def __init__(self, p):
+            self.p = p
+
+    def test_step_down_levels_and_adjusted_p_values(self):
+        tests = [self.Fake(p) for p in (0.01, 0.04, 0.03, None)]
+        rp.holm(tests, 0.95)
+        # Sorted 0.01 <= 0.05/3: rejected, level 1 - 0.05/3; 0.03 > 0.05/2 stops the procedure:
+        # it and every later one at 1 - 0.05/2. The test without a p-value keeps 95%.
+        self.assertAlmostEqual(tests[0].level, 1 - 0.05 / 3)
+        self.assertAlmostEqual(tests[2].level, 1 - 0.05 / 2)
+        self.assertAlmostEqual(tests[1].level, 1 - 0.05 / 2)
+        self.assertEqual(tests[3].level, 0.95)
+        self.assertAlmostEqual(tests[0].p_adjusted, 0.03)
+        self.assertAlmostEqual(tests[2].p_adjusted, 0.06)
+        self.assertAlmostEqual(tests[1].p_adjusted, 0.06)
+        self.assertIsNone(tests[3].p_adjusted)
+
+    def test_an_interval_excludes_1_exactly_when_its_p_value_is_below_its_level(self):
+        rng = random.Random(4)
+        decided = 0
+        for shift in (0.9, 1.0, 1.05, 1.1, 1.2, 1.5):
+            a = [shift * math.exp(rng.gauss(0, 0.3)) for _ in range(40)]
+            b = [math.exp(rng.gauss(0, 0.3)) for _ in range(40)]
+            test = rp.RatioTest(a, b)
+            for level in (0.9, 0.95, 0.99, 1 - 0.05 / 7):
+                low, high = test.interval(level)
+                excludes = low > 1.0 or high < 1.0
+                decided += excludes
+                self.assertEqual(excludes, test.p < 1 - level, (shift, level, test.p, low, high))
+        self.assertGreater(decided, 4)  # both outcomes occur
+
+    def test_the_success_rate_p_value_matches_clopper_pearson(self):
+        for successes, n, null in ((15, 100, 0.10), (80, 100, 0.70), (3, 30, 0.10), (0, 40, 0.1)):
+            test = rp.RateTest(successes, n, null)
+            for level in (0.9, 0.95, 0.99):
+                low, high = test.interval(level)
+                self.assertEqual(not low <= null <= high, test.p < 1 - level,
+                                 (successes, n, level, test.p))
+
+
 class Verdicts(unittest.TestCase):
     def test_speedup_verdicts(self):
         self.assertEqual(rp.speedup_verdict(3.6, 3.0, 4.0), "reproduced")
@@ -150,8 +192,8 @@ class Report(unittest.TestCase):
         verdicts = {}
         for line in text.splitlines():
             cells = [c.strip() for c in line.strip("|").split("|")]
-            if len(cells) == 4 and cells[0].startswith("DI:"):
-                verdicts[cells[0]] = cells[3]
+            if len(cells) == 5 and cells[0].startswith("DI:"):
+                verdicts[cells[0]] = cells[4]
         return verdicts
 
     def test_each_claim_gets_the_verdict_its_data_imply(self):
@@ -163,10 +205,53 @@ class Report(unittest.TestCase):
                          "reproduced")
         self.assertEqual(verdicts["DI: BTIT* reaches a first solution 8.1x sooner than BIT*"],
                          "weaker")
-        self.assertEqual(verdicts["DI: EIT* succeeds in 89%"], "higher")
-        self.assertEqual(verdicts["DI: AIT* succeeds in 70%"], "lower")
+        # btit's EIT* and AIT* are not the paper's planners: the value, no verdict.
+        self.assertEqual(verdicts["DI: EIT* succeeds in 89%"],
+                         "not comparable (EIT* is btit's own implementation, not the authors')")
+        self.assertTrue(verdicts["DI: AIT* succeeds in 70%"].startswith("not comparable ("))
         self.assertEqual(verdicts["DI: BTIT* converges to lower costs than BIT* and ABIT*"],
                          "reproduced")
+        # The scoreboard counts them, at the top.
+        board = text[text.index("## Scoreboard"):text.index("## Provenance")]
+        self.assertLess(text.index("## Scoreboard"), text.index("## Claims"))
+        self.assertIn("| reproduced | 2 | DI: BTIT* reaches a first solution 3.6x sooner than "
+                      "ABIT*; DI: BTIT* converges to lower costs than BIT* and ABIT* |", board)
+        self.assertIn("| not comparable | 2 |", board)
+        self.assertIn("| weaker | 1 |", board)
+        self.assertIn("| not measured | 1 | doors:", board)
+
+    def test_no_verdict_below_the_minimum_number_of_trials(self):
+        small = os.path.join(self.tmp.name, "small")
+        write_experiment(small, "paper-dir", paper_dir_trials(n=rp.MIN_TRIALS - 1))
+        out = os.path.join(self.tmp.name, "small.md")
+        result = subprocess.run([sys.executable, REPORT, small, "-o", out], capture_output=True,
+                                text=True)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(out) as f:
+            text = f.read()
+        verdicts = self.claim_verdicts(text)
+        few = f"too few trials (n = {rp.MIN_TRIALS - 1} < {rp.MIN_TRIALS})"
+        self.assertEqual(verdicts["DI: BTIT* reaches a first solution 3.6x sooner than ABIT*"],
+                         few)
+        self.assertEqual(verdicts["DI: BTIT* converges to lower costs than BIT* and ABIT*"], few)
+        self.assertIn("| too few trials | 3 |", text)
+        # The value is still shown, with its interval.
+        row = [l for l in text.splitlines() if l.startswith("| DI: BTIT* reaches a first "
+                                                           "solution 3.6x")][0]
+        self.assertRegex(row, r"\| 3\.\d\dx \[")
+
+    def test_a_tiny_experiment_says_n_is_too_small_instead_of_question_marks(self):
+        tiny = os.path.join(self.tmp.name, "tiny")
+        write_experiment(tiny, "paper-dir", paper_dir_trials(n=2))
+        out = os.path.join(self.tmp.name, "tiny.md")
+        result = subprocess.run([sys.executable, REPORT, tiny, "-o", out], capture_output=True,
+                                text=True)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(out) as f:
+            text = f.read()
+        self.assertNotIn("?", text)
+        self.assertIn("(n too small for a 95% interval; n >= 7 gives one)", text)
+        self.assertIn("(no interval: n too small; n >= 7 gives one)", text)
 
     def test_ablation_table_has_the_ratio_against_the_first_configuration(self):
         _, text = self.run_report()
@@ -179,14 +264,13 @@ class Report(unittest.TestCase):
     def test_the_report_and_its_figures_are_reproducible_to_the_byte(self):
         figures = os.path.join(self.tmp.name, "figures")
         a = os.path.join(self.tmp.name, "a.md")
-        b = os.path.join(self.tmp.name, "b.md")
         result, first = self.run_report("--figures", figures, out=a)
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(os.path.join(figures, "paper-dir.svg")) as f:
             svg = f.read()
         self.assertIn("<svg", svg[:2000])
         self.assertTrue(os.path.getsize(os.path.join(figures, "ablation-edges-dir.png")) > 10000)
-        _, second = self.run_report("--figures", figures, out=b)
+        _, second = self.run_report("--figures", figures, out=a)
         self.assertEqual(first, second)
         with open(os.path.join(figures, "paper-dir.svg")) as f:
             self.assertEqual(svg, f.read())
@@ -225,10 +309,31 @@ class Report(unittest.TestCase):
         self.assertIn("trials.jsonl:61", result.stderr)
         self.assertIn("improvements", result.stderr)
 
+    def test_the_header_names_the_inputs_and_the_command_it_was_given(self):
+        out = os.path.join(self.tmp.name, "mine.md")
+        result, text = self.run_report("--confidence", "0.9", out=out)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        head = text[:text.index("## Scoreboard")]
+        self.assertTrue(head.startswith(f"# Reproduction report: `{self.root}`\n"), head)
+        self.assertIn(f"/usr/bin/python3 analysis/report.py {self.root} -o {out} --confidence "
+                      "0.9 -->", head)
+        self.assertNotIn("paper/README.md", head)
+        self.assertNotIn("paper —", head)
+
+    def test_setup_items_that_a_claim_names_must_exist(self):
+        setup = os.path.join(self.tmp.name, "setup.md")
+        with open(setup, "w") as f:
+            f.write("## What differs from the paper's setup\n\n- **EIT\\*** is ours.\n")
+        result, _ = self.run_report("--setup", setup)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("has no item 'AIT*'s heuristic'", result.stderr)
+        self.assertEqual(rp.setup_items(setup), ["EIT*"])
+
     def test_setup_text_and_missing_descriptors_are_included(self):
         setup = os.path.join(self.tmp.name, "setup.md")
         with open(setup, "w") as f:
-            f.write("## What differs\n\nThe worlds.\n")
+            f.write("## What differs\n\nThe worlds.\n\n- **EIT\\*** ours.\n"
+                    "- **AIT\\*'s heuristic.** symmetric.\n- **Quadrotor sampling.** mixed.\n")
         descriptors = os.path.join(self.tmp.name, "experiments")
         os.makedirs(os.path.join(descriptors, "paper"))
         os.makedirs(os.path.join(descriptors, "bench"))
@@ -240,10 +345,91 @@ class Report(unittest.TestCase):
         result, text = self.run_report("--setup", setup, "--descriptors", descriptors)
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assertIn("## What differs\n\nThe worlds.\n", text)
-        missing = text[text.index("## Not yet in the committed results"):]
+        missing = text[text.index("## Descriptors without results here"):]
         self.assertIn("paper-lq.json", missing)
         self.assertNotIn("paper-dir.json", missing, "paper-dir has results")
         self.assertNotIn("settings.json", missing, "bench/ is not a folder of the study")
+
+    def test_one_provenance_section_with_stale_and_not_as_described_marks(self):
+        note = "run at --jobs 2 beside a build"
+        for name in ("paper-dir", "ablation-edges-dir"):
+            with open(os.path.join(self.root, name, "machine.json"), "w") as f:
+                json.dump({"cpu": "x", "note": note}, f)
+        with open(os.path.join(self.root, "study.json"), "w") as f:
+            json.dump({"commit": "abc1234", "tag": "v9.9", "how": "scripts/reproduce.sh",
+                       "machine": {"cpu": "x", "cores": 2}}, f)
+        with open(os.path.join(self.root, "provenance.json"), "w") as f:
+            json.dump({"reference": {"build": "abc1234", "from": "study.json: commit"},
+                       "planning_paths": ["algorithms"], "experiments": {
+                           "paper-dir": {"status": "current", "reason": "same"},
+                           "ablation-edges-dir": {"status": "stale",
+                                                  "reason": "3 files of planning code differ"}}},
+                      f)
+        with open(os.path.join(self.root, "conformance.json"), "w") as f:
+            json.dump({"experiments": {"paper-dir": {"differences": []},
+                                       "ablation-edges-dir": {"differences": [
+                                           "time: described 2.0, recorded 1.0"]}}}, f)
+        result, text = self.run_report()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertEqual(text.count("## Provenance"), 1)
+        section = text[text.index("## Provenance"):text.index("## Claims")]
+        self.assertIn("btit built from `abc1234`, tag `v9.9`. How it was run: "
+                      "scripts/reproduce.sh.", section)
+        self.assertIn("| `ablation-edges-dir` | 60 | not recorded | - | - | **stale**: 3 files "
+                      "of planning code differ | **no**: time: described 2.0, recorded 1.0 |",
+                      section)
+        self.assertIn("| `paper-dir` | 200 | not recorded | - | - | current | yes |", section)
+        # The machine and its note, shared by two experiments, appear once; each experiment
+        # names their numbers.
+        self.assertEqual(text.count(note), 1)
+        self.assertIn(f"1. {note} (`ablation-edges-dir`, `paper-dir`)", section)
+        self.assertIn("1. Machine: cpu x. (`ablation-edges-dir`, `paper-dir`)", section)
+        ablation = text[text.index("### `ablation-edges-dir`"):]
+        self.assertIn("(Provenance: machine 1, note 1). **Stale**: 3 files of planning code "
+                      "differ. **Not as described**: time: described 2.0, recorded 1.0.", ablation)
+
+    def test_the_load_of_each_run_from_machine_json(self):
+        with open(os.path.join(self.root, "paper-dir", "machine.json"), "w") as f:
+            json.dump({"host": "vm", "cpu": "x", "runs": [
+                {"jobs": 1, "load_start": [0.21, 0.3, 0.4], "load_end": [1.96, 1, 1]},
+                {"jobs": 1, "load_start": [3.0, 3, 3], "load_end": [2.5, 2, 2]}]}, f)
+        result, text = self.run_report()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("| `paper-dir` | 200 | not recorded | - | 0.2-2.0, 3.0-2.5 | - | - |", text)
+        self.assertIn("1. Machine: host vm, cpu x. 2 runs, --jobs 1. (`paper-dir`)", text)
+
+    def test_a_door_family_in_the_results_gets_its_declared_claim(self):
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        from test_family_claims import family
+
+        trials = []
+        for t in family({0.5: 8.0, 0.6: 4.5, 0.8: 3.0, 1.1: 1.5}):
+            first = t["first_solution"]["time"] if t["first_solution"] else None
+            trials.append(dict(record(t["label"], "x", t["trial"], first, 30.0),
+                               world=t["world"]))
+        write_experiment(self.root, "family-doors", trials)
+        result, text = self.run_report()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        section = text[text.index("## World families"):]
+        self.assertIn("`family-doors`: threshold 0.7", section)
+        self.assertIn("verdict: holds below 0.7", section)
+        self.assertIn("| 0.5 | 8 | 48 | 48 | 8.", section)
+        board = text[text.index("## Scoreboard"):text.index("## Provenance")]
+        self.assertIn("| holds below 0.7", board)
+
+    def test_a_replication_section_is_quoted(self):
+        replication = os.path.join(self.tmp.name, "REPLICATION.md")
+        with open(replication, "w") as f:
+            f.write("## Replication: `new` against `old`\n\n3 held.\n")
+        result, text = self.run_report("--replication", replication)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("## Replication: `new` against `old`\n\n3 held.\n", text)
+        with open(replication, "w") as f:
+            f.write("hand-written\n")
+        result, _ = self.run_report("--replication", replication)
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("REPLICATION.md: expected a section written by analysis/replicate.py",
+                      result.stderr)
 
     def test_benchmark_targets_are_quoted(self):
         bench = os.path.join(self.tmp.name, "bench.md")
@@ -311,7 +497,7 @@ class Report(unittest.TestCase):
             settings += [record("BTIT*", "btitstar", k, 0.010, 27.0),
                          record("ABIT*", "abitstar", k, 0.020, 30.0),
                          record("ABIT* OMPL defaults", "abitstar", k, 0.010, 30.0),
-                         record("ABIT* 100 per batch", "abitstar", k, 0.020 * (1 + k % 3), 30.0)]
+                         record("ABIT* 100 per batch", "abitstar", k, 0.020 * (2 + k % 3), 30.0)]
             world += [record("BTIT*", "btitstar", k, 0.010 * (1 + 0.01 * k), 27.0),
                       record("ABIT*", "abitstar", k, 0.036 * (1 + 0.01 * k), 30.0)]
         write_experiment(self.root, "headline-reference-radius-dir", radius)
@@ -331,16 +517,19 @@ class Report(unittest.TestCase):
         defaults_row = [r for k, r in rows.items() if k.startswith("ABIT* at OMPL's")][0]
         self.assertIn("ABIT* sooner: against it; no measurable difference |", defaults_row)
         batch_row = rows["ABIT* at 100 samples per batch"]
-        self.assertIn("ABIT* later: in the paper's direction", batch_row)
+        self.assertIn("ABIT* later: in the paper's direction; BTIT* sooner |", batch_row)
         world_row = rows["start and goal enclosed (0.6 m doors)"]
         self.assertIn("| the whole world |", world_row)
-        self.assertIn("reproduces 3.6x |", world_row)
+        # Chosen after its results were seen: the verdict is marked so.
+        self.assertIn("| exploratory: reproduces 3.6x |", world_row)
+        # Holm over the table's seven tests: the smallest p-value's interval at 1 - 0.05/7.
+        self.assertIn("at 99.29%", section)
         # Below the DI claims, the pointer names the hypotheses in the paper's direction first.
         claims = text[text.index("## Claims: `paper-dir`"):text.index("## The headline hypotheses")]
         self.assertIn("the data point to the authors' smaller r-disc radius (the 2 inside the "
                       "root); ABIT* at 100 samples per batch; start and goal enclosed (0.6 m "
-                      "doors) (in the paper's direction), and not to ABIT* at OMPL's defaults",
-                      claims)
+                      "doors) (exploratory) (in the paper's direction), and not to ABIT* at "
+                      "OMPL's defaults", claims)
 
     def test_quadrotor_hypotheses_have_their_own_section_against_1_48x_and_a_pointer(self):
         # paper-lq: ABIT* twice as fast as BTIT* (the paper: BTIT* 1.48x sooner), AIT* solving
@@ -381,8 +570,9 @@ class Report(unittest.TestCase):
         self.assertEqual(len(rows), 2)
         self.assertIn("BTIT* sooner: in the paper's direction; reproduces 1.48x |",
                       rows["the authors' smaller r-disc radius (the 2 inside the root)"])
-        self.assertIn("| - | BTIT* later: against it |",
-                      rows["trees restarted at every batch instead of persistent"])
+        self.assertRegex(rows["trees restarted at every batch instead of persistent"],
+                         r"\| - \| effect \[[0-9.]+x, [0-9.]+x\] at [0-9.]+% \| BTIT\* later: "
+                         r"against it \|$")
         claims = text[text.index("## Claims: `paper-lq`"):]
         claims = claims[:claims.index("\n## ", 5)]
         self.assertIn("Where the quadrotor first-solution ratios differ from the paper's, the data "
