@@ -44,18 +44,9 @@ EXIT_BAD_INPUT = 2
 IGNORED = ("problem_source",)
 
 
-class InputError(Exception):
-    """Bad input; the message names the file and the field."""
-
-
-def read_json(path):
-    try:
-        with open(path, encoding="utf-8") as stream:
-            return json.load(stream)
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except json.JSONDecodeError as error:
-        raise InputError(f"{path}: not JSON ({error})") from None
+# Bad input raises report.InputError, whose message names the file and the field.
+InputError = report.InputError
+read_json = report.read_json
 
 
 def study_descriptors(folder):
@@ -156,11 +147,7 @@ def record_differences(described, directory):
 def conformance(root, descriptors, btit):
     named = study_descriptors(descriptors)
     experiments = {}
-    try:
-        directories = report.experiment_directories(root)
-    except report.InputError as error:
-        raise InputError(str(error)) from None
-    for directory in directories:
+    for directory in report.experiment_directories(root):
         recorded = read_json(os.path.join(directory, "descriptor.json"))
         name = recorded.get("name") if isinstance(recorded, dict) else None
         if not isinstance(name, str):
@@ -222,11 +209,7 @@ def main(argv=None):
         print(f"{out}: agrees ({len(document['experiments']) - bad} experiments as described, "
               f"{bad} not)")
         return 0
-    temporary = out + ".tmp"
-    with open(temporary, "w", encoding="utf-8") as stream:
-        stream.write(dumps(document))
-    os.replace(temporary, out)
-    print(out)
+    report.write_output(out, dumps(document))
     return 0
 
 

@@ -47,10 +47,9 @@ PLANNING_PATHS = ("algorithms", "dynamics", "environments", "common", "experimen
                   "experiments/defaults.json")
 EXIT_STALE_FILE = 1
 EXIT_BAD_INPUT = 2
-
-
-class InputError(Exception):
-    """Bad input; the message names the file and the field."""
+# Bad input raises report.InputError, whose message names the file and the field.
+InputError = report.InputError
+read_json = report.read_json
 
 
 def parse_describe(text):
@@ -93,11 +92,7 @@ def experiment_builds(root):
     its trial records name (a resumed experiment can hold trials of several builds), else
     version.json's git_describe_build (the build that created the directory)."""
     builds = {}
-    try:
-        directories = report.experiment_directories(root)
-    except report.InputError as error:
-        raise InputError(str(error)) from None
-    for directory in directories:
+    for directory in report.experiment_directories(root):
         descriptor = read_json(os.path.join(directory, "descriptor.json"))
         name = descriptor.get("name") if isinstance(descriptor, dict) else None
         if not isinstance(name, str):
@@ -121,16 +116,6 @@ def experiment_builds(root):
             counts = {build: None}
         builds[name] = counts
     return builds
-
-
-def read_json(path):
-    try:
-        with open(path, encoding="utf-8") as stream:
-            return json.load(stream)
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except json.JSONDecodeError as error:
-        raise InputError(f"{path}: not JSON ({error})") from None
 
 
 def reference_of(root, against):
@@ -243,11 +228,7 @@ def main(argv=None):
             return EXIT_STALE_FILE
         print(f"{out}: agrees with git history")
         return 0
-    temporary = out + ".tmp"
-    with open(temporary, "w", encoding="utf-8") as stream:
-        stream.write(dumps(document))
-    os.replace(temporary, out)
-    print(out)
+    report.write_output(out, dumps(document))
     return 0
 
 

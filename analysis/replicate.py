@@ -282,11 +282,7 @@ def main(argv=None):
     if not args.out:
         sys.stdout.write(text)
         return 0
-    temporary = args.out + ".tmp"
-    with open(temporary, "w", encoding="utf-8") as stream:
-        stream.write(text)
-    os.replace(temporary, args.out)
-    print(args.out)
+    report.write_output(args.out, text)
     return 0
 
 

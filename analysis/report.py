@@ -172,6 +172,25 @@ def read_json(path):
         raise InputError(f"{path}: not JSON ({error})") from None
 
 
+def read_text(path):
+    """The text of path, stripped; InputError naming it when it does not exist."""
+    try:
+        with open(path, encoding="utf-8") as stream:
+            return stream.read().strip()
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+
+
+def write_output(path, text):
+    """Writes text to path through a temporary file, so a failure leaves no partial output,
+    and prints the path."""
+    temporary = path + ".tmp"
+    with open(temporary, "w", encoding="utf-8") as stream:
+        stream.write(text)
+    os.replace(temporary, path)
+    print(path)
+
+
 def optional_json(path):
     return read_json(path) if os.path.exists(path) else None
 
@@ -912,11 +931,7 @@ def theorem1_lines(path):
 
 def quoted_section(path, headings):
     """The body of the first of `headings` found in the Markdown file at path."""
-    try:
-        with open(path, encoding="utf-8") as stream:
-            text = stream.read()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
+    text = read_text(path)
     for heading in headings:
         start = text.find(heading)
         if start >= 0:
@@ -933,11 +948,7 @@ def bench_lines(path):
 
 def replication_lines(path):
     """The replication section analysis/replicate.py wrote (its heading included)."""
-    try:
-        with open(path, encoding="utf-8") as stream:
-            text = stream.read().strip()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
+    text = read_text(path)
     if not text.startswith("## "):
         raise InputError(f"{path}: expected a section written by analysis/replicate.py "
                          "(starting with '## ')")
@@ -945,12 +956,7 @@ def replication_lines(path):
 
 
 def setup_text(path):
-    try:
-        with open(path, encoding="utf-8") as stream:
-            text = stream.read().strip()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    return text.splitlines()
+    return read_text(path).splitlines()
 
 
 def setup_items(path):
@@ -1458,11 +1464,7 @@ def main(argv=None):
     except (InputError, plot_results.InputError) as error:
         print(f"{PROG}: error: {error}", file=sys.stderr)
         return 2
-    temporary = args.out + ".tmp"
-    with open(temporary, "w", encoding="utf-8") as stream:
-        stream.write(text)
-    os.replace(temporary, args.out)
-    print(args.out)
+    write_output(args.out, text)
     return 0
 
 
