@@ -178,11 +178,11 @@ def describe_study(root, study, experiments):
         for build, count in report.record_builds(trials).items():
             builds[build] = builds.get(build, 0) + count
     text = f"`{root}`: {plural(len(experiments), 'experiment')}"
-    if study and study.get("commit"):
-        text += f", one build `{study['commit']}`" + (f" (tag `{study['tag']}`)"
-                                                      if study.get("tag") else "")
-    elif builds:
+    if builds:
         text += f", {plural(len(builds), 'build')} (" + ", ".join(f"`{b}`" for b in builds) + ")"
+    if study and study.get("commit"):
+        text += f"; the study's commit `{study['commit']}`" + (f" (tag `{study['tag']}`)"
+                                                               if study.get("tag") else "")
     if study and study.get("how"):
         text += f"; {study['how']}"
     return text

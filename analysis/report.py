@@ -545,13 +545,6 @@ def claim_results(name, trials, confidence):
     return results
 
 
-def claim_row(claim, trials, rows, confidence):
-    """(claim text, paper value, measured text, verdict) of one claim tested alone."""
-    result = ClaimResult(claim, trials, rows, confidence)
-    holm(result.family(), confidence)
-    return result.text, result.paper, result.measured, result.verdict()
-
-
 def paper_text(claim):
     kind = claim["kind"]
     if kind == "speedup":

@@ -55,6 +55,10 @@ while [ $# -gt 0 ]; do
   shift
 done
 fail() { echo "reproduce.sh: error: $*" >&2; exit 2; }
+# --out and --against are relative to the caller's directory; the script works from the root.
+absolute_path() { case "$1" in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac; }
+if [ -n "$out" ]; then out="$(absolute_path "$out")"; fi
+if [ "$against" != "paper/results" ]; then against="$(absolute_path "$against")"; fi
 case "$jobs" in ''|*[!0-9]*|0) fail "--jobs: expected a positive integer, got '$jobs'" ;; esac
 if [ "$quick" = 1 ] && [ "$commit_results" = 1 ]; then
   fail "--quick --commit-results: a quick study is never committed"
@@ -105,6 +109,7 @@ btit="${BTIT_BUILD_DIR:-$root/build}/bin"
 
 # study.json: how the study was run. `commit` is the one build every trial record names (null
 # when the records name several: a study resumed with another build), `tag` the tag at it.
+# Phases: start and finish of a run, or adopt (--report-only on trials run some other way).
 study_json() {
   "$py" - "$out" "$command_line" "$jobs" "$quick" "$1" <<'EOF'
 import datetime, json, os, subprocess, sys
@@ -118,7 +123,7 @@ now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"
 runs = study.get("runs", [])
 if phase == "start":
     runs.append({"command": command, "jobs": jobs, "started": now})
-else:
+elif phase == "finish":
     runs[-1]["finished"] = now
 builds = {}
 for counts in provenance.experiment_builds(out).values():
@@ -131,21 +136,24 @@ if commit and not commit.endswith("-dirty"):
                              provenance.parse_describe(commit)[0]], capture_output=True, text=True)
     tag = result.stdout.strip() or None
 how = "; ".join(f"{r['command']} (--jobs {r['jobs']}, {r['started']} to {r.get('finished', '?')})"
-                for r in runs)
+                for r in runs) or study.get("how") or (
+    "trials run outside scripts/reproduce.sh (e.g. shards on a cluster, joined with btit "
+    "merge); each experiment's machine.json records its runs")
 # The machine: the top-level facts `btit run` wrote into each experiment's machine.json.
 machines = []
 for directory in report.experiment_directories(out):
-    path = os.path.join(directory, "machine.json")
-    if os.path.exists(path):
-        facts = {k: v for k, v in json.load(open(path)).items()
+    machine = os.path.join(directory, "machine.json")
+    if os.path.exists(machine):
+        facts = {k: v for k, v in json.load(open(machine)).items()
                  if k in ("host", "cpu", "cores", "memory", "system")}
         if facts and facts not in machines:
             machines.append(facts)
 study.update({"commit": commit, "tag": tag, "builds": builds, "quick": quick, "runs": runs,
               "how": how, "machine": machines[0] if len(machines) == 1 else None,
               "machines": machines})
-study.setdefault("started", runs[0]["started"])
-study["finished"] = runs[-1].get("finished")
+if runs:
+    study.setdefault("started", runs[0]["started"])
+    study["finished"] = runs[-1].get("finished")
 with open(path + ".tmp", "w") as stream:
     json.dump(study, stream, indent=1, sort_keys=True)
     stream.write("\n")
@@ -190,6 +198,8 @@ if [ "$report_only" = 0 ]; then
     "$btit/btit_theorem1" --json "$out/theorem1.json" > "$out/theorem1.md"
   fi
   study_json finish
+elif [ ! -f "$out/study.json" ]; then
+  study_json adopt
 fi
 
 # Which experiments are what their descriptors describe, and which are stale against the
@@ -226,8 +236,13 @@ if [ "$commit_results" = 1 ]; then
     if [ "$name" = figures ] || [ ! -f "$dir/descriptor.json" ]; then continue; fi
     rm -rf "paper/results/$name"
     mkdir -p "paper/results/$name"
-    cp "$dir"/descriptor.json "$dir"/version.json "$dir"/machine.json "$dir"/trials.jsonl.gz \
-      "paper/results/$name/"
+    for file in descriptor.json version.json machine.json trials.jsonl.gz; do
+      if [ -f "$dir/$file" ]; then cp "$dir/$file" "paper/results/$name/"; fi
+    done
+    # Trials gathered some other way (a merge of shards) may still be plain: packed as above.
+    if [ -f "$dir/trials.jsonl" ]; then
+      gzip -9nc "$dir/trials.jsonl" > "paper/results/$name/trials.jsonl.gz"
+    fi
   done
   cp "$out/study.json" paper/results/study.json
   if [ -f "$out/theorem1.json" ]; then cp "$out/theorem1.json" paper/results/theorem1.json; fi

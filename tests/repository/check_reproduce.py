@@ -66,10 +66,15 @@ def main(argv):
                 text = stream.read()
             check("too few trials (n = 2 < 30)" in text, "the quick report gives verdicts")
             check("## Replication: " in text, "the quick report lacks its replication")
+        machine = os.path.join(target, "paper-dir", "machine.json")
+        if os.path.exists(machine):
+            with open(machine) as stream:
+                check("runs" in json.load(stream), f"{machine} is not the runner's")
         if os.path.exists(os.path.join(target, "study.json")):
             with open(os.path.join(target, "study.json")) as stream:
                 study = json.load(stream)
-            check(study.get("quick") is True and study.get("commit"), f"study.json: {study}")
+            check(study.get("quick") is True and study.get("commit") and study.get("finished")
+                  and isinstance(study.get("machine"), dict), f"study.json: {study}")
         again = run(quick, export, env)
         check(again.returncode == 2 and "is not empty" in again.stderr,
               f"a second run into the non-empty target was not refused: {again.returncode} "
