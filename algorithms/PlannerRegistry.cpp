@@ -1,5 +1,6 @@
 #include "algorithms/PlannerRegistry.h"
 
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/informedtrees/ABITstar.h>
 #include <ompl/geometric/planners/informedtrees/AITstar.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
@@ -9,11 +10,13 @@
 #include <ompl/util/Console.h>
 
 #include <memory>
+#include <utility>
 
 #include "algorithms/ParameterCheck.h"
 #include "algorithms/planners/BTITstar.h"
 #include "algorithms/planners/EITstar.h"
 #include "common/Error.h"
+#include "common/Registry.h"
 #include "common/Text.h"
 
 namespace btit::algorithms {
@@ -41,75 +44,89 @@ std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&)> fa
   };
 }
 
-}  // namespace
-
-const std::vector<PlannerEntry>& plannerEntries() {
+// The registry, built-in planners first.
+Registry<PlannerEntry>& registry() {
   using kinodynamic::HeuristicMode;
-  // The paper's experiments use r-disc neighbourhoods for every planner.
+  // The paper's experiments use r-disc neighbourhoods for every planner, and 200 samples per
+  // batch for the batch planners (its DI setting; experiments/defaults.json holds the same, a
+  // test keeps the two equal), so `btit plan` and `btit run` plan alike.
   const std::map<std::string, std::string> kRdisc = {{"use_k_nearest", "0"}};
+  const std::map<std::string, std::string> kRdiscBatch = {{"use_k_nearest", "0"},
+                                                          {"samples_per_batch", "200"}};
   // AIT* alone tracks approximate solutions by default; btit reports exact ones only.
-  const std::map<std::string, std::string> kRdiscExactOnly = {{"use_k_nearest", "0"},
-                                                              {"find_approximate_solutions", "0"}};
+  const std::map<std::string, std::string> kRdiscBatchExactOnly = {
+      {"use_k_nearest", "0"}, {"samples_per_batch", "200"}, {"find_approximate_solutions", "0"}};
+  // EIT* calls its batch size batch_size.
+  const std::map<std::string, std::string> kEitstar = {
+      {"use_k_nearest", "0"}, {"batch_size", "200"}, {"find_approximate_solutions", "0"}};
   // RRT* and Informed RRT* reuse a neighbour's failed check of the edge neighbour -> new for
   // the rewiring edge new -> neighbour (it only skips a rewiring); without delayed collision
   // checking they would also reuse a successful one, and accept unchecked directed edges.
   const std::map<std::string, std::string> kDirectedRewiring = {{"delay_collision_checking", "1"}};
   // RRTConnect's goal tree would chain intermediate states in the wrong direction.
   const std::map<std::string, std::string> kNoIntermediateStates = {{"intermediate_states", "0"}};
-  // Adding a planner is one line here (algorithms/README.md says what each does with the
-  // directed steering cost).
-  static const std::vector<PlannerEntry> entries = {
-      // BIT* and ABIT* default to k-nearest in 1.5.2 and rename themselves when toggled; built
-      // under their k-nearest names, they take their plain names once r-disc is set.
-      {"bitstar", "OMPL's Batch Informed Trees (BIT*)", HeuristicMode::Steering,
-       factory<ompl::geometric::BITstar>(std::string("kBITstar")), kRdisc},
-      {"abitstar", "OMPL's Advanced BIT* (ABIT*)", HeuristicMode::Steering,
-       factory<ompl::geometric::ABITstar>(std::string("kABITstar")), kRdisc},
-      // AIT* needs a symmetric heuristic (algorithms/README.md, "The AIT* heuristic"): the
-      // tighter min(c*(a, b), c*(b, a)) solved lab_dir in 77% of 30 trials against 50% with
-      // the position bound, which stays registered for comparison.
-      {"aitstar", "OMPL's Adaptively Informed Trees (AIT*)", HeuristicMode::SymmetricSteering,
-       factory<ompl::geometric::AITstar>(), kRdiscExactOnly},
-      {"aitstar-position-bound", "OMPL's AIT* with the symmetric position bound (looser)",
-       HeuristicMode::SymmetricPositionBound, factory<ompl::geometric::AITstar>(), kRdiscExactOnly},
-      {"btitstar",
-       "btit's Bidirectional Tight Informed Trees (BTIT*)",
-       HeuristicMode::Steering,
-       factory<planners::BTITstar>(),
-       {}},
-      {"eitstar", "btit's Effort Informed Trees (EIT*)", HeuristicMode::Steering,
-       factory<planners::EITstar>(), kRdiscExactOnly},
-      {"rrtstar", "OMPL's RRT* (r-disc)", HeuristicMode::Steering,
-       factory<ompl::geometric::RRTstar>(), kRdisc, kDirectedRewiring},
-      {"informedrrtstar", "OMPL's Informed RRT* (r-disc, btit's informed sampler)",
-       HeuristicMode::Steering, factory<ompl::geometric::InformedRRTstar>(), kRdisc,
-       kDirectedRewiring},
-      {"rrtconnect",
-       "OMPL's RRT-Connect (feasibility only, not optimising)",
-       HeuristicMode::Steering,
-       factory<ompl::geometric::RRTConnect>(false),
-       {},
-       kNoIntermediateStates},
-  };
+  // Adding a built-in planner is one entry here (docs/EXTENDING.md; algorithms/README.md says
+  // what each does with the directed steering cost); a program adds its own with
+  // registerPlanner.
+  static Registry<PlannerEntry> entries(
+      "planner", "--planner",
+      {
+          // BIT* and ABIT* default to k-nearest in 1.5.2 and rename themselves when toggled; built
+          // under their k-nearest names, they take their plain names once r-disc is set.
+          {"bitstar", "OMPL's Batch Informed Trees (BIT*)", HeuristicMode::Steering,
+           factory<ompl::geometric::BITstar>(std::string("kBITstar")), kRdiscBatch},
+          {"abitstar", "OMPL's Advanced BIT* (ABIT*)", HeuristicMode::Steering,
+           factory<ompl::geometric::ABITstar>(std::string("kABITstar")), kRdiscBatch},
+          // AIT* needs a symmetric heuristic (algorithms/README.md, "The AIT* heuristic"): the
+          // tighter min(c*(a, b), c*(b, a)) solved lab_dir in 77% of 30 trials against 50% with
+          // the position bound, which stays registered for comparison.
+          {"aitstar", "OMPL's Adaptively Informed Trees (AIT*)", HeuristicMode::SymmetricSteering,
+           factory<ompl::geometric::AITstar>(), kRdiscBatchExactOnly},
+          {"aitstar-position-bound", "OMPL's AIT* with the symmetric position bound (looser)",
+           HeuristicMode::SymmetricPositionBound, factory<ompl::geometric::AITstar>(),
+           kRdiscBatchExactOnly},
+          {"btitstar",
+           "btit's Bidirectional Tight Informed Trees (BTIT*)",
+           HeuristicMode::Steering,
+           factory<planners::BTITstar>(),
+           {}},
+          {"eitstar", "btit's Effort Informed Trees (EIT*)", HeuristicMode::Steering,
+           factory<planners::EITstar>(), kEitstar},
+          {"rrtstar", "OMPL's RRT* (r-disc)", HeuristicMode::Steering,
+           factory<ompl::geometric::RRTstar>(), kRdisc, kDirectedRewiring},
+          {"informedrrtstar", "OMPL's Informed RRT* (r-disc, btit's informed sampler)",
+           HeuristicMode::Steering, factory<ompl::geometric::InformedRRTstar>(), kRdisc,
+           kDirectedRewiring},
+          {"rrtconnect",
+           "OMPL's RRT-Connect (feasibility only, not optimising)",
+           HeuristicMode::Steering,
+           factory<ompl::geometric::RRTConnect>(false),
+           {},
+           kNoIntermediateStates},
+      });
   return entries;
 }
 
-const PlannerEntry& findPlanner(const std::string& name) {
-  for (const auto& entry : plannerEntries()) {
-    if (entry.name == name) {
-      return entry;
-    }
+}  // namespace
+
+const std::vector<PlannerEntry>& plannerEntries() {
+  return registry().entries();
+}
+
+void registerPlanner(PlannerEntry entry) {
+  if (!entry.create) {
+    throw InputError(describeInput("--planner", "",
+                                   "cannot register planner '" + entry.name + "': no create()"));
   }
-  throw InputError(describeInput(
-      "--planner", "", "unknown planner '" + name + "' (known: " + joined(plannerNames()) + ")"));
+  registry().add(std::move(entry));
+}
+
+const PlannerEntry& findPlanner(const std::string& name) {
+  return registry().find(name);
 }
 
 std::vector<std::string> plannerNames() {
-  std::vector<std::string> names;
-  for (const auto& entry : plannerEntries()) {
-    names.push_back(entry.name);
-  }
-  return names;
+  return registry().names();
 }
 
 ompl::base::PlannerPtr makePlanner(const std::string& name,
@@ -163,6 +180,19 @@ ompl::base::PlannerPtr makePlanner(const std::string& name,
     }
   }
   return planner;
+}
+
+std::vector<DeclaredParameter> declaredParameters(const std::string& name) {
+  auto space = std::make_shared<ompl::base::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 1.0);
+  const auto instance =
+      makePlanner(name, std::make_shared<ompl::base::SpaceInformation>(space), {});
+  const auto values = plannerParameters(*instance);
+  std::vector<DeclaredParameter> declared;
+  for (const auto& [key, param] : instance->params().getParams()) {
+    declared.push_back({key, values.at(key), param->getRangeSuggestion()});
+  }
+  return declared;
 }
 
 std::map<std::string, std::string> plannerParameters(const ompl::base::Planner& planner) {

@@ -31,8 +31,14 @@ struct PlannerEntry {
   std::map<std::string, std::string> required = {};
 };
 
-/// Every registered planner, in listing order.
+/// Every registered planner, in listing order: the built-in ones (PlannerRegistry.cpp), then
+/// those a program added with registerPlanner.
 const std::vector<PlannerEntry>& plannerEntries();
+
+/// Adds a planner to the registry (docs/EXTENDING.md, "A planner"); a program that extends btit
+/// calls it before it plans or runs an experiment. Throws InputError when the name is taken or
+/// not one word, or when entry.create is empty.
+void registerPlanner(PlannerEntry entry);
 
 /// The entry named name; throws InputError listing the known names otherwise.
 const PlannerEntry& findPlanner(const std::string& name);
@@ -48,6 +54,20 @@ std::vector<std::string> plannerNames();
 ompl::base::PlannerPtr makePlanner(const std::string& name,
                                    const ompl::base::SpaceInformationPtr& si,
                                    const std::map<std::string, std::string>& params);
+
+/// One parameter a planner declares: its value as built by makePlanner with no user
+/// parameters (OMPL's default with btit's defaults over it) and OMPL's range suggestion
+/// ("1:1:1000000", or the allowed values "on,off").
+struct DeclaredParameter {
+  std::string name;
+  std::string value;
+  std::string range;
+};
+
+/// The parameters planner name declares, in name order (declared parameters do not depend on
+/// the problem: they are read from a planner on a plain 2D space). For `--list-params` and
+/// `btit list`.
+std::vector<DeclaredParameter> declaredParameters(const std::string& name);
 
 /// Every declared parameter of planner with its current value (for result files).
 std::map<std::string, std::string> plannerParameters(const ompl::base::Planner& planner);

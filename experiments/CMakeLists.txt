@@ -5,8 +5,12 @@ add_library(btit_cli_parse STATIC cli/Parse.cpp)
 target_link_libraries(btit_cli_parse PUBLIC btit_common Eigen3::Eigen)
 
 # The subcommands and their parsers (experiments/cli/Options.h) as a library: the btit
-# executable is main.cpp over it, and the cli fuzz target calls the parsers directly.
+# executable is main.cpp over it (btit::cli::main, CommandLine.h), the cli fuzz target calls the
+# parsers directly, and a program that registers its own components links it to be btit with
+# them (examples/custom_policy, through the installed btit::btit_cli).
 add_library(btit_cli
+  cli/CommandLine.cpp
+  cli/ListCommand.cpp
   cli/Options.cpp
   cli/SteerCommand.cpp
   cli/PlanCommand.cpp
@@ -15,6 +19,8 @@ add_library(btit_cli
   cli/ResultsCommands.cpp)
 target_link_libraries(btit_cli PUBLIC btit_runner btit_cli_parse btit_algorithms btit_dynamics
   btit_common)
+install(TARGETS btit_cli_parse btit_cli EXPORT btitTargets)
+btit_install_headers(cli)
 
 add_executable(btit cli/main.cpp)
 target_link_libraries(btit PRIVATE btit_cli)

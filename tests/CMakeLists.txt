@@ -46,6 +46,16 @@ add_test(NAME repository.standalone
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_standalone.py
                  ${PROJECT_SOURCE_DIR})
 
+# What derives from the component registries (the docs' generated tables, the ablation
+# descriptors' configurations) is what this build's `btit list` says (scripts/sync-components.py).
+add_test(NAME repository.components
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/sync-components.py --check
+                 --btit $<TARGET_FILE:btit>)
+
+# The standalone check's rules themselves (cited documents), on small trees.
+add_test(NAME repository.standalone_rules
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/test_check_standalone.py)
+
 # Every source file of a module (a folder with CMakeLists.txt and README.md) is listed in its
 # README, and docs/modules.dot is the module map CMake draws now (scripts/module-map.sh).
 add_test(NAME repository.module_readmes

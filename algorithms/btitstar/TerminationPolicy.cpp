@@ -40,49 +40,71 @@ const char* toString(StopReason reason) {
   return "unknown";
 }
 
+namespace {
+
+template <typename Policy>
+std::function<std::unique_ptr<TerminationPolicy>()> make() {
+  return [] { return std::make_unique<Policy>(); };
+}
+
+// The registry, built-in policies first. Adding a built-in policy is its class (a header of
+// its own, listed in README.md) and one line here; docs/EXTENDING.md walks through it.
+Registry<TerminationPolicyEntry>& registry() {
+  static Registry<TerminationPolicyEntry> policies(
+      "termination policy", "termination",
+      {
+          {"exhaustive", "both queues empty (one, while C = inf)", make<ExhaustiveTermination>()},
+          {"first-intersection",
+           "at the first improving meeting (the neighbour loop breaks, Alg. 2 l. 18-19)",
+           make<FirstIntersectionTermination>()},
+          {"meet-safe", "TC1a: before an expansion, min top key >= C", make<MeetSafeTermination>()},
+          {"meet", "MEET faithfully: TC1a, TC1b, TC3-TC6",
+           [] { return std::make_unique<MeetTermination>(MeetTermination::meet()); }},
+          {"meet-tc2", "`meet` plus TC2 (epsilon = `minimumArcCost()`)",
+           [] { return std::make_unique<MeetTermination>(MeetTermination::meetTc2()); }},
+          {"mm", "U <= max(C_pr, fmin_F, fmin_B, gmin_F + gmin_B + eps), eps = `minimumArcCost()`",
+           make<MmTermination>()},
+          {"first-intersection-then-meet",
+           "the paper's: first intersection when C0 = inf, else MEET's TC1, TC3-TC6 (no TC2)",
+           make<FirstIntersectionThenMeetTermination>()},
+      });
+  return policies;
+}
+
+}  // namespace
+
+const Registry<TerminationPolicyEntry>& terminationPolicies() {
+  return registry();
+}
+
+void registerTerminationPolicy(TerminationPolicyEntry entry) {
+  const std::unique_ptr<TerminationPolicy> sample = entry.create ? entry.create() : nullptr;
+  if (!sample || sample->name() != entry.name) {
+    throw InputError(describeInput("termination", "",
+                                   "cannot register termination policy '" + entry.name +
+                                       "': its create() must build a policy whose name() is '" +
+                                       entry.name + "'" +
+                                       (sample ? ", got '" + sample->name() + "'" : ", got none")));
+  }
+  registry().add(std::move(entry));
+}
+
 std::vector<std::string> terminationPolicyNames() {
-  return {"exhaustive", "first-intersection",          "meet-safe", "meet", "meet-tc2",
-          "mm",         "first-intersection-then-meet"};
+  return terminationPolicies().names();
 }
 
 std::vector<std::string> soundTerminationPolicyNames() {
   std::vector<std::string> sound;
-  for (const std::string& name : terminationPolicyNames()) {
-    if (makeTerminationPolicy(name)->isSound()) {
-      sound.push_back(name);
+  for (const TerminationPolicyEntry& entry : terminationPolicies().entries()) {
+    if (entry.create()->isSound()) {
+      sound.push_back(entry.name);
     }
   }
   return sound;
 }
 
 std::unique_ptr<TerminationPolicy> makeTerminationPolicy(const std::string& name) {
-  if (name == "exhaustive") {
-    return std::make_unique<ExhaustiveTermination>();
-  }
-  if (name == "first-intersection") {
-    return std::make_unique<FirstIntersectionTermination>();
-  }
-  if (name == "meet-safe") {
-    return std::make_unique<MeetSafeTermination>();
-  }
-  if (name == "meet") {
-    return std::make_unique<MeetTermination>(MeetTermination::meet());
-  }
-  if (name == "meet-tc2") {
-    return std::make_unique<MeetTermination>(MeetTermination::meetTc2());
-  }
-  if (name == "mm") {
-    return std::make_unique<MmTermination>();
-  }
-  if (name == "first-intersection-then-meet") {
-    return std::make_unique<FirstIntersectionThenMeetTermination>();
-  }
-  std::string allowed;
-  for (const std::string& n : terminationPolicyNames()) {
-    allowed += (allowed.empty() ? "" : ", ") + n;
-  }
-  throw InputError(
-      describeInput("termination", "", "unknown policy \"" + name + "\"; allowed: " + allowed));
+  return terminationPolicies().find(name).create();
 }
 
 }  // namespace btit::btitstar

@@ -4,12 +4,15 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "algorithms/btitstar/SearchState.h"
+#include "common/Registry.h"
 
 namespace btit::btitstar {
 
@@ -73,9 +76,10 @@ struct CheckValues {
   }
 };
 
-/// A termination policy: small hooks around the one search loop (the shape of Crocoddyl's
-/// solver hooks, STYLE.md). A policy object serves one search at a time; begin() resets it.
-/// Every hook has a no-op default so each policy overrides only what it reads.
+/// A termination policy: small hooks around the one search loop (the shape of a solver with a
+/// fixed skeleton and virtual stopping hooks, as in Crocoddyl). A policy object serves one search
+/// at a time; begin() resets it. Every hook has a no-op default so each policy overrides only what
+/// it reads.
 class TerminationPolicy {
  public:
   /// Virtual destructor: policies are used through this interface.
@@ -85,7 +89,8 @@ class TerminationPolicy {
   /// Whether the policy is sound: on the searched graph it returns an optimal path (cost C* of
   /// Dijkstra on the valid arcs; with inflation e, at most e C*). exhaustive, meet-safe and mm
   /// are; meet, meet-tc2, first-intersection and first-intersection-then-meet are not
-  /// (MEET_SPEC Sec. 3). The oracle tests and btit_theorem1 hold each policy to its answer.
+  /// (docs/MEET_SPEC.md Sec. 3). The oracle tests (tests/btitstar/OracleTest.cpp, every
+  /// registered policy) and btit_theorem1 hold each policy to its answer.
   virtual bool isSound() const = 0;
 
   /// Called once when a search starts, after the roots are queued.
@@ -140,12 +145,39 @@ class TerminationPolicy {
   }
 };
 
-/// Builds the policy of the given name: "exhaustive", "first-intersection", "meet-safe",
-/// "meet", "meet-tc2", "mm", "first-intersection-then-meet". Throws InputError naming the
-/// value and the allowed names for any other name.
+/// One registered termination policy: the single place a policy is made known (docs/EXTENDING.md,
+/// "A termination policy"). BTIT*'s `termination` parameter, `btit list termination`, the oracle
+/// tests, the benchmarks and the ablation descriptors all read the registry.
+struct TerminationPolicyEntry {
+  /// Registry name, the value of BTIT*'s `termination` parameter, e.g. "meet-safe".
+  std::string name;
+  /// One line for listings and the documentation tables.
+  std::string summary;
+  /// Builds a fresh policy object whose name() is name.
+  std::function<std::unique_ptr<TerminationPolicy>()> create;
+};
+
+/// The registry: the built-in policies (TerminationPolicy.cpp), then those a program added with
+/// registerTerminationPolicy, in listing order.
+const Registry<TerminationPolicyEntry>& terminationPolicies();
+
+/// Adds a policy to the registry; a program that extends btit calls it before it builds any
+/// planner (BTIT* reads the names when it is constructed). Throws InputError when the name is
+/// taken or not one word, or when create() does not build a policy of that name.
+void registerTerminationPolicy(TerminationPolicyEntry entry);
+
+/// Registers Policy (default-constructible) under the name its objects give.
+template <typename Policy>
+void registerTerminationPolicy(std::string summary) {
+  registerTerminationPolicy(
+      {Policy().name(), std::move(summary), [] { return std::make_unique<Policy>(); }});
+}
+
+/// Builds the registered policy of the given name. Throws InputError naming the value and the
+/// registered names for any other name.
 std::unique_ptr<TerminationPolicy> makeTerminationPolicy(const std::string& name);
 
-/// The names accepted by makeTerminationPolicy, in a stable order.
+/// The registered names, in listing order.
 std::vector<std::string> terminationPolicyNames();
 
 /// The registered policies whose isSound() is true, in the order of terminationPolicyNames().

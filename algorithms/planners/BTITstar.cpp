@@ -14,6 +14,7 @@
 
 #include "algorithms/btitstar/BidirectionalSearch.h"
 #include "algorithms/btitstar/TerminationPolicy.h"
+#include "algorithms/planners/GraphStrategies.h"
 #include "algorithms/planners/MotionChecks.h"
 #include "algorithms/planners/PlannerCommon.h"
 #include "algorithms/planners/RandomGeometricGraph.h"
@@ -34,6 +35,15 @@ std::string number(double value) {
   std::ostringstream out;
   out << value;
   return out.str();
+}
+
+// The registered name of a strategy's mode.
+template <typename Entry, typename Value>
+std::string named(const Registry<Entry>& strategies, Value value) {
+  for (const Entry& entry : strategies.entries()) {
+    if (entry.value == value) return entry.name;
+  }
+  return "";
 }
 
 }  // namespace
@@ -208,9 +218,9 @@ BTITstar::BTITstar(const ob::SpaceInformationPtr& si)
   declareParam<std::string>("heuristic_update", this, &BTITstar::setHeuristicUpdate,
                             &BTITstar::getHeuristicUpdate, "on,off");
   declareParam<std::string>("sampling", this, &BTITstar::setSampling, &BTITstar::getSampling,
-                            "informed,uniform");
+                            joined(samplingStrategies().names(), ","));
   declareParam<std::string>("connection", this, &BTITstar::setConnection, &BTITstar::getConnection,
-                            "r-disc,k-nearest");
+                            joined(connectionStrategies().names(), ","));
   declareParam<std::string>("radius", this, &BTITstar::setRadius, &BTITstar::getRadius,
                             "prm-star,reference");
   declareParam<std::string>("tree_reuse", this, &BTITstar::setTreeReuse, &BTITstar::getTreeReuse,
@@ -269,11 +279,7 @@ BTITstar::~BTITstar() {
 }
 
 void BTITstar::setTermination(const std::string& name) {
-  const auto names = btitstar::terminationPolicyNames();
-  if (std::find(names.begin(), names.end(), name) == names.end()) {
-    throw InputError("btitstar: termination: unknown policy '" + name +
-                     "' (allowed: " + joined(names) + ")");
-  }
+  btitstar::terminationPolicies().find(name);  // an InputError naming the registered ones
   termination_ = name;
   search_.reset();
 }
@@ -287,18 +293,20 @@ void BTITstar::setHeuristicUpdate(const std::string& value) {
 }
 
 void BTITstar::setSampling(const std::string& value) {
-  if (value != "informed" && value != "uniform") {
-    throw InputError("btitstar: sampling: must be 'informed' or 'uniform', got '" + value + "'");
-  }
-  informedSampling_ = value == "informed";
+  informedSampling_ = samplingStrategies().find(value).value == Sampling::Informed;
+}
+
+std::string BTITstar::getSampling() const {
+  return named(samplingStrategies(), informedSampling_ ? Sampling::Informed : Sampling::Uniform);
 }
 
 void BTITstar::setConnection(const std::string& value) {
-  if (value != "r-disc" && value != "k-nearest") {
-    throw InputError("btitstar: connection: must be 'r-disc' or 'k-nearest', got '" + value + "'");
-  }
-  useKNearest_ = value == "k-nearest";
+  useKNearest_ = connectionStrategies().find(value).value == Connection::KNearest;
   if (rgg_) rgg_->setUseKNearest(useKNearest_);
+}
+
+std::string BTITstar::getConnection() const {
+  return named(connectionStrategies(), useKNearest_ ? Connection::KNearest : Connection::RDisc);
 }
 
 void BTITstar::setRadius(const std::string& value) {

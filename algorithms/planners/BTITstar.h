@@ -53,18 +53,20 @@ class BTITstar : public ompl::base::Planner {
   /// Planner data: the vertices of the graph and the incumbent's edges.
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
-  /// Termination policy (btitstar::terminationPolicyNames()).
+  /// Termination policy, a registered name (btitstar::terminationPolicies()).
   void setTermination(const std::string& name);
   const std::string& getTermination() const { return termination_; }
   /// Component C1: "on" (key max(f, 2g)) or "off" (key f).
   void setHeuristicUpdate(const std::string& value);
   std::string getHeuristicUpdate() const { return heuristicUpdate_ ? "on" : "off"; }
-  /// Component C3: "informed" or "uniform" (takes effect at the next setup()).
+  /// Component C3, a sampling strategy of planners::samplingStrategies() ("informed",
+  /// "uniform"); takes effect at the next setup().
   void setSampling(const std::string& value);
-  std::string getSampling() const { return informedSampling_ ? "informed" : "uniform"; }
-  /// Neighbours: "r-disc" or "k-nearest".
+  std::string getSampling() const;
+  /// Neighbours, a connection strategy of planners::connectionStrategies() ("r-disc",
+  /// "k-nearest").
   void setConnection(const std::string& value);
-  std::string getConnection() const { return useKNearest_ ? "k-nearest" : "r-disc"; }
+  std::string getConnection() const;
   /// The r-disc radius constant: "prm-star" (PRM*'s, the 2 outside the root, as OMPL's BIT*)
   /// or "reference" (the authors' code: the 2 inside the root, a smaller radius).
   void setRadius(const std::string& value);
@@ -142,7 +144,7 @@ class BTITstar : public ompl::base::Planner {
   btitstar::EdgeEvaluation edgeEvaluation_ = btitstar::EdgeEvaluation::Eager;
   double inflation_ = 1.0;
   double inflationParameter_ = 0.0;
-  unsigned int samplesPerBatch_ = 100;
+  unsigned int samplesPerBatch_ = 200;  // the paper's DI batch (experiments/defaults.json)
   double rewireFactor_ = 1.001;
   bool prune_ = true;
   unsigned int collisionStates_ = 200;

@@ -113,6 +113,9 @@ int main(int argc, char** argv) {
   request.displayProgress = false;
   benchmark.benchmark(request);
   if (!benchmark.saveResultsToFile(log.c_str())) return 1;
-  std::cout << "benchmark log: " << log << " (btit " << btit::kPackageVersion << ")\n";
+  // OMPL leaves the runs' messages in the working directory; they go beside the log.
+  const std::string console = btit::algorithms::moveBenchmarkConsole(benchmark, log);
+  std::cout << "benchmark log: " << log << ", messages: " << (console.empty() ? "none" : console)
+            << " (btit " << btit::kPackageVersion << ")\n";
   return 0;
 }

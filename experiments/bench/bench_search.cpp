@@ -42,8 +42,10 @@
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/Problem.h"
 #include "algorithms/btitstar/BidirectionalSearch.h"
+#include "algorithms/btitstar/TerminationPolicy.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "algorithms/planners/BTITstar.h"
+#include "common/Text.h"
 #include "experiments/bench/LabGraph.h"
 #include "experiments/bench/TerminationBench.h"
 
@@ -504,10 +506,16 @@ void benchRunBatches(benchmark::State& state, std::string system, std::string co
   state.counters["solved"] = std::isfinite(read("best cost DOUBLE")) ? 1.0 : 0.0;
 }
 
+// Every registered termination policy (a policy added to the registry is benchmarked too), and
+// mm-naive, MM's rule by scanning the open lists, for comparison with mm's heaps.
+std::vector<std::string> benchPolicies() {
+  std::vector<std::string> policies = btit::btitstar::terminationPolicyNames();
+  policies.push_back("mm-naive");
+  return policies;
+}
+
 void registerAll() {
-  const std::vector<std::string> policies = {
-      "exhaustive", "first-intersection",          "meet", "meet-tc2", "meet-safe", "mm",
-      "mm-naive",   "first-intersection-then-meet"};
+  const std::vector<std::string> policies = benchPolicies();
   for (const char* lab : {"lab_dir", "lab_lq"}) {
     const std::string family = std::string(lab) == "lab_dir" ? "Termination/" : "TerminationLq/";
     for (std::size_t size : {100, 1000, 10000, 100000, 1000000}) {
@@ -552,8 +560,8 @@ void registerAll() {
   }
   for (const auto& [system, samples] :
        std::vector<std::pair<std::string, unsigned int>>{{"di", 2000}, {"lq", 1000}}) {
-    for (const char* policy : {"first-intersection", "meet", "meet-safe", "mm", "mm-naive",
-                               "first-intersection-then-meet"}) {
+    for (const std::string& policy : policies) {
+      if (policy == "exhaustive") continue;  // no condition to time in a real search
       const std::string name = "InSitu/" + system + "/" + policy + "/" + std::to_string(samples);
       benchmark::RegisterBenchmark(name.c_str(), benchInSitu, system, policy, samples)
           ->Iterations(2)
@@ -596,6 +604,9 @@ int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   ompl::RNG::setSeed(kSeed);
   registerAll();
+  // The registry's order, for analysis/bench_report.py's tables (it keeps no list of policies).
+  benchmark::AddCustomContext("termination_policies",
+                              btit::joined(btit::btitstar::terminationPolicyNames(), ","));
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

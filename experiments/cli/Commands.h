@@ -29,6 +29,9 @@ int runMerge(const Args& args);
 /// `btit status DIR... [--shard I/N]`: trials recorded and missing (exit status 1 if any).
 int runStatus(const Args& args);
 
+/// `btit list [KIND...] [--markdown|--json]`: the registered components of each kind.
+int runList(const Args& args);
+
 /// `btit export-ompl DIR -o LOG`: write a results directory as an OMPL benchmark log.
 int runExportOmpl(const Args& args);
 

@@ -1,5 +1,4 @@
 // `btit plan`: run one planner on one problem descriptor and write the solution file.
-#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <unistd.h>
@@ -72,18 +71,10 @@ void checkWritable(const std::string& path) {
 }
 
 int listParams(const std::string& planner) {
-  // Declared parameters do not depend on the problem: any space will do.
-  auto space = std::make_shared<ompl::base::RealVectorStateSpace>(2);
-  space->setBounds(0.0, 1.0);
-  auto si = std::make_shared<ompl::base::SpaceInformation>(space);
-  const auto instance = algorithms::makePlanner(planner, si, {});
-  const auto values = algorithms::plannerParameters(*instance);
   std::cout << "parameters of " << planner << " (name = default  [range suggestion]):\n";
-  for (const auto& [name, param] : instance->params().getParams()) {
-    std::cout << "  " << name << " = " << values.at(name);
-    if (!param->getRangeSuggestion().empty()) {
-      std::cout << "  [" << param->getRangeSuggestion() << "]";
-    }
+  for (const auto& param : algorithms::declaredParameters(planner)) {
+    std::cout << "  " << param.name << " = " << param.value;
+    if (!param.range.empty()) std::cout << "  [" << param.range << "]";
     std::cout << "\n";
   }
   return 0;

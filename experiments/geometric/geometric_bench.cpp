@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "algorithms/BenchmarkConsole.h"
 #include "algorithms/planners/BTITstar.h"
 #include "algorithms/planners/EITstar.h"
 
@@ -154,14 +155,22 @@ int main(int argc, char** argv) {
       std::make_shared<btit::planners::BTITstar>(si), std::make_shared<btit::planners::EITstar>(si),
       std::make_shared<WithoutGraphCounts<og::BITstar>>(si),
       std::make_shared<WithoutGraphCounts<og::ABITstar>>(si), std::make_shared<og::AITstar>(si)};
+  // r-disc and 100 samples per batch for every planner (OMPL's batch size; BTIT*'s own default
+  // is the paper's 200).
   for (const auto& planner : planners) {
     if (planner->params().hasParam("use_k_nearest"))
       planner->params().setParam("use_k_nearest", "0");
+    for (const char* batch : {"samples_per_batch", "batch_size"}) {
+      if (planner->params().hasParam(batch)) planner->params().setParam(batch, "100");
+    }
     benchmark.addPlanner(planner);
   }
   ompl::tools::Benchmark::Request request(options.seconds, 4096.0, options.trials);
   request.displayProgress = false;
   request.timeBetweenUpdates = 0.002;
   benchmark.benchmark(request);
-  return benchmark.saveResultsToFile(options.log.c_str()) ? 0 : 1;
+  if (!benchmark.saveResultsToFile(options.log.c_str())) return 1;
+  // OMPL leaves the runs' messages in the working directory; they go beside the log.
+  btit::algorithms::moveBenchmarkConsole(benchmark, options.log);
+  return 0;
 }

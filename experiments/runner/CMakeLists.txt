@@ -38,3 +38,5 @@ target_compile_definitions(btit_runner PRIVATE
   BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(btit_runner PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(btit_runner btit_git_describe)
+install(TARGETS btit_runner EXPORT btitTargets)
+btit_install_headers()

@@ -1,15 +1,18 @@
 // btit in one header, for OMPL programs that link btit::btit (README "btit in your own OMPL
-// program"): BTIT* and EIT* as OMPL planners, the planner registry, and the loader that turns a
-// btit problem file into OMPL's SpaceInformation and ProblemDefinition with btit's steering,
-// validity checking and objective.
+// program"): BTIT* and EIT* as OMPL planners, the planner and termination-policy registries
+// (docs/EXTENDING.md), the loader that turns a btit problem file into OMPL's SpaceInformation
+// and ProblemDefinition with btit's steering, validity checking and objective, and where an
+// OMPL benchmark's console file goes (algorithms/BenchmarkConsole.h).
 #pragma once
 
 #include <memory>
 #include <string>
 
+#include "algorithms/BenchmarkConsole.h"
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/PlanningRun.h"
 #include "algorithms/Problem.h"
+#include "algorithms/btitstar/TerminationPolicy.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "algorithms/planners/BTITstar.h"
 #include "algorithms/planners/EITstar.h"

@@ -22,12 +22,12 @@
 namespace btit::btitstar::testing {
 namespace {
 
-// The registry's sound policies (isSound(); Contract.EachRegisteredPolicySaysWhetherItIsSound
-// pins which they are), read once: three of them, so no loop below runs over none.
+// The registry's sound policies (isSound()), read once; the loops below run over each of them
+// (three built in: exhaustive, meet-safe, mm), and over none would check nothing.
 const std::vector<std::string> kSoundPolicies = soundTerminationPolicyNames();
 
-TEST(TreeReuse, TheRegistryHasThreeSoundPoliciesToCheck) {
-  EXPECT_EQ(kSoundPolicies.size(), 3u);
+TEST(TreeReuse, TheRegistryHasSoundPoliciesToCheck) {
+  EXPECT_FALSE(kSoundPolicies.empty());
 }
 
 bool sameCost(double a, double b) {
@@ -202,8 +202,8 @@ TEST(TreeReuse, PersistRepeatsTheRestartExpansionSequenceForEveryPolicy) {
       } while (instance.advance());
     }
   }
-  std::printf("[ persist ] all 7 policies: %zu batches, %zu cost differences to restart\n", batches,
-              costDifferences);
+  std::printf("[ persist ] all %zu policies: %zu batches, %zu cost differences to restart\n",
+              terminationPolicyNames().size(), batches, costDifferences);
   EXPECT_EQ(costDifferences, 0u);
 }
 
@@ -396,10 +396,11 @@ TEST(EdgeEvaluation, ImprovementsOnlyReportPathsWhoseEveryEdgePassedIsValid) {
     }
   }
   std::printf(
-      "[ lazy ] growing graphs, 7 policies: isValid calls eager/restart %zu, "
+      "[ lazy ] growing graphs, %zu policies: isValid calls eager/restart %zu, "
       "eager/persist %zu, lazy/restart %zu, lazy/persist %zu; %zu rejected candidates "
       "in %zu lazy batches\n",
-      checks[0][0], checks[0][1], checks[1][0], checks[1][1], lazyRejections, lazyBatches);
+      terminationPolicyNames().size(), checks[0][0], checks[0][1], checks[1][0], checks[1][1],
+      lazyRejections, lazyBatches);
   EXPECT_GT(callbacks, 1000u);
   EXPECT_GT(lazyRejections, 100u);
   EXPECT_LT(checks[1][0], checks[0][0]);
@@ -698,9 +699,9 @@ TEST(OneQueueEmpty, UnconnectedSearchStopsAtTheFirstEmptyQueueWithFewerExpansion
     }
   }
   std::printf(
-      "[ one-queue-empty ] %zu unsolvable instances x 7 policies: fewer expansions in %zu "
+      "[ one-queue-empty ] %zu unsolvable instances x %zu policies: fewer expansions in %zu "
       "searches; %zu expansions against %zu for both sides exhausted\n",
-      unsolvable, saved, expansions, bothSides);
+      unsolvable, terminationPolicyNames().size(), saved, expansions, bothSides);
   EXPECT_GT(unsolvable, 100u);
   EXPECT_GT(saved, 100u);
 }

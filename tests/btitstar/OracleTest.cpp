@@ -1,6 +1,7 @@
 // Every termination policy x heuristic update, checked against Dijkstra on random graphs.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <set>
 #include <string>
@@ -84,16 +85,15 @@ std::string checkEdgeEvaluations(const ExplicitGraph& graph, const RecordingGrap
   return "";
 }
 
-// With an initial incumbent C0 a search reports only paths cheaper than C0: the optimum when
-// it is below C0, otherwise infinity and no path.
-TEST(Oracle, SoundPoliciesEqualDijkstraAndOthersReturnValidPathsNeverCheaper) {
-  // The registry decides which policies are held to the optimum: three are, four are not.
-  std::size_t soundPolicies = 0;
-  for (const std::string& policy : terminationPolicyNames()) {
-    soundPolicies += isSound(policy) ? 1 : 0;
-  }
-  ASSERT_EQ(soundPolicies, 3u);
-  ASSERT_EQ(terminationPolicyNames().size() - soundPolicies, 4u);
+// One case per registered policy (a policy added to the registry gets its own case, e.g.
+// btitstar.Oracle/RegisteredPolicy.SoundEqualsDijkstraElseValidPathsNeverCheaper/meet_safe).
+// With an initial incumbent C0 a search reports only paths cheaper than C0: for a sound policy
+// the optimum when it is below C0, otherwise infinity and no path; for any policy a valid path
+// never cheaper than the optimum.
+class RegisteredPolicy : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RegisteredPolicy, SoundEqualsDijkstraElseValidPathsNeverCheaper) {
+  const std::string policy = GetParam();
   std::size_t solvable = 0, unsolvable = 0, aboveOptimum = 0, rejectedChecks = 0;
   for (std::uint32_t seed = 0; seed < kInstances; ++seed) {
     RandomInstance instance = makeRandomInstance(seed);
@@ -105,49 +105,47 @@ TEST(Oracle, SoundPoliciesEqualDijkstraAndOthersReturnValidPathsNeverCheaper) {
     if (std::isfinite(optimum)) {
       incumbents.insert({0.8 * optimum, optimum, 1.25 * optimum});
     }
-    for (const std::string& policy : terminationPolicyNames()) {
-      for (int variant = 0; variant < 3; ++variant) {  // update on, update off, no pruning
-        const bool heuristicUpdate = variant != 1;
-        for (double c0 : incumbents) {
-          SearchOptions options;
-          options.termination = policy;
-          options.heuristicUpdate = heuristicUpdate;
-          options.prune = variant != 2;
-          options.initialIncumbent = c0;
-          options.recordExpansions = true;
-          RecordingGraph recorded(graph);
-          const SearchResult result = BidirectionalSearch(recorded, options).run();
-          const std::string where =
-              instance.description + ", policy " + policy + ", heuristic update " +
-              (heuristicUpdate ? "on" : "off") + ", C0 " + std::to_string(c0) + ", returned " +
-              std::to_string(result.cost) + ", optimum " + std::to_string(optimum);
-          const std::string evaluations = checkEdgeEvaluations(graph, recorded, result);
-          ASSERT_EQ(evaluations, "") << where;
-          rejectedChecks += recorded.rejected;
-          const double expected = optimum < c0 ? optimum : kInfinity;
-          // C0 = C* with real costs: summing the same path in another order may land one ulp
-          // below C0, a legitimate (if negligible) improvement.
-          const bool tie = sameCost(c0, optimum) && sameCost(result.cost, optimum);
-          if (isSound(policy)) {
-            ASSERT_TRUE(sameCost(result.cost, expected) || tie) << where;
+    for (int variant = 0; variant < 3; ++variant) {  // update on, update off, no pruning
+      const bool heuristicUpdate = variant != 1;
+      for (double c0 : incumbents) {
+        SearchOptions options;
+        options.termination = policy;
+        options.heuristicUpdate = heuristicUpdate;
+        options.prune = variant != 2;
+        options.initialIncumbent = c0;
+        options.recordExpansions = true;
+        RecordingGraph recorded(graph);
+        const SearchResult result = BidirectionalSearch(recorded, options).run();
+        const std::string where =
+            instance.description + ", policy " + policy + ", heuristic update " +
+            (heuristicUpdate ? "on" : "off") + ", C0 " + std::to_string(c0) + ", returned " +
+            std::to_string(result.cost) + ", optimum " + std::to_string(optimum);
+        const std::string evaluations = checkEdgeEvaluations(graph, recorded, result);
+        ASSERT_EQ(evaluations, "") << where;
+        rejectedChecks += recorded.rejected;
+        const double expected = optimum < c0 ? optimum : kInfinity;
+        // C0 = C* with real costs: summing the same path in another order may land one ulp
+        // below C0, a legitimate (if negligible) improvement.
+        const bool tie = sameCost(c0, optimum) && sameCost(result.cost, optimum);
+        if (isSound(policy)) {
+          ASSERT_TRUE(sameCost(result.cost, expected) || tie) << where;
+        }
+        if (std::isinf(result.cost)) {
+          ASSERT_TRUE(result.path.empty()) << where;
+          // Before any incumbent exists no condition can fire, so every policy finds a path.
+          if (std::isinf(c0)) {
+            ASSERT_TRUE(std::isinf(optimum)) << where;
           }
-          if (std::isinf(result.cost)) {
-            ASSERT_TRUE(result.path.empty()) << where;
-            // Before any incumbent exists no condition can fire, so every policy finds a path.
-            if (std::isinf(c0)) {
-              ASSERT_TRUE(std::isinf(optimum)) << where;
-            }
-            continue;
-          }
-          std::string why;
-          const double pathCost = checkedPathCost(graph, result.path, &why);
-          ASSERT_GE(pathCost, 0.0) << where << ": " << why;
-          ASSERT_TRUE(sameCost(pathCost, result.cost)) << where << ", path cost " << pathCost;
-          ASSERT_GE(result.cost, optimum * (1.0 - 1e-12)) << where;
-          ASSERT_LT(result.cost, c0) << where;
-          if (!sameCost(result.cost, optimum)) {
-            ++aboveOptimum;
-          }
+          continue;
+        }
+        std::string why;
+        const double pathCost = checkedPathCost(graph, result.path, &why);
+        ASSERT_GE(pathCost, 0.0) << where << ": " << why;
+        ASSERT_TRUE(sameCost(pathCost, result.cost)) << where << ", path cost " << pathCost;
+        ASSERT_GE(result.cost, optimum * (1.0 - 1e-12)) << where;
+        ASSERT_LT(result.cost, c0) << where;
+        if (!sameCost(result.cost, optimum)) {
+          ++aboveOptimum;
         }
       }
     }
@@ -156,6 +154,21 @@ TEST(Oracle, SoundPoliciesEqualDijkstraAndOthersReturnValidPathsNeverCheaper) {
   EXPECT_GT(unsolvable, 20u);
   EXPECT_GT(rejectedChecks, 1000u);  // invalid edges were met, so validity mattered
   RecordProperty("aboveOptimum", std::to_string(aboveOptimum));
+}
+
+std::string caseName(const ::testing::TestParamInfo<std::string>& info) {
+  std::string name = info.param;
+  for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Oracle, RegisteredPolicy, ::testing::ValuesIn(terminationPolicyNames()),
+                         caseName);
+
+// The oracle above holds the sound policies to Dijkstra: at least one must be registered, or it
+// would check nothing but validity.
+TEST(Oracle, SomeRegisteredPolicyIsHeldToTheOptimum) {
+  EXPECT_FALSE(soundTerminationPolicyNames().empty());
 }
 
 // MM-style keys (heuristic update on) meet in the middle: no expanded vertex has g > C*/2.

@@ -1,8 +1,13 @@
 // The search's contracts: policy registry, improvement callback, abort, degenerate inputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "DijkstraOracle.h"
 #include "RandomInstances.h"
@@ -42,20 +47,48 @@ TEST(Contract, EveryRegisteredNameBuildsAPolicyOfThatName) {
 }
 
 // MEET_SPEC Sec. 3 and Sec. 4: on weighted graphs exhaustive, meet-safe (TC1a) and mm are
-// sound; MEET's other conditions and the first intersection are not. Every test that picks
-// policies by isSound() relies on this split.
-TEST(Contract, EachRegisteredPolicySaysWhetherItIsSound) {
-  const std::vector<std::string> sound = soundTerminationPolicyNames();
-  EXPECT_EQ(sound, (std::vector<std::string>{"exhaustive", "meet-safe", "mm"}));
-  std::vector<std::string> unsound;
-  for (const std::string& name : terminationPolicyNames()) {
-    if (!makeTerminationPolicy(name)->isSound()) {
-      unsound.push_back(name);
-    }
+// sound; MEET's other conditions and the first intersection are not. The tests that pick
+// policies by isSound() (the oracles) rely on each built-in policy's answer; a policy added to
+// the registry states its own, which the oracle then holds it to.
+TEST(Contract, TheBuiltInPoliciesSayWhatTheSpecFindsAboutTheirSoundness) {
+  const std::map<std::string, bool> spec = {{"exhaustive", true},
+                                            {"meet-safe", true},
+                                            {"mm", true},
+                                            {"first-intersection", false},
+                                            {"meet", false},
+                                            {"meet-tc2", false},
+                                            {"first-intersection-then-meet", false}};
+  for (const auto& [name, sound] : spec) {
+    ASSERT_NE(terminationPolicies().lookup(name), nullptr) << name << " is not registered";
+    EXPECT_EQ(makeTerminationPolicy(name)->isSound(), sound) << name;
   }
-  EXPECT_EQ(unsound, (std::vector<std::string>{"first-intersection", "meet", "meet-tc2",
-                                               "first-intersection-then-meet"}));
-  EXPECT_EQ(sound.size() + unsound.size(), terminationPolicyNames().size());
+  const std::vector<std::string> soundNames = soundTerminationPolicyNames();
+  for (const std::string& name : terminationPolicyNames()) {
+    const bool listed = std::find(soundNames.begin(), soundNames.end(), name) != soundNames.end();
+    EXPECT_EQ(listed, makeTerminationPolicy(name)->isSound()) << name;
+  }
+}
+
+// The registry's own contract: names unique and one word, each entry builds a policy of its
+// name, and a program's registration is refused with an InputError when it breaks either.
+TEST(Contract, RegisteringAPolicyChecksItsNameAndItsFactory) {
+  const std::vector<std::string> names = terminationPolicyNames();
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
+  const auto expectRefused = [](TerminationPolicyEntry entry, const std::string& fragment) {
+    try {
+      registerTerminationPolicy(std::move(entry));
+      FAIL() << "registered";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  expectRefused({"meet-safe", "again", [] { return makeTerminationPolicy("meet-safe"); }},
+                "the name is taken");
+  expectRefused({"odd, name", "", [] { return makeTerminationPolicy("meet-safe"); }}, "one word");
+  expectRefused({"not-meet-safe", "", [] { return makeTerminationPolicy("meet-safe"); }},
+                "got 'meet-safe'");
+  expectRefused({"nothing", "", nullptr}, "got none");
+  EXPECT_EQ(terminationPolicyNames(), names);  // nothing refused was added
 }
 
 TEST(Contract, ExplicitGraphRejectsBadArcs) {

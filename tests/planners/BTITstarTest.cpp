@@ -15,8 +15,10 @@
 #include "algorithms/btitstar/TerminationPolicy.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "algorithms/planners/BTITstar.h"
+#include "algorithms/planners/GraphStrategies.h"
 #include "algorithms/planners/PlannerCommon.h"
 #include "common/Error.h"
+#include "common/Text.h"
 #include "tests/algorithms/TestSupport.h"
 #include "tests/planners/PlannerTestSupport.h"
 
@@ -277,10 +279,12 @@ TEST(BTITstarParameters, BadValuesNameTheParameterAndTheAllowedValues) {
                                  const std::string& fragment) {
     testing::expectRefused(planner, name, value, fragment);
   };
-  expectRefused("termination", "meat", "allowed: ");
+  expectRefused("termination", "meat", "termination: unknown termination policy 'meat' (known: ");
   expectRefused("heuristic_update", "maybe", "heuristic_update: must be 'on' or 'off'");
-  expectRefused("sampling", "sobol", "sampling: must be 'informed' or 'uniform'");
-  expectRefused("connection", "k-nn", "connection: must be 'r-disc' or 'k-nearest'");
+  expectRefused("sampling", "sobol",
+                "sampling: unknown sampling strategy 'sobol' (known: informed, uniform)");
+  expectRefused("connection", "k-nn",
+                "connection: unknown connection strategy 'k-nn' (known: r-disc, k-nearest)");
   expectRefused("samples_per_batch", "0", "samples_per_batch: must be >= 1");
   expectRefused("rewire_factor", "0.5", "rewire_factor: must be a finite number >= 1");
   expectRefused("collision_states", "0", "collision_states: must be >= 1");
@@ -302,8 +306,10 @@ TEST(BTITstarParameters, StringParametersListTheirAllowedValues) {
   const auto& params = planner.params().getParams();
   EXPECT_EQ(params.at("tree_reuse")->getRangeSuggestion(), "restart,persist");
   EXPECT_EQ(params.at("edge_evaluation")->getRangeSuggestion(), "eager,lazy");
-  EXPECT_EQ(params.at("sampling")->getRangeSuggestion(), "informed,uniform");
-  EXPECT_EQ(params.at("connection")->getRangeSuggestion(), "r-disc,k-nearest");
+  EXPECT_EQ(params.at("sampling")->getRangeSuggestion(),
+            joined(planners::samplingStrategies().names(), ","));
+  EXPECT_EQ(params.at("connection")->getRangeSuggestion(),
+            joined(planners::connectionStrategies().names(), ","));
   EXPECT_EQ(params.at("radius")->getRangeSuggestion(), "prm-star,reference");
   EXPECT_EQ(params.at("heuristic_update")->getRangeSuggestion(), "on,off");
   std::string policies;
@@ -456,7 +462,7 @@ TEST(BTITstarParameters, ComponentsAreParametersWithThePaperDefaults) {
   EXPECT_EQ(values.at("heuristic_update"), "on");
   EXPECT_EQ(values.at("sampling"), "informed");
   EXPECT_EQ(values.at("connection"), "r-disc");
-  EXPECT_EQ(values.at("samples_per_batch"), "100");
+  EXPECT_EQ(values.at("samples_per_batch"), "200");  // the paper's DI batch, as btit run's
   EXPECT_EQ(values.at("prune"), "1");
   EXPECT_EQ(values.at("collision_states"), "200");
   // The paper's algorithm (issue 10, item 8): persistent trees, eager checks, no inflation.

@@ -2,6 +2,7 @@
 # `btit run/validate/merge/export-ompl` end to end through the real binary (tiny experiments).
 add_executable(test_runner
   RunnerTestSupport.cpp
+  DefaultsAgreementTest.cpp
   DescriptorTest.cpp
   DeterminismTest.cpp
   PartsTest.cpp
