@@ -114,6 +114,7 @@ const std::vector<PlannerEntry>& plannerEntries() {
 }
 
 void registerPlanner(PlannerEntry entry) {
+  registry().checkName(entry);
   if (!entry.create) {
     throw InputError(describeInput("--planner", "",
                                    "cannot register planner '" + entry.name + "': no create()"));

@@ -200,7 +200,7 @@ def repetitions_note(entries):
             "order by `--run`).")
 
 
-def termination_section(times, prefix, title, plot_name, order):
+def termination_section(times, prefix, title, plot_name, order=()):
     data = family(times, prefix)
     if not data:
         return "", {}

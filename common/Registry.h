@@ -53,9 +53,9 @@ class Registry {
         field_, "", "unknown " + kind_ + " '" + name + "' (known: " + joined(names()) + ")"));
   }
 
-  /// Appends entry; an InputError when its name is empty, contains a comma or a space (names
-  /// are listed comma-separated in parameter ranges) or is taken.
-  void add(Entry entry) {
+  /// Whether entry could be added: an InputError when its name is empty, contains a comma or
+  /// a space (names are listed comma-separated in parameter ranges) or is taken.
+  void checkName(const Entry& entry) const {
     if (entry.name.empty() || entry.name.find_first_of(", \t\n") != std::string::npos) {
       throw InputError(describeInput(
           field_, "",
@@ -65,6 +65,11 @@ class Registry {
       throw InputError(describeInput(
           field_, "", "cannot register " + kind_ + " '" + entry.name + "': the name is taken"));
     }
+  }
+
+  /// Appends entry after checkName.
+  void add(Entry entry) {
+    checkName(entry);
     entries_.push_back(std::move(entry));
   }
 

@@ -78,6 +78,7 @@ const Registry<TerminationPolicyEntry>& terminationPolicies() {
 }
 
 void registerTerminationPolicy(TerminationPolicyEntry entry) {
+  registry().checkName(entry);
   const std::unique_ptr<TerminationPolicy> sample = entry.create ? entry.create() : nullptr;
   if (!sample || sample->name() != entry.name) {
     throw InputError(describeInput("termination", "",

@@ -74,6 +74,16 @@ class Report(unittest.TestCase):
         self.assertIn("| 333x | met |", text)
         self.assertRegex(text, r"steering <= 0.3 us per pair \(DI\) \| 400 ns \| \*\*not met\*\*")
 
+    def test_policies_come_in_the_registry_order_the_run_recorded_then_the_others(self):
+        rows = [(f"Termination/{p}/{n}", 30.0, {}) for n in (100, 1000)
+                for p in ("meet", "mm-naive", "my-policy", "exhaustive")]
+        text = self.render([run_of(rows, termination_policies="exhaustive,my-policy,meet")])
+        at = [text.index(f"| `{p}` |") for p in ("exhaustive", "my-policy", "meet", "mm-naive")]
+        self.assertEqual(at, sorted(at), text)  # mm-naive is not registered: after them
+        older = self.render([run_of(rows)])  # a run from before the context: by name
+        at = [older.index(f"| `{p}` |") for p in ("exhaustive", "meet", "mm-naive", "my-policy")]
+        self.assertEqual(at, sorted(at), older)
+
     def test_scaling_exponent_is_fitted_per_system(self):
         # Work (steering evaluations) grows as n^1.5 in lq, so the time per evaluation as n^0.5.
         rows = [(f"Scaling/di/{n}/iterations:3", 1e3 * n ** 1.2,

@@ -6,7 +6,9 @@
 // clock measured (planning_time, the improvements' times) and the re-steered trajectory (a
 // function of the waypoints, 2,600 states; scripts/same_plans.sh compares it between two
 // binaries). To pin a new plan: run it with --out, drop those fields, commit the file. A
-// parameter added later goes into the files with its default (BTIT*'s `radius`: prm-star).
+// parameter added later goes into the files with its default (BTIT*'s `radius`: prm-star); a
+// default changed later is given with its old value (the batch size of 100, since btit's
+// default became the paper's 200, issue 28).
 // The two BTIT* files' steering counters were updated once since, with no decision changed:
 // BTIT*'s arc costs stopped going through the graph's edge records (RandomGeometricGraph::
 // edgeCost), so an edge costed by two arc lists asks the steering model twice (its cache
@@ -69,14 +71,20 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         PinnedPlan{"lab_dir_btitstar",
                    "environments/worlds/lab_dir.problem.json --planner btitstar --seed 7 "
-                   "--set max_batches=10"},
+                   "--set max_batches=10 --set samples_per_batch=100"},
         PinnedPlan{"lab_dir_btitstar_lazy",
                    "environments/worlds/lab_dir.problem.json --planner btitstar --seed 7 "
-                   "--set max_batches=10 --set edge_evaluation=lazy --set tree_reuse=restart "
+                   "--set max_batches=10 --set samples_per_batch=100 "
+                   "--set edge_evaluation=lazy --set tree_reuse=restart "
                    "--set connection=k-nearest --set termination=mm"},
+        // The README's first figure (analysis/figures/lab_dir_btitstar.png) is this plan drawn
+        // by analysis/render.py: the README gives exactly these arguments.
+        PinnedPlan{"readme_lab_dir_btitstar",
+                   "environments/worlds/lab_dir.problem.json --planner btitstar --seed 7 "
+                   "--set max_batches=25"},
         PinnedPlan{"lab_dir_eitstar",
                    "environments/worlds/lab_dir.problem.json --planner eitstar --seed 7 "
-                   "--set max_batches=10"}),
+                   "--set max_batches=10 --set batch_size=100"}),
     [](const ::testing::TestParamInfo<PinnedPlan>& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -189,9 +189,10 @@ class BTITstarBatchOracle : public ::testing::TestWithParam<Group> {};
 TEST_P(BTITstarBatchOracle, EveryBatchEqualsDijkstraOnItsValidGraphInEveryMode) {
   const Group& group = GetParam();
   const auto problem = group.problem();
-  // The registry's sound policies (isSound()): exhaustive, meet-safe and mm.
+  // The registry's sound policies (isSound()): exhaustive, meet-safe and mm built in, and any
+  // sound policy added to the registry.
   const std::vector<std::string> soundPolicies = btitstar::soundTerminationPolicyNames();
-  ASSERT_EQ(soundPolicies.size(), 3u);
+  ASSERT_FALSE(soundPolicies.empty());
   Tally tally;
   for (const SampleSet& set : group.sets) {
     AdapterOptions options;

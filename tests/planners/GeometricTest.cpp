@@ -207,7 +207,7 @@ class GeometricOracle : public ::testing::TestWithParam<OracleCase> {};
 TEST_P(GeometricOracle, BTITstarOnAFixedSampleSetEqualsDijkstraOnTheSameGraph) {
   const OracleCase& param = GetParam();
   const std::vector<std::string> soundPolicies = btitstar::soundTerminationPolicyNames();
-  ASSERT_EQ(soundPolicies.size(), 3u);
+  ASSERT_FALSE(soundPolicies.empty());
   for (const std::string& policy : soundPolicies) {
     SCOPED_TRACE(policy);
     const Problem problem = boxProblem(param.dimension, param.seed, param.climb);

@@ -27,9 +27,11 @@ _BRIEFING = "sha" + "red"
 FORBIDDEN = ("../" + _BRIEFING, _BRIEFING + "/reference", _BRIEFING + "/DESIGN",
              _BRIEFING + "/seed", "/work/" + _BRIEFING)
 SKIPPED_DIRS = {".git", "results", "__pycache__"}
-# Where documents are cited: text files, but not fuzz inputs, committed results or data.
+# Where documents are cited: text files, but not fuzz inputs, committed results or data, nor
+# this check's own tests (whose trees cite missing documents on purpose).
 CITING = (".md", ".h", ".cpp", ".py", ".sh", ".cmake", ".txt", ".in")
-NOT_CITING = ("tests/fuzz/corpus/", "tests/fuzz/regressions/", "paper/results/")
+NOT_CITING = ("tests/fuzz/corpus/", "tests/fuzz/regressions/", "paper/results/",
+              "tests/repository/test_check_standalone.py")
 DOCUMENT = re.compile(r"[A-Za-z0-9_.{}/-]*[A-Za-z0-9_]\.md\b")
 CAPITALS = re.compile(r"[A-Z][A-Z0-9_]{2,}\.md")
 PLACEHOLDER = re.compile(r"-[A-Za-z-]*\s+$")  # "--setup FILE.md", "-o OUT.md"
