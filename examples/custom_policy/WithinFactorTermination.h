@@ -33,6 +33,17 @@ class WithinFactorTermination : public btit::btitstar::TerminationPolicy {
     }
     return std::nullopt;
   }
+  /// What the check compared, for a recording (`custom_btit plan --record`): C / w against the
+  /// smaller top key.
+  void explainCheck(const btit::btitstar::SearchState& state,
+                    const btit::btitstar::SideChoice& choice, btit::btitstar::CheckPhase phase,
+                    btit::btitstar::CheckValues& out) override {
+    if (phase == btit::btitstar::CheckPhase::BeforeExpansion &&
+        state.incumbentCost() < btit::kInfinity) {
+      out.add("k_min", choice.minKey());
+      out.add("C/w", state.incumbentCost() / kFactor);
+    }
+  }
 };
 
 /// Registers the policy with btit (before any planner is built).
