@@ -14,7 +14,8 @@ A cited document is a Markdown file named in a text file (documentation, code, s
 or to the root whenever its folder is one of the repository's (a path into results/, out/ or a
 temporary folder is an output, not a citation); a bare document name in capitals, such as
 `MEET_SPEC.md`, must be the name of some file of the repository (unless it is an option's
-placeholder value, `--setup FILE.md`).
+placeholder value, `--setup FILE.md`). A name that a script (.py, .sh, .cmake) mentions is taken
+for a file btit writes, such as a study's `REPLICATION.md`, and is not a citation.
 
 usage: check_standalone.py [ROOT]   (default: the repository containing this file)
 """
@@ -30,6 +31,7 @@ SKIPPED_DIRS = {".git", "results", "__pycache__"}
 # Where documents are cited: text files, but not fuzz inputs, committed results or data, nor
 # this check's own tests (whose trees cite missing documents on purpose).
 CITING = (".md", ".h", ".cpp", ".py", ".sh", ".cmake", ".txt", ".in")
+SCRIPTS = (".py", ".sh", ".cmake")  # where the names of written files appear
 NOT_CITING = ("tests/fuzz/corpus/", "tests/fuzz/regressions/", "paper/results/",
               "tests/repository/test_check_standalone.py")
 DOCUMENT = re.compile(r"[A-Za-z0-9_.{}/-]*[A-Za-z0-9_]\.md\b")
@@ -62,21 +64,31 @@ def missing_documents(root, files):
     folders |= {os.path.normpath(os.path.join(*p.split(os.sep)[:k]))
                 for p in folders for k in range(1, len(p.split(os.sep)))}
     names = {os.path.basename(f) for f in tracked}
-    hits = []
+    texts = {}
     for rel in files:
         if not rel.endswith(CITING) or rel.startswith(NOT_CITING):
             continue
         try:
             with open(os.path.join(root, rel), encoding="utf-8") as f:
-                lines = f.read().splitlines()
+                texts[rel] = f.read().splitlines()
         except (OSError, UnicodeDecodeError):
             continue
+    written = {os.path.normpath(m.group(0).rstrip("."))
+               for rel, lines in texts.items() if rel.endswith(SCRIPTS)
+               and os.path.basename(rel) != "check_standalone.py"
+               for line in lines for m in DOCUMENT.finditer(line)}
+    written_names = {os.path.basename(w) for w in written}
+    hits = []
+    for rel, lines in texts.items():
         here = os.path.dirname(rel)
         for number, line in enumerate(lines, 1):
             for match in DOCUMENT.finditer(line):
                 cited = match.group(0).rstrip(".")
                 if "{" in cited or "://" in line[max(0, match.start() - 8):match.start() + 1]:
                     continue
+                if os.path.normpath(cited) in written or ("/" not in cited
+                                                          and cited in written_names):
+                    continue  # a file a script writes (an output), not a document
                 if "/" in cited:
                     candidates = [os.path.normpath(os.path.join(here, cited)),
                                   os.path.normpath(cited)]

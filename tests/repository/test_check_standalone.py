@@ -50,6 +50,17 @@ class CitedDocuments(unittest.TestCase):
             "scripts/run.sh": "report > \"$out/README.md\"",
         }), [])
 
+    def test_a_name_a_script_writes_is_an_output(self):
+        self.assertEqual(self.missing({
+            "docs/SPEC.md": "",
+            "scripts/study.sh": "replicate > \"$out/REPLICATION.md\"; cp x paper/replication.md",
+            "README.md": "the study's REPLICATION.md and paper/replication.md",
+        }), [])
+        hits = self.missing({"docs/SPEC.md": "", "scripts/study.sh": "echo REPLICATION.md",
+                             "README.md": "REPLICATION.md, DESIGN.md"})
+        self.assertEqual([h.split(":")[0] + " " + h.split("'")[1] for h in hits],
+                         ["README.md DESIGN.md"], hits)
+
     def test_fuzz_inputs_and_results_cite_nothing(self):
         self.assertEqual(self.missing({
             "docs/SPEC.md": "",
