@@ -90,6 +90,7 @@ add_subdirectory(dynamics)
 add_subdirectory(environments)
 add_subdirectory(algorithms/btitstar)
 add_subdirectory(algorithms/eitstar)
+add_subdirectory(algorithms/recording)
 add_subdirectory(algorithms)
 add_subdirectory(algorithms/planners)
 

@@ -1,11 +1,19 @@
 #include "algorithms/PlanningRun.h"
 
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
 #include <string>
+
+#include "algorithms/planners/BTITstar.h"
+#include "algorithms/planners/EITstar.h"
 
 namespace btit::algorithms {
 
@@ -28,13 +36,123 @@ Counters countersOf(kinodynamic::KinodynamicSetup& setup) {
           setup.collisionChecker()->checks()};
 }
 
+// A recording of a planner that does not report its own events (any OMPL planner but btit's):
+// its graph (getPlannerData) as snapshots, each one a batch of vertices, pruned vertices and
+// one tree of edges, and its improvements' paths. A vertex is known by the exact bits of its
+// state, so one that stays in the graph keeps its id from snapshot to snapshot.
+class GraphSnapshots {
+ public:
+  GraphSnapshots(PlannerEvents& events, const ompl::base::PlannerPtr& planner)
+      : events_(events), planner_(planner), si_(planner->getSpaceInformation()) {
+    const auto& properties = planner->getPlannerProgressProperties();
+    const auto batches = properties.find("batches INTEGER");
+    if (batches != properties.end()) batches_ = batches->second;
+  }
+
+  // At every evaluation of the termination condition (elapsed: seconds since solve started):
+  // a snapshot when the planner's batch count changed (read at most once per millisecond) or,
+  // without one, every 0.1 s.
+  void poll(double elapsed) {
+    if (elapsed < nextRead_) return;
+    if (batches_) {
+      nextRead_ = elapsed + 0.001;
+      const std::string count = batches_();
+      if (count == lastBatches_) return;
+      lastBatches_ = count;
+    } else {
+      nextRead_ = elapsed + 0.1;
+    }
+    snapshot();
+  }
+
+  // A new solution of cost (its states start first): a snapshot, then the incumbent.
+  void improved(double cost, const std::vector<const ompl::base::State*>& states) {
+    if (!(cost < best_)) return;  // seen already (the callback and the poll both see it)
+    best_ = cost;
+    snapshot();
+    std::vector<VertexId> path;
+    for (const auto* state : states) path.push_back(idOf(state));
+    events_.improved(cost, path);
+    events_.met(SearchSide::Forward, path.size() > 1 ? path[path.size() - 2] : kNoVertex,
+                path.back(), cost, true);
+  }
+
+  // Every vertex and edge of the planner's graph now.
+  void snapshot() {
+    ompl::base::PlannerData data(si_);
+    planner_->getPlannerData(data);
+    events_.batchStarted(snapshots_++, best_, std::numeric_limits<double>::quiet_NaN(), 0);
+    std::vector<VertexId> ids(data.numVertices(), kNoVertex);
+    std::set<VertexId> present;
+    for (unsigned int i = 0; i < data.numVertices(); ++i) {
+      const ompl::base::State* state = data.getVertex(i).getState();
+      if (state == nullptr) continue;
+      ids[i] = idOf(state);
+      present.insert(ids[i]);
+    }
+    for (auto it = byState_.begin(); it != byState_.end();) {
+      if (present.count(it->second) == 0) {
+        events_.vertexPruned(it->second);  // ids are never reused: the state gets a new one
+        it = byState_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    events_.treeCleared(SearchSide::Forward);
+    std::vector<unsigned int> targets;
+    for (unsigned int i = 0; i < data.numVertices(); ++i) {
+      if (ids[i] == kNoVertex) continue;
+      if (data.isStartVertex(i)) events_.reached(SearchSide::Forward, ids[i], kNoVertex, 0.0);
+      data.getEdges(i, targets);
+      for (unsigned int j : targets) {
+        if (j < ids.size() && ids[j] != kNoVertex) {
+          events_.reached(SearchSide::Forward, ids[j], ids[i],
+                          std::numeric_limits<double>::quiet_NaN());
+        }
+      }
+    }
+  }
+
+ private:
+  VertexId idOf(const ompl::base::State* state) {
+    si_->getStateSpace()->copyToReals(values_, state);
+    const auto [it, added] = byState_.emplace(values_, next_);
+    if (added) {
+      events_.vertexAdded(next_, values_);
+      ++next_;
+    }
+    return it->second;
+  }
+
+  PlannerEvents& events_;
+  ompl::base::PlannerPtr planner_;
+  ompl::base::SpaceInformationPtr si_;
+  std::function<std::string()> batches_;
+  std::string lastBatches_;
+  double nextRead_ = 0.0;
+  double best_ = std::numeric_limits<double>::infinity();
+  std::uint64_t snapshots_ = 0;
+  std::map<std::vector<double>, VertexId> byState_;
+  VertexId next_ = 0;
+  std::vector<double> values_;
+};
+
+// The states of a solution path, start to goal.
+std::vector<const ompl::base::State*> pathStates(const ompl::base::PathPtr& path) {
+  auto* geometric = path->as<ompl::geometric::PathGeometric>();
+  return {geometric->getStates().begin(), geometric->getStates().end()};
+}
+
 // Records the costs a planner reports into an outcome, with their times since start() and the
 // motions checked by then: from the intermediate-solution callback (record) and from the
 // problem definition's solutions (poll, see runPlanner).
 class CostRecorder {
  public:
-  CostRecorder(kinodynamic::KinodynamicSetup& setup, RunOutcome& outcome)
-      : setup_(setup), outcome_(outcome), motionsBefore_(setup.motionValidator()->motionChecks()) {}
+  CostRecorder(kinodynamic::KinodynamicSetup& setup, RunOutcome& outcome, GraphSnapshots* snapshots)
+      : setup_(setup),
+        outcome_(outcome),
+        motionsBefore_(setup.motionValidator()->motionChecks()),
+        snapshots_(snapshots) {}
 
   // Times are measured from now on.
   void start() { started_ = Clock::now(); }
@@ -71,8 +189,11 @@ class CostRecorder {
     // The problem definition keeps its solutions best first.
     for (const auto& solution : pdef->getSolutions()) {
       if (!solution.approximate_) {
-        record(solution.opt_ ? solution.cost_.value()
-                             : solution.path_->cost(pdef->getOptimizationObjective()).value());
+        const double cost = solution.opt_
+                                ? solution.cost_.value()
+                                : solution.path_->cost(pdef->getOptimizationObjective()).value();
+        record(cost);
+        if (snapshots_) snapshots_->improved(cost, pathStates(solution.path_));
         return;
       }
     }
@@ -84,6 +205,7 @@ class CostRecorder {
   const std::uint64_t motionsBefore_;
   Clock::time_point started_ = Clock::now();
   std::size_t solutionsSeen_ = 0;
+  GraphSnapshots* snapshots_;
 };
 
 // The states of the problem definition's solution path, start to goal.
@@ -108,7 +230,7 @@ ompl::base::PlannerTerminationCondition deadlineIn(double seconds) {
 }
 
 RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::PlannerPtr& planner,
-                      const ompl::base::PlannerTerminationCondition& limit) {
+                      const ompl::base::PlannerTerminationCondition& limit, PlannerEvents* events) {
   const auto& pdef = setup.problemDefinition();
   RunOutcome outcome;
   const Counters before = countersOf(setup);
@@ -118,28 +240,54 @@ RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::Pl
   planner->setProblemDefinition(pdef);
   planner->setup();
 
-  CostRecorder recorder(setup, outcome);
+  // btit's planners report their own events; any other is recorded by snapshots of its graph.
+  auto* btitstar = dynamic_cast<planners::BTITstar*>(planner.get());
+  auto* eitstar = dynamic_cast<planners::EITstar*>(planner.get());
+  std::optional<GraphSnapshots> snapshots;
+  if (events != nullptr) {
+    if (btitstar != nullptr) {
+      btitstar->setEvents(events);
+    } else if (eitstar != nullptr) {
+      eitstar->setEvents(events);
+    } else {
+      snapshots.emplace(*events, planner);
+    }
+  }
+  GraphSnapshots* graph = snapshots ? &*snapshots : nullptr;
+
+  CostRecorder recorder(setup, outcome, graph);
   pdef->setIntermediateSolutionCallback(
-      [&recorder](const ompl::base::Planner*, const std::vector<const ompl::base::State*>&,
-                  const ompl::base::Cost cost) { recorder.record(cost.value()); });
+      [&recorder, graph](const ompl::base::Planner*,
+                         const std::vector<const ompl::base::State*>& states,
+                         const ompl::base::Cost cost) {
+        recorder.record(cost.value());
+        if (graph) graph->improved(cost.value(), states);
+      });
   const ompl::base::PlannerTerminationCondition condition([&] {
     recorder.poll();
+    if (graph) graph->poll(recorder.elapsed());
     return limit();
   });
   setup.objective()->setSamplingStop([&limit] { return limit(); });
 
+  if (events != nullptr) events->runStarted();
   recorder.start();
   const auto status = planner->solve(condition);
   outcome.planningTime = recorder.elapsed();
   recorder.poll();
+  if (btitstar != nullptr && events != nullptr) btitstar->setEvents(nullptr);
+  if (eitstar != nullptr && events != nullptr) eitstar->setEvents(nullptr);
 
   setup.objective()->setSamplingStop({});
   pdef->setIntermediateSolutionCallback({});
 
   outcome.solved = status == ompl::base::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
   if (outcome.solved && outcome.improvements.empty()) {
-    recorder.record(pdef->getSolutionPath()->cost(pdef->getOptimizationObjective()).value());
+    const double cost = pdef->getSolutionPath()->cost(pdef->getOptimizationObjective()).value();
+    recorder.record(cost);
+    if (graph) graph->improved(cost, pathStates(pdef->getSolutionPath()));
   }
+  if (graph) graph->snapshot();
   if (outcome.solved) {
     outcome.waypoints = solutionWaypoints(setup);
   }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
+#include "common/SearchEvents.h"
 
 namespace btit::algorithms {
 
@@ -63,7 +64,15 @@ ompl::base::PlannerTerminationCondition deadlineIn(double seconds);
 /// iteration. A planner that reports neither way (RRTConnect) has its solution recorded when
 /// solve() returns.
 /// The informed samplers of setup stop as soon as limit holds.
+///
+/// events (null: none) receives the run's events for a recording (`btit plan --record`,
+/// docs/RECORDING.md): BTIT* and EIT* send their own (setEvents); any other planner's graph is
+/// read through getPlannerData and sent as vertices, pruned vertices and one tree of edges (the
+/// Forward side) per snapshot, with each improvement's path: a snapshot each time the planner's
+/// "batches" progress property changes (read at most once per millisecond), every 0.1 s for a
+/// planner without one, at each improvement and when solve() returns.
 RunOutcome runPlanner(kinodynamic::KinodynamicSetup& setup, const ompl::base::PlannerPtr& planner,
-                      const ompl::base::PlannerTerminationCondition& limit);
+                      const ompl::base::PlannerTerminationCondition& limit,
+                      PlannerEvents* events = nullptr);
 
 }  // namespace btit::algorithms

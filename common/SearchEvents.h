@@ -59,7 +59,9 @@ class SearchEvents {
   virtual void detached(SearchSide side, VertexId v) = 0;
   /// Expanding x on side reached y, which the other tree holds: a path of cost through y;
   /// improving when cheaper than the incumbent (BTIT*, Alg. 2 l. 14; EIT*: the forward tree
-  /// reached a goal, the reverse tree's root, more cheaply).
+  /// reached a goal, the reverse tree's root, more cheaply). An improving meeting comes right
+  /// after the improved() it made (a replay shows that incumbent at the meeting's step), or,
+  /// when a lazy check rejected it, after that check.
   virtual void met(SearchSide side, VertexId x, VertexId y, double cost, bool improving) = 0;
   /// A new incumbent: its cost and its vertices, start first.
   virtual void improved(double cost, const std::vector<VertexId>& path) = 0;

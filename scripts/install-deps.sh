@@ -9,12 +9,14 @@ packages=(
   libboost-program-options-dev ompl-demos
   libeigen3-dev libfcl-dev libccd-dev libceres-dev
   libbenchmark-dev libgtest-dev libgmock-dev googletest
-  nlohmann-json3-dev
+  nlohmann-json3-dev zlib1g-dev
   python3 python3-numpy python3-scipy python3-matplotlib
   sqlite3 parallel
   clang-format
   # scripts/slurm-local.sh and the Slurm test (tests/slurm/): a single-node cluster
   slurm-wlm munge
+  # the browser test of btit view (CTest label browser): headless Chromium through Selenium
+  chromium chromium-driver python3-selenium
   # scripts/fuzz.sh: clang++-14, libFuzzer and the sanitizer runtimes, llvm-symbolizer
   clang-14 libclang-rt-14-dev llvm-14
 )

@@ -41,6 +41,15 @@ add_test(NAME repository.reproduce
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(repository.reproduce PROPERTIES TIMEOUT 900)
 
+# The page of `btit view` in headless Chromium (docs/RECORDING.md): two recorded plans, the
+# page from file://, the first meeting's step and cost, both tree colours in the canvas, no
+# console error; screenshots into the build tree.
+add_test(NAME view.browser
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/view/test_view_browser.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(view.browser PROPERTIES LABELS browser TIMEOUT 600
+  ENVIRONMENT "BTIT_BINARY=$<TARGET_FILE:btit>;BTIT_SOURCE_DIR=${PROJECT_SOURCE_DIR};BTIT_TEST_OUT=${PROJECT_BINARY_DIR}/tests/view")
+
 # The repository stands alone: no file reads, links or cites a path outside it.
 add_test(NAME repository.standalone
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/repository/check_standalone.py

@@ -290,10 +290,10 @@ BidirectionalSearch::ExpansionEnd BidirectionalSearch::repair(SearchResult& resu
       resetAndRederive();  // v's path used the new invalid edge, so v is re-tested too
       continue;
     }
+    acceptMeeting(std::move(path), join, result);
     if (options_.events) {
       options_.events->met(sideOf(d), s.parent(d, v), v, g + gOther, true);
     }
-    acceptMeeting(std::move(path), join, result);
     bool stop = false;
     {
       HookTimer timer(hookClock_, kMeeting);
@@ -416,9 +416,13 @@ std::optional<BidirectionalSearch::ExpansionEnd> BidirectionalSearch::meet(Direc
                                                                            bool improving,
                                                                            SearchResult& result) {
   SearchState& s = *state_;
-  if (options_.events) {
-    options_.events->met(sideOf(d), x, y, cost, improving);
-  }
+  // The meeting's event comes after the incumbent it made (a replay then shows that incumbent
+  // at the meeting's step), or after the check that rejected it (lazy).
+  const auto recordMeeting = [&] {
+    if (options_.events) {
+      options_.events->met(sideOf(d), x, y, cost, improving);
+    }
+  };
   if (improving) {
     VertexId join = kNoVertex;
     std::vector<VertexId> path = meetingPath(y, join);
@@ -426,6 +430,7 @@ std::optional<BidirectionalSearch::ExpansionEnd> BidirectionalSearch::meet(Direc
       if (aborted_) {
         return ExpansionEnd::Aborted;  // the candidate is neither accepted nor rejected
       }
+      recordMeeting();
       ++result.lazyRepairs;  // the candidate had an invalid edge
       if (options_.lazyRecovery == LazyRecovery::Rerun) {
         return ExpansionEnd::CandidateRejected;  // LazySP: search again with what we know
@@ -438,6 +443,7 @@ std::optional<BidirectionalSearch::ExpansionEnd> BidirectionalSearch::meet(Direc
     }
     acceptMeeting(std::move(path), join, result);  // Alg. 2 l. 17
   }
+  recordMeeting();
   bool stop = false;
   {
     HookTimer timer(hookClock_, kMeeting);

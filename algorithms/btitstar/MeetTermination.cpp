@@ -258,7 +258,7 @@ void MeetTermination::explainCheck(const SearchState& state, const SideChoice& c
     out.add("k_min", choice.minKey());
     if (conditions_.tc1b) {
       out.add("k_other", otherTopKey_);
-      out.add("other_pivotal", otherTopPivotal_ ? 1.0 : 0.0);
+      out.add("other_pivotal?", otherTopPivotal_ ? 1.0 : 0.0);
     }
     const VertexId tF = choice.top[0];
     const VertexId tB = choice.top[1];
@@ -275,8 +275,8 @@ void MeetTermination::explainCheck(const SearchState& state, const SideChoice& c
   }
   out.add("Sk", bestSuccessorKey_);
   out.add("Sf", bestSuccessorF_);
-  out.add("past_midpoint", snapshot_.pastMidpoint ? 1.0 : 0.0);
-  out.add("refined", refine_[index(choice.side)] ? 1.0 : 0.0);
+  out.add("past_midpoint?", snapshot_.pastMidpoint ? 1.0 : 0.0);
+  out.add("refined?", refine_[index(choice.side)] ? 1.0 : 0.0);
 }
 
 }  // namespace btit::btitstar

@@ -68,9 +68,9 @@ class MeetTermination : public TerminationPolicy {
   std::optional<StopReason> afterExpansion(const SearchState& state, Direction d,
                                            VertexId x) override;
   /// Once C < inf. Before an expansion: TC1a's "k_min"; with TC1b the other top's key
-  /// "k_other" and "other_pivotal" (1 or 0); with TC2 and two tops "gF+gB+eps". After an
+  /// "k_other" and "other_pivotal?" (1 or 0); with TC2 and two tops "gF+gB+eps". After an
   /// expansion that tested TC3-TC6: the best new child's key "Sk" and f "Sf", and the flags
-  /// "past_midpoint" and "refined" (1 or 0) that select among the certificates.
+  /// "past_midpoint?" and "refined?" (1 or 0) that select among the certificates.
   void explainCheck(const SearchState& state, const SideChoice& choice, CheckPhase phase,
                     CheckValues& out) override;
 

@@ -56,7 +56,9 @@ enum class CheckPhase {
 
 /// The values a termination check compared with the incumbent cost C, by name (e.g. TC1a's
 /// smaller top key "k_min"), as a policy explains them for a recording (`btit plan --record`).
-/// Names are string literals; a policy adds at most kCapacity values (more are dropped).
+/// Names are string literals; a name ending in '?' is a flag (1 or 0) that selects a condition
+/// rather than a value compared with C. A policy adds at most kCapacity values (more are
+/// dropped).
 struct CheckValues {
   /// The most values one check may explain.
   static constexpr std::size_t kCapacity = 6;

@@ -33,6 +33,7 @@ void EffortSearch::adopt() {
       if (x.start) {
         x.g = 0.0;
         x.forwardParent = kNoVertex;
+        if (events_) events_->reached(SearchSide::Forward, v, kNoVertex, 0.0);
       }
     }
     x.hg = kInfinity;
@@ -44,6 +45,7 @@ void EffortSearch::adopt() {
 }
 
 void EffortSearch::startBatch() {
+  if (events_) events_->searchStarted(bestCost_);
   adopt();
   ++batches_;
   sparseLevel_ = std::max(1, options_.initialSparseLevel);
@@ -110,7 +112,7 @@ double EffortSearch::remaining(VertexId a, VertexId b) {
   return static_cast<double>(std::max(0, graph_.fullChecks(a, b) - done));
 }
 
-bool EffortSearch::checkedValid(VertexId a, VertexId b, int level) {
+bool EffortSearch::checkedValid(VertexId a, VertexId b, int level, SearchSide side) {
   EdgeRecord& rec = records_[pairKey(a, b)];
   if (rec.status == EdgeStatus::Whitelisted) return true;
   if (rec.status == EdgeStatus::Blacklisted) return false;
@@ -126,12 +128,14 @@ bool EffortSearch::checkedValid(VertexId a, VertexId b, int level) {
     if (firstInvalid < target) {
       rec.status = EdgeStatus::Blacklisted;
       ++counters_.edgesBlacklisted;
+      if (events_) events_->edgeChecked(side, a, b, false);
       return false;
     }
   }
   if (rec.checksDone >= full) {
     rec.status = EdgeStatus::Whitelisted;
     ++counters_.edgesWhitelisted;
+    if (events_) events_->edgeChecked(side, a, b, true);
   }
   return true;
 }
@@ -200,6 +204,7 @@ std::size_t EffortSearch::expandReverse(VertexId s, VertexId exclude, bool filte
 void EffortSearch::restartReverse() {
   reverse_.clear();
   ++reverseTag_;
+  if (events_) events_->treeCleared(SearchSide::Backward);
   // Every vertex is open again.
   openTargets_ = forward_.size();
   for (VertexId goal : graph_.goals()) {
@@ -208,6 +213,7 @@ void EffortSearch::restartReverse() {
     x.reverseTag = reverseTag_;
     x.hr = x.er = x.fr = 0.0;
     x.reverseParent = kNoVertex;
+    if (events_) events_->reached(SearchSide::Backward, goal, kNoVertex, 0.0);
   }
   for (VertexId goal : graph_.goals()) {
     if (vertices_[goal].alive && expandReverse(goal, kNoVertex, false) == 0) close(goal);
@@ -222,8 +228,10 @@ void EffortSearch::rebuildForwardKeys() {
 }
 
 void EffortSearch::reverseStep() {
+  const double key = events_ ? reverse_.minK1() : 0.0;
   const auto [s, t] = reverse_.pop();
   ++counters_.reverseSteps;
+  if (events_) events_->expanded(SearchSide::Backward, s, vertices_[s].hr, key);
   close(s);
   if (inReverseTree(t) && vertices_[t].reverseParent == s) {
     if (expandReverse(t, s, true) == 0) close(t);
@@ -232,7 +240,7 @@ void EffortSearch::reverseStep() {
   // The cheap test first: a sparse check is spent only on an edge that would improve t.
   const double hr = vertices_[s].hr + graph_.heuristicCost(t, s);
   if (!(hr < reverseCostToGo(t))) return;
-  const bool valid = checkedValid(t, s, sparseLevel_);
+  const bool valid = checkedValid(t, s, sparseLevel_, SearchSide::Backward);
   // The check changed rem(t => s), part of the queued forward edge's effort.
   if (forward_.contains(t, s)) forward_.insertOrUpdate(t, s, forwardKeys(t, s));
   if (!valid) return;
@@ -246,12 +254,16 @@ void EffortSearch::reverseStep() {
   target.hr = hr;
   target.er = std::min(target.er, source.er + graph_.estimatedCost(t, s));
   target.fr = std::min(target.fr, source.fr + remaining(t, s));
+  if (events_) events_->reached(SearchSide::Backward, t, s, hr);
   refreshForwardInto(t);
   if (expandReverse(t, s, true) == 0) close(t);
 }
 
 void EffortSearch::forwardStep() {
   const auto [u, v] = forward_.front(epsilon_);
+  if (events_) {
+    events_->expanded(SearchSide::Forward, u, vertices_[u].g, forward_.keys(u, v).lowerBound);
+  }
   forwardErase(u, v);
   ++counters_.forwardSteps;
   Vertex& target = vertices_[v];
@@ -264,7 +276,7 @@ void EffortSearch::forwardStep() {
   const double h = graph_.heuristicCost(u, v);
   if (!(gu + h < target.g)) return;
   if (!(gu + h + reverseCostToGo(v) < bestCost_)) return;  // lb >= c_best: cannot help
-  if (!checkedValid(u, v, graph_.fullChecks(u, v))) {
+  if (!checkedValid(u, v, graph_.fullChecks(u, v), SearchSide::Forward)) {
     // Only the motion u => v failed: the reverse tree used it iff v is u's reverse parent
     // (EIT_SPEC Sec. 3.4 item 4).
     if (inReverseTree(u) && vertices_[u].reverseParent == v) {
@@ -286,6 +298,7 @@ void EffortSearch::forwardStep() {
   target.parentCost = cost;
   target.g = g;
   vertices_[u].children.push_back(v);
+  if (events_) events_->reached(SearchSide::Forward, v, u, g);
   // v's subtree gets cheaper: every changed vertex is re-expanded with its new keys (EIT_SPEC
   // Sec. 5, stale forward keys), every goal in it may improve the solution.
   std::vector<VertexId> changed{v};
@@ -312,6 +325,11 @@ void EffortSearch::updateSolution(VertexId goal) {
   bestPath_ = pathFromRoot(
       goal, [this](VertexId x) { return vertices_[x].forwardParent; }, vertices_.size() + 1);
   if (epsilon_ == kInfinity) epsilon_ = 1.0;
+  if (events_) {
+    // The meeting after the incumbent it made, as BTIT*'s (common/SearchEvents.h).
+    events_->improved(bestCost_, bestPath_);
+    events_->met(SearchSide::Forward, vertices_[goal].forwardParent, goal, g, true);
+  }
   if (onSolution_) onSolution_(bestCost_, bestPath_);
 }
 
@@ -328,6 +346,7 @@ void EffortSearch::detach(VertexId v) {
     w.children.clear();
     w.forwardParent = kNoVertex;
     w.g = kInfinity;
+    if (events_) events_->detached(SearchSide::Forward, subtree[i]);
   }
 }
 

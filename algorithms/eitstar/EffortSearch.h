@@ -11,6 +11,7 @@
 
 #include "algorithms/eitstar/EffortGraph.h"
 #include "algorithms/eitstar/Queues.h"
+#include "common/SearchEvents.h"
 
 namespace btit::eitstar {
 
@@ -65,6 +66,12 @@ class EffortSearch {
 
   /// Sets the improvement callback.
   void setSolutionCallback(SolutionCallback callback) { onSolution_ = std::move(callback); }
+  /// Sends the searches' events to events (docs/RECORDING.md; null, the default: none). Forward
+  /// is the forward tree, Backward the reverse tree; an "expansion" is an edge taken from a
+  /// queue (its source, that source's g or h^_r, the edge's lower bound or k1); an edge check
+  /// is reported when it found the edge invalid or completed it valid (a sparse check that
+  /// passed is not); reaching a goal more cheaply is a meeting.
+  void setEvents(SearchEvents* events) { events_ = events; }
   /// Adopts new vertices, resets the sparse level, restarts the reverse search and reseeds the
   /// forward queue from the starts (EIT_SPEC Sec. 3.2 improveApproximation).
   void startBatch();
@@ -155,7 +162,7 @@ class EffortSearch {
   ForwardKeys forwardKeys(VertexId u, VertexId v);
   void refreshForwardInto(VertexId v);
   double remaining(VertexId a, VertexId b);
-  bool checkedValid(VertexId a, VertexId b, int level);
+  bool checkedValid(VertexId a, VertexId b, int level, SearchSide side);
   void updateSolution(VertexId goal);
   void detach(VertexId v);
   void forwardInsert(VertexId u, VertexId v, const ForwardKeys& keys);
@@ -166,6 +173,7 @@ class EffortSearch {
   EffortGraph& graph_;
   SearchOptions options_;
   SolutionCallback onSolution_;
+  SearchEvents* events_ = nullptr;
   std::vector<Vertex> vertices_;
   std::unordered_map<std::uint64_t, EdgeRecord> records_;
   ForwardQueue forward_;

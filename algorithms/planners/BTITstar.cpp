@@ -491,6 +491,7 @@ ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
     rgg_->addRoot(si_->cloneState(start));
     rgg_->addRoot(si_->cloneState(goal));
     addHeuristics();
+    recordVertices(0);
   }
 
   // Before the first batch, search the complete graph of the two roots: a valid direct
@@ -499,6 +500,7 @@ ob::PlannerStatus BTITstar::solve(const ob::PlannerTerminationCondition& ptc) {
   if (!rootsSearched_) {
     rootsSearched_ = true;
     rgg_->useCompleteGraph();
+    if (events_) events_->batchStarted(0, bestCost_, rgg_->radius(), rgg_->k());
     search(ptc);
   }
   // As OMPL's optimizing planners: stop when the objective is satisfied, or when nothing can
@@ -525,6 +527,7 @@ void BTITstar::search(const ob::PlannerTerminationCondition& ptc) {
     options.heuristicUpdate = heuristicUpdate_;
     options.treeReuse = treeReuse_;
     options.edgeEvaluation = edgeEvaluation_;
+    options.events = events_;
     // The search object may outlive this solve() (persist): it reads the current condition.
     options.abort = [this] { return interrupted(); };
     options.onImprovement = [this](double cost, const std::vector<VertexId>& path,
@@ -581,9 +584,31 @@ bool BTITstar::addBatch(const ob::PlannerTerminationCondition& ptc) {
            best;
   };
   if (!rgg_->sampleBatch(samplesPerBatch_, best, ptc, admit)) return false;
+  const std::size_t first = rgg_->vertexCount();
   rgg_->commitBatch(best);
   addHeuristics();
+  if (events_) {
+    // The neighbourhood in use: r-disc's radius, or k-nearest's k.
+    events_->batchStarted(batches_ + 1, best,
+                          useKNearest_ ? std::numeric_limits<double>::quiet_NaN() : rgg_->radius(),
+                          useKNearest_ ? rgg_->k() : 0);
+    recordVertices(first);
+  }
   return true;
+}
+
+void BTITstar::recordVertices(std::size_t first) {
+  if (!events_) return;
+  std::vector<double> values;
+  for (std::size_t v = first; v < rgg_->vertexCount(); ++v) {
+    si_->getStateSpace()->copyToReals(values, rgg_->state(static_cast<VertexId>(v)));
+    events_->vertexAdded(static_cast<VertexId>(v), values);
+  }
+}
+
+void BTITstar::setEvents(PlannerEvents* events) {
+  events_ = events;
+  if (search_) search_->setEvents(events);  // a persistent search keeps its trees
 }
 
 void BTITstar::prune() {
@@ -594,6 +619,9 @@ void BTITstar::prune() {
       rgg_->prune([this](VertexId v) { return !(costFromStart_[v] + costToGoal_[v] < bestCost_); });
   graph_->release(pruned);
   prunedAt_ = bestCost_;
+  if (events_) {
+    for (VertexId v : pruned) events_->vertexPruned(v);
+  }
 }
 
 void BTITstar::getPlannerData(ob::PlannerData& data) const {

@@ -14,6 +14,7 @@
 #include "algorithms/btitstar/SearchGraph.h"
 #include "algorithms/btitstar/SearchModes.h"
 #include "algorithms/planners/RandomGeometricGraph.h"
+#include "common/SearchEvents.h"
 
 namespace btit::planners {
 
@@ -122,6 +123,10 @@ class BTITstar : public ompl::base::Planner {
 
   /// Incumbent cost (infinity before the first solution).
   double bestCost() const { return bestCost_; }
+  /// Sends the run's events to events (`btit plan --record`, docs/RECORDING.md): the graph's
+  /// vertices, batches and pruning, and every event of the searches. Null (the default): none,
+  /// at no cost. events must outlive the calls of solve() that use it.
+  void setEvents(PlannerEvents* events);
 
  private:
   class Graph;
@@ -162,6 +167,10 @@ class BTITstar : public ompl::base::Planner {
   const ompl::base::PlannerTerminationCondition* currentPtc_ = nullptr;
   // Whether the condition of the search in progress has fired (false outside a search).
   bool interrupted() const { return currentPtc_ != nullptr && (*currentPtc_)(); }
+
+  PlannerEvents* events_ = nullptr;
+  // Tells events_ about the vertices from first on (their states).
+  void recordVertices(std::size_t first);
 
   double bestCost_;
   double prunedAt_;

@@ -199,6 +199,7 @@ void EITstar::createSearch() {
   search_ = std::make_unique<eitstar::EffortSearch>(*graph_, options);
   search_->setSolutionCallback(
       [this](double cost, const std::vector<VertexId>& path) { recordImprovement(cost, path); });
+  search_->setEvents(events_);
   started_ = false;
 }
 
@@ -222,7 +223,20 @@ VertexId EITstar::addRoot(ob::State* state, bool start, bool goal) {
   vertices_[id] = {start, goal};
   if (start) starts_.push_back(id);
   if (goal) goals_.push_back(id);
+  recordVertex(id);
   return id;
+}
+
+void EITstar::recordVertex(VertexId v) {
+  if (!events_) return;
+  std::vector<double> values;
+  si_->getStateSpace()->copyToReals(values, rgg_->state(v));
+  events_->vertexAdded(v, values);
+}
+
+void EITstar::setEvents(PlannerEvents* events) {
+  events_ = events;
+  if (search_) search_->setEvents(events);
 }
 
 bool EITstar::addStartsAndGoals(const ob::PlannerTerminationCondition& ptc) {
@@ -279,6 +293,7 @@ ob::PlannerStatus EITstar::solve(const ob::PlannerTerminationCondition& ptc) {
     // Before any sampling: the complete graph of starts and goals.
     started_ = true;
     rgg_->useCompleteGraph();
+    if (events_) events_->batchStarted(0, bestCost(), rgg_->radius(), rgg_->k());
     search_->startBatch();
   }
   while (continueSolving(ptc)) {
@@ -319,7 +334,11 @@ void EITstar::pruneGraph() {
   const double best = bestCost();
   if (!prune_ || !std::isfinite(best) || !(best < prunedAt_)) return;
   prunedAt_ = best;
-  rgg_->remove(search_->prune());
+  const std::vector<VertexId> removed = search_->prune();
+  rgg_->remove(removed);
+  if (events_) {
+    for (VertexId v : removed) events_->vertexPruned(v);
+  }
 }
 
 void EITstar::commitBatch() {
@@ -337,6 +356,12 @@ void EITstar::commitBatch() {
     }
   }
   ++batches_;
+  if (events_) {
+    events_->batchStarted(batches_, bestCost(),
+                          useKNearest_ ? std::numeric_limits<double>::quiet_NaN() : rgg_->radius(),
+                          useKNearest_ ? rgg_->k() : 0);
+    for (VertexId v : added) recordVertex(v);
+  }
   search_->startBatch();
 }
 

@@ -12,6 +12,7 @@
 #include "algorithms/eitstar/EffortSearch.h"
 #include "algorithms/planners/MotionChecks.h"
 #include "algorithms/planners/RandomGeometricGraph.h"
+#include "common/SearchEvents.h"
 
 namespace btit::planners {
 
@@ -106,6 +107,10 @@ class EITstar : public ompl::base::Planner {
   std::uint64_t batches() const { return batches_; }
   /// States per edge N of the edge checks (0: the space's resolution decides N per edge).
   int statesPerEdge() const { return checks_ ? checks_->statesPerEdge() : 0; }
+  /// Sends the run's events to events (`btit plan --record`, docs/RECORDING.md): the graph's
+  /// vertices, batches and pruning, and the searches' events (EffortSearch::setEvents). Null
+  /// (the default): none. events must outlive the calls of solve() that use it.
+  void setEvents(PlannerEvents* events);
 
  private:
   class Graph;
@@ -148,6 +153,9 @@ class EITstar : public ompl::base::Planner {
   double prunedAt_ = eitstar::kInfinity;
   double minStartGoal_ = eitstar::kInfinity;
   std::vector<ompl::base::State*> bestPath_;
+  PlannerEvents* events_ = nullptr;
+  // Tells events_ about vertex v (its state).
+  void recordVertex(eitstar::VertexId v);
 
   // Progress counters.
   mutable double bestCostShown_ = eitstar::kInfinity;

@@ -32,6 +32,9 @@ int runStatus(const Args& args);
 /// `btit list [KIND...] [--markdown|--json]`: the registered components of each kind.
 int runList(const Args& args);
 
+/// `btit view RECORDING... -o PAGE.html`: recordings of `btit plan --record` as a web page.
+int runView(const Args& args);
+
 /// `btit export-ompl DIR -o LOG`: write a results directory as an OMPL benchmark log.
 int runExportOmpl(const Args& args);
 

@@ -72,6 +72,8 @@ PlanOptions parsePlanOptions(const Args& args) {
           parseInteger(requireValue(args, k, flag), flag, 1, 4294967295L));
     } else if (flag == "--out") {
       options.out = requireValue(args, k, flag);
+    } else if (flag == "--record") {
+      options.record = requireValue(args, k, flag);
     } else if (flag == "--set") {
       const std::string& assignment = requireValue(args, k, flag);
       const auto equals = assignment.find('=');
@@ -216,6 +218,32 @@ StatusArgs parseStatusArgs(const Args& args) {
     throw InputError(describeInput(
         "--shard", "",
         "applies to one directory only, got " + std::to_string(parsed.directories.size())));
+  }
+  return parsed;
+}
+
+ViewArgs parseViewArgs(const Args& args) {
+  ViewArgs parsed;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == "-o" || args[k] == "--out") {
+      parsed.out = requireValue(args, k, args[k]);
+    } else if (args[k] == "--title") {
+      parsed.title = requireValue(args, k, args[k]);
+    } else if (!args[k].empty() && args[k][0] == '-') {
+      throw InputError("unknown option '" + args[k] + "' (see btit view --help)");
+    } else {
+      parsed.recordings.push_back(args[k]);
+    }
+  }
+  if (parsed.recordings.empty()) {
+    throw InputError("RECORDING: required (a file of btit plan --record)");
+  }
+  if (parsed.recordings.size() > kMaxViewRecordings) {
+    throw InputError("RECORDING: at most " + std::to_string(kMaxViewRecordings) +
+                     " recordings on one page, got " + std::to_string(parsed.recordings.size()));
+  }
+  if (parsed.out.empty()) {
+    throw InputError("-o: required (the HTML page to write)");
   }
   return parsed;
 }

@@ -43,6 +43,7 @@ struct PlanOptions {
   double timeLimit = 2.0;                     ///< --time (s), in (0, kMaxTimeLimit].
   std::optional<std::uint32_t> seed;          ///< --seed, >= 1.
   std::string out;                            ///< --out FILE, empty for none.
+  std::string record;                         ///< --record FILE, empty for none.
   std::map<std::string, std::string> params;  ///< --set NAME=VALUE, checked by the planner.
   int statesPerEdge = 200;                    ///< --states-per-edge.
   bool checkStateBounds = true;               ///< false with --no-state-bounds.
@@ -59,6 +60,17 @@ inline constexpr double kMaxTimeLimit = 1e6;
 /// Parses `btit plan` arguments (without --help and --list-planners, which runPlan answers
 /// first); the planner name is looked up in the registry.
 PlanOptions parsePlanOptions(const Args& args);
+
+/// `btit view` arguments.
+struct ViewArgs {
+  std::vector<std::string> recordings;  ///< RECORDING... (1 to kMaxViewRecordings).
+  std::string out;                      ///< -o PAGE.html.
+  std::string title;                    ///< --title, empty for the default.
+};
+/// The most recordings one page shows.
+inline constexpr std::size_t kMaxViewRecordings = 4;
+/// Parses `btit view` arguments (without --help).
+ViewArgs parseViewArgs(const Args& args);
 
 /// `btit run` and `btit validate` arguments.
 struct ExperimentArgs {

@@ -19,10 +19,14 @@
 #include "algorithms/PlanningRun.h"
 #include "algorithms/Problem.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
+#include "algorithms/planners/BTITstar.h"
+#include "algorithms/planners/EITstar.h"
+#include "algorithms/recording/Recorder.h"
 #include "common/Error.h"
 #include "experiments/cli/Commands.h"
 #include "experiments/cli/Options.h"
 #include "experiments/cli/Parse.h"
+#include "experiments/cli/RecordingFile.h"
 #include "experiments/cli/SolutionWriter.h"
 
 namespace btit::cli {
@@ -33,12 +37,14 @@ constexpr const char* kUsage =
     "usage: btit plan PROBLEM.json --planner NAME [--time SECONDS] [--seed N] [--out FILE]\n"
     "                 [--set NAME=VALUE ...] [--states-per-edge N] [--no-state-bounds]\n"
     "                 [--no-steering-cache] [--sampler-full-share P] [--sampler-rest-fraction F]\n"
-    "                 [--distance-weight W] [--teardown] [--verbose]\n"
+    "                 [--distance-weight W] [--record FILE] [--teardown] [--verbose]\n"
     "       btit plan --planner NAME --list-params\n"
     "       btit plan --list-planners\n"
     "  Runs one planner on a problem descriptor for at most --time seconds (default 2) and\n"
     "  prints the first and final solution cost and time. --out writes the solution file\n"
-    "  (docs/ARCHITECTURE.md) with the seed and every planner parameter. --set sets a planner\n"
+    "  (docs/ARCHITECTURE.md) with the seed and every planner parameter. --record writes a\n"
+    "  recording of the search for `btit view` (docs/RECORDING.md), solved or not. --set sets a "
+    "planner\n"
     "  parameter by its OMPL name (see --list-params). --states-per-edge: collision-check states\n"
     "  per edge (default 200). --no-state-bounds checks positions only. --no-steering-cache\n"
     "  solves every steering request afresh (for measurements). Samples are uniform in the state\n"
@@ -51,22 +57,23 @@ constexpr const char* kUsage =
     "  valgrind; sanitizer builds always do). Exit status: 0 solved, 1 no solution within the\n"
     "  time limit, 2 bad input.\n";
 
-/// Refuses an --out path that cannot be written, before any planning time is spent.
-void checkWritable(const std::string& path) {
+/// Refuses a path of option (--out, --record) that cannot be written, before any planning time
+/// is spent.
+void checkWritable(const std::string& path, const std::string& option) {
   namespace fs = std::filesystem;
   std::error_code error;
   if (fs::is_directory(path, error)) {
-    throw InputError(describeInput("--out", "", "'" + path + "' is a directory"));
+    throw InputError(describeInput(option, "", "'" + path + "' is a directory"));
   }
   const fs::path parent =
       fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
   if (!fs::is_directory(parent, error)) {
     throw InputError(describeInput(
-        "--out", "", "'" + path + "': its folder '" + parent.string() + "' does not exist"));
+        option, "", "'" + path + "': its folder '" + parent.string() + "' does not exist"));
   }
   const bool exists = fs::exists(path, error);
   if (::access(exists ? path.c_str() : parent.c_str(), W_OK) != 0) {
-    throw InputError(describeInput("--out", "", "'" + path + "' is not writable"));
+    throw InputError(describeInput(option, "", "'" + path + "' is not writable"));
   }
 }
 
@@ -193,6 +200,90 @@ void writeSolutionFile(const PlanOptions& options, std::uint32_t seed,
   std::cout << "wrote " << options.out << "\n";
 }
 
+// What the page draws the world and the states with: the problem, resolved (world inlined,
+// boxes with their rotations, state bounds), whatever file it came from.
+nlohmann::json problemToJson(const algorithms::Problem& problem) {
+  const auto vector = [](const Eigen::VectorXd& x) {
+    return std::vector<double>(x.data(), x.data() + x.size());
+  };
+  nlohmann::json boxes = nlohmann::json::array();
+  for (const auto& box : problem.world.boxes) {
+    std::vector<double> rotation;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) rotation.push_back(box.rotation(r, c));
+    }
+    boxes.push_back({{"center", {box.center.x(), box.center.y(), box.center.z()}},
+                     {"size", {box.size.x(), box.size.y(), box.size.z()}},
+                     {"rotation", rotation}});
+  }
+  return {
+      {"system", problem.system.name},
+      {"state_names", problem.system.stateNames},
+      {"state_dimension", problem.system.stateDimension()},
+      {"position_dimension", problem.world.dimension},
+      {"state_lower", vector(problem.system.lower)},
+      {"state_upper", vector(problem.system.upper)},
+      {"start", vector(problem.start)},
+      {"goal", vector(problem.goal)},
+      {"robot_radius", problem.world.robotRadius},
+      {"bounds", {{"lower", vector(problem.world.lower)}, {"upper", vector(problem.world.upper)}}},
+      {"boxes", boxes},
+      {"world", environments::worldToJson(problem.world)}};
+}
+
+// The recording file (docs/RECORDING.md): the recorder's events behind a header with the
+// problem, the planner, the outcome and each incumbent's re-steered trajectory (positions).
+void writeRecording(const PlanOptions& options, std::uint32_t seed,
+                    const algorithms::Problem& problem,
+                    algorithms::kinodynamic::KinodynamicSetup& setup,
+                    const ompl::base::Planner& planner, const algorithms::RunOutcome& outcome,
+                    const recording::Recorder& recorder) {
+  nlohmann::json improvements = nlohmann::json::array();
+  for (const auto& event : outcome.improvements) {
+    improvements.push_back({{"t", event.time}, {"cost", event.cost}});
+  }
+  // btit's planners report their searches; any other planner's graph is recorded in snapshots.
+  const bool ownEvents = dynamic_cast<const planners::BTITstar*>(&planner) != nullptr ||
+                         dynamic_cast<const planners::EITstar*>(&planner) != nullptr;
+  nlohmann::json trajectories = nlohmann::json::array();
+  const int positions = problem.world.dimension;
+  for (const auto& incumbent : recorder.incumbents()) {
+    std::vector<Eigen::VectorXd> waypoints;
+    for (VertexId v : incumbent.path) {
+      const std::vector<double>& x = recorder.state(v);
+      waypoints.emplace_back(Eigen::Map<const Eigen::VectorXd>(x.data(), x.size()));
+    }
+    nlohmann::json line = nlohmann::json::array();
+    if (waypoints.size() >= 2) {
+      const nlohmann::json solution = solutionToJson(setup.model()->steering(), waypoints, 16);
+      for (const auto& state : solution["trajectory"]) {
+        std::vector<double> x = state["x"].get<std::vector<double>>();
+        x.resize(static_cast<std::size_t>(positions));
+        line.push_back(x);
+      }
+    }
+    trajectories.push_back({{"cost", incumbent.cost}, {"positions", line}});
+  }
+  nlohmann::json header = {{"planner", options.planner},
+                           {"parameters", algorithms::plannerParameters(planner)},
+                           {"seed", seed},
+                           {"time_limit", options.timeLimit},
+                           {"problem_file", options.problemPath},
+                           {"problem", problemToJson(problem)},
+                           {"recorded_as", ownEvents ? "search" : "snapshots"},
+                           {"outcome",
+                            {{"solved", outcome.solved},
+                             {"planning_time", outcome.planningTime},
+                             {"improvements", improvements},
+                             {"steering_calls", outcome.steeringCalls},
+                             {"motion_checks", outcome.motionChecks}}},
+                           {"trajectories", trajectories}};
+  writeGzipFile(options.record, recorder.serialize(std::move(header)));
+  std::cout << "wrote " << options.record << " (" << recorder.eventCount() << " events, "
+            << recorder.vertexCount() << " vertices" << (recorder.truncated() ? ", TRUNCATED" : "")
+            << ")\n";
+}
+
 }  // namespace
 
 int runPlan(const Args& args) {
@@ -208,7 +299,10 @@ int runPlan(const Args& args) {
   }
   const PlanOptions options = parsePlanOptions(args);
   if (!options.out.empty()) {
-    checkWritable(options.out);
+    checkWritable(options.out, "--out");
+  }
+  if (!options.record.empty()) {
+    checkWritable(options.record, "--record");
   }
   if (!options.verbose) {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
@@ -230,9 +324,14 @@ int runPlan(const Args& args) {
   const auto planner =
       algorithms::makePlanner(options.planner, setup.spaceInformation(), options.params);
 
-  const algorithms::RunOutcome outcome =
-      algorithms::runPlanner(setup, planner, algorithms::deadlineIn(options.timeLimit));
+  std::optional<recording::Recorder> recorder;
+  if (!options.record.empty()) recorder.emplace();
+  const algorithms::RunOutcome outcome = algorithms::runPlanner(
+      setup, planner, algorithms::deadlineIn(options.timeLimit), recorder ? &*recorder : nullptr);
   printOutcome(options, seed, outcome);
+  if (recorder) {
+    writeRecording(options, seed, problem, setup, *planner, outcome, *recorder);
+  }
   if (!outcome.solved) {
     return exitWithoutTeardown(1, options.teardown);
   }

@@ -235,7 +235,7 @@ TEST(Recording, EachCheckExplainsTheValuesItsDecisionRestsOn) {
             EXPECT_EQ(c.stop == "TC1a", kMin >= c.incumbent) << seed;
             if (c.stop == "TC1b") {
               EXPECT_GE(c.values.at("k_other"), c.incumbent);
-              EXPECT_EQ(c.values.at("other_pivotal"), 0.0);
+              EXPECT_EQ(c.values.at("other_pivotal?"), 0.0);
             }
             if (policy == "meet-tc2" && c.stop == "TC2") {
               EXPECT_GT(c.values.at("gF+gB+eps"), c.incumbent);

@@ -1,0 +1,115 @@
+#include "experiments/cli/RecordingFile.h"
+
+#include <zlib.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+
+#include "common/Error.h"
+
+namespace btit::cli {
+
+namespace {
+
+// zlib's windowBits for a gzip wrapper (15 + 16), and for inflate, gzip or zlib (15 + 32).
+constexpr int kGzipWindow = 15 + 16;
+constexpr int kAutoWindow = 15 + 32;
+
+}  // namespace
+
+bool isGzip(const std::vector<std::uint8_t>& bytes) {
+  return bytes.size() >= 2 && bytes[0] == 0x1f && bytes[1] == 0x8b;
+}
+
+std::vector<std::uint8_t> gzipBytes(const std::vector<std::uint8_t>& bytes, int level) {
+  z_stream z{};
+  if (deflateInit2(&z, level, Z_DEFLATED, kGzipWindow, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
+    throw std::runtime_error("zlib: deflateInit2 failed");
+  }
+  std::vector<std::uint8_t> out;
+  std::vector<std::uint8_t> chunk(1 << 20);
+  std::size_t offset = 0;
+  int status = Z_OK;
+  do {
+    // zlib counts in unsigned int: feed at most 1 GiB at a time.
+    const std::size_t rest = bytes.size() - offset;
+    const std::size_t take = std::min<std::size_t>(rest, std::size_t{1} << 30);
+    z.next_in = const_cast<Bytef*>(bytes.data() + offset);
+    z.avail_in = static_cast<uInt>(take);
+    const int flush = take == rest ? Z_FINISH : Z_NO_FLUSH;
+    do {
+      z.next_out = chunk.data();
+      z.avail_out = static_cast<uInt>(chunk.size());
+      status = deflate(&z, flush);
+      out.insert(out.end(), chunk.data(), chunk.data() + (chunk.size() - z.avail_out));
+    } while (z.avail_out == 0);
+    offset += take;
+  } while (status != Z_STREAM_END);
+  deflateEnd(&z);
+  return out;
+}
+
+void writeFileAtomically(const std::string& path, const std::string& bytes,
+                         const std::string& what) {
+  const std::string temporary = path + ".part";
+  {
+    std::ofstream file(temporary, std::ios::binary);
+    if (!file) throw InputError(describeInput(path, "", "cannot write " + what));
+    file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    file.close();
+    if (!file) {
+      std::remove(temporary.c_str());
+      throw InputError(describeInput(path, "", "cannot write " + what + " (disk full?)"));
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::remove(temporary.c_str());
+    throw InputError(describeInput(path, "", "cannot write " + what + ": " + error.message()));
+  }
+}
+
+void writeGzipFile(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  const std::vector<std::uint8_t> compressed = gzipBytes(bytes, 1);
+  writeFileAtomically(path, std::string(compressed.begin(), compressed.end()), "the recording");
+}
+
+std::vector<std::uint8_t> readMaybeGzipFile(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw InputError(describeInput(
+        path, "", std::filesystem::exists(path, error) ? "not a regular file" : "no such file"));
+  }
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(describeInput(path, "", "cannot read the file"));
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)),
+                                  std::istreambuf_iterator<char>());
+  if (!isGzip(bytes)) return bytes;
+  z_stream z{};
+  if (inflateInit2(&z, kAutoWindow) != Z_OK) throw std::runtime_error("zlib: inflateInit2 failed");
+  std::vector<std::uint8_t> out;
+  std::vector<std::uint8_t> chunk(1 << 20);
+  z.next_in = bytes.data();
+  z.avail_in =
+      static_cast<uInt>(std::min<std::size_t>(bytes.size(), std::numeric_limits<uInt>::max()));
+  int status = Z_OK;
+  while (status != Z_STREAM_END) {
+    z.next_out = chunk.data();
+    z.avail_out = static_cast<uInt>(chunk.size());
+    status = inflate(&z, Z_NO_FLUSH);
+    if (status != Z_OK && status != Z_STREAM_END) {
+      const std::string why = status == Z_BUF_ERROR ? "cut short" : (z.msg ? z.msg : "damaged");
+      inflateEnd(&z);
+      throw InputError(describeInput(path, "", "gzip stream " + why));
+    }
+    out.insert(out.end(), chunk.data(), chunk.data() + (chunk.size() - z.avail_out));
+  }
+  inflateEnd(&z);
+  return out;
+}
+
+}  // namespace btit::cli

@@ -1,0 +1,18 @@
+# Writes OUTPUT, a C++ file defining btit::cli::view::kPageHtml, kPageJs and kPageCss from
+# page.html, page.js and page.css in SOURCE_DIR (run by the build: cmake -P embed.cmake).
+set(content "// Generated from experiments/view/page.* by embed.cmake: do not edit.\n")
+string(APPEND content "#include \"experiments/view/ViewerAssets.h\"\n\nnamespace btit::cli::view {\n")
+foreach(pair "kPageHtml;page.html" "kPageJs;page.js" "kPageCss;page.css")
+  list(GET pair 0 name)
+  list(GET pair 1 file)
+  file(READ "${SOURCE_DIR}/${file}" hex HEX)
+  string(LENGTH "${hex}" digits)
+  math(EXPR bytes "${digits} / 2")
+  string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," hex "${hex}")
+  string(REGEX REPLACE "((0x..,){32})" "\\1\n" hex "${hex}")
+  string(APPEND content "static const unsigned char ${name}Bytes[] = {\n${hex}0};\n")
+  string(APPEND content "const std::string_view ${name}(reinterpret_cast<const char*>(${name}Bytes), ${bytes});\n")
+endforeach()
+string(APPEND content "\n}  // namespace btit::cli::view\n")
+file(WRITE "${OUTPUT}.tmp" "${content}")
+file(COPY_FILE "${OUTPUT}.tmp" "${OUTPUT}" ONLY_IF_DIFFERENT)
