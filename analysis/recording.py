@@ -5,7 +5,7 @@ Usage:
     /usr/bin/python3 analysis/recording.py RECORDING [--json]
 
 Prints a summary of the recording: planner, problem, event counts by type, batches, the first
-meeting and every incumbent (step, time, cost). --json prints it as JSON.
+meeting that made an incumbent and every incumbent (step, time, cost). --json prints it as JSON.
 
 As a module: read(path) -> Recording, whose .header is the header (a dict) and .events() yields
 each event as a tuple (step, type name, fields dict), step counting from 1 as the page does.
@@ -150,15 +150,20 @@ def read(path):
 def summary(recording):
     """Counts, batches, the first meeting and the incumbents, as a dict."""
     counts, incumbents, first_meeting, batches = {}, [], None, 0
+    previous = None
     for step, name, f in recording.events():
         counts[name] = counts.get(name, 0) + 1
         if name == "incumbent":
             incumbents.append({"step": step, "time": f["time"], "cost": f["cost"],
                                "vertices": len(f["path"])})
-        elif name == "meet" and f["improving"] and first_meeting is None:
+        elif (name == "meet" and f["improving"] and previous == "incumbent"
+              and first_meeting is None):
+            # The first improving meeting that made an incumbent: its event follows the
+            # incumbent's (a meeting a lazy check rejected does not).
             first_meeting = {"step": step, "cost": f["cost"]}
         elif name == "batch":
             batches += 1
+        previous = name
     h = recording.header
     return {"planner": h.get("planner"), "system": h["problem"].get("system"),
             "recorded_as": h.get("recorded_as"), "events": h["events"],

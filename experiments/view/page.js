@@ -484,7 +484,13 @@
       if (this.checkpoints.length === 0) this.checkpoints.push(new ReplayState(V));
       this.state = new ReplayState(V);
       this.state.copyFrom(this.checkpoints[0]);
-      const firstMeeting = r.meet.length > 0 ? r.meet[0] : (r.incumbent.length > 0 ? r.incumbent[0] : -1);
+      // The first improving meeting that made an incumbent (a lazy search's first candidate may
+      // be rejected), else the first improving meeting, else the first incumbent.
+      let firstMeeting = -1;
+      for (let k = 0; k < r.meet.length && firstMeeting < 0; ++k) {
+        if (r.meet[k] > 0 && r.type[r.meet[k] - 1] === EV.INCUMBENT) firstMeeting = r.meet[k];
+      }
+      if (firstMeeting < 0) firstMeeting = r.meet.length > 0 ? r.meet[0] : (r.incumbent.length > 0 ? r.incumbent[0] : -1);
       this.firstMeetingStep = firstMeeting >= 0 ? firstMeeting + 1 : 0;
       this.trajectories = this.header.trajectories || [];
     }

@@ -134,15 +134,19 @@ TEST(Record, BtitstarRecordingHoldsTheRunAndChangesNoPlan) {
   EXPECT_GT(s.header.at("trajectories").back().at("positions").size(), 10u);
 }
 
-// EIT* reports its searches too; an OMPL planner is recorded as snapshots of its graph, with
-// a planner that has batches (BIT*) and one that has none and reports its solution only at
-// the end (RRTConnect). Each incumbent is a recorded improvement of the run.
+// EIT* reports its searches too, BTIT* with lazy edges its candidates; an OMPL planner is recorded
+// as snapshots of its graph, with a planner that has batches (BIT*) and one that has none and
+// reports its solution only at the end (RRTConnect). Each incumbent is a recorded improvement of
+// the run.
 TEST(Record, EitstarAndOmplPlannersAreRecorded) {
   ScratchDirectory scratch;
   struct Case {
     std::string args, recordedAs;
   };
   for (const Case& c : {Case{"--planner eitstar --set max_batches=3", "search"},
+                        Case{"--planner btitstar --set max_batches=4 --set edge_evaluation=lazy "
+                             "--set termination=meet-safe",
+                             "search"},
                         Case{"--planner bitstar --time 0.5", "snapshots"},
                         Case{"--planner rrtconnect --time 0.5", "snapshots"}}) {
     const std::string file = scratch.path() + "/run.btitrec";
