@@ -2,7 +2,8 @@
 add_library(btit_environments
   World.cpp
   CollisionChecker.cpp
-  SyntheticWorlds.cpp)
+  SyntheticWorlds.cpp
+  WorldFamilies.cpp)
 target_link_libraries(btit_environments
   PUBLIC btit_common Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE fcl)
