@@ -28,6 +28,7 @@ add_library(btit_cli
   cli/ResultsCommands.cpp
   cli/RecordingFile.cpp
   cli/ViewCommand.cpp
+  cli/WorldCommand.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/ViewerAssets.cpp)
 target_link_libraries(btit_cli PUBLIC btit_runner btit_cli_parse btit_algorithms btit_dynamics
   btit_recording btit_common PRIVATE ZLIB::ZLIB)

@@ -51,6 +51,9 @@ const std::map<std::string, Command>& commands() {
       {"validate",
        {btit::cli::runValidate,
         "validate DESCRIPTOR.json   check a descriptor, print it resolved"}},
+      {"world",
+       {btit::cli::runWorld,
+        "world --family NAME --parameter X --seed S -o FILE   one world of a world family"}},
   };
   return table;
 }

@@ -38,4 +38,7 @@ int runView(const Args& args);
 /// `btit export-ompl DIR -o LOG`: write a results directory as an OMPL benchmark log.
 int runExportOmpl(const Args& args);
 
+/// `btit world --family NAME --parameter X --seed S -o FILE`: one world of a world family.
+int runWorld(const Args& args);
+
 }  // namespace btit::cli

@@ -7,6 +7,7 @@
 
 #include "algorithms/PlannerRegistry.h"
 #include "common/Error.h"
+#include "environments/WorldFamilies.h"
 #include "experiments/cli/Parse.h"
 #include "experiments/runner/Shard.h"
 
@@ -270,6 +271,49 @@ ExportArgs parseExportArgs(const Args& args) {
     throw InputError("-o: required (the OMPL log file to write)");
   }
   return parsed;
+}
+
+WorldOptions parseWorldOptions(const Args& args) {
+  WorldOptions options;
+  bool parameterGiven = false;
+  bool seedGiven = false;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& flag = args[k];
+    if (flag == "--list") {
+      options.list = true;
+    } else if (flag == "--family") {
+      options.family = requireValue(args, k, flag);
+    } else if (flag == "--parameter") {
+      options.parameter = parseDouble(requireValue(args, k, flag), flag);
+      parameterGiven = true;
+    } else if (flag == "--seed") {
+      options.seed = static_cast<std::uint64_t>(parseInteger(
+          requireValue(args, k, flag), flag, 0, static_cast<long>(environments::kMaxFamilySeed)));
+      seedGiven = true;
+    } else if (flag == "--dimension") {
+      options.dimension = static_cast<int>(parseInteger(requireValue(args, k, flag), flag, 2, 3));
+    } else if (flag == "--system") {
+      options.system = requireValue(args, k, flag);
+    } else if (flag == "-o" || flag == "--out") {
+      options.out = requireValue(args, k, flag);
+    } else {
+      throw InputError("unknown option '" + flag + "' (see btit world --help)");
+    }
+  }
+  if (options.list) {
+    return options;
+  }
+  if (options.family.empty()) {
+    throw InputError("--family: required (btit world --list names them)");
+  }
+  environments::findFamily(options.family, "--family");
+  if (!parameterGiven) throw InputError("--parameter: required (the family's parameter value)");
+  if (!seedGiven) throw InputError("--seed: required (an integer, e.g. 1)");
+  if (options.out.empty()) throw InputError("-o: required (the world file to write)");
+  if (options.system.empty()) {
+    options.system = options.dimension == 2 ? "double_integrator_2d" : "linearized_quadrotor";
+  }
+  return options;
 }
 
 }  // namespace btit::cli

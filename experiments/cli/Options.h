@@ -108,4 +108,17 @@ struct ExportArgs {
 /// Parses `btit export-ompl` arguments.
 ExportArgs parseExportArgs(const Args& args);
 
+/// `btit world --family NAME --parameter X --seed S [--dimension 2|3] [--system NAME] -o FILE`.
+struct WorldOptions {
+  bool list = false;       ///< --list: print the families, nothing else.
+  std::string family;      ///< --family, a known family.
+  double parameter = 0.0;  ///< --parameter (checked against the family's range when drawn).
+  std::uint64_t seed = 0;  ///< --seed, in [0, kMaxFamilySeed].
+  int dimension = 2;       ///< --dimension, 2 or 3.
+  std::string system;      ///< --system; default double_integrator_2d (2D), linearized_quadrotor.
+  std::string out;         ///< -o FILE: the world; the problem goes beside it.
+};
+/// Parses `btit world` arguments (without --help).
+WorldOptions parseWorldOptions(const Args& args);
+
 }  // namespace btit::cli

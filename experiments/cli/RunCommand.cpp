@@ -43,8 +43,11 @@ int runValidate(const Args& args) {
   runner::validateExperiment(experiment, parsed.descriptor);
   std::cout << experiment.resolved.dump(2) << "\n";
   std::cerr << parsed.descriptor << ": valid (" << experiment.configs.size()
-            << " planner configurations x " << experiment.trials << " trials of " << experiment.time
-            << " s)\n";
+            << " planner configurations x " << experiment.trials << " trials"
+            << (experiment.units.empty() ? ""
+                                         : " x " + std::to_string(experiment.units.size()) +
+                                               " worlds of family " + experiment.family->family)
+            << " of " << experiment.time << " s)\n";
   return 0;
 }
 

@@ -21,6 +21,7 @@ add_custom_target(btit_git_describe
 add_library(btit_runner
   ${CMAKE_CURRENT_BINARY_DIR}/DefaultsText.cpp
   Descriptor.cpp
+  Families.cpp
   Seeds.cpp
   Shard.cpp
   Version.cpp

@@ -309,15 +309,30 @@ Experiment resolveDescriptor(const std::string& path, const Overrides& overrides
   }
   resolved["name"] = name.is_string() ? name.get<std::string>() : fs::path(path).stem().string();
   std::string problemSource;
-  resolved["problem"] =
-      inlineProblem(required(merged, "problem", path, ""), directory, path, problemSource);
+  const json& problem = required(merged, "problem", path, "");
+  std::vector<FamilyUnit> units;
+  if (isFamilyProblem(problem)) {
+    // A family sweep records its worlds by digest (they are code, not files): a resumed run
+    // whose generator draws other worlds is another experiment.
+    const FamilySpec spec = parseFamilySpec(problem, path, "problem", false);
+    units = generateFamilyUnits(spec, path, "problem");
+    resolved["problem"] = familySpecToJson(spec);
+    resolved["problem"]["generated"] = unitsToJson(units);
+    problemSource = path + " (family " + spec.family + ")";
+  } else {
+    resolved["problem"] = inlineProblem(problem, directory, path, problemSource);
+  }
   resolved["problem_source"] = problemSource;
   resolved["planners"] = expandedPlanners(merged, base, path);
   for (const char* key : {"trials", "time", "cost_resolution", "seed"}) {
     // A key patched to null is gone; experimentFromResolved reports it as required.
     resolved[key] = merged.contains(key) ? merged.at(key) : json();
   }
-  return experimentFromResolved(resolved, path);
+  Experiment experiment = experimentFromResolved(resolved, path);
+  for (std::size_t u = 0; u < units.size(); ++u) {
+    experiment.units[u].problem = std::move(units[u].problem);
+  }
+  return experiment;
 }
 
 namespace {
@@ -413,6 +428,14 @@ Experiment experimentFromResolved(const json& resolved, const std::string& sourc
   }
   experiment.name = name.get<std::string>();
   experiment.problem = required(resolved, "problem", source, "");
+  if (isFamilyProblem(experiment.problem)) {
+    experiment.family = parseFamilySpec(experiment.problem, source, "problem", true);
+    if (!experiment.problem.contains("generated")) {
+      throw InputError(describeInput(source, "problem.generated", "required"));
+    }
+    experiment.units = unitsFromJson(experiment.problem.at("generated"), *experiment.family, source,
+                                     "problem.generated");
+  }
   readBudget(resolved, source, experiment);
   std::set<std::string> labels;
   const json& planners = required(resolved, "planners", source, "");
@@ -426,9 +449,37 @@ Experiment experimentFromResolved(const json& resolved, const std::string& sourc
   return experiment;
 }
 
+json trialProblem(const Experiment& experiment, long trial) {
+  const FamilyUnit* unit = experiment.unitOf(trial);
+  if (unit == nullptr) {
+    return experiment.problem;
+  }
+  if (!unit->problem.is_null()) {
+    return unit->problem;
+  }
+  const FamilySpec& spec = *experiment.family;
+  const std::string where = experiment.resolved.value("problem_source", "problem");
+  const environments::FamilyWorld generated = environments::generateFamilyWorld(
+      spec.family, spec.dimension, unit->parameter, unit->seed, where);
+  const std::string digest = environments::familyWorldDigest(generated);
+  if (digest != unit->digest) {
+    throw InputError(describeInput(
+        where, "problem.generated",
+        "world " + spec.family + " " + json(unit->parameter).dump() + " seed " +
+            std::to_string(unit->seed) + " is now drawn with digest " + digest + ", not " +
+            unit->digest + " as recorded: this btit generates other worlds"));
+  }
+  return familyProblem(generated, spec.system, where);
+}
+
 void validateExperiment(const Experiment& experiment, const std::string& source) {
+  // Every world of a sweep is a problem of its own; the planners are built on the first.
+  for (std::size_t u = 1; u < experiment.units.size(); ++u) {
+    algorithms::parseProblem(trialProblem(experiment, static_cast<long>(u)),
+                             source + ": problem.generated[" + std::to_string(u) + "]", ".");
+  }
   const algorithms::Problem problem =
-      algorithms::parseProblem(experiment.problem, source + ": problem", ".");
+      algorithms::parseProblem(trialProblem(experiment, 0), source + ": problem", ".");
   for (std::size_t i = 0; i < experiment.configs.size(); ++i) {
     const PlannerConfig& config = experiment.configs[i];
     const std::string field = "planners[" + std::to_string(i) + "] (label '" + config.label + "')";

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
+#include "experiments/runner/Families.h"
 
 namespace btit::runner {
 
@@ -46,11 +47,17 @@ struct Experiment {
   nlohmann::json resolved;
   /// The descriptor's name (its file stem unless it sets "name").
   std::string name;
-  /// The problem descriptor with its world inlined: self-contained.
+  /// The problem descriptor with its world inlined: self-contained. For a family sweep, the
+  /// sweep (FamilySpec's JSON and the list of its worlds, "generated").
   nlohmann::json problem;
+  /// A family sweep's description, when the problem is one.
+  std::optional<FamilySpec> family;
+  /// A family sweep's worlds (empty otherwise): unit u is world u mod worlds of parameter value
+  /// u / worlds. Their problems are set when the experiment was resolved from its descriptor.
+  std::vector<FamilyUnit> units;
   /// Planner configurations, in descriptor order.
   std::vector<PlannerConfig> configs;
-  /// Trials per configuration.
+  /// Trials per configuration; in a family sweep, per configuration and world.
   long trials = 0;
   /// Time budget per trial (s).
   double time = 0.0;
@@ -58,7 +65,23 @@ struct Experiment {
   double costResolution = 0.0;
   /// Base seed of the per-trial seeds.
   std::uint32_t seed = 0;
+
+  /// Trial indices per configuration: trials, times the number of worlds of a family sweep.
+  /// Trial index t of a sweep is repetition t / worlds on world t mod worlds, so the first
+  /// trials x worlds indices stay the same trials whatever the number of repetitions.
+  long trialsPerConfiguration() const {
+    return trials * static_cast<long>(units.empty() ? 1 : units.size());
+  }
+  /// The world of trial index t of a family sweep (null for a fixed problem).
+  const FamilyUnit* unitOf(long trial) const {
+    return units.empty() ? nullptr : &units[static_cast<std::size_t>(trial) % units.size()];
+  }
 };
+
+/// The problem descriptor (world inlined) that trial index t plans on: the experiment's
+/// problem, or the world of the trial in a family sweep (generated again when the experiment was
+/// read back from a resolved descriptor; InputError when it no longer matches its digest).
+nlohmann::json trialProblem(const Experiment& experiment, long trial);
 
 /// Reads the descriptor at path, applies it as a JSON merge patch (RFC 7386) over the defaults,
 /// applies overrides, and checks every key and value. Throws InputError naming the file, the

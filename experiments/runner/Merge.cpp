@@ -106,7 +106,8 @@ void mergeResults(const std::vector<std::string>& directories, const std::string
   writeFileAtomically((fs::path(out) / "trials.jsonl").string(), text);
 
   const Experiment experiment = experimentFromResolved(descriptor, directories.front());
-  const long expected = experiment.trials * static_cast<long>(experiment.configs.size());
+  const long expected =
+      experiment.trialsPerConfiguration() * static_cast<long>(experiment.configs.size());
   log << "merged " << records.size() << " trials from " << directories.size()
       << " directories into " << out << " (" << expected << " in the experiment";
   if (static_cast<long>(records.size()) < expected) {

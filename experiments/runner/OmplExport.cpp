@@ -183,7 +183,7 @@ void writeExperimentHeader(const json& descriptor, const Experiment& experiment,
   log << experiment.seed << " is the random seed\n";
   log << number(experiment.time) << " seconds per run\n";
   log << "0 MB per run\n";
-  log << experiment.trials << " runs per planner\n";
+  log << experiment.trialsPerConfiguration() << " runs per planner\n";
   log << number(totalTime) << " seconds spent to collect the data\n";
   log << "1 enum type\n" << kStatusEnum << "\n";
 }

@@ -198,6 +198,9 @@ json makeRecord(const Experiment& experiment, const Child& child, int status,
       {"parameters", start.is_object() ? start.at("parameters") : json()},
       {"adapter", start.is_object() ? start.at("adapter") : adapterToJson(config.adapter, true)},
       {"setup_time", start.is_object() ? start.at("setup_time") : json()}};
+  if (const FamilyUnit* unit = experiment.unitOf(child.job.trial)) {
+    record["world"] = worldRecord(experiment.family->family, *unit);
+  }
   const bool finished = WIFEXITED(status) && WEXITSTATUS(status) == 0 && done.is_object();
   for (const char* key :
        {"improvements", "first_solution", "final_cost", "progress", "counters", "planning_time"}) {
@@ -304,7 +307,7 @@ namespace {
 std::deque<PendingTrial> pendingTrials(const Experiment& experiment, const RunOptions& options,
                                        const ResultsDirectory& results, RunSummary& summary) {
   std::deque<PendingTrial> pending;
-  for (long trial = 0; trial < experiment.trials; ++trial) {
+  for (long trial = 0; trial < experiment.trialsPerConfiguration(); ++trial) {
     for (std::size_t config = 0; config < experiment.configs.size(); ++config) {
       const long ordinal = trialOrdinal(trial, config, experiment.configs.size());
       if (!options.shard.contains(ordinal)) {

@@ -117,7 +117,7 @@ void runTrialChild(const Experiment& experiment, std::size_t configIndex, long t
   // The seed must be set before OMPL creates any random number generator.
   ompl::RNG::setSeed(seed);
   const algorithms::Problem problem = algorithms::parseProblem(
-      experiment.problem, experiment.resolved.value("problem_source", "problem"), ".");
+      trialProblem(experiment, trial), experiment.resolved.value("problem_source", "problem"), ".");
   algorithms::kinodynamic::KinodynamicSetup setup(problem, config.adapter);
   const auto planner =
       algorithms::makePlanner(config.planner, setup.spaceInformation(), config.parameters);

@@ -5,6 +5,7 @@ add_executable(test_runner
   DefaultsAgreementTest.cpp
   DescriptorTest.cpp
   DeterminismTest.cpp
+  FamilySweepTest.cpp
   PartsTest.cpp
   ResultsDirectoryTest.cpp
   RunCommandTest.cpp
