@@ -66,7 +66,7 @@ ResultsStatus resultsStatus(const std::vector<std::string>& directories,
   status.name = experiment.name;
   status.trials = experiment.trials;
   status.time = experiment.time;
-  status.total = experiment.trials * static_cast<long>(experiment.configs.size());
+  status.total = experiment.trialsPerConfiguration() * static_cast<long>(experiment.configs.size());
 
   std::map<TrialKey, std::string> where;  // recorded trial -> the first directory holding it
   std::map<TrialKey, std::string> outcome;
@@ -105,7 +105,7 @@ ResultsStatus resultsStatus(const std::vector<std::string>& directories,
       outcome[key] = record.value("status", std::string());
     }
     entry.recorded = static_cast<long>(own.size());
-    for (long trial = 0; trial < experiment.trials; ++trial) {
+    for (long trial = 0; trial < experiment.trialsPerConfiguration(); ++trial) {
       for (std::size_t c = 0; c < experiment.configs.size(); ++c) {
         const long ordinal = trialOrdinal(trial, c, experiment.configs.size());
         if (std::none_of(entry.shards.begin(), entry.shards.end(),
@@ -120,7 +120,7 @@ ResultsStatus resultsStatus(const std::vector<std::string>& directories,
   }
   // Missing per directory: trials of its shards that no directory records.
   for (auto& entry : status.directories) {
-    for (long trial = 0; trial < experiment.trials; ++trial) {
+    for (long trial = 0; trial < experiment.trialsPerConfiguration(); ++trial) {
       for (std::size_t c = 0; c < experiment.configs.size(); ++c) {
         const long ordinal = trialOrdinal(trial, c, experiment.configs.size());
         const bool mine = std::any_of(entry.shards.begin(), entry.shards.end(),
@@ -135,7 +135,7 @@ ResultsStatus resultsStatus(const std::vector<std::string>& directories,
   for (const auto& config : experiment.configs) {
     ConfigurationStatus row;
     row.label = config.label;
-    for (long trial = 0; trial < experiment.trials; ++trial) {
+    for (long trial = 0; trial < experiment.trialsPerConfiguration(); ++trial) {
       const TrialKey key{config.label, trial};
       row.expected += expected.count(key) ? 1 : 0;
       const auto found = outcome.find(key);

@@ -186,6 +186,10 @@ TEST(FamilySweep, EveryTrialRecordsItsWorldAndShardsMergeIntoTheWholeSweep) {
   ASSERT_EQ(merged.status, 0) << merged.err;
   EXPECT_NE(merged.err.find("(8 in the experiment)"), std::string::npos) << merged.err;
   EXPECT_EQ(trialSet(testing::trialRecords(scratch / "merged")), trialSet(records));
+  // btit status counts a sweep's trials over its worlds: complete, and one shard alone is not.
+  EXPECT_EQ(shell(btit("status '" + whole + "'")).status, 0);
+  EXPECT_EQ(shell(btit("status '" + (scratch / "part1") + "' --shard 1/2")).status, 0);
+  EXPECT_EQ(shell(btit("status '" + (scratch / "part1") + "' --shard 1/1")).status, 1);
 
   // More trials per world grow the directory and keep what it holds.
   const auto grown = shell(btit("run '" + descriptor + "' --out '" + whole + "' --trials 2"));
