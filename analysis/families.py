@@ -661,7 +661,7 @@ def section(experiments, confidence, figures=None, relative=None, ratio_interval
     names = family_experiments(experiments)
     if not names:
         return []
-    lines = ["## World families", "",
+    lines = ["## World families: which component helps where", "",
              "Which BTIT* component helps where: the headline and each component measured over "
              "distributions of generated worlds (environments/README.md, \"World families\"), "
              "with the analysis declared before the runs (analysis/families.py).", ""]

@@ -59,6 +59,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import family_claims  # noqa: E402
+import families as family_studies  # noqa: E402  (the world-family studies, analysis/families.py)
 import plot_results  # noqa: E402
 import summarize  # noqa: E402
 
@@ -1402,9 +1403,12 @@ def report(root, figures, relative, theorem1, bench, confidence, setup=None, des
         out += with_blank(hypothesis_lines(experiments, confidence, lab))
     out += with_blank(family_lines(experiments, confidence))
     out += with_blank(world_family_lines(families, confidence))
+    out += with_blank(family_studies.section(experiments, confidence, figures, relative,
+                                             median_ratio_interval))
     if replication:
         out += with_blank(replication_lines(replication))
-    others = [n for n in experiments if n not in CLAIMS]
+    others = [n for n in experiments
+              if n not in CLAIMS and not family_studies.is_family(experiments[n][1])]
     if others:
         out += ["## Ablations and hypotheses", "",
                 "Each table's first configuration is the reference (the paper's setting); the "
@@ -1454,7 +1458,7 @@ def main(argv=None):
     try:
         text = report(args.results, args.figures, relative, args.theorem1, args.bench,
                       args.confidence, args.setup, args.descriptors, args.replication, argv)
-    except (InputError, plot_results.InputError) as error:
+    except (InputError, plot_results.InputError, family_studies.FamilyError) as error:
         print(f"{PROG}: error: {error}", file=sys.stderr)
         return 2
     write_output(args.out, text)

@@ -222,7 +222,7 @@ class Section(unittest.TestCase):
         self.assertEqual(run.returncode, 0, run.stderr)
         with open(out) as f:
             text = f.read()
-        self.assertIn("## World families", text)
+        self.assertIn("## World families: which component helps where", text)
         self.assertIn("### `families-clutter-di`", text)
         self.assertNotIn("## Ablations and hypotheses", text)
         self.assertIn("holds at 0.05, 0.1; reversed at 0.2, 0.25; undecided at 0.15", text)
