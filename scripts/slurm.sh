@@ -311,8 +311,10 @@ for descriptor in "${descriptors[@]}"; do
 import json, sys
 d = json.load(sys.stdin)
 system = d["problem"].get("system", "?") if isinstance(d["problem"], dict) else "?"
+# A world-family sweep runs its trials on each of its worlds (experiments/README.md).
+worlds = len(d["problem"].get("generated", [])) if isinstance(d["problem"], dict) else 0
 print(d["name"], system if isinstance(system, str) and " " not in system else "?", d["time"],
-      d["trials"] * len(d["planners"]))' <<< "$resolved")
+      d["trials"] * len(d["planners"]) * max(1, worlds))' <<< "$resolved")
   case "$name" in ''|.*|*[!A-Za-z0-9._+-]*) die "$descriptor: the experiment name '$name' is not a plain directory name" ;; esac
   wdir="$work/$name"
   results="$out/$name"
