@@ -1,13 +1,8 @@
-#!/usr/bin/env -S /usr/bin/python3
 """World-family studies: which BTIT* component helps where, over distributions of worlds.
 
-Usage:
-    /usr/bin/python3 analysis/families.py RESULTS_ROOT -o FILE.md [--figures DIR]
-        [--confidence 0.95]
+analysis/report.py calls section() for its "World families" section:
 
-analysis/report.py calls section() for its "World families" section; run alone, this writes
-the same section for the family experiments under RESULTS_ROOT (one results directory per
-experiment, as `btit run` writes them).
+    /usr/bin/python3 analysis/report.py RESULTS_ROOT -o REPORT.md [--figures DIR]
 
 A family experiment is one whose resolved descriptor's problem is a family sweep
 (experiments/README.md, "World families"); each of its trial records carries
@@ -50,14 +45,13 @@ Family experiments that STUDIES does not declare are analysed too (every configu
 the first, initial times), marked as exploratory: their analysis was not fixed before the run.
 """
 
-import argparse
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import family_claims  # noqa: E402  (PDT's median and the ratio of medians)
 
-PROG = "families.py"
 INF = float("inf")
 BOOTSTRAP_SAMPLES = 4000
 BOOTSTRAP_SEED = 20240629
@@ -220,19 +214,6 @@ def worlds_of(name, trials):
 # -- statistics -------------------------------------------------------------------------------
 
 
-def pdt_median(values):
-    ordered = sorted(values)
-    return ordered[math.ceil(0.5 * (len(ordered) - 1))]
-
-
-def ratio(a, b):
-    if math.isinf(a) and math.isinf(b):
-        return math.nan
-    if b == 0:
-        return INF
-    return a / b
-
-
 def _pooled(worlds, label, metric):
     """Per world the metric values of label, as a 2D array padded with NaN."""
     import numpy as np
@@ -312,8 +293,8 @@ def curve(grouped, comparison, confidence, samples=BOOTSTRAP_SAMPLES, seed=BOOTS
         worlds = [grouped[p][s] for s in sorted(grouped[p]) if num in grouped[p][s]
                   and den in grouped[p][s]]
         a, b = _pooled(worlds, num, metric), _pooled(worlds, den, metric)
-        point = ratio(pdt_median([v for v in a.ravel() if not math.isnan(v)]),
-                      pdt_median([v for v in b.ravel() if not math.isnan(v)]))
+        point = family_claims.ratio_of_medians([v for v in a.ravel() if not math.isnan(v)],
+                                               [v for v in b.ravel() if not math.isnan(v)])
         picks = rng.integers(0, len(worlds), size=(samples, len(worlds)))
         boot = _ratios(_resampled_medians(a, picks), _resampled_medians(b, picks))
         replicates.append(boot)
@@ -487,7 +468,7 @@ def medians_table(family, grouped, labels, descriptor):
                 continue
             times = [metric_value(t, "initial_time") for t in trials]
             solved = sum(1 for v in times if math.isfinite(v))
-            median = pdt_median(times)
+            median = family_claims.pdt_median(times)
             shown = "inf" if math.isinf(median) else f"{1e3 * median:.1f}"
             cells.append(f"{shown} ({100 * solved / len(times):.0f}% of {len(times)})")
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
@@ -677,38 +658,3 @@ def section(experiments, confidence, figures=None, relative=None, ratio_interval
     if missing:
         lines += [""] + missing
     return lines
-
-
-def main(argv=None):
-    import report
-
-    parser = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0])
-    parser.add_argument("results", help="directory of experiment results directories")
-    parser.add_argument("-o", "--out", required=True, help="the section (Markdown)")
-    parser.add_argument("--figures", help="write figures (PNG and SVG) into this directory")
-    parser.add_argument("--confidence", type=float, default=0.95,
-                        help="family-wise level of each curve (0.95)")
-    args = parser.parse_args(argv)
-    if not 0.0 < args.confidence < 1.0:
-        print(f"{PROG}: error: --confidence: must be in (0, 1), got {args.confidence}",
-              file=sys.stderr)
-        return 2
-    relative = None
-    if args.figures:
-        relative = os.path.relpath(args.figures, os.path.dirname(os.path.abspath(args.out)))
-    try:
-        experiments = report.read_results(args.results)
-        text = "\n".join(section(experiments, args.confidence, args.figures, relative,
-                                 report.median_ratio_interval)) + "\n"
-    except (FamilyError, report.InputError, report.plot_results.InputError) as error:
-        print(f"{PROG}: error: {error}", file=sys.stderr)
-        return 2
-    with open(args.out + ".tmp", "w", encoding="utf-8") as stream:
-        stream.write(text)
-    os.replace(args.out + ".tmp", args.out)
-    print(args.out)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

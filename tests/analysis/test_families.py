@@ -256,12 +256,14 @@ class Section(unittest.TestCase):
         records, descriptor = synthetic(values=(0.1,), worlds=2)
         records[0]["world"] = {"family": "clutter", "parameter": "wide", "seed": 1}
         write_experiment(self.root, "families-clutter-di", records, descriptor)
-        run = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "families.py"),
-                              self.root, "-o", os.path.join(self.root, "f.md")],
-                             capture_output=True, text=True)
+        out = os.path.join(tempfile.mkdtemp(), "report.md")
+        self.addCleanup(shutil.rmtree, os.path.dirname(out))
+        run = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "report.py"),
+                              self.root, "-o", out], capture_output=True, text=True)
         self.assertEqual(run.returncode, 2)
         self.assertIn("field 'world.parameter': expected a number, got 'wide'", run.stderr)
-        self.assertFalse(os.path.exists(os.path.join(self.root, "f.md")))
+        self.assertNotIn("Traceback", run.stderr)
+        self.assertFalse(os.path.exists(out))
 
     def test_a_small_real_run_regenerates_its_section(self):
         # tests/analysis/data/families_small: `btit run` of a doors sweep (3 widths x 5 worlds x
