@@ -232,11 +232,12 @@ class Section(unittest.TestCase):
             self.assertTrue(os.path.exists(os.path.join(figures, f"families-clutter-di.{ext}")))
         with open(os.path.join(figures, "families-clutter-di.svg")) as f:
             first_svg = f.read()
+        os.remove(out)  # the report names its command line: the same one again
         again = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "report.py"),
-                                self.root, "-o", out + "2", "--figures", figures],
+                                self.root, "-o", out, "--figures", figures],
                                capture_output=True, text=True)
         self.assertEqual(again.returncode, 0, again.stderr)
-        with open(out + "2") as f:
+        with open(out) as f:
             self.assertEqual(f.read(), text, "the same results give the same report")
         with open(os.path.join(figures, "families-clutter-di.svg")) as f:
             self.assertEqual(f.read(), first_svg, "and the same figure")
