@@ -190,6 +190,13 @@ def main(argv=None):
         return 1
     print(f"sync-components: {blocks} tables and {ablations} ablation descriptors "
           f"{'checked' if args.check else 'in sync'} against {args.btit}")
+    if any(rel.startswith(ABLATIONS) for rel in stale):
+        # The committed study and the sizing of the experiments derive from the descriptors too.
+        print("ablation descriptors changed; bring what derives from them up to date "
+              "(docs/EXTENDING.md):\n"
+              "  /usr/bin/python3 analysis/sizing.py --write\n"
+              "  /usr/bin/python3 analysis/conformance.py paper/results\n"
+              "  ./scripts/reproduce.sh --report-only --commit-results")
     return 0
 
 

@@ -8,24 +8,10 @@
 # Fails (FATAL_ERROR) at the first step that does not do what EXTENDING.md promises.
 cmake_minimum_required(VERSION 3.22)  # quoted arguments are strings (CMP0054)
 
-function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT status EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${status}):\n${out}\n${err}")
-  endif()
-  set(output "${out}${err}" PARENT_SCOPE)
-endfunction()
-
-set(prefix ${WORK_DIR}/prefix)
+include(${CMAKE_CURRENT_LIST_DIR}/PackageSupport.cmake)
 set(example ${WORK_DIR}/example)
 set(results ${WORK_DIR}/results)
 set(descriptor ${SOURCE_DIR}/examples/custom_policy/custom_policy_dir.json)
-file(REMOVE_RECURSE ${WORK_DIR})
-file(MAKE_DIRECTORY ${WORK_DIR})
-set(configure_args -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
-if(LAUNCHER)
-  list(APPEND configure_args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
-endif()
 
 run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 run("configure the example" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/custom_policy -B ${example}
