@@ -30,7 +30,7 @@ struct FastBox {
 /// Exact sphere-versus-oriented-box test: squared distance from the centre to the box, in the
 /// box frame, compared with r^2; equality (touching) collides, as in FCL's sphereBoxIntersect.
 template <int D>
-bool sphereTouchesBox(const FastBox& box, const double* p, double radiusSquared) {
+inline bool sphereTouchesBox(const FastBox& box, const double* p, double radiusSquared) {
   for (int i = 0; i < D; ++i) {
     if (p[i] < box.lo[i] || p[i] > box.hi[i]) {
       return false;
@@ -52,6 +52,36 @@ bool sphereTouchesBox(const FastBox& box, const double* p, double radiusSquared)
     }
   }
   return squaredDistance <= radiusSquared;
+}
+
+/// True when no point of the axis-aligned box [lower, upper] is within the radius of box,
+/// shown along one of box's own axes (its projection stays farther than half + radius from
+/// the box's centre, with a margin that covers the rounding of this test and of
+/// sphereTouchesBox's: a position in the box is then never found touching).
+template <int D>
+bool apartAlongBoxAxes(const FastBox& box, const double* lower, const double* upper,
+                       double radius) {
+  double centre[D];
+  double extent[D];
+  double scale = 1.0 + radius;
+  for (int i = 0; i < D; ++i) {
+    centre[i] = 0.5 * (lower[i] + upper[i]);
+    extent[i] = 0.5 * (upper[i] - lower[i]);
+    scale += std::abs(centre[i]) + extent[i] + std::abs(box.center[i]) + box.half[i];
+  }
+  const double margin = 1e-9 * scale;
+  for (int k = 0; k < D; ++k) {
+    double distance = 0.0;
+    double reach = 0.0;
+    for (int i = 0; i < D; ++i) {
+      distance += box.axes[k][i] * (centre[i] - box.center[i]);
+      reach += std::abs(box.axes[k][i]) * extent[i];
+    }
+    if (std::abs(distance) - reach > box.half[k] + radius + margin) {
+      return true;
+    }
+  }
+  return false;
 }
 
 /// Stops FCL's broad phase at the first narrow-phase contact.
@@ -99,7 +129,18 @@ struct CollisionChecker::Impl {
   void buildFcl();
   template <int D>
   bool fastTouches(const double* p) const;
+  template <int D>
+  void fastValidity(const double* positions, std::size_t stride, int count,
+                    const std::uint8_t* consider, std::uint8_t* valid) const;
   bool fclTouches(const double* p) const;
+  bool centreInside(const double* p) const {
+    for (int i = 0; i < dimension; ++i) {
+      if (!(p[i] >= centreLower[i] && p[i] <= centreUpper[i])) {
+        return false;
+      }
+    }
+    return true;
+  }
 };
 
 CollisionChecker::Impl::Impl(World w, CollisionBackend b)
@@ -230,7 +271,9 @@ bool CollisionChecker::Impl::fastTouches(const double* p) const {
   const double radiusSquared = radius * radius;
   std::size_t cell = 0;
   for (int i = D - 1; i >= 0; --i) {
-    const double c = std::floor((p[i] - gridLower[i]) * inverseCell[i]);
+    // The cell is floor(c); for c in [0, cells) that is the truncation, which is cheaper
+    // (std::floor is a library call without SSE4.1), and floor(c) >= 0 exactly when c >= 0.
+    const double c = (p[i] - gridLower[i]) * inverseCell[i];
     if (!(c >= 0.0 && c < cells[i])) {
       return std::any_of(fastBoxes.begin(), fastBoxes.end(), [&](const FastBox& box) {
         return sphereTouchesBox<D>(box, p, radiusSquared);
@@ -244,6 +287,18 @@ bool CollisionChecker::Impl::fastTouches(const double* p) const {
     }
   }
   return false;
+}
+
+template <int D>
+void CollisionChecker::Impl::fastValidity(const double* positions, std::size_t stride, int count,
+                                          const std::uint8_t* consider, std::uint8_t* valid) const {
+  for (int k = 0; k < count; ++k) {
+    double p[D];
+    for (int i = 0; i < D; ++i) {
+      p[i] = positions[i * stride + k];
+    }
+    valid[k] = consider[k] != 0 && centreInside(p) && !fastTouches<D>(p);
+  }
 }
 
 bool CollisionChecker::Impl::fclTouches(const double* p) const {
@@ -283,12 +338,7 @@ CollisionBackend CollisionChecker::backend() const {
 }
 
 bool CollisionChecker::inBounds(const double* position) const {
-  for (int i = 0; i < impl_->dimension; ++i) {
-    if (!(position[i] >= impl_->centreLower[i] && position[i] <= impl_->centreUpper[i])) {
-      return false;
-    }
-  }
-  return true;
+  return impl_->centreInside(position);
 }
 
 bool CollisionChecker::touchesObstacle(const double* position) const {
@@ -301,6 +351,85 @@ bool CollisionChecker::touchesObstacle(const double* position) const {
 bool CollisionChecker::isValid(const double* position) const {
   impl_->checks.fetch_add(1, std::memory_order_relaxed);
   return inBounds(position) && !touchesObstacle(position);
+}
+
+void CollisionChecker::validity(const double* positions, std::size_t stride, int count,
+                                const std::uint8_t* consider, std::uint8_t* valid) const {
+  if (impl_->backend == CollisionBackend::Fast) {
+    if (impl_->dimension == 2) {
+      impl_->fastValidity<2>(positions, stride, count, consider, valid);
+    } else {
+      impl_->fastValidity<3>(positions, stride, count, consider, valid);
+    }
+    return;
+  }
+  for (int k = 0; k < count; ++k) {
+    double p[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < impl_->dimension; ++i) {
+      p[i] = positions[i * stride + k];
+    }
+    valid[k] = consider[k] != 0 && inBounds(p) && !impl_->fclTouches(p);
+  }
+}
+
+bool CollisionChecker::boxIsFree(const double* lower, const double* upper) const {
+  const Impl& impl = *impl_;
+  if (impl.backend != CollisionBackend::Fast) {
+    return false;
+  }
+  // Every p in the box is inside the bounds when both corners are (the test is per axis).
+  if (!impl.centreInside(lower) || !impl.centreInside(upper)) {
+    return false;
+  }
+  // The cell of p, floor((p - gridLower) * inverseCell) per axis, grows with p, so every p in
+  // the box has its cell in the range of the corners' cells, and isValid tests p against the
+  // boxes listed there (a p beyond the grid's last cell would be tested against every box:
+  // no proof then). Each of them must be out of p's reach on some axis, which is the first
+  // thing sphereTouchesBox tests: p[i] < lo[i] or p[i] > hi[i].
+  constexpr std::size_t kMostCells = 64;
+  std::array<int, 3> first{0, 0, 0};
+  std::array<int, 3> last{0, 0, 0};
+  std::size_t spanned = 1;
+  for (int i = 0; i < impl.dimension; ++i) {
+    const double lo = (lower[i] - impl.gridLower[i]) * impl.inverseCell[i];
+    const double hi = (upper[i] - impl.gridLower[i]) * impl.inverseCell[i];
+    if (!(lo >= 0.0 && hi < impl.cells[i])) {
+      return false;
+    }
+    first[i] = static_cast<int>(lo);
+    last[i] = static_cast<int>(hi);
+    spanned *= static_cast<std::size_t>(last[i] - first[i] + 1);
+  }
+  if (spanned > kMostCells) {
+    return false;
+  }
+  const int dimension = impl.dimension;
+  for (int z = first[2]; z <= last[2]; ++z) {
+    for (int y = first[1]; y <= last[1]; ++y) {
+      for (int x = first[0]; x <= last[0]; ++x) {
+        const std::size_t cell =
+            (static_cast<std::size_t>(z) * impl.cells[1] + y) * impl.cells[0] + x;
+        for (std::uint32_t k = impl.cellStart[cell]; k < impl.cellStart[cell + 1]; ++k) {
+          const FastBox& box = impl.fastBoxes[impl.cellBoxes[k]];
+          bool apart = false;
+          for (int i = 0; i < dimension; ++i) {
+            apart = apart || upper[i] < box.lo[i] || lower[i] > box.hi[i];
+          }
+          // Within the box's reach on every world axis (a rotated box's reach is loose): its
+          // own axes may still keep the box apart, which sphereTouchesBox would find too.
+          if (!apart && !(dimension == 2 ? apartAlongBoxAxes<2>(box, lower, upper, impl.radius)
+                                         : apartAlongBoxAxes<3>(box, lower, upper, impl.radius))) {
+            return false;
+          }
+        }
+      }
+    }
+  }
+  return true;
+}
+
+void CollisionChecker::addChecks(std::uint64_t count) const {
+  impl_->checks.fetch_add(count, std::memory_order_relaxed);
 }
 
 std::uint64_t CollisionChecker::checks() const {

@@ -1,6 +1,7 @@
 // Collision checking of a sphere robot's position against a World's bounds and boxes.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 
@@ -52,7 +53,21 @@ class CollisionChecker {
   bool inBounds(const double* position) const;
   /// True when the sphere at position touches or overlaps a box (bounds ignored, not counted).
   bool touchesObstacle(const double* position) const;
-  /// Number of isValid calls so far (a progress counter, exact under concurrent calls).
+  /// isValid for count positions at once, given as a structure of arrays (coordinate i of
+  /// position k at positions[i * stride + k]): valid[k] = 1 when position k is valid, else 0.
+  /// Only positions with consider[k] != 0 are tested (the others get 0). The same answers as
+  /// isValid, not counted: a caller adds what its own loop would have counted (addChecks).
+  void validity(const double* positions, std::size_t stride, int count,
+                const std::uint8_t* consider, std::uint8_t* valid) const;
+  /// True when isValid is true for every position p with lower <= p <= upper (dimension()
+  /// values each; the box's corners included): the box lies inside the bounds and no
+  /// obstacle's reach meets it. False when that is not so or is not known (the answer of a
+  /// broad phase: FCL's backend, and boxes spanning many grid cells, always give false).
+  bool boxIsFree(const double* lower, const double* upper) const;
+  /// Adds count to checks(), for queries answered by validity().
+  void addChecks(std::uint64_t count) const;
+  /// Number of isValid calls so far (a progress counter, exact under concurrent calls), and
+  /// the checks added by addChecks.
   std::uint64_t checks() const;
 
  private:

@@ -2,7 +2,8 @@
 add_executable(test_environments
   test_World.cpp
   test_CollisionChecker.cpp
-  test_WorldFamilies.cpp)
+  test_WorldFamilies.cpp
+  test_BlockQueries.cpp)
 target_link_libraries(test_environments PRIVATE btit_environments GTest::gtest_main)
 target_compile_definitions(test_environments PRIVATE ${BTIT_TEST_DEFINITIONS})
 # The prefix lets `ctest -R environments` select this module.
