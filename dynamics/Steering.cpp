@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 #include "common/Error.h"
 #include "dynamics/PolynomialRoots.h"
@@ -46,6 +47,199 @@ void Trajectory::control(double t, double* out) const {
   }
 }
 
+namespace {
+
+// out[k] = a(sigma[k]) for k < count by Horner's scheme, the degree known at compile time so
+// that the loop over k holds each value in a register and vectorises.
+template <int Degree>
+void hornerRows(const double* a, const double* sigma, int count, double* out) {
+  for (int k = 0; k < count; ++k) {
+    double value = a[Degree];
+    for (int j = Degree - 1; j >= 0; --j) value = value * sigma[k] + a[j];
+    out[k] = value;
+  }
+}
+
+void hornerRows(const double* a, int degree, const double* sigma, int count, double* out) {
+  switch (degree) {
+    case 0:
+      return hornerRows<0>(a, sigma, count, out);
+    case 1:
+      return hornerRows<1>(a, sigma, count, out);
+    case 2:
+      return hornerRows<2>(a, sigma, count, out);
+    case 3:
+      return hornerRows<3>(a, sigma, count, out);
+    case 4:
+      return hornerRows<4>(a, sigma, count, out);
+    case 5:
+      return hornerRows<5>(a, sigma, count, out);
+    case 6:
+      return hornerRows<6>(a, sigma, count, out);
+    case 7:
+      return hornerRows<7>(a, sigma, count, out);
+    default:
+      for (int k = 0; k < count; ++k) out[k] = horner(a, degree, sigma[k]);
+  }
+}
+
+// 1 / C(d, j) for every degree d a trajectory can have (the rounding is within the margin of
+// Trajectory::staysWithin).
+struct InverseBinomials {
+  double value[kMaxPolynomialCoefficients][kMaxPolynomialCoefficients] = {};
+  constexpr InverseBinomials() {
+    for (int d = 0; d < kMaxPolynomialCoefficients; ++d) {
+      double binomial = 1.0;
+      for (int j = 0; j <= d; ++j) {
+        value[d][j] = 1.0 / binomial;
+        binomial = binomial * (d - j) / (j + 1);
+      }
+    }
+  }
+};
+constexpr InverseBinomials kInverseBinomials;
+
+}  // namespace
+
+int Trajectory::effectiveDegree(int i) const {
+  const double* a = stateRow(i);
+  int degree = stateDegree_;
+  while (degree > 0 && a[degree] == 0.0) --degree;
+  return degree;
+}
+
+void Trajectory::states(const double* times, int count, const int* coordinates, int rows,
+                        double* out, std::size_t stride) const {
+  constexpr int kChunk = 64;
+  double sigma[kChunk];
+  for (int start = 0; start < count; start += kChunk) {
+    const int chunk = std::min(kChunk, count - start);
+    double sum = 0.0;
+    for (int k = 0; k < chunk; ++k) {
+      sigma[k] = tau_ > 0.0 ? std::clamp(times[start + k] / tau_, 0.0, 1.0) : 0.0;
+      sum += sigma[k];
+    }
+    // A zero leading coefficient adds nothing at a finite sigma (0 sigma + a = a), so it is
+    // skipped: the quadrotor's lower chains and the double integrators' velocities have lower
+    // degrees than the top coordinates. A NaN sigma (a NaN time) keeps every term, as state().
+    const bool finite = std::isfinite(sum);
+    for (int r = 0; r < rows; ++r) {
+      const int i = coordinates[r];
+      hornerRows(stateRow(i), finite ? effectiveDegree(i) : stateDegree_, sigma, chunk,
+                 out + static_cast<std::size_t>(r) * stride + start);
+    }
+  }
+}
+
+namespace {
+
+// The smallest and largest Bernstein coefficient of a (degree known at compile time when
+// Degree >= 0): b_k = sum_j C(k, j) / C(d, j) a_j, by the binomial transform of a_j / C(d, j)
+// with repeated neighbour sums (Pascal's rule). On [0, 1], a lies between them.
+template <int Degree>
+void bernsteinHull(const double* a, int degree, double& lowest, double& highest) {
+  const int d = Degree >= 0 ? Degree : degree;
+  const double* inverseBinomial = kInverseBinomials.value[d];
+  double b[Degree >= 0 ? Degree + 1 : kMaxPolynomialCoefficients] = {};
+  for (int j = 0; j <= d; ++j) b[j] = a[j] * inverseBinomial[j];
+  for (int level = 1; level <= d; ++level) {
+    for (int j = d; j >= level; --j) b[j] += b[j - 1];
+  }
+  lowest = b[0];
+  highest = b[0];
+  for (int k = 1; k <= d; ++k) {
+    lowest = std::min(lowest, b[k]);
+    highest = std::max(highest, b[k]);
+  }
+}
+
+void bernsteinHull(const double* a, int degree, double& lowest, double& highest) {
+  switch (degree) {
+    case 0:
+      return bernsteinHull<0>(a, degree, lowest, highest);
+    case 1:
+      return bernsteinHull<1>(a, degree, lowest, highest);
+    case 2:
+      return bernsteinHull<2>(a, degree, lowest, highest);
+    case 3:
+      return bernsteinHull<3>(a, degree, lowest, highest);
+    case 4:
+      return bernsteinHull<4>(a, degree, lowest, highest);
+    case 5:
+      return bernsteinHull<5>(a, degree, lowest, highest);
+    case 6:
+      return bernsteinHull<6>(a, degree, lowest, highest);
+    case 7:
+      return bernsteinHull<7>(a, degree, lowest, highest);
+    default:
+      return bernsteinHull<-1>(a, degree, lowest, highest);
+  }
+}
+
+}  // namespace
+
+bool Trajectory::staysWithin(int i, double lower, double upper) const {
+  // x_i(sigma) on [0, 1] lies in the hull of its Bernstein coefficients. The margin covers the
+  // rounding of those sums and of Horner's scheme in state(): both err by at most about
+  // (2 d + 2) u sum_j |a_j| with u = 2^-53, far below 1e-12 sum_j |a_j|. Non-finite or huge
+  // coefficients prove nothing.
+  const int degree = effectiveDegree(i);
+  const double* a = stateRow(i);
+  double magnitude = 0.0;
+  for (int j = 0; j <= degree; ++j) magnitude += std::abs(a[j]);
+  double lowest = 0.0;
+  double highest = 0.0;
+  bernsteinHull(a, degree, lowest, highest);
+  const double margin = 1e-12 * magnitude;
+  return magnitude < 1e300 && lowest - margin >= lower && highest + margin <= upper;
+}
+
+bool Trajectory::bounds(int i, const double* times, int count, double* lower, double* upper) const {
+  // Between sigma_s and sigma_(s+1) = sigma_s + D, x_i is its chord plus x_i''(xi) (sigma -
+  // sigma_s)(sigma - sigma_(s+1)) / 2, which is at most K D^2 / 8 for K >= |x_i''| on [0, 1]
+  // (from the hull of the Bernstein coefficients of x_i''). sigma = t / tau rounds
+  // monotonically, so every time between two partition times maps between their sigmas. The
+  // margins: the values at the partition times, the state values and K are computed with
+  // errors far below 1e-12 sum_j |a_j| (see staysWithin).
+  constexpr int kChunk = 64;
+  const int degree = effectiveDegree(i);
+  const double* a = stateRow(i);
+  double magnitude = 0.0;
+  double curvatureMagnitude = 0.0;
+  double second[kMaxPolynomialCoefficients] = {};
+  for (int j = 0; j <= degree; ++j) {
+    magnitude += std::abs(a[j]);
+    if (j >= 2) {
+      second[j - 2] = j * (j - 1.0) * a[j];
+      curvatureMagnitude += std::abs(second[j - 2]);
+    }
+  }
+  double lowest = 0.0;
+  double highest = 0.0;
+  bernsteinHull(second, std::max(degree - 2, 0), lowest, highest);
+  const double curvature =
+      std::max(std::abs(lowest), std::abs(highest)) + 1e-12 * curvatureMagnitude;
+  const double margin = 3e-12 * magnitude;
+  if (!(magnitude < 1e300 && curvature < 1e300)) return false;
+  double sigma[kChunk];
+  double value[kChunk];
+  for (int start = 0; start + 1 < count; start += kChunk - 1) {
+    const int chunk = std::min(kChunk, count - start);
+    for (int k = 0; k < chunk; ++k) {
+      sigma[k] = tau_ > 0.0 ? std::clamp(times[start + k] / tau_, 0.0, 1.0) : 0.0;
+    }
+    hornerRows(a, degree, sigma, chunk, value);
+    for (int k = 0; k + 1 < chunk; ++k) {
+      const double width = sigma[k + 1] - sigma[k];
+      if (!(width >= 0.0)) return false;
+      const double bow = curvature * width * width * (0.125 * (1.0 + 1e-9)) + margin;
+      lower[start + k] = std::min(value[k], value[k + 1]) - bow;
+      upper[start + k] = std::max(value[k], value[k + 1]) + bow;
+    }
+  }
+  return true;
+}
+
 Eigen::VectorXd Trajectory::state(double t) const {
   Eigen::VectorXd x(n_);
   state(t, x.data());
@@ -75,6 +269,7 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
   invertGramian(unitGramian());
   orderIntegration();
   hasOffset_ = system_.c.cwiseAbs().maxCoeff() > 0.0;
+  listOperations();  // after hasOffset_: an offset adds a drift term and the cost's a, b = 0
   quarticFastPath_ = maxWeight_ == 2 && !hasOffset_;
   detectChains();
 }
@@ -292,11 +487,59 @@ void Steering::freeDrift(const double* x0, DriftTable& drift) const {
     for (int k = 1; k < width; ++k) drift[i][k] = 0.0;
     if (hasOffset_) drift[i][1] = c[i];
   }
+  double* table = &drift[0][0];
+  for (const DriftOp& op : driftOps_) table[op.target] += op.value * table[op.source] / op.divisor;
+}
+
+namespace {
+
+// One nonzero M_ij of the cost polynomial's quadratic form, for weights up to 4: the loops of
+// the general case with constant bounds (the same operations in the same order).
+template <int Lowest, int Wi, int Wj>
+void addCostTerm(double value, const double* ui, const double* uj, double* p) {
+  for (int a = Lowest; a <= Wi; ++a) {
+    const double scaled = value * ui[a];
+    for (int b = Lowest; b <= Wj; ++b) p[a + b] += scaled * uj[b];
+  }
+}
+
+template <int Lowest, int... Weights>
+constexpr std::array<Steering::CostKernel, sizeof...(Weights) * sizeof...(Weights)> kernelRow(
+    std::integer_sequence<int, Weights...>) {
+  std::array<Steering::CostKernel, sizeof...(Weights) * sizeof...(Weights)> row{};
+  int k = 0;
+  const auto fill = [&]<int Wi>() { ((row[k++] = &addCostTerm<Lowest, Wi, Weights>), ...); };
+  (fill.template operator()<Weights>(), ...);
+  return row;
+}
+
+}  // namespace
+
+Steering::CostKernel Steering::costKernel(int lowest, int wi, int wj) {
+  constexpr int kWeights = 4;
+  using Sequence = std::integer_sequence<int, 1, 2, 3, 4>;
+  static constexpr auto kWithOffset = kernelRow<0>(Sequence{});
+  static constexpr auto kWithoutOffset = kernelRow<1>(Sequence{});
+  if (wi < 1 || wi > kWeights || wj < 1 || wj > kWeights) return nullptr;
+  return (lowest == 0 ? kWithOffset : kWithoutOffset)[(wi - 1) * kWeights + (wj - 1)];
+}
+
+void Steering::listOperations() {
+  // The loops of the general computation, listed once: the drift's operations with their
+  // operands' places, and each nonzero of M with the kernel of its weights, in the order the
+  // loops visit them, so evaluating the lists does the same arithmetic in the same order (the
+  // same values, bit for bit) with less of the loops' bookkeeping.
   const int extra = hasOffset_ ? 1 : 0;
   for (const Entry& e : driftEntries_) {
     for (int k = weights_[e.j] - 1 + extra; k >= 0; --k) {
-      drift[e.i][k + 1] += e.value * drift[e.j][k] / (k + 1);
+      driftOps_.push_back(
+          {e.i * kMaxCoeffs + k + 1, e.j * kMaxCoeffs + k, e.value, static_cast<double>(k + 1)});
     }
+  }
+  const int lowest = hasOffset_ ? 0 : 1;
+  for (const Entry& e : gramianInverse_) {
+    costTerms_.push_back({e.i, e.j, weights_[e.i], weights_[e.j], e.value,
+                          costKernel(lowest, weights_[e.i], weights_[e.j])});
   }
 }
 
@@ -314,12 +557,15 @@ int Steering::costPolynomial(const double* x0, const double* x1, Poly& p) const 
   const int degree = 2 * maxWeight_;
   std::fill(p.begin(), p.begin() + degree + 1, 0.0);
   p[0] = 1.0;
-  for (const Entry& e : gramianInverse_) {
-    const int wi = weights_[e.i];
-    const int wj = weights_[e.j];
-    for (int a = lowest; a <= wi; ++a) {
-      const double scaled = e.value * U[e.i][a];
-      for (int b = lowest; b <= wj; ++b) p[a + b] += scaled * U[e.j][b];
+  // p[a + b] += M_ij U_ia U_jb over the nonzeros of M (off-diagonals doubled), i <= j.
+  for (const CostTerm& term : costTerms_) {
+    if (term.kernel != nullptr) {
+      term.kernel(term.value, U[term.i], U[term.j], p.data());
+      continue;
+    }
+    for (int a = lowest; a <= term.wi; ++a) {
+      const double scaled = term.value * U[term.i][a];
+      for (int b = lowest; b <= term.wj; ++b) p[a + b] += scaled * U[term.j][b];
     }
   }
   return degree;
@@ -525,75 +771,123 @@ void Steering::trajectory(const double* x0, const double* x1, const SteerResult&
   }
 }
 
+namespace {
+
+// fallingFactorial(j, k) for j, k < 2 * kMaxFastChain: exact integers, as the loop computes them.
+constexpr int kMaxFastChain = 4;
+struct FallingFactorials {
+  double value[2 * kMaxFastChain][2 * kMaxFastChain] = {};
+  constexpr FallingFactorials() {
+    for (int j = 0; j < 2 * kMaxFastChain; ++j) {
+      for (int k = 0; k < 2 * kMaxFastChain; ++k) {
+        double f = 1.0;
+        for (int i = 0; i < k; ++i) f *= (j - i);
+        value[j][k] = f;
+      }
+    }
+  }
+};
+constexpr FallingFactorials kFalling;
+
+}  // namespace
+
+template <int W>
+void Steering::hermiteChain(const Chain& chain, const double* x0, const double* x1,
+                            Trajectory& traj) const {
+  // W > 0: a chain of W coordinates, every loop bound a constant; W = 0: any length.
+  constexpr int kCapacity = W > 0 ? 2 * W : kMaxCoeffs;
+  const int w = W > 0 ? W : static_cast<int>(chain.coordinates.size());
+  const double tau = traj.tau_;
+  const double* c = system_.c.data();
+  const int sStride = traj.stateDegree_ + 1;
+  const int uStride = traj.controlDegree_ + 1;
+  // Derivatives of z in sigma at both ends: tau^k d^k z / dt^k.
+  double start[kCapacity];
+  double end[kCapacity];
+  double product = 1.0;  // a_0 ... a_(k-1)
+  double shorter = 1.0;  // a_0 ... a_(k-2)
+  double tauPower = 1.0;
+  for (int k = 0; k < w; ++k) {
+    const int i = chain.coordinates[k];
+    const double offset = k > 0 ? shorter * c[chain.coordinates[k - 1]] : 0.0;
+    start[k] = tauPower * (product * x0[i] + offset);
+    end[k] = tauPower * (product * x1[i] + offset);
+    shorter = product;
+    product *= chain.gains[k];
+    tauPower *= tau;
+  }
+  // z(sigma) = sum_j h_j sigma^j: h_k = start_k / k! for k < w; the rest from the end.
+  double h[kCapacity];
+  double factorialK = 1.0;
+  for (int k = 0; k < w; ++k) {
+    if (k > 0) factorialK *= k;
+    h[k] = start[k] / factorialK;
+  }
+  double rhs[kCapacity];
+  for (int k = 0; k < w; ++k) {
+    double known = 0.0;
+    for (int j = k; j < w; ++j) {
+      known += h[j] * (W > 0 ? kFalling.value[j][k] : fallingFactorial(j, k));
+    }
+    rhs[k] = end[k] - known;
+  }
+  const double* inverse = hermiteInverses_[w].data();
+  for (int j = 0; j < w; ++j) {
+    double sum = 0.0;
+    for (int k = 0; k < w; ++k) sum += inverse[j * w + k] * rhs[k];
+    h[w + j] = sum;
+  }
+
+  // x_k(sigma) = (tau^-k d^k z / dsigma^k - (a_0 ... a_(k-2)) c_(k-1)) / (a_0 ... a_(k-1)),
+  // with x_w the input; h is differentiated in place.
+  double* poly = h;
+  product = 1.0;
+  shorter = 1.0;
+  double tauInverse = 1.0;
+  for (int k = 0; k <= w; ++k) {
+    const int degree = 2 * w - 1 - k;
+    const bool isInput = k == w;
+    double* target = isInput ? &traj.controlCoefficients_[chain.input * uStride]
+                             : &traj.stateCoefficients_[chain.coordinates[k] * sStride];
+    // A row holds every coefficient: chains are at most maxWeight_ long, so degree < uStride
+    // for the input and < sStride for a state.
+    for (int j = 0; j <= degree; ++j) target[j] = poly[j] * tauInverse / product;
+    if (k > 0) target[0] -= shorter * c[chain.coordinates[k - 1]] / product;
+    // Differentiate once more for the next coordinate.
+    for (int j = 0; j < degree; ++j) poly[j] = poly[j + 1] * (j + 1);
+    shorter = product;
+    if (k < w) product *= chain.gains[k];
+    tauInverse /= tau;
+  }
+}
+
 void Steering::hermiteTrajectory(const double* x0, const double* x1, Trajectory& traj) const {
   // Each chain's top coordinate z is a polynomial of degree 2w - 1 in sigma = t / tau (the
   // optimal control has degree w - 1), so it is the Hermite interpolant of its w derivatives
   // at both ends: d^k z / dt^k = (a_0 ... a_(k-1)) x_k + (a_0 ... a_(k-2)) c_(k-1). The other
   // chain coordinates and the control follow by differentiation. Unlike integrating the
   // control along the chain (where the quadrotor's gains g l / I amplify rounding by ~1e7),
-  // this matches both endpoint states to rounding.
-  const double tau = traj.tau_;
-  const double* c = system_.c.data();
-  const int sStride = traj.stateDegree_ + 1;
-  const int uStride = traj.controlDegree_ + 1;
+  // this matches both endpoint states to rounding. The chains of the built-in systems (2 and
+  // 4 long) take the instances with constant loop bounds: 316 instead of 1142 instructions per
+  // double-integrator trajectory, 1266 instead of 3081 per quadrotor one (callgrind).
+  static_assert(kMaxFastChain == 4, "an instance per chain length up to kMaxFastChain");
   for (const Chain& chain : chains_) {
-    const int w = static_cast<int>(chain.coordinates.size());
-    // Derivatives of z in sigma at both ends: tau^k d^k z / dt^k.
-    double start[kMaxCoeffs];
-    double end[kMaxCoeffs];
-    double product = 1.0;  // a_0 ... a_(k-1)
-    double shorter = 1.0;  // a_0 ... a_(k-2)
-    double tauPower = 1.0;
-    for (int k = 0; k < w; ++k) {
-      const int i = chain.coordinates[k];
-      const double offset = k > 0 ? shorter * c[chain.coordinates[k - 1]] : 0.0;
-      start[k] = tauPower * (product * x0[i] + offset);
-      end[k] = tauPower * (product * x1[i] + offset);
-      shorter = product;
-      product *= chain.gains[k];
-      tauPower *= tau;
-    }
-    // z(sigma) = sum_j h_j sigma^j: h_k = start_k / k! for k < w; the rest from the end.
-    double h[kMaxCoeffs];
-    double factorialK = 1.0;
-    for (int k = 0; k < w; ++k) {
-      if (k > 0) factorialK *= k;
-      h[k] = start[k] / factorialK;
-    }
-    double rhs[kMaxCoeffs];
-    for (int k = 0; k < w; ++k) {
-      double known = 0.0;
-      for (int j = k; j < w; ++j) known += h[j] * fallingFactorial(j, k);
-      rhs[k] = end[k] - known;
-    }
-    const double* inverse = hermiteInverses_[w].data();
-    for (int j = 0; j < w; ++j) {
-      double sum = 0.0;
-      for (int k = 0; k < w; ++k) sum += inverse[j * w + k] * rhs[k];
-      h[w + j] = sum;
-    }
-
-    // x_k(sigma) = (tau^-k d^k z / dsigma^k - (a_0 ... a_(k-2)) c_(k-1)) / (a_0 ... a_(k-1)),
-    // with x_w the input.
-    double poly[kMaxCoeffs];
-    for (int j = 0; j < 2 * w && j < kMaxCoeffs; ++j) poly[j] = h[j];
-    int degree = 2 * w - 1;
-    product = 1.0;
-    shorter = 1.0;
-    double tauInverse = 1.0;
-    for (int k = 0; k <= w; ++k) {
-      const bool isInput = k == w;
-      double* target = isInput ? &traj.controlCoefficients_[chain.input * uStride]
-                               : &traj.stateCoefficients_[chain.coordinates[k] * sStride];
-      const int capacity = isInput ? uStride : sStride;
-      for (int j = 0; j <= degree && j < capacity; ++j) target[j] = poly[j] * tauInverse / product;
-      if (k > 0) target[0] -= shorter * c[chain.coordinates[k - 1]] / product;
-      // Differentiate once more for the next coordinate.
-      for (int j = 0; j < degree; ++j) poly[j] = poly[j + 1] * (j + 1);
-      --degree;
-      shorter = product;
-      if (k < w) product *= chain.gains[k];
-      tauInverse /= tau;
+    switch (chain.coordinates.size()) {
+      case 1:
+        hermiteChain<1>(chain, x0, x1, traj);
+        break;
+      case 2:
+        hermiteChain<2>(chain, x0, x1, traj);
+        break;
+      case 3:
+        hermiteChain<3>(chain, x0, x1, traj);
+        break;
+      case 4:
+        hermiteChain<4>(chain, x0, x1, traj);
+        break;
+      default:
+        hermiteChain<0>(chain, x0, x1, traj);
+        break;
     }
   }
 }

@@ -33,9 +33,26 @@ class Trajectory {
   /// Convenience wrappers returning Eigen vectors.
   Eigen::VectorXd state(double t) const;
   Eigen::VectorXd control(double t) const;
+  /// Several coordinates of x at count times at once, as a structure of arrays: out[r * stride
+  /// + k] is coordinate coordinates[r] at times[k] (each t clamped to [0, tau]); the values
+  /// state() writes, evaluated one coordinate at a time over all the times (the edge checks).
+  void states(const double* times, int count, const int* coordinates, int rows, double* out,
+              std::size_t stride) const;
+  /// True when coordinate i provably lies in [lower, upper] at every t, as state() and states()
+  /// compute it (their rounding included); false when it may leave the interval, or is not
+  /// known to stay inside. A check of the states' bounds may skip such a coordinate.
+  bool staysWithin(int i, double lower, double upper) const;
+  /// Bounds on coordinate i between consecutive times of an ascending partition: for s <
+  /// count - 1, lower[s] <= x_i(t) <= upper[s] at every t in [times[s], times[s + 1]], as
+  /// state() and states() compute it (their rounding included). Returns false (nothing
+  /// written) when it cannot bound them: the times do not ascend, or values are not finite.
+  bool bounds(int i, const double* times, int count, double* lower, double* upper) const;
 
  private:
   friend class Steering;
+  // Lowest-degree-first coefficients of coordinate i and its degree without zero leading terms.
+  const double* stateRow(int i) const { return &stateCoefficients_[i * (stateDegree_ + 1)]; }
+  int effectiveDegree(int i) const;
   double tau_ = 0.0;
   double cost_ = 0.0;
   int n_ = 0;
@@ -91,8 +108,16 @@ class Steering {
   /// Integer weight (chain depth) of each state coordinate: 1 for directly actuated ones.
   const std::vector<int>& weights() const { return weights_; }
 
+ public:
+  /// The contribution of one nonzero M_ij to the cost polynomial: p[a + b] += value U_ia U_jb
+  /// (an implementation detail, public so that the kernel table can name it).
+  using CostKernel = void (*)(double value, const double* ui, const double* uj, double* p);
+
  private:
   static constexpr int kMaxCoeffs = 24;  // enough for weights up to 11
+  // The kernel for weights (wi, wj) without (lowest 1) or with (0) an offset; null when a
+  // weight exceeds 4.
+  static CostKernel costKernel(int lowest, int wi, int wj);
   static constexpr int kMaxStates = 32;
   using Poly = std::array<double, kMaxCoeffs>;
   using DriftTable = double[kMaxStates][kMaxCoeffs];
@@ -110,6 +135,8 @@ class Steering {
                    Eigen::MatrixXd& inverse) const;
   // order_, driftEntries_ and inputEntries_: A and B in order of increasing weight.
   void orderIntegration();
+  // driftOps_ and costOps_: freeDrift's and costPolynomial's loops as lists of operations.
+  void listOperations();
 
   void checkState(const Eigen::VectorXd& x, const char* which) const;
   // Free drift from x0 as polynomials in tau: xbar_i(tau) = sum_k drift[i][k] tau^k.
@@ -137,6 +164,24 @@ class Steering {
       gramianInverse_;               // nonzeros of M = G(1)^-1 with i <= j (off-diagonals doubled)
   std::vector<Entry> inputEntries_;  // nonzeros of B, ordered like driftEntries_
   std::vector<int> order_;           // coordinates by increasing weight
+  // drift[target] += value * drift[source] / divisor (flat indices into a DriftTable).
+  struct DriftOp {
+    int target;
+    int source;
+    double value;
+    double divisor;
+  };
+  // A nonzero M_ij with its coordinates' weights and, for weights up to 4, its kernel.
+  struct CostTerm {
+    int i;
+    int j;
+    int wi;
+    int wj;
+    double value;
+    CostKernel kernel;
+  };
+  std::vector<DriftOp> driftOps_;
+  std::vector<CostTerm> costTerms_;
   Eigen::MatrixXd gramianInverseDense_;
   Eigen::MatrixXd Rinv_;
   bool hasOffset_ = false;
@@ -152,6 +197,10 @@ class Steering {
   };
   void detectChains();
   void hermiteTrajectory(const double* x0, const double* x1, Trajectory& traj) const;
+  // One chain of length W of hermiteTrajectory, with every loop bound known at compile time
+  // (the same operations in the same order as the general loop, so the same coefficients).
+  template <int W>
+  void hermiteChain(const Chain& chain, const double* x0, const double* x1, Trajectory& traj) const;
   std::vector<Chain> chains_;  // empty unless the whole system decomposes into chains
   // Inverse of the Hermite end-condition matrix by chain length w (w x w, row-major), applied
   // as a small product: the matrices are fixed and well conditioned (w <= 11), and a dynamic

@@ -4,6 +4,7 @@ add_executable(test_dynamics
   SystemValidationTest.cpp
   CeresVerifierTest.cpp
   SteeringFuzzRegressionTest.cpp
+  TrajectoryBlockTest.cpp
   SteeringTestUtil.cpp)
 target_link_libraries(test_dynamics PRIVATE btit_steering_verifier btit_dynamics nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_dynamics PRIVATE ${BTIT_TEST_DEFINITIONS})
