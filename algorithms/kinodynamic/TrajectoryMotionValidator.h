@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -17,7 +18,9 @@ namespace btit::algorithms::kinodynamic {
 /// optimal trajectory are all valid (collision-free and, if enabled, inside the full state
 /// bounds). N = statesPerEdge (200 in the paper) regardless of the edge's length. The states
 /// are visited in bisection order (N, N/2, N/4, 3N/4, ...) so that a collision is usually found
-/// after a few checks.
+/// after a few checks. They are evaluated and tested in blocks of consecutive ranks (all
+/// coordinates of a block at once, one coordinate over all its times at a time), and the
+/// answer, the first invalid rank and every counter are those of checking them one by one.
 class TrajectoryMotionValidator : public ompl::base::MotionValidator {
  public:
   /// A validator checking statesPerEdge states per edge with validity.
@@ -48,6 +51,26 @@ class TrajectoryMotionValidator : public ompl::base::MotionValidator {
   int checkRanks(const ompl::base::State* s1, const ompl::base::State* s2, int begin, int end,
                  const std::vector<int>& order) const;
 
+  /// checkRanks on raw coordinates with the steering result of x0 -> x1 already known (no
+  /// solve; for the edge-check benchmark): the same states, answer and counters.
+  int checkTrajectory(const double* x0, const double* x1, const dynamics::SteerResult& result,
+                      int begin, int end, const std::vector<int>& order) const;
+
+  /// The same check one state at a time (Trajectory::state and the validity checker's isValid
+  /// per rank, as before the block test): the reference that checkTrajectory equals in its
+  /// answer and in every counter, for tests and benchmarks.
+  int checkTrajectoryOneByOne(const double* x0, const double* x1,
+                              const dynamics::SteerResult& result, int begin, int end,
+                              const std::vector<int>& order) const;
+
+  /// Called with x0 and x1 (stateDimension values each) whenever a check of an edge starts
+  /// (checkRanks from rank 0, checkMotion), before it is checked: how experiments/bench records
+  /// the edges of real runs. Not synchronised: set it before planning (it is const, as the
+  /// setup hands the validator out); an empty function removes it.
+  void setEdgeObserver(std::function<void(const double*, const double*)> observer) const {
+    observer_ = std::move(observer);
+  }
+
   /// States checked per edge (N).
   int statesPerEdge() const { return statesPerEdge_; }
   /// The order in which the indices 1..N are checked.
@@ -58,10 +81,18 @@ class TrajectoryMotionValidator : public ompl::base::MotionValidator {
   std::uint64_t stateChecks() const { return stateChecks_.load(std::memory_order_relaxed); }
 
  private:
+  // checkTrajectory from rank begin on, in blocks: adds the states it stands for to checked
+  // and returns the first invalid rank (end when none).
+  int checkBlocks(const dynamics::Trajectory& trajectory, const double* x1, double step, int begin,
+                  int end, const std::vector<int>& order, std::uint64_t& checked) const;
+  // Counts the states of a check and, when it decides the edge, the motion.
+  void countDecided(std::uint64_t checked, int firstInvalid, int end, int statesPerEdge) const;
+
   std::shared_ptr<const SteeringModel> model_;
   std::shared_ptr<const KinodynamicValidityChecker> validity_;
   int statesPerEdge_;
   std::vector<int> order_;
+  mutable std::function<void(const double*, const double*)> observer_;
   mutable std::atomic<std::uint64_t> motionChecks_{0};
   mutable std::atomic<std::uint64_t> stateChecks_{0};
 };

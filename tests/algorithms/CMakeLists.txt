@@ -6,7 +6,8 @@ add_executable(test_algorithms
   AdapterTest.cpp
   PlannerTest.cpp
   ParameterCheckTest.cpp
-  SteeringModelTest.cpp)
-target_link_libraries(test_algorithms PRIVATE btit_algorithms GTest::gtest_main)
+  SteeringModelTest.cpp
+  BlockEdgeCheckTest.cpp)
+target_link_libraries(test_algorithms PRIVATE btit_algorithms btit_benchedges GTest::gtest_main)
 target_compile_definitions(test_algorithms PRIVATE ${BTIT_TEST_DEFINITIONS})
 gtest_discover_tests(test_algorithms)
