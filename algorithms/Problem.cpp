@@ -1,5 +1,8 @@
 #include "algorithms/Problem.h"
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -79,6 +82,10 @@ void resolveBounds(dynamics::LtiSystem& system, const environments::World& world
     system.lower = readVector(bounds["lower"], source, "state_bounds.lower", n);
     system.upper = readVector(bounds["upper"], source, "state_bounds.upper", n);
   }
+  // The state space's measure (the product of its spans) sets the planners' r-disc radius and
+  // informed-sampling measure: an infinite or zero one fails far from here ("no solution",
+  // OMPL's errors), so it is refused as the bounds that cause it.
+  double measure = 1.0;
   for (int i = 0; i < n; ++i) {
     if (!(system.lower(i) < system.upper(i))) {
       throw InputError(
@@ -87,6 +94,21 @@ void resolveBounds(dynamics::LtiSystem& system, const environments::World& world
                             std::to_string(system.lower(i)) + ") must be below its upper bound (" +
                             std::to_string(system.upper(i)) + ")"));
     }
+    const double span = system.upper(i) - system.lower(i);
+    if (!std::isfinite(span)) {
+      throw InputError(describeInput(source, "state_bounds",
+                                     "the span of " +
+                                         system.stateNames[static_cast<std::size_t>(i)] + " from " +
+                                         shown(system.lower(i)) + " to " + shown(system.upper(i)) +
+                                         " is beyond double range"));
+    }
+    measure *= span;
+  }
+  if (!std::isnormal(measure)) {
+    throw InputError(describeInput(source, "state_bounds",
+                                   "the state space's measure (the product of the spans of its " +
+                                       std::to_string(n) + " coordinates) is " + shown(measure) +
+                                       ": it must be finite and above zero"));
   }
 }
 
@@ -154,7 +176,10 @@ Problem parseProblem(const nlohmann::json& descriptor, const std::string& source
     if (worldPath.is_relative()) {
       worldPath = std::filesystem::path(baseDirectory) / worldPath;
     }
-    if (!std::filesystem::is_regular_file(worldPath)) {
+    // Only a missing file is reported here; loadWorld names every other reason (a FIFO, a
+    // directory, a permission, a symbolic link loop).
+    struct stat status {};
+    if (::lstat(worldPath.c_str(), &status) != 0 && errno == ENOENT) {
       throw InputError(describeInput(
           source, "world",
           "world file " + shown(worldField) + " not found (looked at " + worldPath.string() + ")"));

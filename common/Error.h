@@ -6,8 +6,11 @@
 
 namespace btit {
 
-/// Bad input from a user: a file, a field, or a value that btit refuses. The message names
-/// what is wrong (file, field, value); the command-line tool prints it and exits with status 2.
+/// Bad input from a user: a file, a field, or a value that btit refuses, or an environment the
+/// user controls that refuses btit (a full or read-only file system, a FIFO where a file
+/// belongs, a limit on descriptors or memory). The message names what is wrong (file, field,
+/// value, the operating system's reason); the command-line tool prints it and exits with
+/// status 2.
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -112,7 +112,7 @@ struct CollisionChecker::Impl {
   std::atomic<std::uint64_t> checks{0};
 
   std::vector<FastBox> fastBoxes;
-  /// Uniform grid over the bounds; cell c lists the boxes whose grown AABB meets it, in
+  /// Uniform grid over the bounds; cell c lists the boxes whose grown shape may reach it, in
   /// cellBoxes[cellStart[c] .. cellStart[c + 1]).
   std::array<double, 3> gridLower{};
   std::array<double, 3> inverseCell{};
@@ -196,59 +196,125 @@ void CollisionChecker::Impl::buildFast() {
 
 void CollisionChecker::Impl::buildGrid() {
   // About 4096 cells: for tens to hundreds of boxes a cell holds zero to a few of them, and
-  // the grid stays small enough to sit in cache.
+  // the grid stays small enough to sit in cache. A cell lists a box only when the box grown by
+  // the radius may reach it (its AABB, then its own axes), so a thin rotated box is listed
+  // along its length, not in its whole AABB. The lists together hold at most
+  // kEntriesPerBox entries per box (at least kMinEntries): when the boxes would need more,
+  // the grid is coarsened until they fit, so the checker's memory stays proportional to the
+  // boxes whatever their shape (50,000 boxes across the whole world took 1.4 GB before).
   constexpr double kTargetCells = 4096.0;
+  constexpr std::size_t kEntriesPerBox = 32;
+  constexpr std::size_t kMinEntries = 65536;
+  const std::size_t budget = std::max(kMinEntries, kEntriesPerBox * fastBoxes.size());
   double volume = 1.0;
   for (int i = 0; i < dimension; ++i) {
     volume *= world.upper[i] - world.lower[i];
   }
-  const double side = std::pow(volume / kTargetCells, 1.0 / dimension);
-  std::size_t total = 1;
-  for (int i = 0; i < dimension; ++i) {
-    const double extent = world.upper[i] - world.lower[i];
-    cells[i] = std::clamp(static_cast<int>(std::ceil(extent / side)), 1, 1024);
-    gridLower[i] = world.lower[i];
-    inverseCell[i] = cells[i] / extent;
-    total *= static_cast<std::size_t>(cells[i]);
-  }
-
-  const auto cellRange = [&](const FastBox& box, int axis) {
-    const double lo = std::floor((box.lo[axis] - gridLower[axis]) * inverseCell[axis]);
-    const double hi = std::floor((box.hi[axis] - gridLower[axis]) * inverseCell[axis]);
-    return std::pair<int, int>{static_cast<int>(std::clamp(lo, 0.0, cells[axis] - 1.0)),
-                               static_cast<int>(std::clamp(hi, 0.0, cells[axis] - 1.0))};
-  };
-  std::vector<std::vector<std::uint32_t>> lists(total);
-  for (std::uint32_t b = 0; b < fastBoxes.size(); ++b) {
-    const FastBox& box = fastBoxes[b];
-    bool outside = false;
-    std::array<std::pair<int, int>, 3> range{};
+  std::vector<std::array<std::pair<int, int>, 3>> ranges(fastBoxes.size());
+  for (double target = kTargetCells;; target /= 2.0) {
+    const double side = std::pow(volume / target, 1.0 / dimension);
     for (int i = 0; i < 3; ++i) {
-      range[i] = {0, 0};
+      cells[i] = 1;
+      gridLower[i] = 0.0;
+      inverseCell[i] = 0.0;
     }
     for (int i = 0; i < dimension; ++i) {
-      if (box.hi[i] < world.lower[i] || box.lo[i] > world.upper[i]) {
-        outside = true;
+      const double extent = world.upper[i] - world.lower[i];
+      cells[i] = std::clamp(static_cast<int>(std::ceil(extent / side)), 1, 1024);
+      gridLower[i] = world.lower[i];
+      inverseCell[i] = cells[i] / extent;
+    }
+    // Each box's AABB in cells (an empty range for boxes no in-bounds centre can reach: the
+    // out-of-grid scan still finds them), and the number of cells those ranges cover.
+    std::size_t covered = 0;
+    for (std::size_t b = 0; b < fastBoxes.size(); ++b) {
+      const FastBox& box = fastBoxes[b];
+      std::size_t count = 1;
+      for (int i = 0; i < 3; ++i) {
+        ranges[b][i] = {0, 0};
       }
-      range[i] = cellRange(box, i);
+      for (int i = 0; i < dimension; ++i) {
+        if (box.hi[i] < world.lower[i] || box.lo[i] > world.upper[i]) {
+          count = 0;
+          ranges[b][i] = {0, -1};
+          break;
+        }
+        const double lo = std::floor((box.lo[i] - gridLower[i]) * inverseCell[i]);
+        const double hi = std::floor((box.hi[i] - gridLower[i]) * inverseCell[i]);
+        ranges[b][i] = {static_cast<int>(std::clamp(lo, 0.0, cells[i] - 1.0)),
+                        static_cast<int>(std::clamp(hi, 0.0, cells[i] - 1.0))};
+        count *= static_cast<std::size_t>(ranges[b][i].second - ranges[b][i].first + 1);
+      }
+      covered += count;
     }
-    // Boxes that no in-bounds centre can reach are still found by the out-of-grid scan.
-    if (outside) {
-      continue;
+    if (covered <= budget || (cells[0] == 1 && cells[1] == 1 && cells[2] == 1)) {
+      break;
     }
-    for (int z = range[2].first; z <= range[2].second; ++z) {
-      for (int y = range[1].first; y <= range[1].second; ++y) {
-        for (int x = range[0].first; x <= range[0].second; ++x) {
-          lists[(static_cast<std::size_t>(z) * cells[1] + y) * cells[0] + x].push_back(b);
+  }
+
+  std::array<double, 3> cellHalf{};
+  for (int i = 0; i < dimension; ++i) {
+    cellHalf[i] = 0.5 / inverseCell[i];
+  }
+  // False when the box grown by the radius is separated from cell (x, y, z) along one of the
+  // box's own axes (the cell's axes are covered by the AABB range): then no centre in the
+  // cell can touch it. Conservative: a cell it keeps may still be clear of the box.
+  const auto mayReach = [&](const FastBox& box, int x, int y, int z) {
+    const std::array<int, 3> index{x, y, z};
+    std::array<double, 3> offset{};
+    double scale = 1.0 + radius;
+    for (int i = 0; i < dimension; ++i) {
+      offset[i] = gridLower[i] + (index[i] + 0.5) / inverseCell[i] - box.center[i];
+      scale += std::abs(box.center[i]) + box.half[i] + cellHalf[i];
+    }
+    const double margin = 1e-9 * scale;
+    for (int k = 0; k < dimension; ++k) {
+      double distance = 0.0;
+      double reach = 0.0;
+      for (int i = 0; i < dimension; ++i) {
+        distance += box.axes[k][i] * offset[i];
+        reach += std::abs(box.axes[k][i]) * cellHalf[i];
+      }
+      if (std::abs(distance) > box.half[k] + radius + reach + margin) {
+        return false;
+      }
+    }
+    return true;
+  };
+  const auto cellOf = [&](int x, int y, int z) {
+    return (static_cast<std::size_t>(z) * cells[1] + y) * cells[0] + x;
+  };
+  const std::size_t total = static_cast<std::size_t>(cells[0]) * cells[1] * cells[2];
+  // Two passes over the same cells: count per cell, then fill in box order, so the lists are
+  // built in place (no list per cell growing by copies).
+  cellStart.assign(total + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::uint32_t> next;
+    if (pass == 1) {
+      for (std::size_t c = 0; c < total; ++c) {
+        cellStart[c + 1] += cellStart[c];
+      }
+      cellBoxes.assign(cellStart[total], 0);
+      next.assign(cellStart.begin(), cellStart.end() - 1);
+    }
+    for (std::uint32_t b = 0; b < fastBoxes.size(); ++b) {
+      const auto& range = ranges[b];
+      for (int z = range[2].first; z <= range[2].second; ++z) {
+        for (int y = range[1].first; y <= range[1].second; ++y) {
+          for (int x = range[0].first; x <= range[0].second; ++x) {
+            if (!mayReach(fastBoxes[b], x, y, z)) {
+              continue;
+            }
+            const std::size_t cell = cellOf(x, y, z);
+            if (pass == 0) {
+              ++cellStart[cell + 1];
+            } else {
+              cellBoxes[next[cell]++] = b;
+            }
+          }
         }
       }
     }
-  }
-  cellStart.reserve(total + 1);
-  cellStart.push_back(0);
-  for (const auto& list : lists) {
-    cellBoxes.insert(cellBoxes.end(), list.begin(), list.end());
-    cellStart.push_back(static_cast<std::uint32_t>(cellBoxes.size()));
   }
 }
 

@@ -235,6 +235,11 @@ World parseWorld(const nlohmann::json& j, const std::string& source) {
   if (!obstacles.is_array()) {
     reader.fail("obstacles", "must be an array, got " + show(obstacles));
   }
+  if (obstacles.size() > kMaxObstacles) {
+    reader.fail("obstacles", "holds " + std::to_string(obstacles.size()) +
+                                 " obstacles, more than " + std::to_string(kMaxObstacles) +
+                                 ", the most a world may hold");
+  }
   world.boxes.reserve(obstacles.size());
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     world.boxes.push_back(

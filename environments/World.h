@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -13,6 +14,11 @@ namespace btit::environments {
 /// z = 0 behave exactly like a disc against a rectangle. It is kept small on purpose: with a
 /// huge z side FCL's AABB tree splits along z and a 40-box world checks 5x slower.
 inline constexpr double kPlanarBoxHeight = 1.0;
+
+/// The most obstacles a world may hold. The collision checker's memory is proportional to the
+/// obstacles (environments/README.md gives the measured bound), and a world file of this many
+/// boxes is about 80 MB of JSON, below the 256 MiB btit reads (common/Files.h).
+inline constexpr std::size_t kMaxObstacles = 1000000;
 
 /// A box obstacle: centre, full side lengths, rotation (identity when axis-aligned).
 struct Box {

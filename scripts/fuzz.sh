@@ -6,7 +6,7 @@
 #   scripts/fuzz.sh [--time S] [--merge] [TARGET...]
 #
 # --time S   seconds per target (default 600); TARGETs default to all of them:
-#            steering world problem descriptor cli.
+#            steering world problem descriptor cli records merge.
 # --merge    afterwards minimise the committed corpus with what the run found (-merge=1, by
 #            coverage edges).
 #
@@ -17,7 +17,7 @@
 # overrides build-fuzz/, BTIT_JOBS the build's parallelism.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-all_targets=(steering world problem descriptor cli)
+all_targets=(steering world problem descriptor cli records merge)
 seconds=600
 merge=0
 targets=()
@@ -67,6 +67,7 @@ for target in "${targets[@]}"; do
     world|problem) dict=(-dict="$root/tests/fuzz/world.dict") ;;
     descriptor) dict=(-dict="$root/tests/fuzz/descriptor.dict") ;;
     cli) dict=(-dict="$root/tests/fuzz/cli.dict") ;;
+    records|merge) dict=(-dict="$root/tests/fuzz/records.dict") ;;
   esac
   echo "fuzz.sh: $target for $seconds s (log: $log)"
   start=$(date +%s)

@@ -6,7 +6,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <string>
 #include <utility>
+
+#include "common/Error.h"
 
 namespace btit::algorithms::kinodynamic {
 
@@ -45,6 +48,11 @@ SteeringModel::SteeringModel(Problem problem, std::size_t cacheSize)
     : problem_(std::move(problem)), steering_(problem_.system) {
   if (cacheSize == 0) {
     return;
+  }
+  if (cacheSize > kMaxSteeringCacheSlots) {
+    throw InputError("steering_cache_size: must be at most " +
+                     std::to_string(kMaxSteeringCacheSlots) + " slots, got " +
+                     std::to_string(cacheSize));
   }
   std::size_t slots = 1;
   while (slots < cacheSize) {

@@ -11,6 +11,12 @@
 
 namespace btit::algorithms::kinodynamic {
 
+/// Most slots of a steering cache: 2^22, a table of 512 MiB for the 2D double integrator (128-byte
+/// slots) and 768 MiB for the quadrotor (192 bytes). The size is checked before anything is
+/// allocated: near 2^57 slots the table's byte size wrapped around to nothing while its mask
+/// still addressed every slot.
+inline constexpr std::size_t kMaxSteeringCacheSlots = std::size_t{1} << 22;
+
 /// A Problem with its Steering built once, and a cache of solved directed edges.
 ///
 /// Planners ask for the same directed edge many times: BIT* evaluates c*(x0, x1) as the edge
@@ -21,7 +27,8 @@ namespace btit::algorithms::kinodynamic {
 class SteeringModel {
  public:
   /// Builds the steering function of problem.system (with its resolved bounds) and a cache of
-  /// cacheSize entries (rounded up to a power of two; 0 disables caching).
+  /// cacheSize entries (rounded up to a power of two; 0 disables caching). Throws InputError
+  /// for more than kMaxSteeringCacheSlots.
   explicit SteeringModel(Problem problem, std::size_t cacheSize = std::size_t{1} << 16);
 
   /// The problem this model was built from.

@@ -2,6 +2,8 @@
 // extends btit (examples/custom_policy) registers its components and calls it.
 #include "experiments/cli/CommandLine.h"
 
+#include <sys/resource.h>
+
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -86,6 +88,15 @@ int btit::cli::main(int argc, char** argv) {
     return found->second.run(args);
   } catch (const btit::InputError& error) {
     std::cerr << "btit " << name << ": error: " << error.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // The environment's limit (ulimit -v, the machine's memory), not a fault of btit's.
+    struct rlimit limit {};
+    std::cerr << "btit " << name << ": error: out of memory";
+    if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+      std::cerr << " (the address-space limit is " << limit.rlim_cur / 1024 << " KiB, ulimit -v)";
+    }
+    std::cerr << "\n";
     return 2;
   } catch (const std::exception& error) {
     std::cerr << "btit " << name << ": internal error: " << error.what() << "\n";

@@ -23,11 +23,14 @@
 #include "algorithms/planners/EITstar.h"
 #include "algorithms/recording/Recorder.h"
 #include "common/Error.h"
+#include "common/Files.h"
+#include "common/JsonFile.h"
 #include "experiments/cli/Commands.h"
 #include "experiments/cli/Options.h"
 #include "experiments/cli/Parse.h"
 #include "experiments/cli/RecordingFile.h"
 #include "experiments/cli/SolutionWriter.h"
+#include "experiments/runner/ResultsDirectory.h"
 
 namespace btit::cli {
 
@@ -57,23 +60,27 @@ constexpr const char* kUsage =
     "  valgrind; sanitizer builds always do). Exit status: 0 solved, 1 no solution within the\n"
     "  time limit, 2 bad input.\n";
 
-/// Refuses a path of option (--out, --record) that cannot be written, before any planning time
-/// is spent.
-void checkWritable(const std::string& path, const std::string& option) {
-  namespace fs = std::filesystem;
-  std::error_code error;
-  if (fs::is_directory(path, error)) {
-    throw InputError(describeInput(option, "", "'" + path + "' is a directory"));
+/// Refuses a path of option (--out, --record) that cannot be written, or that is one of the
+/// run's inputs (the problem file, its world file), before any planning time is spent.
+void checkWritable(const std::string& path, const std::string& option,
+                   const std::string& problemPath) {
+  std::vector<std::string> inputs = {problemPath};
+  try {
+    const nlohmann::json problem =
+        readJsonFile(problemPath, "cannot open the problem file", "malformed JSON");
+    if (problem.is_object() && problem.contains("world") && problem.at("world").is_string()) {
+      const std::string world = problem.at("world").get<std::string>();
+      inputs.push_back(!world.empty() && world[0] == '/' ? world
+                                                         : parentFolder(problemPath) + "/" + world);
+    }
+  } catch (const InputError&) {
+    // The problem's own errors are reported when it is loaded.
   }
-  const fs::path parent =
-      fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
-  if (!fs::is_directory(parent, error)) {
-    throw InputError(describeInput(
-        option, "", "'" + path + "': its folder '" + parent.string() + "' does not exist"));
-  }
-  const bool exists = fs::exists(path, error);
-  if (::access(exists ? path.c_str() : parent.c_str(), W_OK) != 0) {
-    throw InputError(describeInput(option, "", "'" + path + "' is not writable"));
+  try {
+    runner::refuseOutputOverInput(path, option, "", inputs);
+    checkOutputPath(path, option == "--record" ? "recording" : "solution file");
+  } catch (const InputError& error) {
+    throw InputError(option + ": " + error.what());
   }
 }
 
@@ -188,15 +195,7 @@ void writeSolutionFile(const PlanOptions& options, std::uint32_t seed,
                           {"motion_checks", outcome.motionChecks},
                           {"state_checks", outcome.stateChecks},
                           {"collision_checks", outcome.collisionChecks}};
-  std::ofstream file(options.out);
-  if (!file) {
-    throw InputError(describeInput(options.out, "", "cannot write the solution file"));
-  }
-  file << solution.dump(1) << "\n";
-  file.close();
-  if (!file) {
-    throw InputError(describeInput(options.out, "", "cannot write the solution file"));
-  }
+  writeFileAtomically(options.out, solution.dump(1) + "\n", "solution file");
   std::cout << "wrote " << options.out << "\n";
 }
 
@@ -299,10 +298,10 @@ int runPlan(const Args& args) {
   }
   const PlanOptions options = parsePlanOptions(args);
   if (!options.out.empty()) {
-    checkWritable(options.out, "--out");
+    checkWritable(options.out, "--out", options.problemPath);
   }
   if (!options.record.empty()) {
-    checkWritable(options.record, "--record");
+    checkWritable(options.record, "--record", options.problemPath);
   }
   if (!options.verbose) {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);

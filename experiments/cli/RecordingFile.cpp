@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "common/Error.h"
+#include "common/Files.h"
 
 namespace btit::cli {
 
@@ -52,30 +53,9 @@ std::vector<std::uint8_t> gzipBytes(const std::vector<std::uint8_t>& bytes, int 
   return out;
 }
 
-void writeFileAtomically(const std::string& path, const std::string& bytes,
-                         const std::string& what) {
-  const std::string temporary = path + ".part";
-  {
-    std::ofstream file(temporary, std::ios::binary);
-    if (!file) throw InputError(describeInput(path, "", "cannot write " + what));
-    file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    file.close();
-    if (!file) {
-      std::remove(temporary.c_str());
-      throw InputError(describeInput(path, "", "cannot write " + what + " (disk full?)"));
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::remove(temporary.c_str());
-    throw InputError(describeInput(path, "", "cannot write " + what + ": " + error.message()));
-  }
-}
-
 void writeGzipFile(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   const std::vector<std::uint8_t> compressed = gzipBytes(bytes, 1);
-  writeFileAtomically(path, std::string(compressed.begin(), compressed.end()), "the recording");
+  writeFileAtomically(path, std::string(compressed.begin(), compressed.end()), "recording");
 }
 
 std::vector<std::uint8_t> readMaybeGzipFile(const std::string& path) {

@@ -16,11 +16,6 @@ void writeGzipFile(const std::string& path, const std::vector<std::uint8_t>& byt
 /// path when it cannot be read or its gzip stream is damaged or cut short.
 std::vector<std::uint8_t> readMaybeGzipFile(const std::string& path);
 
-/// Writes bytes to path through a temporary file beside it renamed into place, so that a failed
-/// write leaves any earlier file untouched; what names the file in errors ("the page").
-void writeFileAtomically(const std::string& path, const std::string& bytes,
-                         const std::string& what);
-
 /// bytes as a gzip stream at zlib's level (1 fastest .. 9 smallest).
 std::vector<std::uint8_t> gzipBytes(const std::vector<std::uint8_t>& bytes, int level = 6);
 

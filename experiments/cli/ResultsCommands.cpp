@@ -1,13 +1,15 @@
 // `btit merge`, `btit status` and `btit export-ompl`: operations on results directories.
-#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "common/Error.h"
+#include "common/Files.h"
 #include "experiments/cli/Commands.h"
 #include "experiments/cli/Options.h"
 #include "experiments/cli/Parse.h"
 #include "experiments/runner/Merge.h"
 #include "experiments/runner/OmplExport.h"
+#include "experiments/runner/ResultsDirectory.h"
 #include "experiments/runner/Status.h"
 
 namespace btit::cli {
@@ -67,15 +69,16 @@ int runExportOmpl(const Args& args) {
   }
   const ExportArgs parsed = parseExportArgs(args);
   const std::string& out = parsed.out;
-  std::ofstream file(out);
-  if (!file) {
-    throw InputError(describeInput(out, "", "cannot write the log file"));
-  }
-  runner::exportOmplLog(parsed.directory, file);
-  file.close();
-  if (!file) {
-    throw InputError(describeInput(out, "", "writing the log file failed"));
-  }
+  // The log replaces no input: not a file of the directory, not any file it reads.
+  runner::refuseOutputOverInput(
+      out, "-o", parsed.directory,
+      {parsed.directory + "/descriptor.json", parsed.directory + "/trials.jsonl",
+       parsed.directory + "/version.json"});
+  checkOutputPath(out, "OMPL log");
+  std::ostringstream log;
+  runner::exportOmplLog(parsed.directory, log, std::cerr);
+  // Written whole or not at all: a refused export leaves an existing file as it was.
+  writeFileAtomically(out, log.str(), "OMPL log");
   std::cerr << "wrote " << out << "\n";
   return 0;
 }

@@ -10,6 +10,7 @@
 
 #include "algorithms/recording/RecordingReader.h"
 #include "common/Error.h"
+#include "common/Files.h"
 #include "experiments/cli/Commands.h"
 #include "experiments/cli/Options.h"
 #include "experiments/cli/RecordingFile.h"
@@ -147,7 +148,7 @@ int runView(const Args& args) {
                                                           {"CSS", std::string(view::kPageCss)},
                                                           {"JS", std::string(view::kPageJs)},
                                                           {"DATA", data}});
-  writeFileAtomically(options.out, page, "the page");
+  writeFileAtomically(options.out, page, "page");
   std::cout << "wrote " << options.out << " (" << options.recordings.size() << " recording"
             << (options.recordings.size() == 1 ? "" : "s") << ", " << page.size() << " bytes)\n";
   return 0;

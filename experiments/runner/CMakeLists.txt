@@ -6,6 +6,13 @@ set(BTIT_DEFAULTS_JSON ${PROJECT_SOURCE_DIR}/experiments/defaults.json)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BTIT_DEFAULTS_JSON})
 file(READ ${BTIT_DEFAULTS_JSON} BTIT_DEFAULTS_TEXT)
 configure_file(DefaultsText.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/DefaultsText.cpp @ONLY)
+# The trial record schema likewise: btit checks records with the schema it was built with, and
+# analysis/trial_records.py reads the same file from the source tree.
+set(BTIT_TRIAL_RECORD_SCHEMA ${PROJECT_SOURCE_DIR}/experiments/trial_record.schema.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${BTIT_TRIAL_RECORD_SCHEMA})
+file(READ ${BTIT_TRIAL_RECORD_SCHEMA} BTIT_TRIAL_RECORD_SCHEMA_TEXT)
+configure_file(TrialRecordSchemaText.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/TrialRecordSchemaText.cpp
+               @ONLY)
 
 # The build's git description, for version.json (the runtime one is read again when possible):
 # read at every build, not at configure time, so that it names the commit the binary is built
@@ -20,12 +27,14 @@ add_custom_target(btit_git_describe
 
 add_library(btit_runner
   ${CMAKE_CURRENT_BINARY_DIR}/DefaultsText.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/TrialRecordSchemaText.cpp
   Descriptor.cpp
   Families.cpp
   Seeds.cpp
   Shard.cpp
   Version.cpp
   ResultsDirectory.cpp
+  TrialRecord.cpp
   Trial.cpp
   Runner.cpp
   Progress.cpp

@@ -9,6 +9,7 @@
 
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/Problem.h"
+#include "algorithms/kinodynamic/SteeringModel.h"
 #include "common/Error.h"
 #include "common/JsonFile.h"
 #include "common/Text.h"
@@ -22,6 +23,9 @@ namespace {
 
 const std::set<std::string> kConfigKeys = {"planner", "label", "parameters", "adapter"};
 const std::set<std::string> kPlannerDefaultKeys = {"parameters", "adapter"};
+// The keys of a resolved descriptor (what a results directory's descriptor.json holds).
+const std::set<std::string> kResolvedKeys = {"name",   "problem", "problem_source",  "planners",
+                                             "trials", "time",    "cost_resolution", "seed"};
 
 json readJsonFile(const std::string& path, const std::string& what) {
   return btit::readJsonFile(path, "cannot read the " + what, "malformed JSON");
@@ -114,9 +118,12 @@ algorithms::kinodynamic::AdapterOptions adapterFromJson(const json& adapter,
       positiveInteger(required(adapter, "sampler_attempts_per_call", source, field), source,
                       field + ".sampler_attempts_per_call", 100000000));
   const json& cache = required(adapter, "steering_cache_size", source, field);
-  if (!cache.is_number_integer() || cache.get<long long>() < 0) {
+  constexpr auto kMaxSlots = algorithms::kinodynamic::kMaxSteeringCacheSlots;
+  if (!cache.is_number_integer() || cache.get<double>() < 0.0 ||
+      cache.get<double>() > static_cast<double>(kMaxSlots)) {
     throw InputError(describeInput(source, field + ".steering_cache_size",
-                                   "must be a non-negative integer, got " + shown(cache)));
+                                   "must be an integer in [0, " + std::to_string(kMaxSlots) +
+                                       "] (slots; 0 disables the cache), got " + shown(cache)));
   }
   options.steeringCacheSize = cache.get<std::size_t>();
   // Both null or absent (a merge patch drops null keys): each problem's system default
@@ -216,11 +223,17 @@ void checkDescriptorKeys(const json& patch, const json& base, const std::string&
     throw InputError(describeInput(
         path, "planner_defaults", "must be an object, got " + shown(patch.at("planner_defaults"))));
   }
+  const auto names = algorithms::plannerNames();
   for (const auto& [planner, entry] : patch.at("planner_defaults").items()) {
+    const std::string field = "planner_defaults." + planner;
+    // A misspelt planner name would otherwise patch the defaults of no configuration.
+    if (std::find(names.begin(), names.end(), planner) == names.end()) {
+      throw InputError(describeInput(
+          path, field, "unknown planner \"" + planner + "\" (known: " + joined(names) + ")"));
+    }
     if (entry.is_null()) {
       continue;
     }
-    const std::string field = "planner_defaults." + planner;
     checkKeys(entry, kPlannerDefaultKeys, path, field);
     if (entry.contains("adapter") && !entry.at("adapter").is_null()) {
       checkKeys(entry.at("adapter"), keysOf(base.at("adapter")), path, field + ".adapter");
@@ -332,6 +345,26 @@ Experiment resolveDescriptor(const std::string& path, const Overrides& overrides
   for (std::size_t u = 0; u < units.size(); ++u) {
     experiment.units[u].problem = std::move(units[u].problem);
   }
+  // The parameters the descriptor sets in planner_defaults reach only the configurations of
+  // that planner; validateExperiment checks them even when no configuration runs it.
+  if (patch.contains("planner_defaults") && patch.at("planner_defaults").is_object()) {
+    const json& patched = merged.at("planner_defaults");
+    for (const auto& [planner, entry] : patch.at("planner_defaults").items()) {
+      if (!patched.contains(planner) || !patched.at(planner).contains("parameters")) {
+        continue;
+      }
+      const json& parameters = patched.at(planner).at("parameters");
+      if (!parameters.is_object()) {
+        throw InputError(describeInput(path, "planner_defaults." + planner + ".parameters",
+                                       "must be an object, got " + shown(parameters)));
+      }
+      auto& texts = experiment.plannerDefaults[planner];
+      for (const auto& [key, value] : parameters.items()) {
+        texts[key] =
+            parameterText(value, path, "planner_defaults." + planner + ".parameters." + key);
+      }
+    }
+  }
   return experiment;
 }
 
@@ -420,6 +453,11 @@ Experiment experimentFromResolved(const json& resolved, const std::string& sourc
   if (!resolved.is_object()) {
     throw InputError(describeInput(source, "", "must be a JSON object"));
   }
+  rejectUnknownKeys(resolved, kResolvedKeys, source, "");
+  if (resolved.contains("problem_source") && !resolved.at("problem_source").is_string()) {
+    throw InputError(describeInput(
+        source, "problem_source", "must be a string, got " + shown(resolved.at("problem_source"))));
+  }
   Experiment experiment;
   experiment.resolved = resolved;
   const json& name = required(resolved, "name", source, "");
@@ -480,6 +518,16 @@ void validateExperiment(const Experiment& experiment, const std::string& source)
   }
   const algorithms::Problem problem =
       algorithms::parseProblem(trialProblem(experiment, 0), source + ": problem", ".");
+  for (const auto& [planner, parameters] : experiment.plannerDefaults) {
+    try {
+      algorithms::kinodynamic::AdapterOptions adapter;
+      adapter.heuristic = algorithms::findPlanner(planner).heuristic;
+      algorithms::kinodynamic::KinodynamicSetup setup(problem, adapter);
+      algorithms::makePlanner(planner, setup.spaceInformation(), parameters);
+    } catch (const InputError& error) {
+      throw InputError(describeInput(source, "planner_defaults." + planner, error.what()));
+    }
+  }
   for (std::size_t i = 0; i < experiment.configs.size(); ++i) {
     const PlannerConfig& config = experiment.configs[i];
     const std::string field = "planners[" + std::to_string(i) + "] (label '" + config.label + "')";

@@ -76,6 +76,10 @@ struct Experiment {
   const FamilyUnit* unitOf(long trial) const {
     return units.empty() ? nullptr : &units[static_cast<std::size_t>(trial) % units.size()];
   }
+  /// The parameters the descriptor's planner_defaults give each planner it names (defaults
+  /// applied), checked by validateExperiment even for a planner no configuration runs; empty
+  /// for an experiment read back from a results directory.
+  std::map<std::string, std::map<std::string, std::string>> plannerDefaults;
 };
 
 /// The problem descriptor (world inlined) that trial index t plans on: the experiment's

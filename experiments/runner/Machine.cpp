@@ -1,10 +1,12 @@
 #include "experiments/runner/Machine.h"
 
 #include <sched.h>
+#include <sys/stat.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +16,8 @@
 #include <thread>
 
 #include "common/Error.h"
+#include "common/Files.h"
+#include "common/JsonFile.h"
 #include "experiments/runner/ResultsDirectory.h"
 #include "experiments/runner/Version.h"
 
@@ -118,16 +122,12 @@ json slurmInfo() {
 
 json readMachine(const std::string& directory) {
   const std::string path = (fs::path(directory) / "machine.json").string();
-  if (!fs::exists(path)) {
+  struct stat status {};
+  if (::lstat(path.c_str(), &status) != 0 && errno == ENOENT) {
     return nullptr;
   }
-  std::ifstream file(path);
-  json document;
-  try {
-    document = json::parse(file);
-  } catch (const json::parse_error& error) {
-    throw InputError(describeInput(path, "", std::string("malformed JSON: ") + error.what()));
-  }
+  const json document =
+      readJsonFile(path, "cannot read the results directory's machine file", "malformed JSON");
   if (!document.is_object() || (document.contains("runs") && !document.at("runs").is_array())) {
     throw InputError(describeInput(path, "", "expected an object whose \"runs\" is a list"));
   }
@@ -152,7 +152,7 @@ MachineRecord::MachineRecord(const std::string& directory, const Shard& shard, l
   run["binary"] = binaryInfo();
   run["slurm"] = slurmInfo();
   document_["runs"].push_back(std::move(run));
-  writeFileAtomically(path_, document_.dump(1) + "\n");
+  writeFileAtomically(path_, document_.dump(1) + "\n", "machine file");
 }
 
 void MachineRecord::finish(long ran, bool interrupted) {
@@ -161,7 +161,7 @@ void MachineRecord::finish(long ran, bool interrupted) {
   run["load_end"] = loadAverages();
   run["ran"] = ran;
   run["interrupted"] = interrupted;
-  writeFileAtomically(path_, document_.dump(1) + "\n");
+  writeFileAtomically(path_, document_.dump(1) + "\n", "machine file");
 }
 
 std::set<std::string> cpuModels(const json& document) {

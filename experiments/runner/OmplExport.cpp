@@ -2,8 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
@@ -14,7 +12,6 @@
 
 namespace btit::runner {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
@@ -156,13 +153,14 @@ namespace {
 std::pair<std::string, std::string> hostAndDate(const std::string& directory) {
   std::string host = hostName();
   std::string date = utcNow();
-  try {
-    std::ifstream file((fs::path(directory) / "version.json").string());
-    const json version = json::parse(file);
-    host = version.value("host", host);
-    date = version.value("created", date);
-  } catch (const json::exception&) {
-    // An absent or unreadable version.json leaves this machine and now.
+  const json version = readVersion(directory);
+  if (version.is_object()) {
+    if (version.contains("host") && version.at("host").is_string()) {
+      host = version.at("host").get<std::string>();
+    }
+    if (version.contains("created") && version.at("created").is_string()) {
+      date = version.at("created").get<std::string>();
+    }
   }
   return {host, date};
 }
@@ -238,11 +236,20 @@ void writePlannerBlock(const PlannerConfig& config, const std::vector<const json
 
 }  // namespace
 
-void exportOmplLog(const std::string& directory, std::ostream& log) {
+void exportOmplLog(const std::string& directory, std::ostream& log, std::ostream& notes) {
+  // No run appends while the log is made (a second writer waits for none: it is refused).
+  const DirectoryLock lock(directory, "btit export-ompl", true);
   const json descriptor = readDescriptor(directory);
-  const Experiment experiment =
-      experimentFromResolved(descriptor, (fs::path(directory) / "descriptor.json").string());
-  const std::vector<json> records = readTrials((fs::path(directory) / "trials.jsonl").string());
+  const Experiment experiment = readExperiment(directory);
+  const std::string trialsPath = directory + "/trials.jsonl";
+  std::vector<json> records;
+  const TrialsScan scan = scanTrials(trialsPath, experiment, [&](json&& record, const TrialKey&) {
+    records.push_back(std::move(record));
+  });
+  if (!scan.torn.empty()) {
+    notes << trialsPath << ": its last line (" << scan.torn.size()
+          << " bytes) is not a whole record, left out\n";
+  }
   std::map<std::string, std::vector<const json*>> byLabel;
   double totalTime = 0.0;
   for (const auto& record : records) {

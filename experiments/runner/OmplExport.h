@@ -12,8 +12,10 @@ namespace btit::runner {
 
 /// Writes the trials of directory as an OMPL benchmark log: one planner block per
 /// configuration (its resolved parameters as common properties), one run per trial, and the
-/// best cost over time on the descriptor's cost_resolution grid as progress data.
-void exportOmplLog(const std::string& directory, std::ostream& log);
+/// best cost over time on the descriptor's cost_resolution grid as progress data. Every record
+/// is checked (TrialRecord.h); the directory is locked meanwhile (ResultsDirectory.h), and a
+/// torn last line left out is reported to notes. Throws InputError naming file, line, field.
+void exportOmplLog(const std::string& directory, std::ostream& log, std::ostream& notes);
 
 /// One planner's best cost at each time of the grid res, 2 res, ... <= limit, from its
 /// improvement events ({time, cost}); infinity before the first solution. analysis/plot_results.py

@@ -1,81 +1,128 @@
 #include "experiments/runner/ResultsDirectory.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/Error.h"
-#include "experiments/runner/Descriptor.h"
+#include "common/Files.h"
+#include "common/JsonFile.h"
 #include "experiments/runner/Version.h"
 
 namespace btit::runner {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
+std::string inside(const std::string& directory, const std::string& name) {
+  return directory + "/" + name;
+}
+
+// The names in directory other than "." and ".."; InputError when it cannot be listed.
+std::vector<std::string> entries(const std::string& directory) {
+  DIR* listing = ::opendir(directory.c_str());
+  if (listing == nullptr) {
+    throw InputError(describeInput(directory, "", "cannot list the directory: " + osReason(errno)));
+  }
+  std::vector<std::string> names;
+  while (const dirent* entry = ::readdir(listing)) {
+    const std::string name = entry->d_name;
+    if (name != "." && name != "..") {
+      names.push_back(name);
+    }
+  }
+  ::closedir(listing);
+  return names;
+}
+
+bool exists(const std::string& path) {
+  struct stat status {};
+  return ::lstat(path.c_str(), &status) == 0;
+}
+
+// True when the directory holds nothing but a lock file (left by a run that stopped before it
+// wrote the descriptor).
+bool emptyButLock(const std::string& directory) {
+  const auto names = entries(directory);
+  return std::all_of(names.begin(), names.end(),
+                     [](const std::string& name) { return name == kLockFile; });
+}
+
+// DIR/descriptor.json, refused (InputError naming the first difference) unless it is
+// experiment up to its number of trials.
+json refuseOtherExperiment(const std::string& directory, const Experiment& experiment) {
+  const json recorded = readDescriptor(directory);
+  if (!sameExperimentButTrials(experiment.resolved, recorded)) {
+    throw InputError(describeInput(
+        inside(directory, "descriptor.json"), "",
+        "holds a different experiment (" +
+            firstDifference(withoutTrials(experiment.resolved), withoutTrials(recorded)) +
+            "); choose another --out directory"));
+  }
+  return recorded;
 }
 
 }  // namespace
 
-TrialKey trialKey(const json& record, const std::string& source) {
-  if (!record.is_object() || !record.contains("label") || !record.at("label").is_string() ||
-      !record.contains("trial") || !record.at("trial").is_number_integer()) {
-    throw InputError(describeInput(source, "", "not a trial record (needs label and trial)"));
-  }
-  return {record.at("label").get<std::string>(), record.at("trial").get<long>()};
+bool isResultsFileName(const std::string& name) {
+  static const char* const kNames[] = {"descriptor.json", "version.json", "trials.jsonl",
+                                       "trials.jsonl.gz", "machine.json", kLockFile,
+                                       kTornFile};
+  return std::any_of(std::begin(kNames), std::end(kNames),
+                     [&](const char* known) { return name == known; });
 }
 
-std::vector<json> readTrials(const std::string& path) {
-  std::vector<json> records;
-  if (!fs::exists(path)) {
-    return records;
-  }
-  const std::string text = slurp(path);
-  std::size_t begin = 0;
-  long line = 0;
-  while (begin < text.size()) {
-    const std::size_t end = text.find('\n', begin);
-    if (end == std::string::npos) {
-      break;  // a partial last line: the write never finished
+void refuseOutputOverInput(const std::string& output, const std::string& option,
+                           const std::string& directory, const std::vector<std::string>& inputs) {
+  const auto target = fileIdentity(output);
+  for (const auto& input : inputs) {
+    const auto identity = fileIdentity(input);
+    if (target && identity && *target == *identity) {
+      throw InputError(describeInput(
+          option, "", "'" + output + "' is the input '" + input + "': refusing to write over it"));
     }
-    ++line;
-    const std::string source = path + ":" + std::to_string(line);
-    try {
-      records.push_back(json::parse(text.substr(begin, end - begin)));
-    } catch (const json::parse_error& error) {
-      throw InputError(describeInput(source, "", std::string("malformed record: ") + error.what()));
-    }
-    trialKey(records.back(), source);
-    begin = end + 1;
   }
-  return records;
+  if (directory.empty()) {
+    return;
+  }
+  const std::string name = output.substr(output.find_last_of('/') + 1);
+  const auto folder = fileIdentity(parentFolder(output));
+  const auto results = fileIdentity(directory);
+  if (folder && results && *folder == *results && isResultsFileName(name)) {
+    throw InputError(describeInput(option, "",
+                                   "'" + output + "' is a file of the results directory '" +
+                                       directory + "': refusing to write over it"));
+  }
+  if (target && results && *target == *results) {
+    throw InputError(describeInput(option, "", "'" + output + "' is the results directory"));
+  }
 }
 
 json readDescriptor(const std::string& directory) {
-  const std::string path = (fs::path(directory) / "descriptor.json").string();
-  std::ifstream file(path);
-  if (!file) {
+  const std::string path = inside(directory, "descriptor.json");
+  if (!exists(path) && errno == ENOENT) {
     throw InputError(describeInput(path, "", "missing: not a btit results directory"));
   }
-  try {
-    return json::parse(file);
-  } catch (const json::parse_error& error) {
-    throw InputError(describeInput(path, "", std::string("malformed JSON: ") + error.what()));
+  return readJsonFile(path, "cannot read the results directory's descriptor", "malformed JSON");
+}
+
+json readVersion(const std::string& directory) {
+  const std::string path = inside(directory, "version.json");
+  if (!exists(path) && errno == ENOENT) {
+    return nullptr;  // made by a btit that did not write one
   }
+  return readJsonFile(path, "cannot read the results directory's version file", "malformed JSON");
+}
+
+Experiment readExperiment(const std::string& directory) {
+  return experimentFromResolved(readDescriptor(directory), inside(directory, "descriptor.json"));
 }
 
 std::string firstDifference(const json& here, const json& there) {
@@ -86,92 +133,178 @@ std::string firstDifference(const json& here, const json& there) {
   const json& op = patch.front();
   std::string text = "at " + op.value("path", std::string("/"));
   const json::json_pointer pointer(op.value("path", std::string("")));
-  const auto shown = [](const json& document, const json::json_pointer& where) {
+  const auto shownAt = [](const json& document, const json::json_pointer& where) {
     if (!document.contains(where)) {
       return std::string("(absent)");
     }
-    std::string value = document.at(where).dump();
-    return value.size() > 60 ? value.substr(0, 57) + "..." : value;
+    return shown(document.at(where), 60);
   };
-  return text + ": " + shown(here, pointer) + " requested, " + shown(there, pointer) + " recorded";
+  return text + ": " + shownAt(here, pointer) + " requested, " + shownAt(there, pointer) +
+         " recorded";
 }
 
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+void createDirectories(const std::string& directory) {
+  struct stat status {};
+  if (::stat(directory.c_str(), &status) == 0) {
+    if (!S_ISDIR(status.st_mode)) {
+      throw InputError(describeInput(
+          directory, "", "exists and is " + fileKind(status.st_mode) + ", not a directory"));
+    }
+    return;
   }
-  const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
-  const bool synced = ::fsync(fd) == 0;
-  ::close(fd);
-  if (!written || !synced || std::rename(temporary.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  if (errno != ENOENT) {
+    throw InputError(describeInput(directory, "", osReason(errno)));
+  }
+  const std::string parent = parentFolder(directory);
+  if (parent != directory) {
+    createDirectories(parent);
+  }
+  if (::mkdir(directory.c_str(), 0777) != 0 && errno != EEXIST) {
+    throw InputError(
+        describeInput(directory, "", "cannot create the directory: " + osReason(errno)));
   }
 }
 
-ResultsDirectory::ResultsDirectory(const std::string& directory, const json& resolved)
-    : directory_(directory) {
-  const fs::path root(directory);
-  const fs::path descriptorPath = root / "descriptor.json";
-  const fs::path trialsPath = root / "trials.jsonl";
-  bool fresh = true;
-  json grown;  // the recorded descriptor with the larger trial count of this run, if it grows
-  // Every check comes before the first write: a refused directory is left exactly as it was.
-  if (fs::exists(root)) {
-    if (!fs::is_directory(root)) {
-      throw InputError(describeInput(directory, "", "exists and is not a directory"));
-    }
-    if (fs::exists(descriptorPath)) {
-      const json recorded = readDescriptor(directory);
-      if (!sameExperimentButTrials(resolved, recorded)) {
-        throw InputError(
-            describeInput(descriptorPath.string(), "",
-                          "holds a different experiment (" +
-                              firstDifference(withoutTrials(resolved), withoutTrials(recorded)) +
-                              "); choose another --out directory"));
-      }
-      // More trials of the same experiment: the directory grows and its descriptor says so
-      // (fewer: the run does the first ones, which are there, and the descriptor keeps its count).
-      if (resolved.value("trials", 0L) > recorded.value("trials", 0L)) {
-        grown = recorded;
-        grown["trials"] = resolved.at("trials");
-      }
-      fresh = false;
-    } else if (!fs::is_empty(root)) {
-      throw InputError(describeInput(directory, "",
-                                     "is not empty and has no descriptor.json: not a btit results "
-                                     "directory, refusing to write into it"));
+DirectoryLock::DirectoryLock(const std::string& directory, const std::string& command,
+                             bool readOnly) {
+  const std::string path = inside(directory, kLockFile);
+  // O_NONBLOCK: a FIFO in its place must not hang the open; O_NOFOLLOW: nor a link elsewhere.
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
+  bool writable = fd_ >= 0;
+  if (fd_ < 0 && readOnly && (errno == EROFS || errno == EACCES)) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+    if (fd_ < 0) {
+      return;  // a lock file cannot exist where nobody can write: there is no writer to wait for
     }
   }
-  std::vector<json> records = readTrials(trialsPath.string());
-  for (const auto& record : records) {
-    if (!finished_.insert(trialKey(record, trialsPath.string())).second) {
-      throw InputError(describeInput(trialsPath.string(), "",
-                                     "records trial " + record.at("trial").dump() + " of '" +
-                                         record.at("label").get<std::string>() + "' twice"));
-    }
-  }
-
-  fs::create_directories(root);
-  if (fresh) {
-    writeFileAtomically(descriptorPath.string(), resolved.dump(2) + "\n");
-    writeFileAtomically((root / "version.json").string(), versionInfo().dump(2) + "\n");
-  } else if (!grown.is_null()) {
-    writeFileAtomically(descriptorPath.string(), grown.dump(2) + "\n");
-  }
-  fd_ = ::open(trialsPath.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) {
-    throw std::runtime_error(trialsPath.string() + ": cannot open: " + std::strerror(errno));
+    throw InputError(
+        describeInput(directory, "", "cannot lock (" + path + "): " + osReason(errno)));
   }
-  // Cut a partial last line left by a killed run, so the next record starts on its own line.
-  const std::string text = slurp(trialsPath.string());
-  if (!text.empty() && text.back() != '\n') {
-    const std::size_t keep = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-    if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0 || ::fsync(fd_) != 0) {
-      throw std::runtime_error(trialsPath.string() +
-                               ": cannot truncate a partial line: " + std::strerror(errno));
+  struct stat status {};
+  if (::fstat(fd_, &status) != 0 || !S_ISREG(status.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(describeInput(path, "", "the lock file is not a regular file"));
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    char text[256] = {};
+    const ssize_t count = ::pread(fd_, text, sizeof text - 1, 0);
+    std::string holder = count > 0 ? std::string(text, static_cast<std::size_t>(count)) : "";
+    holder.erase(std::find(holder.begin(), holder.end(), '\n'), holder.end());
+    ::close(fd_);
+    fd_ = -1;
+    if (error == EWOULDBLOCK) {
+      throw InputError(describeInput(
+          directory, "",
+          "in use by " + (holder.empty() ? std::string("another process") : holder) +
+              ": a results directory has one writer at a time; wait until it ends, or choose "
+              "another directory"));
     }
+    throw InputError(
+        describeInput(directory, "", "cannot lock (" + path + "): " + osReason(error)));
+  }
+  if (writable) {
+    // For the message a second writer gets; the lock itself is the flock, not this text.
+    const std::string text = command + " (PID " + std::to_string(::getpid()) + ")\n";
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, text.data(), text.size(), 0) < 0) {
+      // A lock file that cannot say who holds it still locks.
+    }
+  }
+}
+
+DirectoryLock::~DirectoryLock() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+  }
+}
+
+ResultsDirectory::ResultsDirectory(const std::string& directory, const Experiment& experiment)
+    : directory_(directory), experiment_(experiment) {
+  const std::string descriptorPath = inside(directory, "descriptor.json");
+  const std::string trialsPath = inside(directory, "trials.jsonl");
+  // Every check comes before the first write: a refused directory is left as it was (but for
+  // the lock file of a results directory).
+  struct stat status {};
+  const bool existed = ::stat(directory.c_str(), &status) == 0;
+  if (!existed && errno != ENOENT) {
+    throw InputError(describeInput(directory, "", osReason(errno)));
+  }
+  const std::string unrelated =
+      "is not empty and has no descriptor.json: not a btit results directory, refusing to "
+      "write into it";
+  if (existed) {
+    if (!S_ISDIR(status.st_mode)) {
+      throw InputError(describeInput(
+          directory, "", "exists and is " + fileKind(status.st_mode) + ", not a directory"));
+    }
+    if (!exists(descriptorPath) && !emptyButLock(directory)) {
+      throw InputError(describeInput(directory, "", unrelated));
+    }
+    if (exists(descriptorPath)) {
+      refuseOtherExperiment(directory, experiment);  // before the lock file is made
+    }
+  } else {
+    createDirectories(directory);
+  }
+  lock_.emplace(directory, "btit run", false);
+
+  // Under the lock, again: a writer may have come and gone since the look above.
+  const bool fresh = !exists(descriptorPath);
+  if (fresh && !emptyButLock(directory)) {
+    throw InputError(describeInput(directory, "", unrelated));
+  }
+  json grown;  // the recorded descriptor with the larger trial count of this run, if it grows
+  Experiment checked = experiment;  // what the records must be trials of
+  if (!fresh) {
+    const json recorded = refuseOtherExperiment(directory, experiment);
+    // More trials of the same experiment: the directory grows and its descriptor says so
+    // (fewer: the run does the first ones, which are there, and the descriptor keeps its count).
+    const long recordedTrials = readExperiment(directory).trials;
+    if (experiment.trials > recordedTrials) {
+      grown = recorded;
+      grown["trials"] = experiment.trials;
+    }
+    checked.trials = std::max(experiment.trials, recordedTrials);
+  }
+  const TrialsScan scan = scanTrials(
+      trialsPath, checked, [this](json&&, const TrialKey& key) { finished_.insert(key); });
+
+  if (fresh) {
+    writeFileAtomically(descriptorPath, experiment.resolved.dump(2) + "\n", "descriptor");
+  } else if (!grown.is_null()) {
+    writeFileAtomically(descriptorPath, grown.dump(2) + "\n", "descriptor");
+  }
+  experiment_.trials = checked.trials;
+  if (!exists(inside(directory, "version.json"))) {
+    writeFileAtomically(inside(directory, "version.json"), versionInfo().dump(2) + "\n",
+                        "version file");
+  }
+  fd_ = ::open(trialsPath.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NONBLOCK, 0644);
+  if (fd_ < 0) {
+    throw InputError(
+        describeInput(trialsPath, "", "cannot open for appending: " + osReason(errno)));
+  }
+  if (!scan.torn.empty()) {
+    // A record cut short by a kill: kept aside, whole, so that nothing written is lost, and
+    // cut from trials.jsonl, so that the next record starts on its own line.
+    const std::string tornPath = inside(directory, kTornFile);
+    const int torn = ::open(tornPath.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    const std::string line = scan.torn + "\n";
+    if (torn < 0 || !writeAll(torn, line.data(), line.size()) || ::fsync(torn) != 0) {
+      const int error = errno;
+      if (torn >= 0) ::close(torn);
+      throw InputError(
+          describeInput(tornPath, "", "cannot set aside a torn last line: " + osReason(error)));
+    }
+    ::close(torn);
+    if (::ftruncate(fd_, static_cast<off_t>(scan.wholeBytes)) != 0 || ::fsync(fd_) != 0) {
+      throw InputError(
+          describeInput(trialsPath, "", "cannot cut a torn last line: " + osReason(errno)));
+    }
+    notes_.push_back(trialsPath + ": its last line (" + std::to_string(scan.torn.size()) +
+                     " bytes, a write cut short) was not a whole record; set aside in " + tornPath);
   }
 }
 
@@ -182,16 +315,28 @@ ResultsDirectory::~ResultsDirectory() {
 }
 
 void ResultsDirectory::append(const json& record) {
-  const std::string line = record.dump() + "\n";
-  // One write(2) on an O_APPEND descriptor: the line lands whole at the end or not at all.
-  const ssize_t written = ::write(fd_, line.data(), line.size());
-  if (written != static_cast<ssize_t>(line.size())) {
-    throw std::runtime_error(directory_ + "/trials.jsonl: short write: " + std::strerror(errno));
+  const std::string trialsPath = inside(directory_, "trials.jsonl");
+  // The runner writes only records its readers take: a record the schema refuses is a bug here.
+  TrialKey key;
+  try {
+    key = checkTrialRecord(record, experiment_, "the record to append");
+  } catch (const InputError& error) {
+    throw std::logic_error(std::string("the runner made a bad record: ") + error.what());
   }
-  if (::fsync(fd_) != 0) {
-    throw std::runtime_error(directory_ + "/trials.jsonl: fsync failed: " + std::strerror(errno));
+  // A child's stderr may hold any bytes: invalid UTF-8 is replaced, never a reason to fail.
+  const std::string line = record.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+  struct stat status {};
+  if (::fstat(fd_, &status) != 0) {
+    throw InputError(describeInput(trialsPath, "", osReason(errno)));
   }
-  finished_.insert(trialKey(record, directory_));
+  if (!writeAll(fd_, line.data(), line.size()) || ::fsync(fd_) != 0) {
+    const int error = errno;
+    // Whatever part of the line landed is cut away: the file keeps whole records only.
+    [[maybe_unused]] const int cut = ::ftruncate(fd_, status.st_size);
+    throw InputError(
+        describeInput(trialsPath, "", "cannot append a trial record: " + osReason(error)));
+  }
+  finished_.insert(key);
 }
 
 }  // namespace btit::runner

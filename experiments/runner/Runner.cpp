@@ -14,7 +14,9 @@
 #include <deque>
 #include <iostream>
 #include <list>
+#include <optional>
 #include <stdexcept>
+#include <variant>
 #include <vector>
 
 #include "common/Error.h"
@@ -38,15 +40,32 @@ constexpr double kSetupLimit = 60.0;
 constexpr std::size_t kStderrTail = 2000;
 
 volatile std::sig_atomic_t gStop = 0;
+// Set when the runner is continued after a stop (Ctrl-Z, SIGSTOP): the trials running then lost
+// time they were measured for (the whole process group stops with Ctrl-Z), so none of them
+// becomes a result.
+volatile std::sig_atomic_t gContinued = 0;
 
 void onStop(int) {
   gStop = 1;
 }
 
+void onContinue(int) {
+  gContinued = 1;
+}
+
+// The runner retries a trial whose child failed for its environment (before planning started,
+// or out of memory: the exit code below) once more alone, then stops: such a failure says
+// nothing about the planner, so it must not become a result.
+constexpr int kEnvironmentAttempts = 2;
+// A trial suspended this often is not retried again (the run stops, nothing recorded for it).
+constexpr int kSuspensionAttempts = 10;
+
 struct PendingTrial {
   std::size_t config;
   long trial;
   long ordinal;
+  int environmentFailures = 0;
+  int suspensions = 0;
 };
 
 struct Child {
@@ -62,19 +81,43 @@ struct Child {
   Clock::time_point reaped;
   bool started = false;
   bool killed = false;
+  // Stopped or continued while it ran (seen by wait4, or the runner itself was continued): the
+  // trial is killed and run again.
+  bool suspended = false;
+};
+
+// Why a trial could not be started: the error of the system call that failed (EMFILE, ENFILE,
+// EAGAIN, ENOMEM: the runner waits for a running trial to end and tries again).
+struct SpawnFailure {
+  std::string call;
+  int error = 0;
 };
 
 // A pipe whose ends are numbered above the child's standard descriptors and its event
-// descriptor, so that the child's dup2 never meets an fd already in place.
-void makePipe(int ends[2]) {
+// descriptor, so that the child's dup2 never meets an fd already in place. False, with errno
+// set, when the descriptors ran out.
+bool makePipe(int ends[2]) {
   int raw[2];
   if (::pipe2(raw, O_CLOEXEC) != 0) {
-    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+    return false;
   }
   for (int k = 0; k < 2; ++k) {
-    ends[k] = ::fcntl(raw[k], F_DUPFD_CLOEXEC, 10);
-    ::close(raw[k]);
+    ends[k] = raw[k] > kTrialEventFd ? raw[k] : ::fcntl(raw[k], F_DUPFD_CLOEXEC, kTrialEventFd + 1);
   }
+  const int error = errno;
+  for (int k = 0; k < 2; ++k) {
+    if (ends[k] != raw[k]) {
+      ::close(raw[k]);
+    }
+  }
+  if (ends[0] < 0 || ends[1] < 0) {
+    for (int k = 0; k < 2; ++k) {
+      if (ends[k] >= 0) ::close(ends[k]);
+    }
+    errno = error;
+    return false;
+  }
+  return true;
 }
 
 bool readAvailable(int fd, std::string& into) {
@@ -100,16 +143,26 @@ bool readAvailable(int fd, std::string& into) {
 [[noreturn]] void becomeTrial(const Experiment& experiment, const PendingTrial& job,
                               std::uint32_t seed, int events, int err) {
   const int null = ::open("/dev/null", O_RDWR);
-  if (::dup2(null, 0) < 0 || ::dup2(null, 1) < 0 || ::dup2(err, 2) < 0 ||
+  if (null < 0 || ::dup2(null, 0) < 0 || ::dup2(null, 1) < 0 || ::dup2(err, 2) < 0 ||
       ::dup2(events, kTrialEventFd) < 0) {
-    std::_Exit(6);
+    // Descriptors ran out (the runner tells the user): say so on the stderr pipe.
+    const std::string message =
+        std::string("cannot set up the trial's descriptors: ") + std::strerror(errno) + "\n";
+    [[maybe_unused]] const ssize_t written = ::write(err, message.data(), message.size());
+    std::_Exit(kTrialEnvironmentExit);
   }
   ::closefrom(kTrialEventFd + 1);
   ::signal(SIGINT, SIG_DFL);
   ::signal(SIGTERM, SIG_DFL);
   ::signal(SIGPIPE, SIG_DFL);
+  ::signal(SIGCONT, SIG_DFL);
   try {
     runTrialChild(experiment, job.config, job.trial, seed);
+  } catch (const std::bad_alloc&) {
+    // Out of memory (a limit such as ulimit -v, or the machine's): the environment's failure.
+    const char message[] = "trial failed: out of memory (std::bad_alloc)\n";
+    [[maybe_unused]] const ssize_t written = ::write(2, message, sizeof message - 1);
+    std::_Exit(kTrialEnvironmentExit);
   } catch (const std::exception& error) {
     const std::string message = std::string("trial failed: ") + error.what() + "\n";
     // The exit status says it failed; the message is a courtesy, so a failed write is moot.
@@ -118,14 +171,23 @@ bool readAvailable(int fd, std::string& into) {
   }
 }
 
-Child spawnTrial(const Experiment& experiment, const PendingTrial& job) {
+// Starts the trial's child, or says which system call failed for want of a resource.
+std::variant<Child, SpawnFailure> spawnTrial(const Experiment& experiment,
+                                             const PendingTrial& job) {
   Child child;
   child.job = job;
-  child.seed = deriveSeed(experiment.seed, experiment.configs[job.config].label, job.trial);
+  child.seed = trialPlace(experiment, job.config, job.trial).seed;
   int events[2];
   int err[2];
-  makePipe(events);
-  makePipe(err);
+  if (!makePipe(events)) {
+    return SpawnFailure{"pipe", errno};
+  }
+  if (!makePipe(err)) {
+    const int error = errno;
+    ::close(events[0]);
+    ::close(events[1]);
+    return SpawnFailure{"pipe", error};
+  }
   // Buffered output would be written twice, once by each process.
   std::cout.flush();
   std::cerr.flush();
@@ -137,12 +199,13 @@ Child spawnTrial(const Experiment& experiment, const PendingTrial& job) {
   if (child.pid == 0) {
     becomeTrial(experiment, job, child.seed, events[1], err[1]);
   }
+  const int forkError = errno;
   ::close(events[1]);
   ::close(err[1]);
   if (child.pid < 0) {
     ::close(events[0]);
     ::close(err[0]);
-    throw std::runtime_error(std::string("cannot fork a trial process: ") + std::strerror(errno));
+    return SpawnFailure{"fork", forkError};
   }
   child.deadline = child.spawned + std::chrono::duration_cast<Clock::duration>(
                                        std::chrono::duration<double>(kSetupLimit));
@@ -258,7 +321,10 @@ json makeRecord(const Experiment& experiment, const Child& child, int status,
 
 void validateInChild(const Experiment& experiment, const std::string& source) {
   int messages[2];
-  makePipe(messages);
+  if (!makePipe(messages)) {
+    throw InputError(std::string("cannot check the experiment in a child process: pipe: ") +
+                     std::strerror(errno));
+  }
   std::cout.flush();
   std::cerr.flush();
   const pid_t pid = ::fork();
@@ -282,8 +348,10 @@ void validateInChild(const Experiment& experiment, const std::string& source) {
   }
   ::close(messages[1]);
   if (pid < 0) {
+    const int error = errno;
     ::close(messages[0]);
-    throw std::runtime_error(std::string("cannot fork: ") + std::strerror(errno));
+    throw InputError(std::string("cannot check the experiment in a child process: fork: ") +
+                     std::strerror(error));
   }
   std::string message;
   while (readAvailable(messages[0], message)) {
@@ -302,30 +370,75 @@ void validateInChild(const Experiment& experiment, const std::string& source) {
 
 namespace {
 
-// The trials of the experiment that this run (its shard) must still do, in the runner's order;
-// counts the shard's trials and those already finished in the results directory.
-std::deque<PendingTrial> pendingTrials(const Experiment& experiment, const RunOptions& options,
-                                       const ResultsDirectory& results, RunSummary& summary) {
-  std::deque<PendingTrial> pending;
-  for (long trial = 0; trial < experiment.trialsPerConfiguration(); ++trial) {
-    for (std::size_t config = 0; config < experiment.configs.size(); ++config) {
-      const long ordinal = trialOrdinal(trial, config, experiment.configs.size());
-      if (!options.shard.contains(ordinal)) {
-        continue;
-      }
-      ++summary.total;
-      if (results.finished().count({experiment.configs[config].label, trial})) {
-        ++summary.skipped;
-        continue;
-      }
-      pending.push_back({config, trial, ordinal});
-    }
-  }
-  return pending;
-}
+// The trials of the experiment that this run (its shard) must still do, in the runner's order,
+// made one at a time: memory for a run is proportional to what it does, not to the number of
+// trials it was told it might do (--trials 100000000 used to list them all first). Trials to
+// run again (a suspended or failed child) come first.
+class PendingTrials {
+ public:
+  PendingTrials(const Experiment& experiment, const Shard& shard, const std::set<TrialKey>& done)
+      : experiment_(experiment),
+        shard_(shard),
+        done_(done),
+        end_(experiment.trialsPerConfiguration() * static_cast<long>(experiment.configs.size())),
+        next_(shard.index - 1) {}
 
-// SIGINT and SIGTERM set gStop while it lives (the run stops after its finished trials) and
-// get their previous handlers back after; SIGPIPE is ignored (a closed progress pipe).
+  /// The next trial to run, or nothing when every trial of the shard has been handed out.
+  std::optional<PendingTrial> next() {
+    if (!again_.empty()) {
+      const PendingTrial job = again_.front();
+      again_.pop_front();
+      return job;
+    }
+    const long configs = static_cast<long>(experiment_.configs.size());
+    for (; next_ < end_; next_ += shard_.count) {
+      const long trial = next_ / configs;
+      const auto config = static_cast<std::size_t>(next_ % configs);
+      if (!done_.count({experiment_.configs[config].label, trial})) {
+        const PendingTrial job{config, trial, next_};
+        next_ += shard_.count;
+        return job;
+      }
+    }
+    return std::nullopt;
+  }
+  /// Hands job out again, before any other.
+  void again(const PendingTrial& job) { again_.push_back(job); }
+  /// True when next() has nothing more.
+  bool exhausted() const { return again_.empty() && next_ >= end_; }
+
+  /// Trials of the experiment in the shard.
+  long total() const {
+    const long first = shard_.index - 1;
+    return first < end_ ? (end_ - 1 - first) / shard_.count + 1 : 0;
+  }
+  /// Of those, already recorded.
+  long recorded() const {
+    long count = 0;
+    for (std::size_t config = 0; config < experiment_.configs.size(); ++config) {
+      const std::string& label = experiment_.configs[config].label;
+      for (auto it = done_.lower_bound({label, 0});
+           it != done_.end() && it->first == label &&
+           it->second < experiment_.trialsPerConfiguration();
+           ++it) {
+        count += shard_.contains(trialPlace(experiment_, config, it->second).ordinal) ? 1 : 0;
+      }
+    }
+    return count;
+  }
+
+ private:
+  const Experiment& experiment_;
+  const Shard& shard_;
+  const std::set<TrialKey>& done_;
+  long end_;
+  long next_;
+  std::deque<PendingTrial> again_;
+};
+
+// SIGINT and SIGTERM set gStop while it lives (the run stops after its finished trials),
+// SIGCONT sets gContinued, and they get their previous handlers back after; SIGPIPE is ignored
+// (a closed progress pipe).
 class StopSignals {
  public:
   StopSignals() {
@@ -335,11 +448,18 @@ class StopSignals {
     gStop = 0;
     ::sigaction(SIGINT, &stop, &previousInt_);
     ::sigaction(SIGTERM, &stop, &previousTerm_);
+    struct sigaction resumed {};
+    resumed.sa_handler = onContinue;
+    sigemptyset(&resumed.sa_mask);
+    resumed.sa_flags = SA_RESTART;
+    gContinued = 0;
+    ::sigaction(SIGCONT, &resumed, &previousCont_);
     ::signal(SIGPIPE, SIG_IGN);
   }
   ~StopSignals() {
     ::sigaction(SIGINT, &previousInt_, nullptr);
     ::sigaction(SIGTERM, &previousTerm_, nullptr);
+    ::sigaction(SIGCONT, &previousCont_, nullptr);
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
@@ -347,6 +467,7 @@ class StopSignals {
  private:
   struct sigaction previousInt_ {};
   struct sigaction previousTerm_ {};
+  struct sigaction previousCont_ {};
 };
 
 // Waits at most 20 ms for output of any running trial (a short timeout bounds how late a
@@ -364,8 +485,9 @@ void pollChildren(const std::list<Child>& running) {
   ::poll(fds.data(), fds.size(), 20);
 }
 
-// Reads what the child wrote, kills it past its deadline, and reaps it when it has exited
-// (status and usage then set): true once it is gone, with its pipes read to their end.
+// Reads what the child wrote, reaps it when it has exited (status and usage then set: true once
+// it is gone, with its pipes read to their end), marks it suspended when it was stopped or
+// continued, and kills it past its deadline (or at once when suspended: it is run again).
 bool serviceChild(Child& child, double timeLimit, int& status, struct rusage& usage) {
   for (int* fd : {&child.eventFd, &child.errFd}) {
     if (*fd >= 0 && !readAvailable(*fd, fd == &child.eventFd ? child.events : child.err)) {
@@ -374,14 +496,25 @@ bool serviceChild(Child& child, double timeLimit, int& status, struct rusage& us
     }
   }
   noteEvents(child, timeLimit);
-  if (!child.killed && Clock::now() > child.deadline) {
-    ::kill(child.pid, SIGKILL);
-    child.killed = true;
-  }
   // Both pipes at their end means the child is exiting: wait for it rather than poll again.
   const bool closing = child.eventFd < 0 && child.errFd < 0;
-  const pid_t reaped = ::wait4(child.pid, &status, closing ? 0 : WNOHANG, &usage);
-  if (reaped != child.pid) {
+  for (;;) {
+    const pid_t reaped =
+        ::wait4(child.pid, &status, (closing ? 0 : WNOHANG) | WUNTRACED | WCONTINUED, &usage);
+    if (reaped == child.pid && (WIFSTOPPED(status) || WIFCONTINUED(status))) {
+      child.suspended = true;
+      ::kill(child.pid, SIGKILL);
+      child.killed = true;
+      continue;
+    }
+    if (reaped == child.pid) {
+      break;
+    }
+    // Checked only while it runs: a child that ended in time is never killed as overrunning.
+    if (!child.killed && Clock::now() > child.deadline) {
+      ::kill(child.pid, SIGKILL);
+      child.killed = true;
+    }
     return false;
   }
   child.reaped = Clock::now();
@@ -411,54 +544,181 @@ void killRunning(std::list<Child>& running) {
       ::close(child.errFd);
     }
   }
+  running.clear();
+}
+
+}  // namespace
+
+namespace {
+
+bool isShortage(int error) {
+  return error == EMFILE || error == ENFILE || error == EAGAIN || error == ENOMEM;
+}
+
+// "the limit of open files is 64 (ulimit -n)" when descriptors ran out, else "".
+std::string limitText(int error) {
+  struct rlimit limit {};
+  if ((error == EMFILE || error == ENFILE) && ::getrlimit(RLIMIT_NOFILE, &limit) == 0) {
+    return "; the limit of open files is " + std::to_string(limit.rlim_cur) + " (ulimit -n)";
+  }
+  if (error == EAGAIN && ::getrlimit(RLIMIT_NPROC, &limit) == 0 &&
+      limit.rlim_cur != RLIM_INFINITY) {
+    return "; the limit of processes is " + std::to_string(limit.rlim_cur) + " (ulimit -u)";
+  }
+  return "";
+}
+
+std::string trialName(const Experiment& experiment, const PendingTrial& job) {
+  return "trial " + std::to_string(job.trial) + " of '" + experiment.configs[job.config].label +
+         "'";
+}
+
+// Why a child that did not become a result failed: its exit and the last line it wrote.
+std::string failureText(const Child& child, int status) {
+  std::string text;
+  if (child.killed && !child.started) {
+    text = "its setup did not end within " + std::to_string(static_cast<int>(kSetupLimit)) + " s";
+  } else if (WIFSIGNALED(status)) {
+    text = std::string("killed by ") + strsignal(WTERMSIG(status));
+  } else {
+    text = "exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  }
+  std::string err = child.err;
+  while (!err.empty() && err.back() == '\n') err.pop_back();
+  const auto newline = err.rfind('\n');
+  err = newline == std::string::npos ? err : err.substr(newline + 1);
+  if (!err.empty()) {
+    text += " (" + (err.size() > 300 ? err.substr(err.size() - 300) : err) + ")";
+  }
+  return text;
+}
+
+// The "done" event's suspended flag: the child saw itself continued after a stop.
+bool reportedSuspension(const Child& child) {
+  const json done = parseEvent(child.events, "done");
+  return done.is_object() && done.value("suspended", false);
 }
 
 }  // namespace
 
 RunSummary runExperiment(const Experiment& experiment, const RunOptions& options,
                          std::ostream& progress) {
-  ResultsDirectory results(options.out, experiment.resolved);
+  ResultsDirectory results(options.out, experiment);
+  for (const auto& note : results.notes()) {
+    progress << "btit run: " << note << "\n";
+  }
   MachineRecord machine(options.out, options.shard, options.jobs);
   RunSummary summary;
-  std::deque<PendingTrial> pending = pendingTrials(experiment, options, results, summary);
+  PendingTrials pending(experiment, options.shard, results.finished());
+  summary.total = pending.total();
+  summary.skipped = pending.recorded();
   const StopSignals signals;
   ProgressDisplay display(progress, summary.total, summary.skipped, options.progressBar);
   std::list<Child> running;
-  while ((!pending.empty() || !running.empty()) && !gStop) {
-    while (!pending.empty() && static_cast<long>(running.size()) < options.jobs && !gStop) {
-      running.push_back(spawnTrial(experiment, pending.front()));
-      pending.pop_front();
+  long limit = options.jobs;  // lowered when the machine runs short of descriptors or memory
+  // Stops the run for its environment: the trials running are killed (not recorded; a resumed
+  // run does them), what is recorded stays.
+  const auto stop = [&](const std::string& why) {
+    killRunning(running);
+    display.finish();
+    throw InputError(why + "; nothing was recorded for it, and the " +
+                     std::to_string(results.finished().size()) +
+                     " trials recorded are kept: run the same command again to resume");
+  };
+  const auto lowerLimit = [&](long to, const std::string& why) {
+    if (to < limit) {
+      limit = std::max(1L, to);
+      progress << "btit run: " << why << "; running " << limit << " trial"
+               << (limit == 1 ? "" : "s") << " at a time from now on\n";
     }
-    pollChildren(running);
-    for (auto it = running.begin(); it != running.end();) {
-      int status = 0;
-      struct rusage usage {};
-      if (!serviceChild(*it, experiment.time, status, usage)) {
-        ++it;
-        continue;
+  };
+  try {
+    while (!gStop && (!pending.exhausted() || !running.empty())) {
+      if (gContinued) {
+        // The runner was stopped: the running trials' clocks ran on without it (and without
+        // them, with Ctrl-Z), so they are run again rather than recorded.
+        gContinued = 0;
+        for (Child& child : running) {
+          child.suspended = true;
+          ::kill(child.pid, SIGKILL);
+          child.killed = true;
+        }
       }
-      // SIGINT or SIGTERM that reached a trial first (Ctrl-C signals the whole process group,
-      // Slurm's scancel and time limit every process of the job) stops the run: the trial was
-      // cut off, it did not crash, and is not a result.
-      if (!it->killed && WIFSIGNALED(status) &&
-          (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM)) {
-        gStop = 1;
+      while (static_cast<long>(running.size()) < limit && !gStop) {
+        const std::optional<PendingTrial> job = pending.next();
+        if (!job) {
+          break;
+        }
+        auto spawned = spawnTrial(experiment, *job);
+        if (const auto* failure = std::get_if<SpawnFailure>(&spawned)) {
+          pending.again(*job);
+          const std::string why = "cannot start " + trialName(experiment, *job) + ": " +
+                                  failure->call + ": " + std::strerror(failure->error) +
+                                  limitText(failure->error);
+          if (!isShortage(failure->error) || running.empty()) {
+            stop(why);
+          }
+          lowerLimit(static_cast<long>(running.size()), why);
+          break;
+        }
+        running.push_back(std::move(std::get<Child>(spawned)));
       }
-      if (gStop) {
+      pollChildren(running);
+      for (auto it = running.begin(); it != running.end();) {
+        int status = 0;
+        struct rusage usage {};
+        if (!serviceChild(*it, experiment.time, status, usage)) {
+          ++it;
+          continue;
+        }
+        Child child = std::move(*it);
         it = running.erase(it);
-        continue;
+        // SIGINT or SIGTERM that reached a trial first (Ctrl-C signals the whole process
+        // group, Slurm's scancel and time limit every process of the job) stops the run: the
+        // trial was cut off, it did not crash, and is not a result.
+        if (!child.killed && WIFSIGNALED(status) &&
+            (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM)) {
+          gStop = 1;
+        }
+        if (gStop) {
+          continue;
+        }
+        PendingTrial job = child.job;
+        if (child.suspended || reportedSuspension(child)) {
+          if (++job.suspensions >= kSuspensionAttempts) {
+            stop(trialName(experiment, job) + " was suspended (stopped and continued) " +
+                 std::to_string(job.suspensions) + " times while it ran");
+          }
+          pending.again(job);
+          continue;
+        }
+        const bool environment =
+            !child.started || (WIFEXITED(status) && WEXITSTATUS(status) == kTrialEnvironmentExit);
+        if (environment) {
+          const std::string why = trialName(experiment, job) + " failed " +
+                                  (child.started ? "for its environment" : "before planning") +
+                                  ": " + failureText(child, status);
+          if (++job.environmentFailures >= kEnvironmentAttempts) {
+            stop(why + ", again when it ran alone");
+          }
+          lowerLimit(1, why + " (not recorded; it runs again)");
+          pending.again(job);
+          continue;
+        }
+        const json record = makeRecord(experiment, child, status, usage, options.jobs);
+        results.append(record);
+        ++summary.ran;
+        const std::string outcome = record.at("status").get<std::string>();
+        if (outcome == "crashed" || outcome == "overran") {
+          ++summary.failed;
+        }
+        display.trialFinished(record);
       }
-      const json record = makeRecord(experiment, *it, status, usage, options.jobs);
-      results.append(record);
-      ++summary.ran;
-      const std::string outcome = record.at("status").get<std::string>();
-      if (outcome == "crashed" || outcome == "overran") {
-        ++summary.failed;
-      }
-      display.trialFinished(record);
-      it = running.erase(it);
+      display.tick();
     }
-    display.tick();
+  } catch (...) {
+    killRunning(running);
+    throw;
   }
   if (gStop) {
     killRunning(running);

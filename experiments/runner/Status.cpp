@@ -93,17 +93,18 @@ ResultsStatus resultsStatus(const std::vector<std::string>& directories,
     }
     const std::string trialsPath = trialsPathOf(directory);
     std::set<TrialKey> own;
-    for (const auto& record : readTrials(trialsPath)) {
-      const TrialKey key = trialKey(record, trialsPath);
+    // Every record checked (TrialRecord.h); no lock: a status is often asked of a running run,
+    // whose torn last line (a write in progress) is left out.
+    scanTrials(trialsPath, experiment, [&](json&& record, const TrialKey& key) {
       const auto [at, inserted] = where.emplace(key, directory);
       if (!inserted) {
         status.duplicates.push_back("trial " + std::to_string(key.second) + " of '" + key.first +
                                     "' in " + at->second + " and " + directory);
-        continue;
+        return;
       }
       own.insert(key);
-      outcome[key] = record.value("status", std::string());
-    }
+      outcome[key] = record.at("status").get<std::string>();
+    });
     entry.recorded = static_cast<long>(own.size());
     for (long trial = 0; trial < experiment.trialsPerConfiguration(); ++trial) {
       for (std::size_t c = 0; c < experiment.configs.size(); ++c) {

@@ -22,6 +22,14 @@ using nlohmann::json;
 
 namespace {
 
+// Set by SIGCONT: the process was stopped (SIGSTOP, Ctrl-Z) while it planned, so its budget
+// measured time it did not run.
+volatile std::sig_atomic_t gContinued = 0;
+
+void onContinue(int) {
+  gContinued = 1;
+}
+
 void emit(const json& event) {
   const std::string line = event.dump() + "\n";
   // One write per event: the parent reads whole lines.
@@ -111,6 +119,11 @@ void runTrialChild(const Experiment& experiment, std::size_t configIndex, long t
   const auto entered = Clock::now();
   // The child must not outlive a runner killed with -9 (a hung trial would run forever).
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  struct sigaction continued {};
+  continued.sa_handler = onContinue;
+  sigemptyset(&continued.sa_mask);
+  continued.sa_flags = SA_RESTART;
+  ::sigaction(SIGCONT, &continued, nullptr);
   const PlannerConfig& config = experiment.configs.at(configIndex);
   const auto setupStart = Clock::now();
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
@@ -159,6 +172,7 @@ void runTrialChild(const Experiment& experiment, std::size_t configIndex, long t
           {"motion_checks", outcome.motionChecks},
           {"state_checks", outcome.stateChecks}}},
         {"planning_time", outcome.planningTime},
+        {"suspended", gContinued != 0},
         {"reported", sinceEpoch(Clock::now())}});
   // Everything is reported: skip tearing down the planner's graph, which can take longer than
   // the rest of the trial's overhead and measures nothing.

@@ -15,10 +15,16 @@ namespace btit::runner {
 /// The descriptor the child reports its events on.
 constexpr int kTrialEventFd = 3;
 
+/// The exit status of a child that failed for its environment, not its planner (out of memory,
+/// no descriptor left): the runner does not record such a trial (EX_TEMPFAIL of sysexits.h).
+constexpr int kTrialEnvironmentExit = 75;
+
 /// The child's side, in a process forked from the runner (which never touches OMPL, so the
 /// seed takes effect): plans configuration configIndex of experiment with seed, writes one
 /// "start" event line (the planner's resolved parameters and adapter options) and one "done"
-/// event line (the outcome) to kTrialEventFd, and ends the process. The debug hook
+/// event line (the outcome; "suspended": true when the process was stopped and continued
+/// meanwhile, which makes the runner run the trial again) to kTrialEventFd, and ends the
+/// process. The debug hook
 /// BTIT_RUNNER_FAULT (README) makes a chosen trial abort() or hang after its start event.
 [[noreturn]] void runTrialChild(const Experiment& experiment, std::size_t configIndex, long trial,
                                 std::uint32_t seed);

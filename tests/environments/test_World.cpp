@@ -160,7 +160,7 @@ TEST(WorldLoad, EveryShippedWorldLoads) {
 
 TEST(WorldErrors, FileNotFound) {
   EXPECT_EQ(loadError(kDataDir + "no_such_world.json"),
-            kDataDir + "no_such_world.json: cannot open file");
+            kDataDir + "no_such_world.json: cannot open file: No such file or directory");
 }
 
 TEST(WorldErrors, MalformedJsonGivesParserPosition) {

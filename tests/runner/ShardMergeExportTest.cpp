@@ -77,7 +77,7 @@ TEST(Merge, RefusesDuplicatedTrialsAndDifferentExperiments) {
   const auto duplicated =
       shell(btit("merge '" + a + "' '" + a + "' --out '" + (scratch / "m1") + "'"));
   EXPECT_EQ(duplicated.status, 2);
-  EXPECT_NE(duplicated.err.find("is also in"), std::string::npos) << duplicated.err;
+  EXPECT_NE(duplicated.err.find("is given twice"), std::string::npos) << duplicated.err;
   const auto different =
       shell(btit("merge '" + a + "' '" + b + "' --out '" + (scratch / "m2") + "'"));
   EXPECT_EQ(different.status, 2);
