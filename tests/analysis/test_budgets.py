@@ -14,6 +14,8 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 BUDGETS = os.path.join(ROOT, "analysis", "budgets.py")
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 import budgets  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import results_fixture  # noqa: E402
 
 
 def trial(label, planning, wall=None, kib=None, samples=None, setup=0.05, report=0.008):
@@ -28,12 +30,7 @@ def trial(label, planning, wall=None, kib=None, samples=None, setup=0.05, report
 
 
 def write_results(directory, name, records):
-    os.makedirs(directory, exist_ok=True)
-    with open(os.path.join(directory, "descriptor.json"), "w", encoding="utf-8") as stream:
-        json.dump({"name": name}, stream)
-    with open(os.path.join(directory, "trials.jsonl"), "w", encoding="utf-8") as stream:
-        for record in records:
-            stream.write(json.dumps(record) + "\n")
+    results_fixture.write_results(directory, records, {"name": name})
 
 
 class Rows(unittest.TestCase):
@@ -102,11 +99,10 @@ class Command(unittest.TestCase):
             run = self.run_tool(os.path.join(tmp, "missing"))
             self.assertEqual(run.returncode, 2)
             self.assertIn("missing", run.stderr)
-            with open(os.path.join(tmp, "trials.jsonl"), "w", encoding="utf-8") as stream:
-                stream.write('{"label": "A"}\n')
+            results_fixture.write_results(tmp, [trial("A", 1.0)], raw_lines=['{"label": "A"}\n'])
             run = self.run_tool(tmp)
             self.assertEqual(run.returncode, 2)
-            self.assertIn("trials.jsonl:1: field 'time_limit' missing", run.stderr)
+            self.assertIn("trials.jsonl:2: planner: required field is missing", run.stderr)
 
 
 if __name__ == "__main__":

@@ -24,6 +24,8 @@ PLOT = os.path.join(ROOT, "analysis", "plot_results.py")
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 import plot_results as pr  # noqa: E402
 import summarize as sm  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import results_fixture  # noqa: E402
 
 
 def trial(label, improvements=(), limit=1.0):
@@ -190,16 +192,16 @@ class CommandLine(unittest.TestCase):
     def tearDown(self):
         self.tmp.cleanup()
 
-    def results(self, name, trials, resolution=0.1, lines=None):
+    def results(self, name, trials, resolution=0.1, lines=None, count=None):
         path = os.path.join(self.dir, name)
-        os.makedirs(path, exist_ok=True)
-        with open(os.path.join(path, "descriptor.json"), "w") as f:
-            json.dump({"name": name, "time": 1.0, "cost_resolution": resolution}, f)
-        with open(os.path.join(path, "trials.jsonl"), "w") as f:
-            for t in trials:
-                f.write(json.dumps({k: v for k, v in t.items() if k != "_source"}) + "\n")
-            for line in lines or []:
-                f.write(line + "\n")
+        descriptor = {"name": name, "cost_resolution": resolution}
+        if count is not None:
+            descriptor["trials"] = count
+        if not trials:
+            descriptor["planners"] = [{"label": "A", "planner": "x"}]
+        results_fixture.write_results(
+            path, [{k: v for k, v in t.items() if k != "_source"} for t in trials], descriptor,
+            raw_lines=[line + "\n" for line in lines or []])
         return path
 
     def main(self, *args):
@@ -288,10 +290,14 @@ class CommandLine(unittest.TestCase):
         self.assertEqual([float(r["t"]) for r in rows[:4]], [0.25, 0.5, 0.75, 1.0])
 
     def test_directories_are_merged(self):
-        trials = self.sample()
-        one = self.results("one", trials[:2] + trials[4:5])
-        two = self.results("two", trials[2:4] + trials[5:])
-        whole = self.results("whole", trials)
+        # Shards of one experiment: the same descriptor, each trial in one of them.
+        trials, counts = [], {}
+        for t in self.sample():
+            trials.append(dict(t, trial=counts.get(t["label"], 0)))
+            counts[t["label"]] = trials[-1]["trial"] + 1
+        one = self.results("one", trials[:2] + trials[4:5], count=4)
+        two = self.results("two", trials[2:4] + trials[5:], count=4)
+        whole = self.results("whole", trials, count=4)
         merged, single = (os.path.join(self.dir, n) for n in ("m.csv", "s.csv"))
         self.assertEqual(self.main(one, two, "-o", os.path.join(self.dir, "m.png"),
                                    "--csv", merged)[0], 0)
@@ -337,24 +343,24 @@ class CommandLine(unittest.TestCase):
         empty = self.results("empty", [])
         self.assertBadInput([empty], "no trials", empty)
         bad = self.results("badjson", good, lines=["{not json"])
-        self.assertBadInput([bad], os.path.join(bad, "trials.jsonl") + ":2", "not JSON")
+        self.assertBadInput([bad], os.path.join(bad, "trials.jsonl") + ":2", "malformed record")
         scalar = self.results("scalar", good, lines=["5"])
         self.assertBadInput([scalar], os.path.join(scalar, "trials.jsonl") + ":2",
-                            "not a JSON object")
+                            "a trial record must be a JSON object")
         nolabel = self.results("nolabel", good, lines=['{"status": "solved"}'])
-        self.assertBadInput([nolabel], ":2", "'label'")
+        self.assertBadInput([nolabel], ":2: label: required field is missing")
         broken = trial("A", [(0.1, 1.0)])
         broken["improvements"] = [{"time": 0.1}]
         noimp = self.results("noimp", [broken])
         self.assertBadInput([noimp], os.path.join(noimp, "trials.jsonl") + ":1",
-                            "'improvements[0].cost'")
+                            "improvements[0].cost: required field is missing")
         nolimit = dict(good[0], time_limit=None)
         nl = self.results("nolimit", [nolimit])
-        self.assertBadInput([nl], "'time_limit'", "None")
+        self.assertBadInput([nl], "time_limit: must be a number, got null")
         ok = self.results("ok", good)
         self.assertBadInput([ok, "--labels", "A,Z"], "--labels", "'Z'", "A")
         os.remove(os.path.join(ok, "descriptor.json"))
-        self.assertBadInput([ok], "descriptor.json", "--resolution")
+        self.assertBadInput([ok], "descriptor.json", "missing")
         coarse = self.results("coarse", good, resolution=0.2)
         fine = self.results("fine", good, resolution=0.1)
         self.assertBadInput([coarse, fine], "cost_resolution", "0.2", "0.1")

@@ -18,6 +18,8 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 REPORT = os.path.join(ROOT, "analysis", "report.py")
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 import report as rp  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import results_fixture  # noqa: E402
 
 
 def record(label, planner, trial, first=None, final=None, limit=2.0):
@@ -32,19 +34,12 @@ def record(label, planner, trial, first=None, final=None, limit=2.0):
 def write_experiment(root, name, records, packed=True):
     directory = os.path.join(root, name)
     os.makedirs(directory)
-    with open(os.path.join(directory, "descriptor.json"), "w") as f:
-        json.dump({"name": name, "time": 2.0, "cost_resolution": 0.01,
-                   "problem_source": "lab.problem.json"}, f)
+    results_fixture.write_results(directory, records,
+                                  {"name": name, "cost_resolution": 0.01,
+                                   "problem_source": "lab.problem.json"}, packed=packed)
     with open(os.path.join(directory, "version.json"), "w") as f:
         json.dump({"btit": "0.2.0", "git_describe_build": "abc", "host": "vm",
                    "created": "2026-12-15T00:00:00Z"}, f)
-    text = "".join(json.dumps(r) + "\n" for r in records)
-    if packed:
-        with gzip.open(os.path.join(directory, "trials.jsonl.gz"), "wt") as f:
-            f.write(text)
-    else:
-        with open(os.path.join(directory, "trials.jsonl"), "w") as f:
-            f.write(text)
     return directory
 
 
@@ -301,12 +296,17 @@ class Report(unittest.TestCase):
 
     def test_a_record_without_improvements_is_refused_with_its_line(self):
         directory = os.path.join(self.root, "ablation-edges-dir")
-        with open(os.path.join(directory, "trials.jsonl"), "a") as f:
-            f.write(json.dumps({"label": "X", "status": "solved", "time_limit": 2.0,
-                                "improvements": []}) + "\n")
+        path = os.path.join(directory, "trials.jsonl")
+        with open(path) as f:
+            lines = f.readlines()
+        last = json.loads(lines[-1])
+        last.update(status="solved", improvements=[])
+        lines[-1] = json.dumps(last) + "\n"
+        with open(path, "w") as f:
+            f.writelines(lines)
         result, _ = self.run_report()
         self.assertEqual(result.returncode, 2)
-        self.assertIn("trials.jsonl:61", result.stderr)
+        self.assertIn(f"trials.jsonl:{len(lines)}", result.stderr)
         self.assertIn("improvements", result.stderr)
 
     def test_the_header_names_the_inputs_and_the_command_it_was_given(self):

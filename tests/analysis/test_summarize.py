@@ -15,10 +15,12 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SUMMARIZE = os.path.join(ROOT, "analysis", "summarize.py")
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 import summarize as sm  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import results_fixture  # noqa: E402
 
 
 def trial(label, time=None, cost=None, final=None):
-    record = {"label": label, "planner": "x", "status": "solved" if time is not None else "timeout"}
+    record = {"label": label, "planner": "x", "status": "solved" if time is not None else "unsolved"}
     record["first_solution"] = {"time": time, "cost": cost} if time is not None else None
     record["final_cost"] = final
     return record
@@ -76,12 +78,10 @@ class CompressedResults(unittest.TestCase):
         import gzip
 
         records = [trial("A", 0.1, 10, 5), trial("A"), trial("B", 0.2, 9, 8)]
-        text = "".join(json.dumps(r) + "\n" for r in records)
         with tempfile.TemporaryDirectory() as plain, tempfile.TemporaryDirectory() as packed:
-            with open(os.path.join(plain, "trials.jsonl"), "w") as f:
-                f.write(text)
-            with gzip.open(os.path.join(packed, "trials.jsonl.gz"), "wt") as f:
-                f.write(text)
+            results_fixture.write_results(plain, records)
+            results_fixture.write_results(packed, records, packed=True)
+            self.assertTrue(os.path.exists(os.path.join(packed, "trials.jsonl.gz")))
             self.assertEqual(sm.read_trials([packed]), sm.read_trials([plain]))
             self.assertEqual(len(sm.read_trials([packed])), 3)
 
@@ -113,9 +113,8 @@ class Summary(unittest.TestCase):
 
     def test_command_line_prints_a_table_and_rejects_a_missing_file(self):
         with tempfile.TemporaryDirectory() as folder:
-            with open(os.path.join(folder, "trials.jsonl"), "w", encoding="utf-8") as out:
-                for i in range(1, 11):
-                    out.write(json.dumps(trial("BTIT*", 0.01 * i, 30 + i, 20 + i)) + "\n")
+            results_fixture.write_results(
+                folder, [trial("BTIT*", 0.01 * i, 30 + i, 20 + i) for i in range(1, 11)])
             done = subprocess.run([sys.executable, SUMMARIZE, folder], capture_output=True,
                                   text=True, check=False)
             self.assertEqual(done.returncode, 0, done.stderr)
@@ -128,8 +127,8 @@ class Summary(unittest.TestCase):
     def test_a_record_without_label_names_the_file_line_and_field(self):
         with tempfile.TemporaryDirectory() as folder:
             path = os.path.join(folder, "trials.jsonl")
-            with open(path, "w", encoding="utf-8") as out:
-                out.write(json.dumps(trial("A", 1, 1, 1)) + "\n{\"status\": \"solved\"}\n")
+            results_fixture.write_results(folder, [trial("A", 1, 1, 1)],
+                                          raw_lines=['{"status": "solved"}\n'])
             with self.assertRaises(sm.trial_records.TrialsError) as raised:
                 sm.read_trials([folder])
             self.assertIn(path + ":2", str(raised.exception))
@@ -139,11 +138,12 @@ class Summary(unittest.TestCase):
         for line in ("5", '"label"', "[1, 2]"):
             with tempfile.TemporaryDirectory() as folder:
                 path = os.path.join(folder, "trials.jsonl")
-                with open(path, "w", encoding="utf-8") as out:
-                    out.write(json.dumps(trial("A", 1, 1, 1)) + "\n" + line + "\n")
+                results_fixture.write_results(folder, [trial("A", 1, 1, 1)],
+                                              raw_lines=[line + "\n"])
                 with self.assertRaises(sm.trial_records.TrialsError) as raised:
                     sm.read_trials([folder])
-                self.assertIn(path + ":2: not a JSON object", str(raised.exception))
+                self.assertIn(path + ":2: a trial record must be a JSON object",
+                              str(raised.exception))
 
 
 if __name__ == "__main__":

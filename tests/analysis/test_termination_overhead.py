@@ -12,6 +12,8 @@ import unittest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SCRIPT = os.path.join(ROOT, "analysis", "termination_overhead.py")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import results_fixture  # noqa: E402
 
 
 def record(policy, seconds, planning, checks, expansions, planner="btitstar", first=None,
@@ -22,19 +24,14 @@ def record(policy, seconds, planning, checks, expansions, planner="btitstar", fi
         progress["termination seconds"] = seconds
     if first is not None:
         progress["first solution expansions"] = first
-    return {"label": policy, "planner": planner, "trial": 0, "status": "solved",
+    return {"label": policy, "planner": planner, "status": "solved",
             "parameters": {"termination": policy}, "planning_time": planning,
             "first_solution": {"time": 0.1, "cost": 12.0} if solved else None,
             "progress": progress}
 
 
 def write_results(folder, problem, records):
-    os.makedirs(folder)
-    with open(os.path.join(folder, "descriptor.json"), "w", encoding="utf-8") as f:
-        json.dump({"problem": problem}, f)
-    with open(os.path.join(folder, "trials.jsonl"), "w", encoding="utf-8") as f:
-        for r in records:
-            f.write(json.dumps(r) + "\n")
+    results_fixture.write_results(folder, records, {"problem": problem})
 
 
 class Overhead(unittest.TestCase):

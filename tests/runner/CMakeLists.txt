@@ -7,6 +7,7 @@ add_executable(test_runner
   DeterminismTest.cpp
   FamilySweepTest.cpp
   PartsTest.cpp
+  RecordConformanceTest.cpp
   ResultsDirectoryTest.cpp
   RunCommandTest.cpp
   ShardMergeExportTest.cpp
