@@ -34,7 +34,6 @@ on bad input, naming the file and the field; no output file is left behind then.
 
 import argparse
 import csv
-import json
 import math
 import os
 import sys
@@ -78,12 +77,11 @@ def load(directories):
         trials.extend(records)
         path = os.path.join(directory, "descriptor.json")
         descriptors[directory] = None
-        if os.path.exists(path):
+        if os.path.lexists(path):
             try:
-                with open(path, encoding="utf-8") as stream:
-                    descriptors[directory] = json.load(stream)
-            except json.JSONDecodeError as error:
-                raise InputError(f"{path}: not JSON ({error})") from None
+                descriptors[directory] = trial_records.read_json(path)
+            except trial_records.TrialsError as error:
+                raise InputError(str(error)) from None
     if not trials:
         raise InputError("no trials in " + ", ".join(directories))
     return trials, descriptors
@@ -406,13 +404,24 @@ def main(argv=None):
         else:
             resolution = resolution_of(descriptors, args.resolution)
             series = analyse(trials, args.confidence, resolution, labels)
+        # No output may replace an input (--csv R/trials.jsonl would have).
+        for out, option in [(out, "-o") for out in outs] + ([(args.csv, "--csv")]
+                                                            if args.csv else []):
+            trial_records.check_output(out, args.results, option, folders=True)
     except InputError as error:
+        return fail(error)
+    except trial_records.TrialsError as error:
         return fail(error)
 
     colours = colours_of(series, known)
-    pending = [(out, _temporary(out)) for out in outs]
-    if args.csv:
-        pending.append((args.csv, _temporary(args.csv)))
+    pending = []
+    try:
+        for out in outs + ([args.csv] if args.csv else []):
+            pending.append((out, _temporary(out)))
+    except OSError as error:
+        for _, temporary in pending:
+            os.remove(temporary)
+        return fail(f"{out}: cannot write: {error.strerror or error}")
     try:
         names = dict.fromkeys(d.get("name") for d in descriptors.values() if isinstance(d, dict))
         name = ", ".join(str(n) for n in names if n)
@@ -423,6 +432,8 @@ def main(argv=None):
                 write_csv(series, stream)
         for final, temporary in pending:
             os.replace(temporary, final)
+    except OSError as error:
+        return fail(f"cannot write the outputs: {error.strerror or error}")
     finally:
         for _, temporary in pending:
             if os.path.exists(temporary):

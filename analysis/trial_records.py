@@ -470,9 +470,10 @@ def records(paths, required=None):
 
 # --- Outputs ---
 
-def check_output(path, inputs=(), option="-o"):
+def check_output(path, inputs=(), option="-o", folders=False):
     """Refuses (TrialsError) an output path that would replace an input (the same file as one
-    of inputs, or a file of a results directory among them) or cannot be a regular file."""
+    of inputs, or a file of a results directory among them) or cannot be a regular file.
+    folders: the caller creates a missing folder itself, so only an existing one is checked."""
     def same(a, b):
         try:
             return os.path.samefile(a, b)
@@ -496,6 +497,8 @@ def check_output(path, inputs=(), option="-o"):
     except OSError as error:
         raise TrialsError(f"{path}: cannot write: {error.strerror}") from None
     folder = os.path.dirname(path) or "."
+    if folders and not os.path.lexists(folder):
+        return
     if not os.path.isdir(folder):
         raise TrialsError(f"{path}: cannot write: its folder '{folder}' does not exist")
     if not os.access(folder, os.W_OK):

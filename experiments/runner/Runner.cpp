@@ -93,6 +93,16 @@ struct SpawnFailure {
   int error = 0;
 };
 
+// " (the address-space limit is N KiB, ulimit -v)" when one is set, else "".
+std::string memoryLimitText() {
+  struct rlimit limit {};
+  if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+    return " (the address-space limit is " + std::to_string(limit.rlim_cur / 1024) +
+           " KiB, ulimit -v)";
+  }
+  return "";
+}
+
 // A pipe whose ends are numbered above the child's standard descriptors and its event
 // descriptor, so that the child's dup2 never meets an fd already in place. False, with errno
 // set, when the descriptors ran out.
@@ -160,8 +170,8 @@ bool readAvailable(int fd, std::string& into) {
     runTrialChild(experiment, job.config, job.trial, seed);
   } catch (const std::bad_alloc&) {
     // Out of memory (a limit such as ulimit -v, or the machine's): the environment's failure.
-    const char message[] = "trial failed: out of memory (std::bad_alloc)\n";
-    [[maybe_unused]] const ssize_t written = ::write(2, message, sizeof message - 1);
+    const std::string message = "trial failed: out of memory" + memoryLimitText() + "\n";
+    [[maybe_unused]] const ssize_t written = ::write(2, message.data(), message.size());
     std::_Exit(kTrialEnvironmentExit);
   } catch (const std::exception& error) {
     const std::string message = std::string("trial failed: ") + error.what() + "\n";
@@ -336,6 +346,11 @@ void validateInChild(const Experiment& experiment, const std::string& source) {
       validateExperiment(experiment, source);
     } catch (const InputError& error) {
       message = error.what();
+      status = 2;
+    } catch (const std::bad_alloc&) {
+      // The environment's limit, as for a trial (kTrialEnvironmentExit).
+      message = source + ": out of memory while building the planner configurations once" +
+                memoryLimitText();
       status = 2;
     } catch (const std::exception& error) {
       message = error.what();

@@ -4,7 +4,6 @@ that the committed model and the table of experiments/README.md are the committe
 Run: /usr/bin/python3 -m unittest discover -s tests/analysis
 """
 
-import gzip
 import json
 import os
 import subprocess
@@ -16,18 +15,19 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SIZING = os.path.join(ROOT, "analysis", "sizing.py")
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 import sizing  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import results_fixture  # noqa: E402
 
 
 def write_experiment(root, name, system, budget, walls_and_peaks):
     directory = os.path.join(root, name)
-    os.makedirs(directory)
-    with open(os.path.join(directory, "descriptor.json"), "w") as f:
-        json.dump({"name": name, "time": budget, "problem": {"system": system},
-                   "planners": [{"planner": "btitstar"}]}, f)
-    with gzip.open(os.path.join(directory, "trials.jsonl.gz"), "wt") as f:
-        for k, (wall, peak) in enumerate(walls_and_peaks):
-            f.write(json.dumps({"label": "BTIT*", "trial": k, "time_limit": budget,
-                                "wall_time": wall, "peak_memory_kib": peak}) + "\n")
+    records = [{"label": "BTIT*", "planner": "btitstar", "trial": k, "time_limit": budget,
+                "wall_time": wall, "peak_memory_kib": peak}
+               for k, (wall, peak) in enumerate(walls_and_peaks)]
+    results_fixture.write_results(
+        directory, records, {"name": name, "time": budget, "problem": {"system": system},
+                             "planners": [{"label": "BTIT*", "planner": "btitstar"}]},
+        packed=True)
 
 
 class Model(unittest.TestCase):

@@ -6,6 +6,7 @@ add_executable(test_runner
   DescriptorTest.cpp
   DeterminismTest.cpp
   FamilySweepTest.cpp
+  FaultInjectionTest.cpp
   PartsTest.cpp
   RecordConformanceTest.cpp
   ResultsDirectoryTest.cpp
