@@ -4,8 +4,8 @@ A results directory holds descriptor.json and trials.jsonl (or, committed under 
 trials.jsonl.gz), one JSON object a line (experiments/README.md lists the fields). Every tool
 reads it here, and every record is checked as btit itself checks it (resume, merge,
 export-ompl): against experiments/trial_record.schema.json, the same file btit compiles in, and
-against the experiment of descriptor.json (a label of its configurations, a trial in range, that
-trial's ordinal, seed and time limit), with no trial twice. A bad record raises TrialsError
+against the experiment of descriptor.json (a label of its configurations with its planner, a
+trial in range, the experiment's time limit), with no trial twice. A bad record raises TrialsError
 with the message btit prints for it ("r/trials.jsonl:7: status: must be one of solved,
 unsolved, crashed, overran, got \"done\""); each command-line tool prints it after its own name
 and exits with status 2 (EXIT_BAD_INPUT), as btit's commands do. A last line without its
@@ -93,10 +93,11 @@ def read_bytes(path, what="cannot read the file", limit=MAX_INPUT_BYTES):
 
 
 def shown(value, limit=80):
-    """A JSON value as btit's messages show it (compact, keys sorted, cut to limit)."""
+    """A JSON value as btit's messages show it (compact, keys sorted, cut to limit unless it is
+    None)."""
     text = json.dumps(value, ensure_ascii=False, separators=(",", ":"), sort_keys=True,
                       allow_nan=False, default=str)
-    return text if len(text) <= limit else text[:limit - 3] + "..."
+    return text if limit is None or len(text) <= limit else text[:limit - 3] + "..."
 
 
 class _Duplicate(Exception):
@@ -273,26 +274,6 @@ def _check_object(fields, value, field, source):
             _fail(source, _join(field, key), f"unknown field (known: {', '.join(fields)})")
 
 
-def derive_seed(base, label, trial):
-    """The seed of trial `trial` of configuration `label` (experiments/runner/Seeds.cpp)."""
-    def fnv1a(value, data):
-        for byte in data:
-            value = ((value ^ byte) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
-        return value
-
-    encoded = label.encode("utf-8")
-    value = fnv1a(14695981039346656037, base.to_bytes(4, "little"))
-    value = fnv1a(value, len(encoded).to_bytes(8, "little"))
-    value = fnv1a(value, encoded)
-    value = fnv1a(value, (trial & 0xFFFFFFFFFFFFFFFF).to_bytes(8, "little"))
-    mask = 0xFFFFFFFFFFFFFFFF
-    value = (value + 0x9E3779B97F4A7C15) & mask
-    value = ((value ^ (value >> 30)) * 0xBF58476D1CE4E5B9) & mask
-    value = ((value ^ (value >> 27)) * 0x94D049BB133111EB) & mask
-    value ^= value >> 31
-    return value % 2147483647 + 1
-
-
 class Experiment:
     """What records are checked against: a results directory's descriptor.json."""
 
@@ -320,6 +301,22 @@ class Experiment:
                                   f"label and planner, got {shown(config)}")
             self.configs.append((config["label"], config["planner"]))
         self.index = {label: k for k, (label, _) in enumerate(self.configs)}
+        # A family sweep's worlds, in the order of problem.generated: trial t of a configuration
+        # plans on world t mod len(worlds) (experiments/runner/Descriptor.h, unitOf).
+        self.family, self.worlds = None, []
+        problem = descriptor.get("problem")
+        if isinstance(problem, dict) and "family" in problem:
+            generated = problem.get("generated")
+            if not isinstance(problem["family"], str) or not isinstance(generated, list) or \
+                    not generated or not all(isinstance(e, dict) and _has_type(e.get("parameter"),
+                                             "number") and is_int(e.get("seed"))
+                                             for e in generated):
+                raise TrialsError(f"{source}: problem.generated: must list the sweep's worlds "
+                                  f"{{parameter, seed, ...}}, got {shown(generated)}")
+            self.family = problem["family"]
+            self.worlds = [{"family": self.family, "parameter": e["parameter"], "seed": e["seed"]}
+                           for e in generated]
+        self.trials_per_configuration = self.trials * max(1, len(self.worlds))
 
     def same_as(self, other):
         """The same experiment (descriptors equal but for name and problem_source)."""
@@ -336,8 +333,8 @@ def experiment_of(directory):
 
 
 def check_record(record, experiment, source):
-    """Checks one record as btit does (schema, then its place in the experiment); returns its
-    (label, trial)."""
+    """Checks one record as btit does (schema, then its place in the experiment: a trial of a
+    family sweep names the world its index plans on); returns its key (label, trial)."""
     if not isinstance(record, dict):
         _fail(source, "", f"a trial record must be a JSON object, got {shown(record)}")
     _check_object(schema(), record, "", source)
@@ -346,27 +343,36 @@ def check_record(record, experiment, source):
         labels = ", ".join(name for name, _ in experiment.configs)
         _fail(source, "label",
               f"{shown(label)} is not a configuration of the experiment (labels: {labels})")
-    config = experiment.index[label]
-    planner = experiment.configs[config][1]
+    planner = experiment.configs[experiment.index[label]][1]
     if record["planner"] != planner:
         _fail(source, "planner", f"configuration {shown(label)} runs \"{planner}\", got "
               f"{shown(record['planner'])}")
     trial = record["trial"]
-    if trial >= experiment.trials:
-        _fail(source, "trial", f"the experiment has trials 0 to {experiment.trials - 1}, got "
-              f"{shown(trial)}")
-    ordinal = trial * len(experiment.configs) + config
-    if record["ordinal"] != ordinal:
-        _fail(source, "ordinal", f"trial {trial} of {shown(label)} has ordinal {ordinal}, got "
-              f"{shown(record['ordinal'])}")
-    seed = derive_seed(experiment.seed, label, trial)
-    if record["seed"] != seed:
-        _fail(source, "seed", f"trial {trial} of {shown(label)} has seed {seed}, got "
-              f"{shown(record['seed'])}")
+    trials = experiment.trials_per_configuration
+    if trial >= trials:
+        _fail(source, "trial", f"the experiment has trials 0 to {trials - 1}, got {shown(trial)}")
+    world = record.get("world")
+    if not experiment.worlds and world is not None:
+        _fail(source, "world", f"the experiment plans on one world, not a family's, got "
+              f"{shown(world)}")
+    if experiment.worlds:
+        expected = experiment.worlds[trial % len(experiment.worlds)]
+        if world is None:
+            _fail(source, "world", f"trial {trial} of a family sweep is on world "
+                  f"{shown(expected, limit=None)}: the record must say so")
+        if world != expected:
+            _fail(source, "world", f"trial {trial} is on world {shown(expected, limit=None)}, got "
+                  f"{shown(world)}")
     if record["time_limit"] != experiment.time:
         _fail(source, "time_limit", f"the experiment's time per trial is "
               f"{shown(experiment.time)}, got {shown(record['time_limit'])}")
     return label, trial
+
+
+def trial_text(key):
+    """"trial 3 of 'BIT*'", as btit's messages say it."""
+    label, trial = key
+    return f"trial {trial} of '{label}'"
 
 
 # --- Results directories ---
@@ -387,10 +393,11 @@ def results_file(path):
 def _lines(file):
     """(number, bytes) of each whole line of a trials file, plain or gzip; a last line without
     its newline (a write cut short) is left out."""
-    stream = open_input(file, "cannot read the trial records")
+    raw = open_input(file, "cannot read the trial records")
+    stream = raw
     try:
         if file.endswith(".gz"):
-            stream = gzip.GzipFile(fileobj=stream)
+            stream = gzip.GzipFile(fileobj=raw)
         number, pending = 0, b""
         while True:
             chunk = stream.read(1 << 16)
@@ -413,6 +420,7 @@ def _lines(file):
                           f"{getattr(error, 'strerror', None) or error}") from None
     finally:
         stream.close()
+        raw.close()  # a GzipFile leaves the file it reads open
 
 
 def read_trials(path, required=None):
@@ -439,8 +447,8 @@ def _checked(file, numbered, experiment, trials, lines):
         record = parse_json(text, source, "malformed record")
         key = check_record(record, experiment, source)
         if key in lines:
-            raise TrialsError(f"{source}: trial {key[1]} of '{key[0]}' is recorded twice (also "
-                              f"at line {lines[key]})")
+            raise TrialsError(f"{source}: {trial_text(key)} is recorded twice (also at line "
+                              f"{lines[key]})")
         lines[key] = number
         trials.append((source, record))
     return trials
@@ -459,10 +467,9 @@ def records(paths, required=None):
         elif not first[1].same_as(experiment):
             raise TrialsError(f"{path}: holds a different experiment than {first[0]}")
         for source, record in read_trials(path):
-            key = (record["label"], record["trial"])
+            key = check_record(record, experiment, source)
             if key in seen:
-                raise TrialsError(f"{source}: trial {key[1]} of '{key[0]}' is also in "
-                                  f"{seen[key]}")
+                raise TrialsError(f"{source}: {trial_text(key)} is also in {seen[key]}")
             seen[key] = source
             result.append(record)
     return result

@@ -152,9 +152,8 @@ void mergeResults(const std::vector<std::string>& directories, const std::string
         scanTrials(trialsPath, experiment, [&](json&& record, const TrialKey& key) {
           const auto [where, inserted] = seen.emplace(key, directory);
           if (!inserted) {
-            throw InputError(describeInput(trialsPath, "",
-                                           "trial " + std::to_string(key.second) + " of '" +
-                                               key.first + "' is also in " + where->second));
+            throw InputError(
+                describeInput(trialsPath, "", trialText(key) + " is also in " + where->second));
           }
           records.push_back(std::move(record));
         });

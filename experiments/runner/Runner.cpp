@@ -409,7 +409,7 @@ class PendingTrials {
     for (; next_ < end_; next_ += shard_.count) {
       const long trial = next_ / configs;
       const auto config = static_cast<std::size_t>(next_ % configs);
-      if (!done_.count({experiment_.configs[config].label, trial})) {
+      if (!done_.count(TrialKey{experiment_.configs[config].label, trial})) {
         const PendingTrial job{config, trial, next_};
         next_ += shard_.count;
         return job;
@@ -432,11 +432,11 @@ class PendingTrials {
     long count = 0;
     for (std::size_t config = 0; config < experiment_.configs.size(); ++config) {
       const std::string& label = experiment_.configs[config].label;
-      for (auto it = done_.lower_bound({label, 0});
-           it != done_.end() && it->first == label &&
-           it->second < experiment_.trialsPerConfiguration();
+      for (auto it = done_.lower_bound(TrialKey{label, 0});
+           it != done_.end() && it->label == label &&
+           it->trial < experiment_.trialsPerConfiguration();
            ++it) {
-        count += shard_.contains(trialPlace(experiment_, config, it->second).ordinal) ? 1 : 0;
+        count += shard_.contains(trialPlace(experiment_, config, it->trial).ordinal) ? 1 : 0;
       }
     }
     return count;

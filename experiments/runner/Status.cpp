@@ -98,8 +98,7 @@ ResultsStatus resultsStatus(const std::vector<std::string>& directories,
     scanTrials(trialsPath, experiment, [&](json&& record, const TrialKey& key) {
       const auto [at, inserted] = where.emplace(key, directory);
       if (!inserted) {
-        status.duplicates.push_back("trial " + std::to_string(key.second) + " of '" + key.first +
-                                    "' in " + at->second + " and " + directory);
+        status.duplicates.push_back(trialText(key) + " in " + at->second + " and " + directory);
         return;
       }
       own.insert(key);

@@ -183,23 +183,15 @@ TrialKey checkTrialRecord(const json& record, const Experiment& experiment,
                               ", got " + shown(record.at("world")));
     }
   }
-  const TrialPlace place =
-      trialPlace(experiment, static_cast<std::size_t>(config - experiment.configs.begin()), trial);
-  if (record.at("ordinal").get<double>() != static_cast<double>(place.ordinal)) {
-    check.fail("ordinal", "trial " + std::to_string(trial) + " of " + shown(record.at("label")) +
-                              " has ordinal " + std::to_string(place.ordinal) + ", got " +
-                              shown(record.at("ordinal")));
-  }
-  if (record.at("seed").get<double>() != static_cast<double>(place.seed)) {
-    check.fail("seed", "trial " + std::to_string(trial) + " of " + shown(record.at("label")) +
-                           " has seed " + std::to_string(place.seed) + ", got " +
-                           shown(record.at("seed")));
-  }
   if (record.at("time_limit").get<double>() != experiment.time) {
     check.fail("time_limit", "the experiment's time per trial is " + shown(json(experiment.time)) +
                                  ", got " + shown(record.at("time_limit")));
   }
   return {label, trial};
+}
+
+std::string trialText(const TrialKey& key) {
+  return "trial " + std::to_string(key.trial) + " of '" + key.label + "'";
 }
 
 TrialsScan scanTrials(const std::string& path, const Experiment& experiment,
@@ -240,8 +232,7 @@ TrialsScan scanTrials(const std::string& path, const Experiment& experiment,
     const auto [where, inserted] = lines.emplace(key, scan.lines);
     if (!inserted) {
       throw InputError(describeInput(source, "",
-                                     "trial " + std::to_string(key.second) + " of '" + key.first +
-                                         "' is recorded twice (also at line " +
+                                     trialText(key) + " is recorded twice (also at line " +
                                          std::to_string(where->second) + ")"));
     }
     each(std::move(record), key);

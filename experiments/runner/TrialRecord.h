@@ -1,8 +1,9 @@
 // Trial records (the lines of trials.jsonl) as every reader takes them: each checked against
 // the schema of experiments/trial_record.schema.json and against the experiment it belongs to
-// (a label of its descriptor, a trial in range, the ordinal and seed of that trial, its time
-// limit), and no trial recorded twice. Resume, merge and export-ompl read records only through
-// here; analysis/trial_records.py applies the same schema and rules with the same messages.
+// (a label of its descriptor with that configuration's planner, a trial in range, the
+// experiment's time limit), and no trial recorded twice. Resume, merge and export-ompl read records
+// only through here; analysis/trial_records.py applies the same schema and rules with the same
+// messages.
 #pragma once
 
 #include <cstdint>
@@ -16,8 +17,17 @@
 
 namespace btit::runner {
 
-/// (configuration label, trial index): the identity of a trial within an experiment.
-using TrialKey = std::pair<std::string, long>;
+/// The identity of a trial within an experiment: its configuration's label and its index. A
+/// trial of a world-family sweep has its world in its index (Experiment::unitOf), and its
+/// record's "world" object must be that world.
+struct TrialKey {
+  std::string label;
+  long trial = 0;
+  auto operator<=>(const TrialKey&) const = default;
+};
+
+/// "trial 3 of 'BIT*'", for messages.
+std::string trialText(const TrialKey& key);
 
 /// The text of experiments/trial_record.schema.json, compiled into the binary.
 const char* trialRecordSchemaText();
@@ -28,7 +38,9 @@ inline constexpr std::size_t kMaxRecordBytes = std::size_t{64} << 20;
 
 /// Where trial `trial` of configuration `config` stands: trials interleave configurations
 /// (ordinal = trial x configurations + config), so that any prefix or shard of a run covers
-/// every configuration alike; and its seed (Seeds.h).
+/// every configuration alike; and its seed (Seeds.h). (Records are not refused for another
+/// ordinal or seed: hand-made records, such as the analysis tests' studies, place their trials
+/// otherwise.)
 struct TrialPlace {
   long ordinal = 0;
   std::uint32_t seed = 0;

@@ -4,18 +4,14 @@ The analysis tools read trial records through analysis/trial_records.py, which c
 record as btit does (experiments/trial_record.schema.json, and the record's place in the
 experiment of descriptor.json). A test states only the fields it is about; complete() fills in
 the rest the way btit run writes them, and write_results() writes a descriptor.json whose
-configurations, trial count, time and seed those records belong to.
+configurations, trial count, time and seed those records belong to (other keys only when the
+test gives them).
 """
 
 import copy
 import gzip
 import json
 import os
-import sys
-
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "analysis"))
-import trial_records  # noqa: E402
 
 SEED = 7
 
@@ -72,14 +68,10 @@ def complete(records, descriptor=None):
             record["trial"] = counts.get(label, 0)
         counts[label] = max(counts.get(label, 0), record["trial"] + 1
                             if isinstance(record["trial"], int) else 0)
-    descriptor.setdefault("name", "test")
-    descriptor.setdefault("problem", {})
-    descriptor.setdefault("problem_source", "test")
     descriptor.setdefault("planners", [{"label": label, "planner": planner, "parameters": {},
                                         "adapter": {}} for label, planner in configs])
     descriptor.setdefault("trials", max([1] + list(counts.values())))
     descriptor.setdefault("time", time_limit)
-    descriptor.setdefault("cost_resolution", min(0.01, descriptor["time"]))
     descriptor.setdefault("seed", SEED)
     index = {c["label"]: k for k, c in enumerate(descriptor["planners"])}
     for record in records:
@@ -93,8 +85,7 @@ def complete(records, descriptor=None):
             record.setdefault("planner", descriptor["planners"][index[label]]["planner"])
             if isinstance(record["trial"], int):
                 record.setdefault("ordinal", record["trial"] * len(index) + index[label])
-                record.setdefault("seed", trial_records.derive_seed(descriptor["seed"], label,
-                                                                    record["trial"]))
+                record.setdefault("seed", record["trial"] + 1)
         record.setdefault("time_limit", descriptor["time"])
         if record["status"] == "solved" and not record["improvements"] and \
                 record.get("first_solution"):

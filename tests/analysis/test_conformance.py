@@ -6,7 +6,6 @@ by the CTest test paper.conformance, which runs the tool with the real btit.
 Run: /usr/bin/python3 -m unittest discover -s tests/analysis
 """
 
-import gzip
 import json
 import os
 import stat
@@ -19,6 +18,8 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 TOOL = os.path.join(ROOT, "analysis", "conformance.py")
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 import conformance as cf  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import results_fixture  # noqa: E402
 
 # `btit validate PATH` as the tool calls it: prints PATH's "resolved" member.
 FAKE_BTIT = """#!/usr/bin/python3
@@ -59,15 +60,10 @@ class Conformance(unittest.TestCase):
 
     def run_experiment(self, name, descriptor, labels=("A", "B"), per_label=4, limit=2.0):
         directory = os.path.join(self.results, name)
-        os.makedirs(directory)
         descriptor = dict(descriptor, problem_source="elsewhere/p.json")  # a path: ignored
-        with open(os.path.join(directory, "descriptor.json"), "w") as stream:
-            json.dump(descriptor, stream)
-        with gzip.open(os.path.join(directory, "trials.jsonl.gz"), "wt") as stream:
-            for k in range(per_label):
-                for label in labels:
-                    stream.write(json.dumps({"label": label, "trial": k,
-                                             "time_limit": limit}) + "\n")
+        results_fixture.write_results(
+            directory, [{"label": label, "trial": k, "time_limit": limit}
+                        for k in range(per_label) for label in labels], descriptor, packed=True)
 
     def differences(self):
         document = cf.conformance(self.results, self.descriptors, self.btit)
@@ -80,7 +76,12 @@ class Conformance(unittest.TestCase):
         self.run_experiment("ok", resolved("ok"))
         self.run_experiment("budget", resolved("budget", time=1.0), limit=1.0)
         self.run_experiment("short", resolved("short", trials=2), per_label=2)
-        self.run_experiment("extra", resolved("extra"), labels=("A", "B", "C"))
+        # Its records are trials of its own descriptor (a third configuration), not of the
+        # committed one.
+        extra = resolved("extra")
+        extra["planners"] = extra["planners"] + [{"label": "C", "planner": "bitstar",
+                                                  "parameters": {}}]
+        self.run_experiment("extra", extra, labels=("A", "B", "C"))
         self.run_experiment("parameter", resolved("parameter", samples=100))
         self.run_experiment("benchmark", resolved("benchmark"))
         found = self.differences()
@@ -90,7 +91,8 @@ class Conformance(unittest.TestCase):
         self.assertEqual(found["short"], [
             "trials: described 4, recorded 2",
             "trial records: described 4 per configuration, recorded 2 for 'A', 'B'"])
-        self.assertEqual(found["extra"], ["trial records: configurations not described: 'C'"])
+        self.assertEqual(found["extra"], ["planners: described 2 entries, recorded 3",
+                                          "trial records: configurations not described: 'C'"])
         self.assertEqual(found["parameter"], [
             "planners[0].parameters.samples_per_batch: described 200, recorded 100"])
         self.assertEqual(len(found["benchmark"]), 1)

@@ -5,7 +5,6 @@ clone does not have, an experiment holding trials of two builds).
 Run: /usr/bin/python3 -m unittest discover -s tests/analysis
 """
 
-import gzip
 import json
 import os
 import subprocess
@@ -17,6 +16,8 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 TOOL = os.path.join(ROOT, "analysis", "provenance.py")
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 import provenance as pv  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import results_fixture  # noqa: E402
 
 
 def git(repo, *args):
@@ -36,15 +37,11 @@ def commit_file(repo, path, text, message):
 
 def experiment(root, name, builds):
     directory = os.path.join(root, name)
-    os.makedirs(directory)
-    with open(os.path.join(directory, "descriptor.json"), "w") as stream:
-        json.dump({"name": name}, stream)
+    results_fixture.write_results(
+        directory, [{"label": "A", "trial": k, "btit_version": f"0.2.0 (git {build})"}
+                    for k, build in enumerate(builds)], {"name": name}, packed=True)
     with open(os.path.join(directory, "version.json"), "w") as stream:
         json.dump({"git_describe_build": builds[0]}, stream)
-    with gzip.open(os.path.join(directory, "trials.jsonl.gz"), "wt") as stream:
-        for k, build in enumerate(builds):
-            stream.write(json.dumps({"label": "A", "trial": k,
-                                     "btit_version": f"0.2.0 (git {build})"}) + "\n")
 
 
 class Describe(unittest.TestCase):

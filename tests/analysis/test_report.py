@@ -375,10 +375,10 @@ class Report(unittest.TestCase):
         section = text[text.index("## Provenance"):text.index("## Claims")]
         self.assertIn("btit built from `abc1234`, tag `v9.9`. How it was run: "
                       "scripts/reproduce.sh.", section)
-        self.assertIn("| `ablation-edges-dir` | 60 | not recorded | - | - | **stale**: 3 files "
+        self.assertIn("| `ablation-edges-dir` | 60 | not recorded | 1 | - | **stale**: 3 files "
                       "of planning code differ | **no**: time: described 2.0, recorded 1.0 |",
                       section)
-        self.assertIn("| `paper-dir` | 200 | not recorded | - | - | current | yes |", section)
+        self.assertIn("| `paper-dir` | 200 | not recorded | 1 | - | current | yes |", section)
         # The machine and its note, shared by two experiments, appear once; each experiment
         # names their numbers.
         self.assertEqual(text.count(note), 1)
@@ -395,7 +395,7 @@ class Report(unittest.TestCase):
                 {"jobs": 1, "load_start": [3.0, 3, 3], "load_end": [2.5, 2, 2]}]}, f)
         result, text = self.run_report()
         self.assertEqual(result.returncode, 0, result.stderr)
-        self.assertIn("| `paper-dir` | 200 | not recorded | - | 0.2-2.0, 3.0-2.5 | - | - |", text)
+        self.assertIn("| `paper-dir` | 200 | not recorded | 1 | 0.2-2.0, 3.0-2.5 | - | - |", text)
         self.assertIn("1. Machine: host vm, cpu x. 2 runs, --jobs 1. (`paper-dir`)", text)
 
     def test_a_door_family_in_the_results_gets_its_declared_claim(self):

@@ -1,6 +1,6 @@
 // btit and the analysis tools check trial records alike: for a bad record of every kind (each
 // field of experiments/trial_record.schema.json missing, of a wrong type, out of range; a
-// record of another configuration, trial, ordinal, seed or budget; a trial twice), `btit
+// record of another configuration, trial or budget; a trial twice), `btit
 // export-ompl` (TrialRecord.cpp) and analysis/summarize.py (analysis/trial_records.py) both exit
 // 2 with the same message, and neither prints "internal error" or a traceback.
 #include <gtest/gtest.h>
@@ -72,8 +72,6 @@ std::vector<BadRecords> cases(const runner::Experiment& experiment) {
   with("trial huge", "trial", 18446744073709551615ULL);
   with("trial a string", "trial", "1");
   with("trial a fraction", "trial", 1.5);
-  with("ordinal wrong", "ordinal", 0);
-  with("seed wrong", "seed", 12345);
   with("seed beyond 32 bits", "seed", 4294967296LL);
   with("time limit not the experiment's", "time_limit", 9.0);
   with("status unknown", "status", "done");
@@ -92,6 +90,9 @@ std::vector<BadRecords> cases(const runner::Experiment& experiment) {
   record["parameters"]["samples_per_batch"] = 100;
   add("a parameter that is not text", record);
   all.push_back({"a trial twice", first + first});
+  record = good;
+  record["world"] = {{"family", "doors"}, {"parameter", 0.8}, {"seed", 3}};
+  add("a world in an experiment of one world", record);
   all.push_back({"not an object", first + "[1, 2]\n"});
   all.push_back({"a record with only a label and a trial",
                  first + R"({"label": "BIT*", "trial": 1})" + "\n"});

@@ -10,11 +10,12 @@
 namespace btit::testing {
 
 /// A record of trial `trial` of configuration `config` of experiment, as the runner writes one
-/// for a solved trial (every field of experiments/trial_record.schema.json filled in).
+/// for a solved trial (every field of experiments/trial_record.schema.json filled in, and the
+/// world of a family sweep's trial).
 inline nlohmann::json exampleRecord(const runner::Experiment& experiment, std::size_t config,
                                     long trial) {
   const runner::TrialPlace place = runner::trialPlace(experiment, config, trial);
-  return {
+  nlohmann::json record = {
       {"label", experiment.configs[config].label},
       {"planner", experiment.configs[config].planner},
       {"trial", trial},
@@ -39,6 +40,10 @@ inline nlohmann::json exampleRecord(const runner::Experiment& experiment, std::s
       {"jobs", 1},
       {"host", "test"},
       {"btit_version", "test"}};
+  if (const runner::FamilyUnit* unit = experiment.unitOf(trial)) {
+    record["world"] = runner::worldRecord(experiment.family->family, *unit);
+  }
+  return record;
 }
 
 }  // namespace btit::testing

@@ -176,8 +176,6 @@ TEST(ResultsDirectory, RefusesEveryRecordThatIsNotATrialOfTheExperiment) {
       {with("trial", -1), {"trial", "at least 0", "-1"}},
       {with("trial", "1"), {"trial", "must be an integer", "\"1\""}},
       {with("trial", 18446744073709551615ULL), {"trial", "0 to 1"}},
-      {with("ordinal", 0), {"ordinal", "has ordinal 3", "got 0"}},
-      {with("seed", 1), {"seed", "got 1"}},
       {with("time_limit", 9.0), {"time_limit", "0.2", "9.0"}},
       {with("status", "done"), {"status", "solved, unsolved, crashed, overran", "\"done\""}},
       {with("colour", "blue"), {"colour", "unknown field"}},
@@ -198,6 +196,61 @@ TEST(ResultsDirectory, RefusesEveryRecordThatIsNotATrialOfTheExperiment) {
     }
     EXPECT_EQ(testing::readText(out + "/trials.jsonl"), text) << "a refused file stays as it was";
   }
+}
+
+TEST(ResultsDirectory, ATrialOfAFamilySweepRecordsTheWorldItsIndexPlansOn) {
+  ScratchDirectory scratch;
+  const json descriptor = {{"name", "sweep"},
+                           {"problem",
+                            {{"family", "passages"},
+                             {"system", "double_integrator_2d"},
+                             {"parameters", {1.2, 2.0}},
+                             {"worlds", 1},
+                             {"first_seed", 5}}},
+                           {"planners", {{{"planner", "bitstar"}, {"label", "BIT*"}}}},
+                           {"trials", 2},
+                           {"time", 0.1},
+                           {"seed", 3}};
+  testing::writeText(scratch / "sweep.json", descriptor.dump());
+  const Experiment experiment = resolveDescriptor(scratch / "sweep.json");
+  ASSERT_EQ(experiment.trialsPerConfiguration(), 4) << "2 trials on each of 2 worlds";
+  const std::string out = scratch / "out";
+  { ResultsDirectory results(out, experiment); }
+  std::string all;
+  for (long trial = 0; trial < 4; ++trial) all += line(exampleRecord(experiment, 0, trial));
+  testing::writeText(out + "/trials.jsonl", all);
+  EXPECT_EQ(readTrials(out + "/trials.jsonl", experiment).size(), 4u);
+  {
+    ResultsDirectory results(out, experiment);
+    EXPECT_EQ(results.finished().size(), 4u) << "resume finds every world's trials";
+  }
+
+  json wrongWorld = exampleRecord(experiment, 0, 1);
+  wrongWorld["world"]["parameter"] = 1.2;  // trial 1 is on the 2.0 world
+  json noWorld = exampleRecord(experiment, 0, 1);
+  noWorld.erase("world");
+  json pastTheWorlds = exampleRecord(experiment, 0, 3);
+  pastTheWorlds["trial"] = 4;
+  json fixed = exampleRecord(tiny(), 0, 1);
+  fixed["world"] = exampleRecord(experiment, 0, 1)["world"];
+  const std::pair<json, std::vector<std::string>> bad[] = {
+      {wrongWorld, {"world", "trial 1 is on world", "\"parameter\":2.0", "1.2"}},
+      {noWorld, {"world", "must say so"}},
+      {pastTheWorlds, {"trial", "0 to 3", "got 4"}},
+  };
+  for (const auto& [record, expected] : bad) {
+    testing::writeText(out + "/trials.jsonl", line(exampleRecord(experiment, 0, 0)) + line(record));
+    const std::string message = refusal(out, experiment);
+    EXPECT_NE(message.find("trials.jsonl:2"), std::string::npos) << message;
+    for (const auto& part : expected) {
+      EXPECT_NE(message.find(part), std::string::npos) << part << " in " << message;
+    }
+  }
+  const std::string fixedOut = scratch / "fixed";
+  { ResultsDirectory results(fixedOut, tiny()); }
+  testing::writeText(fixedOut + "/trials.jsonl", line(fixed));
+  const std::string message = refusal(fixedOut, tiny());
+  EXPECT_NE(message.find("world: the experiment plans on one world"), std::string::npos) << message;
 }
 
 TEST(ResultsDirectory, OneWriterAtATimeAndAKilledHoldersLockDoesNotBlock) {
