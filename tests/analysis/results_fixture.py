@@ -39,11 +39,48 @@ def _defaults(time_limit):
     }
 
 
+def _place_in_worlds(records, descriptor):
+    """Records of a world-family sweep (with a "world") get the trial index btit gives them:
+    repetition r on world w of W is trial r x W + w (experiments/runner/Descriptor.h), the
+    repetition counted per label and world in record order. The worlds are the descriptor's
+    problem.generated, else the records' worlds by parameter and seed, which then become the
+    descriptor's family problem. A world that is not one of them (bad input) is left as it is."""
+    worlds = [r["world"] for r in records if isinstance(r.get("world"), dict)]
+    if not worlds:
+        return
+    problem = descriptor.get("problem")
+    if not (isinstance(problem, dict) and isinstance(problem.get("generated"), list)):
+        units = sorted({(w.get("parameter"), w.get("seed")) for w in worlds
+                        if isinstance(w.get("parameter"), (int, float))
+                        and isinstance(w.get("seed"), int)})
+        parameters = sorted({p for p, _ in units})
+        problem = {"family": worlds[0].get("family"), "system": "double_integrator_2d",
+                   "dimension": 2, "parameters": parameters,
+                   "worlds": max(sum(p == q for q, _ in units) for p in parameters),
+                   "first_seed": min(seed for _, seed in units),
+                   "generated": [{"parameter": p, "seed": seed, "discarded": 0,
+                                  "digest": "0" * 16} for p, seed in units]}
+        descriptor["problem"] = problem
+    index = {(e["parameter"], e["seed"]): w for w, e in enumerate(problem["generated"])}
+    count = len(index)
+    repetitions = {}
+    for record in records:
+        world = record.get("world")
+        key = (world.get("parameter"), world.get("seed")) if isinstance(world, dict) else None
+        if key not in index:
+            continue
+        repetition = repetitions.get((record.get("label"), key), 0)
+        repetitions[(record.get("label"), key)] = repetition + 1
+        record["trial"] = repetition * count + index[key]
+    descriptor.setdefault("trials", max(repetitions.values()))
+
+
 def complete(records, descriptor=None):
     """(descriptor, records): the records with every field btit writes filled in (fields they
     have are kept), and a descriptor they are trials of. Labels become configurations in order
     of first appearance (planner: the record's, else "bitstar"); a record without "trial" gets
-    the next trial of its label; the time is the first record's time_limit (else 1.0)."""
+    the next trial of its label, a record of a world family the trial of its world
+    (_place_in_worlds); the time is the first record's time_limit (else 1.0)."""
     descriptor = copy.deepcopy(descriptor) if descriptor else {}
     records = [dict(record) for record in records]
     configs = []
@@ -58,6 +95,7 @@ def complete(records, descriptor=None):
                                              record["ordinal"])
     if first:
         configs.sort(key=lambda config: first.get(config[0], float("inf")))
+    _place_in_worlds(records, descriptor)
     time_limit = next((r["time_limit"] for r in records
                        if isinstance(r.get("time_limit"), (int, float))),
                       descriptor.get("time", 1.0))

@@ -6,7 +6,6 @@ Run: /usr/bin/python3 -m unittest discover -s tests/analysis
 """
 
 import glob
-import gzip
 import json
 import math
 import os
@@ -22,6 +21,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "analysis"))
 import families  # noqa: E402
 import report  # noqa: E402
+import results_fixture  # noqa: E402
 
 SMALL_RUN = os.path.join(ROOT, "tests", "analysis", "data", "families_small")
 
@@ -63,13 +63,9 @@ def synthetic(family="clutter", values=(0.05, 0.1, 0.15, 0.2, 0.25), worlds=10, 
 
 
 def write_experiment(root, name, records, descriptor):
+    """A results directory of records (completed as btit writes them: results_fixture)."""
     directory = os.path.join(root, name)
-    os.makedirs(directory)
-    descriptor = dict(descriptor, name=name)
-    with open(os.path.join(directory, "descriptor.json"), "w") as f:
-        json.dump(descriptor, f)
-    with gzip.open(os.path.join(directory, "trials.jsonl.gz"), "wt") as f:
-        f.write("".join(json.dumps(r) + "\n" for r in records))
+    results_fixture.write_results(directory, records, dict(descriptor, name=name), packed=True)
     return directory
 
 
@@ -262,7 +258,9 @@ class Section(unittest.TestCase):
         run = subprocess.run([sys.executable, os.path.join(ROOT, "analysis", "report.py"),
                               self.root, "-o", out], capture_output=True, text=True)
         self.assertEqual(run.returncode, 2)
-        self.assertIn("field 'world.parameter': expected a number, got 'wide'", run.stderr)
+        # The shared reader (analysis/trial_records.py) refuses it before families.py sees it.
+        self.assertIn("trials.jsonl.gz:1: world.parameter: must be a number, got \"wide\"",
+                      run.stderr)
         self.assertNotIn("Traceback", run.stderr)
         self.assertFalse(os.path.exists(out))
 
