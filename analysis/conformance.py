@@ -209,7 +209,11 @@ def main(argv=None):
         print(f"{out}: agrees ({len(document['experiments']) - bad} experiments as described, "
               f"{bad} not)")
         return 0
-    report.write_output(out, dumps(document))
+    try:
+        report.write_output(out, dumps(document), [args.results])
+    except InputError as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     return 0
 
 

@@ -228,7 +228,11 @@ def main(argv=None):
             return EXIT_STALE_FILE
         print(f"{out}: agrees with git history")
         return 0
-    report.write_output(out, dumps(document))
+    try:
+        report.write_output(out, dumps(document), [args.results])
+    except InputError as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     return 0
 
 

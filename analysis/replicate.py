@@ -282,7 +282,11 @@ def main(argv=None):
     if not args.out:
         sys.stdout.write(text)
         return 0
-    report.write_output(args.out, text)
+    try:
+        report.write_output(args.out, text, [args.results])
+    except report.InputError as error:
+        print(f"{PROG}: error: {error}", file=sys.stderr)
+        return 2
     return 0
 
 

@@ -62,6 +62,7 @@ import family_claims  # noqa: E402
 import families as family_studies  # noqa: E402  (the world-family studies, analysis/families.py)
 import plot_results  # noqa: E402
 import summarize  # noqa: E402
+import trial_records  # noqa: E402
 
 PROG = "report.py"
 INF = float("inf")
@@ -164,31 +165,37 @@ def read_experiment(directory):
 
 
 def read_json(path):
+    """The JSON file at path as btit reads its inputs (trial_records.read_json: a regular file,
+    opened without blocking, strict JSON); InputError naming it and what is wrong."""
+    if not os.path.lexists(path):
+        raise InputError(f"{path}: no such file")
     try:
-        with open(path, encoding="utf-8") as stream:
-            return json.load(stream)
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
-    except json.JSONDecodeError as error:
-        raise InputError(f"{path}: not JSON ({error})") from None
+        return trial_records.read_json(path, "cannot read the file", "not JSON")
+    except trial_records.TrialsError as error:
+        raise InputError(str(error)) from None
 
 
 def read_text(path):
-    """The text of path, stripped; InputError naming it when it does not exist."""
+    """The text of path (a regular file), stripped; InputError naming it when it does not exist
+    or cannot be read."""
+    if not os.path.lexists(path):
+        raise InputError(f"{path}: no such file")
     try:
-        with open(path, encoding="utf-8") as stream:
-            return stream.read().strip()
-    except FileNotFoundError:
-        raise InputError(f"{path}: no such file") from None
+        return trial_records.read_bytes(path).decode("utf-8").strip()
+    except trial_records.TrialsError as error:
+        raise InputError(str(error)) from None
+    except UnicodeDecodeError as error:
+        raise InputError(f"{path}: not UTF-8 ({error})") from None
 
 
-def write_output(path, text):
-    """Writes text to path through a temporary file, so a failure leaves no partial output,
-    and prints the path."""
-    temporary = path + ".tmp"
-    with open(temporary, "w", encoding="utf-8") as stream:
-        stream.write(text)
-    os.replace(temporary, path)
+def write_output(path, text, inputs=()):
+    """Writes text to path atomically (trial_records.write_text: a temporary file renamed over
+    it), refused when it would replace one of inputs or a file of a results directory among
+    them, and prints the path."""
+    try:
+        trial_records.write_text(path, text, inputs, "-o")
+    except trial_records.TrialsError as error:
+        raise InputError(str(error)) from None
     print(path)
 
 
@@ -1458,10 +1465,16 @@ def main(argv=None):
     try:
         text = report(args.results, args.figures, relative, args.theorem1, args.bench,
                       args.confidence, args.setup, args.descriptors, args.replication, argv)
+        # Every input the report read: no output may replace one of them.
+        inputs = [args.results] + [os.path.join(args.results, name)
+                                   for name in sorted(os.listdir(args.results))
+                                   if os.path.isdir(os.path.join(args.results, name))]
+        inputs += [path for path in (args.theorem1, args.bench, args.setup, args.replication)
+                   if path]
+        write_output(args.out, text, inputs)
     except (InputError, plot_results.InputError, family_studies.FamilyError) as error:
         print(f"{PROG}: error: {error}", file=sys.stderr)
         return 2
-    write_output(args.out, text)
     return 0
 
 

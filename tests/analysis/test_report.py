@@ -398,6 +398,26 @@ class Report(unittest.TestCase):
         self.assertIn("| `paper-dir` | 200 | not recorded | 1 | 0.2-2.0, 3.0-2.5 | - | - |", text)
         self.assertIn("1. Machine: host vm, cpu x. 2 runs, --jobs 1. (`paper-dir`)", text)
 
+    def test_no_output_over_an_input_and_no_input_that_is_not_a_regular_file(self):
+        trials = os.path.join(self.root, "paper-dir", "trials.jsonl.gz")
+        with open(trials, "rb") as f:
+            before = f.read()
+        for out in (trials, os.path.join(self.root, "paper-dir", "descriptor.json")):
+            result, _ = self.run_report(out=out)
+            self.assertEqual(result.returncode, 2, result.stderr)
+            self.assertIn("refusing to write over it", result.stderr)
+            self.assertNotIn("Traceback", result.stderr)
+        with open(trials, "rb") as f:
+            self.assertEqual(f.read(), before, "the records are untouched")
+        # A FIFO as version.json is refused, not opened (which would block for ever).
+        version = os.path.join(self.root, "paper-dir", "version.json")
+        os.remove(version)
+        os.mkfifo(version)
+        result, _ = self.run_report()
+        self.assertEqual(result.returncode, 2, result.stderr)
+        self.assertIn("version.json: cannot read the file: it is a FIFO, not a regular file",
+                      result.stderr)
+
     def test_a_door_family_in_the_results_gets_its_declared_claim(self):
         sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
         from test_family_claims import family
