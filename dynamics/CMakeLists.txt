@@ -3,6 +3,7 @@ add_library(btit_dynamics
   Models.cpp
   PolynomialRoots.cpp
   Steering.cpp
+  GeneralSteering.cpp
   CheckedSteering.cpp)
 target_link_libraries(btit_dynamics PUBLIC btit_common Eigen3::Eigen)
 

@@ -1,49 +1,39 @@
 #include "dynamics/CeresVerifier.h"
 
 #include <ceres/ceres.h>
-#include <ceres/jet.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace btit::dynamics {
 
 namespace {
 
 // Over one interval of length h with u(t) = u_k + (u_(k+1) - u_k) t / h, the augmented state
-// z = (x, u_k, (u_(k+1) - u_k) / h, 1) evolves as z' = Z z with a nilpotent Z, so
-// z(h) = sum_j Z^j h^j / j! exactly.
+// z = (x, u_k, (u_(k+1) - u_k) / h, 1) evolves as z' = Z z, so z(h) = e^(Z h) z(0) exactly.
+// The exponential is Eigen's (scaling and squaring with Pade approximants: for any A, and
+// sharing no code with the steering it checks).
 struct IntervalMap {
   int n = 0;
   int m = 0;
-  std::vector<Eigen::MatrixXd> scaledPowers;  // Z^j / j!
+  Eigen::MatrixXd Z;
 
   explicit IntervalMap(const LtiSystem& s) : n(s.stateDimension()), m(s.inputDimension()) {
     const int size = n + 2 * m + 1;
-    Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(size, size);
+    Z = Eigen::MatrixXd::Zero(size, size);
     Z.topLeftCorner(n, n) = s.A;
     Z.block(0, n, n, m) = s.B;
     Z.block(n, n + m, m, m) = Eigen::MatrixXd::Identity(m, m);
     Z.block(0, n + 2 * m, n, 1) = s.c;
-    Eigen::MatrixXd power = Eigen::MatrixXd::Identity(size, size);
-    for (int j = 0; j <= size; ++j) {
-      scaledPowers.push_back(power);
-      power = power * Z / static_cast<double>(j + 1);
-      if (power.cwiseAbs().maxCoeff() == 0.0) break;
-    }
   }
 
   // The top n rows of exp(Z h).
   Eigen::MatrixXd intervalMatrix(double h) const {
-    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, n + 2 * m + 1);
-    double hPower = 1.0;
-    for (const auto& P : scaledPowers) {
-      E += P.topRows(n) * hPower;
-      hPower *= h;
-    }
-    return E;
+    const Eigen::MatrixXd scaled = Z * h;
+    return scaled.exp().topRows(n);
   }
 
   // d x(tau) / d knots (n x m (N + 1)): x(tau) is affine in the knots. With one interval
@@ -66,30 +56,19 @@ struct IntervalMap {
     return J;
   }
 
-  // x(tau) for controls U (m x (N + 1)) and duration tau, in the scalar type T.
-  template <typename T>
-  Eigen::Matrix<T, Eigen::Dynamic, 1> terminal(const Eigen::VectorXd& x0, const T& tau,
-                                               const Eigen::MatrixXd& U) const {
-    using MatrixT = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
-    using VectorT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  // x(tau) for controls U (m x (N + 1)) and duration tau.
+  Eigen::VectorXd terminal(const Eigen::VectorXd& x0, double tau, const Eigen::MatrixXd& U) const {
     const int intervals = static_cast<int>(U.cols()) - 1;
-    const T h = tau / static_cast<double>(intervals);
-    const int size = n + 2 * m + 1;
-    MatrixT E = MatrixT::Zero(n, size);
-    T hPower = T(1.0);
-    for (const auto& P : scaledPowers) {
-      E += P.topRows(n).cast<T>() * hPower;
-      hPower = hPower * h;
-    }
-    const MatrixT Phi = E.leftCols(n);
-    const MatrixT Gu = E.middleCols(n, m);
-    const MatrixT Gw = E.middleCols(n + m, m);
-    const VectorT gc = E.col(n + 2 * m);
-    VectorT x = x0.cast<T>();
+    const double h = tau / intervals;
+    const Eigen::MatrixXd E = intervalMatrix(h);
+    const Eigen::MatrixXd Phi = E.leftCols(n);
+    const Eigen::MatrixXd Gu = E.middleCols(n, m);
+    const Eigen::MatrixXd Gw = E.middleCols(n + m, m);
+    const Eigen::VectorXd gc = E.col(n + 2 * m);
+    Eigen::VectorXd x = x0;
     for (int k = 0; k < intervals; ++k) {
-      const VectorT uk = U.col(k).cast<T>();
-      const VectorT slope = (U.col(k + 1) - U.col(k)).cast<T>() / h;
-      x = Phi * x + Gu * uk + Gw * slope + gc;
+      const Eigen::VectorXd slope = (U.col(k + 1) - U.col(k)) / h;
+      x = Phi * x + Gu * U.col(k) + Gw * slope + gc;
     }
     return x;
   }

@@ -27,8 +27,8 @@ struct VerifierResult {
 
 /// Solves min tau + integral(u^T R u) s.t. x' = A x + B u + c, x(0) = x0, x(tau) = x1 by
 /// direct transcription: piecewise-linear controls at N + 1 knots, the dynamics integrated
-/// exactly per interval (the augmented system is nilpotent, so its exponential is a finite
-/// series) and imposed as equality constraints, free duration. Ceres minimises over the
+/// exactly per interval (Eigen's matrix exponential of the augmented system, for any A) and
+/// imposed as equality constraints, free duration. Ceres minimises over the
 /// log-duration from several starts; for each duration the knots are the exact minimiser of
 /// the transcribed quadratic program (variable projection). A joint (duration, knots) problem
 /// with a penalised terminal constraint stalled in Levenberg-Marquardt on the quadrotor.

@@ -1,6 +1,9 @@
 #include "dynamics/LtiSystem.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <sstream>
 
 #include "common/Error.h"
@@ -76,29 +79,56 @@ void LtiSystem::validate() const {
     fail(*this, "R", what.str());
   }
 
-  // Nilpotent: A^n == 0 up to rounding relative to the size of A.
-  const double aScale = std::max(1.0, A.cwiseAbs().maxCoeff());
-  Eigen::MatrixXd power = Eigen::MatrixXd::Identity(n, n);
-  for (Eigen::Index k = 0; k < n; ++k) power = power * A;
-  if (power.cwiseAbs().maxCoeff() > 1e-9 * std::pow(aScale, static_cast<double>(n))) {
-    fail(*this, "A",
-         "must be nilpotent (A^n = 0); btit's exact steering needs a polynomial e^(At)");
-  }
-
-  // Controllable: the Kalman matrix [B, AB, ..., A^(n-1) B] has full rank.
-  Eigen::MatrixXd kalman(n, n * m);
-  Eigen::MatrixXd block = B;
+  // Controllable, by the Popov-Belevitch-Hautus test: rank [A - lambda I, B] = n at every
+  // eigenvalue lambda of A. The smallest singular value of that matrix is the distance (in the
+  // 2-norm) to a pair that loses rank there, so a relative tolerance on it is scale-aware,
+  // unlike the rank of the Kalman matrix [B, AB, ...], whose columns grow like |A|^k.
+  Eigen::MatrixXd stacked(n, n + m);
+  stacked << A, B;
+  const double scale = std::max(Eigen::JacobiSVD<Eigen::MatrixXd>(stacked).singularValues()(0),
+                                std::numeric_limits<double>::min());
+  const Eigen::EigenSolver<Eigen::MatrixXd> spectrum(A, false);
   for (Eigen::Index k = 0; k < n; ++k) {
-    kalman.middleCols(k * m, m) = block;
-    block = A * block;
+    const std::complex<double> lambda = spectrum.eigenvalues()(k);
+    Eigen::MatrixXcd pencil(n, n + m);
+    pencil << A.cast<std::complex<double>>() - lambda * Eigen::MatrixXcd::Identity(n, n),
+        B.cast<std::complex<double>>();
+    const double smallest = Eigen::JacobiSVD<Eigen::MatrixXcd>(pencil).singularValues()(n - 1);
+    if (smallest <= kControllabilityTolerance * scale) {
+      std::ostringstream what;
+      what << "not controllable: [A - lambda I, B] is rank-deficient at the eigenvalue lambda = "
+           << lambda.real();
+      if (lambda.imag() != 0.0)
+        what << (lambda.imag() > 0 ? " + " : " - ") << std::abs(lambda.imag()) << "i";
+      what << " of A (smallest singular value " << smallest << ", at most "
+           << kControllabilityTolerance << " |[A, B]| = " << kControllabilityTolerance * scale
+           << ")";
+      fail(*this, "(A, B)", what.str());
+    }
   }
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(kalman);
-  lu.setThreshold(1e-10);
-  if (lu.rank() < n) {
-    fail(*this, "(A, B)",
-         "not controllable: the Kalman matrix has rank " + std::to_string(lu.rank()) + " < " +
-             std::to_string(n));
+}
+
+int controllabilityIndex(const LtiSystem& system) {
+  const Eigen::Index n = system.A.rows();
+  const Eigen::Index m = system.B.cols();
+  Eigen::MatrixXd kalman(n, 0);
+  Eigen::MatrixXd block = system.B;
+  for (Eigen::Index k = 1; k <= n; ++k) {
+    kalman.conservativeResize(n, k * m);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const double norm = block.col(j).norm();
+      kalman.col((k - 1) * m + j) =
+          norm > 0.0 ? Eigen::VectorXd(block.col(j) / norm) : Eigen::VectorXd::Zero(n);
+    }
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(kalman);
+    const auto& values = svd.singularValues();
+    if (values(0) > 0.0 && values.size() >= n &&
+        values(n - 1) > kControllabilityTolerance * values(0)) {
+      return static_cast<int>(k);
+    }
+    block = system.A * block;
   }
+  return static_cast<int>(n) + 1;
 }
 
 }  // namespace btit::dynamics

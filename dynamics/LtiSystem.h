@@ -26,16 +26,37 @@ struct LtiSystem {
   int inputDimension() const { return static_cast<int>(B.cols()); }
 
   /// Throws InputError naming the offending field when the shapes disagree, an entry is not
-  /// finite, R is not symmetric positive definite, (A, B) is not controllable, A is not
-  /// nilpotent, or a lower bound exceeds its upper bound.
+  /// finite, R is not symmetric positive definite, (A, B) is not controllable (the
+  /// Popov-Belevitch-Hautus test with kControllabilityTolerance), or a lower bound exceeds its
+  /// upper bound.
   void validate() const;
 };
 
-/// The built-in models of docs/ARCHITECTURE.md, looked up by name: "double_integrator_2d",
-/// "double_integrator_3d", "linearized_quadrotor". Throws InputError for an unknown name.
+/// The controllability index of (A, B): the smallest k with rank [B, AB, ..., A^(k-1) B] = n,
+/// the depth of the system's chains of integrators (2 for a double integrator, 3 for a triple
+/// integrator, 4 for the linearized quadrotor). Columns are normalised and the rank taken with
+/// kControllabilityTolerance relative to the largest singular value. n + 1 if uncontrollable.
+int controllabilityIndex(const LtiSystem& system);
+
+/// (A, B) counts as uncontrollable when, at some eigenvalue lambda of A, the smallest singular
+/// value of [A - lambda I, B] is at most this times the largest singular value of [A, B].
+inline constexpr double kControllabilityTolerance = 1e-9;
+
+/// One built-in model: the entry of the table every list of systems derives from (makeSystem,
+/// `btit plan --list-systems`, dynamics/builtin_systems.json, the docs' table, the tests).
+struct BuiltinSystem {
+  const char* name;         ///< The name a problem file gives as "system".
+  const char* description;  ///< One line: what it models and where it comes from.
+  LtiSystem (*make)();      ///< Builds it, with the paper's state bounds.
+};
+
+/// The built-in models (dynamics/Models.cpp), in a stable order.
+const std::vector<BuiltinSystem>& builtinSystems();
+
+/// The built-in model of that name. Throws InputError for an unknown name, listing the known.
 LtiSystem makeSystem(const std::string& name);
 
-/// Names accepted by makeSystem, in a stable order.
+/// Names of the built-in models, in the table's order.
 std::vector<std::string> systemNames();
 
 }  // namespace btit::dynamics

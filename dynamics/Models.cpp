@@ -1,7 +1,4 @@
 // The built-in models of docs/ARCHITECTURE.md ("Systems"), with the paper's state bounds.
-#include <functional>
-#include <map>
-
 #include "common/Error.h"
 #include "dynamics/LtiSystem.h"
 
@@ -70,30 +67,44 @@ LtiSystem linearizedQuadrotor() {
   return s;
 }
 
-const std::map<std::string, std::function<LtiSystem()>>& registry() {
-  static const std::map<std::string, std::function<LtiSystem()>> models = {
-      {"double_integrator_2d", [] { return doubleIntegrator(2); }},
-      {"double_integrator_3d", [] { return doubleIntegrator(3); }},
-      {"linearized_quadrotor", linearizedQuadrotor},
-  };
-  return models;
+LtiSystem doubleIntegrator2d() {
+  return doubleIntegrator(2);
+}
+LtiSystem doubleIntegrator3d() {
+  return doubleIntegrator(3);
 }
 
 }  // namespace
 
+const std::vector<BuiltinSystem>& builtinSystems() {
+  static const std::vector<BuiltinSystem> table = {
+      {"double_integrator_2d",
+       "planar double integrator [px, py, vx, vy], acceleration input, R = I (the paper's DI)",
+       doubleIntegrator2d},
+      {"double_integrator_3d", "spatial double integrator [p(3), v(3)], acceleration input, R = I",
+       doubleIntegrator3d},
+      {"linearized_quadrotor",
+       "quadrotor linearized about hover [p(3), v(3), r(2), w(2)], thrust and two torques, "
+       "R = diag(10, 20, 20) (Webb and van den Berg; the paper's LQ)",
+       linearizedQuadrotor},
+  };
+  return table;
+}
+
 LtiSystem makeSystem(const std::string& name) {
-  const auto found = registry().find(name);
-  if (found == registry().end()) {
-    std::string known;
-    for (const auto& entry : registry()) known += (known.empty() ? "" : ", ") + entry.first;
-    throw InputError("unknown system '" + name + "' (known: " + known + ")");
+  for (const BuiltinSystem& entry : builtinSystems()) {
+    if (name == entry.name) return entry.make();
   }
-  return found->second();
+  std::string known;
+  for (const BuiltinSystem& entry : builtinSystems()) {
+    known += (known.empty() ? "" : ", ") + std::string(entry.name);
+  }
+  throw InputError("unknown system '" + name + "' (known: " + known + ")");
 }
 
 std::vector<std::string> systemNames() {
   std::vector<std::string> names;
-  for (const auto& entry : registry()) names.push_back(entry.first);
+  for (const BuiltinSystem& entry : builtinSystems()) names.emplace_back(entry.name);
   return names;
 }
 

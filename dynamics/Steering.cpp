@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "common/Error.h"
+#include "dynamics/GeneralSteering.h"
 #include "dynamics/PolynomialRoots.h"
 
 namespace btit::dynamics {
@@ -32,19 +33,28 @@ inline double fallingFactorial(int j, int k) {
 // ---------------------------------------------------------------------------------------------
 // Trajectory
 
+const double* Trajectory::pieceAt(double t, const std::vector<double>& coefficients, int rows,
+                                  int stride, double& local) const {
+  local = tau_ > 0.0 ? std::clamp(t / tau_, 0.0, 1.0) : 0.0;
+  if (pieces_ == 1) return coefficients.data();
+  const double scaled = local * pieces_;
+  const int piece = std::min(static_cast<int>(scaled), pieces_ - 1);
+  local = scaled - piece;
+  return coefficients.data() + static_cast<std::size_t>(piece) * rows * stride;
+}
+
 void Trajectory::state(double t, double* out) const {
-  const double sigma = tau_ > 0.0 ? std::clamp(t / tau_, 0.0, 1.0) : 0.0;
   const int stride = stateDegree_ + 1;
-  for (int i = 0; i < n_; ++i)
-    out[i] = horner(&stateCoefficients_[i * stride], stateDegree_, sigma);
+  double sigma = 0.0;
+  const double* coefficients = pieceAt(t, stateCoefficients_, n_, stride, sigma);
+  for (int i = 0; i < n_; ++i) out[i] = horner(coefficients + i * stride, stateDegree_, sigma);
 }
 
 void Trajectory::control(double t, double* out) const {
-  const double sigma = tau_ > 0.0 ? std::clamp(t / tau_, 0.0, 1.0) : 0.0;
   const int stride = controlDegree_ + 1;
-  for (int l = 0; l < m_; ++l) {
-    out[l] = horner(&controlCoefficients_[l * stride], controlDegree_, sigma);
-  }
+  double sigma = 0.0;
+  const double* coefficients = pieceAt(t, controlCoefficients_, m_, stride, sigma);
+  for (int l = 0; l < m_; ++l) out[l] = horner(coefficients + l * stride, controlDegree_, sigma);
 }
 
 namespace {
@@ -101,8 +111,8 @@ constexpr InverseBinomials kInverseBinomials;
 
 }  // namespace
 
-int Trajectory::effectiveDegree(int i) const {
-  const double* a = stateRow(i);
+int Trajectory::effectiveDegree(int i, int p) const {
+  const double* a = stateRow(i, p);
   int degree = stateDegree_;
   while (degree > 0 && a[degree] == 0.0) --degree;
   return degree;
@@ -110,6 +120,19 @@ int Trajectory::effectiveDegree(int i) const {
 
 void Trajectory::states(const double* times, int count, const int* coordinates, int rows,
                         double* out, std::size_t stride) const {
+  if (pieces_ > 1) {
+    // GeneralSteering's pieces: each time in its own piece, exactly as state() evaluates it.
+    const int coefficientStride = stateDegree_ + 1;
+    for (int k = 0; k < count; ++k) {
+      double local = 0.0;
+      const double* piece = pieceAt(times[k], stateCoefficients_, n_, coefficientStride, local);
+      for (int r = 0; r < rows; ++r) {
+        out[static_cast<std::size_t>(r) * stride + k] =
+            horner(piece + coordinates[r] * coefficientStride, stateDegree_, local);
+      }
+    }
+    return;
+  }
   constexpr int kChunk = 64;
   double sigma[kChunk];
   for (int start = 0; start < count; start += kChunk) {
@@ -182,16 +205,22 @@ bool Trajectory::staysWithin(int i, double lower, double upper) const {
   // x_i(sigma) on [0, 1] lies in the hull of its Bernstein coefficients. The margin covers the
   // rounding of those sums and of Horner's scheme in state(): both err by at most about
   // (2 d + 2) u sum_j |a_j| with u = 2^-53, far below 1e-12 sum_j |a_j|. Non-finite or huge
-  // coefficients prove nothing.
-  const int degree = effectiveDegree(i);
-  const double* a = stateRow(i);
-  double magnitude = 0.0;
-  for (int j = 0; j <= degree; ++j) magnitude += std::abs(a[j]);
-  double lowest = 0.0;
-  double highest = 0.0;
-  bernsteinHull(a, degree, lowest, highest);
-  const double margin = 1e-12 * magnitude;
-  return magnitude < 1e300 && lowest - margin >= lower && highest + margin <= upper;
+  // coefficients prove nothing. A trajectory of several pieces (GeneralSteering's) stays
+  // within when each piece does on its own local time [0, 1].
+  for (int p = 0; p < pieces_; ++p) {
+    const int degree = effectiveDegree(i, p);
+    const double* a = stateRow(i, p);
+    double magnitude = 0.0;
+    for (int j = 0; j <= degree; ++j) magnitude += std::abs(a[j]);
+    double lowest = 0.0;
+    double highest = 0.0;
+    bernsteinHull(a, degree, lowest, highest);
+    const double margin = 1e-12 * magnitude;
+    if (!(magnitude < 1e300 && lowest - margin >= lower && highest + margin <= upper)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 bool Trajectory::bounds(int i, const double* times, int count, double* lower, double* upper) const {
@@ -202,6 +231,7 @@ bool Trajectory::bounds(int i, const double* times, int count, double* lower, do
   // margins: the values at the partition times, the state values and K are computed with
   // errors far below 1e-12 sum_j |a_j| (see staysWithin).
   constexpr int kChunk = 64;
+  if (pieces_ > 1) return false;  // the chord bound is per polynomial; the caller checks states
   const int degree = effectiveDegree(i);
   const double* a = stateRow(i);
   double magnitude = 0.0;
@@ -264,7 +294,11 @@ Steering::Steering(LtiSystem system) : system_(std::move(system)) {
         describeInput("system '" + system_.name + "'", "A",
                       "steering supports at most " + std::to_string(kMaxStates) + " states"));
   }
-  assignWeights();
+  if (!assignWeights().empty()) {
+    weights_.clear();
+    general_ = std::make_shared<const GeneralSteering>(system_);
+    return;
+  }
   Rinv_ = system_.R.inverse();
   invertGramian(unitGramian());
   orderIntegration();
@@ -282,7 +316,7 @@ void Steering::notGraded(const std::string& why) const {
           why));
 }
 
-void Steering::assignWeights() {
+std::string Steering::assignWeights() {
   const auto& A = system_.A;
   const auto& B = system_.B;
   // Weights: 1 for actuated coordinates, w_j + 1 for the integral of a weight-w_j coordinate.
@@ -298,19 +332,20 @@ void Steering::assignWeights() {
     }
   }
   for (int i = 0; i < n_; ++i) {
-    if (weights_[i] == 0) notGraded("state " + system_.stateNames[i] + " has no weight");
+    if (weights_[i] == 0) return "state " + system_.stateNames[i] + " has no weight";
     if (B.row(i).cwiseAbs().maxCoeff() > 0.0 && weights_[i] != 1) {
-      notGraded("state " + system_.stateNames[i] + " is both actuated and integrated");
+      return "state " + system_.stateNames[i] + " is both actuated and integrated";
     }
     for (int j = 0; j < n_; ++j) {
       if (A(i, j) != 0.0 && weights_[i] != weights_[j] + 1) {
-        notGraded("A(" + std::to_string(i) + "," + std::to_string(j) + ") links weights " +
-                  std::to_string(weights_[i]) + " and " + std::to_string(weights_[j]));
+        return "A(" + std::to_string(i) + "," + std::to_string(j) + ") links weights " +
+               std::to_string(weights_[i]) + " and " + std::to_string(weights_[j]);
       }
     }
   }
   maxWeight_ = *std::max_element(weights_.begin(), weights_.end());
-  if (2 * maxWeight_ + 1 > kMaxCoeffs) notGraded("chains are too long");
+  if (2 * maxWeight_ + 1 > kMaxCoeffs) return "chains are too long";
+  return {};
 }
 
 Eigen::MatrixXd Steering::unitGramian() const {
@@ -580,6 +615,7 @@ SteerResult Steering::solve(const double* x0, const double* x1) const {
   }
   if (!std::isfinite(sum)) throw InputError("steering: a state has a non-finite entry");
   if (equal) return {0.0, 0.0};
+  if (general_) return general_->solve(x0, x1);
 
   Poly p;
   const int degree = costPolynomial(x0, x1, p);
@@ -591,6 +627,7 @@ SteerResult Steering::solveByRootIsolation(const double* x0, const double* x1) c
   bool equal = true;
   for (int i = 0; i < n_; ++i) equal = equal && x0[i] == x1[i];
   if (equal) return {0.0, 0.0};
+  if (general_) return general_->solve(x0, x1);
   Poly p;
   const int degree = costPolynomial(x0, x1, p);
   return minimiseByRootIsolation(p, degree);
@@ -678,6 +715,7 @@ SteerResult Steering::minimiseByRootIsolation(Poly& p, int degree) const {
 }
 
 double Steering::costAt(const double* x0, const double* x1, double tau) const {
+  if (general_) return general_->costAt(x0, x1, tau);
   Poly p;
   const int degree = costPolynomial(x0, x1, p);
   const double s = 1.0 / tau;
@@ -697,6 +735,11 @@ Trajectory Steering::trajectory(const double* x0, const double* x1,
 
 void Steering::trajectory(const double* x0, const double* x1, const SteerResult& result,
                           Trajectory& traj) const {
+  if (general_) {
+    general_->trajectory(x0, x1, result, traj);
+    return;
+  }
+  traj.pieces_ = 1;
   traj.tau_ = result.tau;
   traj.cost_ = result.cost;
   traj.n_ = n_;

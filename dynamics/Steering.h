@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,12 @@ struct SteerResult {
 };
 
 class Steering;
+class GeneralSteering;
 
-/// The optimal trajectory of one steering problem, as polynomials in normalised time t / tau.
+/// The optimal trajectory of one steering problem, as polynomials in normalised time t / tau:
+/// one polynomial per coordinate over the whole of [0, tau] for a graded system, or pieces()
+/// equal pieces of [0, tau], each a polynomial in its own local time in [0, 1], for any other
+/// system (GeneralSteering: its trajectory is not polynomial). Both kinds are evaluated alike.
 class Trajectory {
  public:
   /// Duration tau* (s).
@@ -45,22 +50,33 @@ class Trajectory {
   /// Bounds on coordinate i between consecutive times of an ascending partition: for s <
   /// count - 1, lower[s] <= x_i(t) <= upper[s] at every t in [times[s], times[s + 1]], as
   /// state() and states() compute it (their rounding included). Returns false (nothing
-  /// written) when it cannot bound them: the times do not ascend, or values are not finite.
+  /// written) when it cannot bound them: the times do not ascend, or values are not finite,
+  /// or the trajectory has several pieces (GeneralSteering's).
   bool bounds(int i, const double* times, int count, double* lower, double* upper) const;
+  /// Number of equal pieces of [0, tau]: 1 for graded systems.
+  int pieces() const { return pieces_; }
 
  private:
   friend class Steering;
-  // Lowest-degree-first coefficients of coordinate i and its degree without zero leading terms.
-  const double* stateRow(int i) const { return &stateCoefficients_[i * (stateDegree_ + 1)]; }
-  int effectiveDegree(int i) const;
+  friend class GeneralSteering;
+  // The coefficients of the piece holding t and the local time in it, in [0, 1].
+  const double* pieceAt(double t, const std::vector<double>& coefficients, int rows, int stride,
+                        double& local) const;
+  // Lowest-degree-first coefficients of coordinate i in piece p and its degree without zero
+  // leading terms.
+  const double* stateRow(int i, int p = 0) const {
+    return &stateCoefficients_[(static_cast<std::size_t>(p) * n_ + i) * (stateDegree_ + 1)];
+  }
+  int effectiveDegree(int i, int p = 0) const;
   double tau_ = 0.0;
   double cost_ = 0.0;
   int n_ = 0;
   int m_ = 0;
+  int pieces_ = 1;                           // coefficients hold pieces_ blocks, piece by piece
   int stateDegree_ = 0;                      // highest power of sigma in x
   int controlDegree_ = 0;                    // highest power of sigma in u
-  std::vector<double> stateCoefficients_;    // n x (stateDegree_ + 1), row-major per coordinate
-  std::vector<double> controlCoefficients_;  // m x (controlDegree_ + 1)
+  std::vector<double> stateCoefficients_;    // per piece n x (stateDegree_ + 1), row-major
+  std::vector<double> controlCoefficients_;  // per piece m x (controlDegree_ + 1)
 };
 
 /// The steering function of one system. Built once per system (it derives the cost polynomial
@@ -73,10 +89,14 @@ class Trajectory {
 /// double integrator, 8 for the quadrotor). All its positive real roots are isolated by
 /// recursive derivative bracketing and the one with the smallest cost is returned: the global
 /// minimiser, not the first stationary point.
+///
+/// Any other valid system (A not nilpotent, e.g. drag or springs, or a nilpotent A without the
+/// graded structure) is solved by GeneralSteering (dynamics/GeneralSteering.h) behind this same
+/// interface: the matrix exponential and the Gramian, with a global search over tau.
 class Steering {
  public:
-  /// Validates the system and precomputes the cost polynomial. Throws InputError when the
-  /// system is invalid or not graded (see README: steering requirements).
+  /// Validates the system and precomputes the cost polynomial (graded systems) or the tables
+  /// of the general method. Throws InputError when the system is invalid.
   explicit Steering(LtiSystem system);
 
   /// The system this steering function solves.
@@ -105,8 +125,11 @@ class Steering {
   SteerResult solve(const Eigen::VectorXd& x0, const Eigen::VectorXd& x1) const;
   Trajectory trajectory(const Eigen::VectorXd& x0, const Eigen::VectorXd& x1) const;
 
-  /// Integer weight (chain depth) of each state coordinate: 1 for directly actuated ones.
+  /// Integer weight (chain depth) of each state coordinate: 1 for directly actuated ones
+  /// (empty when the system is not graded).
   const std::vector<int>& weights() const { return weights_; }
+  /// True when the exact polynomial method applies; false when GeneralSteering solves.
+  bool graded() const { return general_ == nullptr; }
 
  public:
   /// The contribution of one nonzero M_ij to the cost polynomial: p[a + b] += value U_ia U_jb
@@ -124,8 +147,9 @@ class Steering {
 
   // The steps of the constructor. Throws the InputError that the system is not graded (why).
   [[noreturn]] void notGraded(const std::string& why) const;
-  // Weights of the coordinates (weights_, maxWeight_), checking the graded structure.
-  void assignWeights();
+  // Weights of the coordinates (weights_, maxWeight_); returns why the system is not graded,
+  // empty when it is.
+  std::string assignWeights();
   // The unit-time controllability Gramian G(1) of the weighted chains.
   Eigen::MatrixXd unitGramian() const;
   // M = G(1)^-1 (gramianInverse_, gramianInverseDense_), by the blocks of G(1)'s sparsity.
@@ -206,6 +230,8 @@ class Steering {
   // as a small product: the matrices are fixed and well conditioned (w <= 11), and a dynamic
   // Eigen solve allocated on every trajectory.
   std::vector<std::vector<double>> hermiteInverses_;
+  // The solver of a system that is not graded (shared: copies of a Steering share its tables).
+  std::shared_ptr<const GeneralSteering> general_;
 };
 
 }  // namespace btit::dynamics

@@ -3,6 +3,7 @@ add_executable(test_dynamics
   SteeringPropertiesTest.cpp
   SystemValidationTest.cpp
   CeresVerifierTest.cpp
+  GeneralSteeringTest.cpp
   SteeringFuzzRegressionTest.cpp
   TrajectoryBlockTest.cpp
   SteeringTestUtil.cpp)

@@ -63,19 +63,52 @@ TEST(SystemValidation, NonPositiveDefiniteWeightIsRejected) {
   expectRejected(s, "R: must be symmetric");
 }
 
-TEST(SystemValidation, NonNilpotentDriftIsRejected) {
+TEST(SystemValidation, NonNilpotentAndUngradedSystemsAreAccepted) {
+  // Damping (A not nilpotent) and a fully actuated double integrator (nilpotent, but p is both
+  // actuated and the integral of v): both valid, both solved by the general method.
   LtiSystem s = makeSystem("double_integrator_2d");
-  s.A(2, 2) = -0.1;  // damping
-  expectRejected(s, "nilpotent");
-}
-
-TEST(SystemValidation, UngradedNilpotentSystemIsRejectedClearly) {
-  // Fully actuated double integrator: nilpotent and controllable, but p is both actuated and
-  // the integral of v, so the Gramian is not weight-homogeneous.
-  LtiSystem s = makeSystem("double_integrator_2d");
+  s.A(2, 2) = -0.1;
+  EXPECT_FALSE(Steering(s).graded());
+  s = makeSystem("double_integrator_2d");
   s.B = Eigen::MatrixXd::Identity(4, 4);
   s.R = Eigen::MatrixXd::Identity(4, 4);
-  expectRejected(s, "graded chain-of-integrators");
+  EXPECT_FALSE(Steering(s).graded());
+}
+
+TEST(SystemValidation, ControllabilityIsTestedAtEveryEigenvalueWithAScaleFreeTolerance) {
+  // Two identical oscillators driven by one input: controllable in neither mode's subspace.
+  LtiSystem s = makeSystem("double_integrator_2d");
+  s.A(2, 0) = -1.0;
+  s.A(3, 1) = -1.0;
+  s.B = Eigen::MatrixXd::Zero(4, 2);
+  s.B(2, 0) = 1.0;
+  s.B(3, 0) = 1.0;
+  expectRejected(s, "not controllable: [A - lambda I, B] is rank-deficient at the eigenvalue");
+  // Different frequencies make it controllable, also when every entry is scaled by 1e6.
+  s.A(3, 1) = -2.0;
+  EXPECT_NO_THROW(Steering{s});
+  s.A *= 1e6;
+  s.B *= 1e6;
+  EXPECT_NO_THROW(Steering{s});
+  // A mode whose input gain is 1e-12 of the rest counts as uncontrollable.
+  s = makeSystem("double_integrator_2d");
+  s.B(3, 1) = 1e-12;
+  expectRejected(s, "not controllable");
+}
+
+TEST(SystemValidation, ControllabilityIndexIsTheDepthOfTheChains) {
+  EXPECT_EQ(controllabilityIndex(makeSystem("double_integrator_2d")), 2);
+  EXPECT_EQ(controllabilityIndex(makeSystem("double_integrator_3d")), 2);
+  EXPECT_EQ(controllabilityIndex(makeSystem("linearized_quadrotor")), 4);
+  LtiSystem s = makeSystem("double_integrator_2d");
+  s.A(2, 2) = s.A(3, 3) = -0.5;  // drag does not change it
+  EXPECT_EQ(controllabilityIndex(s), 2);
+  s.B = Eigen::MatrixXd::Identity(4, 4);
+  s.R = Eigen::MatrixXd::Identity(4, 4);
+  EXPECT_EQ(controllabilityIndex(s), 1);
+  s = makeSystem("double_integrator_2d");
+  s.B(3, 1) = 0.0;  // uncontrollable: n + 1
+  EXPECT_EQ(controllabilityIndex(s), 5);
 }
 
 TEST(SystemValidation, StatesOfWrongLengthOrNonFiniteAreRejected) {
