@@ -1,6 +1,6 @@
 # Planning problems (algorithms/Problem.h): system, world, start and goal read from a problem
 # file. No OMPL: the runner, the tools and the adapter all read problems through it.
-add_library(btit_problem Problem.cpp)
+add_library(btit_problem Problem.cpp SystemJson.cpp)
 target_link_libraries(btit_problem
   PUBLIC btit_common btit_dynamics btit_environments Eigen3::Eigen nlohmann_json::nlohmann_json)
 install(TARGETS btit_problem EXPORT btitTargets)

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "algorithms/SystemJson.h"
 #include "common/Error.h"
 #include "common/JsonFile.h"
 #include "environments/CollisionChecker.h"
@@ -159,15 +160,13 @@ Problem parseProblem(const nlohmann::json& descriptor, const std::string& source
 
   Problem problem;
   problem.source = source;
-  const auto& systemField = descriptor["system"];
-  if (!systemField.is_string()) {
+  const ResolvedSystem resolved = resolveSystem(descriptor["system"], source, baseDirectory);
+  problem.system = resolved.system;
+  if (!resolved.builtin && !descriptor.contains("state_bounds")) {
     throw InputError(
-        describeInput(source, "system", "must be a string, got " + shown(systemField)));
-  }
-  try {
-    problem.system = dynamics::makeSystem(systemField.get<std::string>());
-  } catch (const InputError& error) {
-    throw InputError(describeInput(source, "system", error.what()));
+        describeInput(source, "state_bounds",
+                      "is required with system '" + problem.system.name +
+                          "', which is not built in: its coordinates have no default bounds"));
   }
 
   const auto& worldField = descriptor["world"];

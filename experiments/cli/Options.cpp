@@ -6,6 +6,8 @@
 #include <iostream>
 
 #include "algorithms/PlannerRegistry.h"
+#include "algorithms/Problem.h"
+#include "algorithms/SystemJson.h"
 #include "common/Error.h"
 #include "environments/WorldFamilies.h"
 #include "experiments/cli/Parse.h"
@@ -25,6 +27,7 @@ bool wantsHelp(const Args& args) {
 SteerOptions parseSteerOptions(const Args& args) {
   SteerOptions options;
   std::string systemName;
+  std::string problemPath;
   std::string& from = options.fromText;
   std::string& to = options.toText;
   for (std::size_t k = 0; k < args.size(); ++k) {
@@ -35,6 +38,8 @@ SteerOptions parseSteerOptions(const Args& args) {
     }
     if (flag == "--system") {
       systemName = requireValue(args, k, flag);
+    } else if (flag == "--problem") {
+      problemPath = requireValue(args, k, flag);
     } else if (flag == "--from") {
       from = requireValue(args, k, flag);
     } else if (flag == "--to") {
@@ -45,10 +50,33 @@ SteerOptions parseSteerOptions(const Args& args) {
       throw InputError("unknown option '" + flag + "' (see btit steer --help)");
     }
   }
-  if (systemName.empty()) throw InputError("--system: required (e.g. double_integrator_2d)");
+  if (!systemName.empty() && !problemPath.empty()) {
+    throw InputError("--system and --problem: give one of them, not both");
+  }
+  if (systemName.empty() && problemPath.empty()) {
+    throw InputError(
+        "--system or --problem: required (e.g. --system double_integrator_2d, --system "
+        "SYSTEM.json or --problem PROBLEM.json)");
+  }
+  if (!problemPath.empty()) {
+    // The problem's system; its start and goal unless --from and --to say otherwise.
+    const algorithms::Problem problem = algorithms::loadProblem(problemPath);
+    options.system = problem.system;
+    const auto text = [](const Eigen::VectorXd& x) {
+      std::string out;
+      for (Eigen::Index i = 0; i < x.size(); ++i) {
+        if (i > 0) out += ',';
+        out += formatDouble(x(i));
+      }
+      return out;
+    };
+    if (from.empty()) from = text(problem.start);
+    if (to.empty()) to = text(problem.goal);
+  } else {
+    options.system = algorithms::resolveSystem(nlohmann::json(systemName), "--system", ".").system;
+  }
   if (from.empty()) throw InputError("--from: required (comma-separated start state)");
   if (to.empty()) throw InputError("--to: required (comma-separated end state)");
-  options.system = dynamics::makeSystem(systemName);
   options.from = parseVector(from, "--from", options.system.stateDimension());
   options.to = parseVector(to, "--to", options.system.stateDimension());
   return options;

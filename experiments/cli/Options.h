@@ -25,7 +25,7 @@ bool wantsHelp(const Args& args);
 struct SteerOptions {
   /// --help or -h came before any bad option: print the usage, nothing else is set.
   bool help = false;
-  /// The --system model.
+  /// The --system model (a built-in name or a system file) or the --problem file's system.
   dynamics::LtiSystem system;
   /// --from and --to as given (for messages) and parsed (the system's dimension each).
   std::string fromText, toText;

@@ -18,6 +18,7 @@
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/PlanningRun.h"
 #include "algorithms/Problem.h"
+#include "algorithms/SystemJson.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "algorithms/planners/BTITstar.h"
 #include "algorithms/planners/EITstar.h"
@@ -43,6 +44,7 @@ constexpr const char* kUsage =
     "                 [--distance-weight W] [--record FILE] [--teardown] [--verbose]\n"
     "       btit plan --planner NAME --list-params\n"
     "       btit plan --list-planners\n"
+    "       btit plan --list-systems [--json]\n"
     "  Runs one planner on a problem descriptor for at most --time seconds (default 2) and\n"
     "  prints the first and final solution cost and time. --out writes the solution file\n"
     "  (docs/ARCHITECTURE.md) with the seed and every planner parameter. --record writes a\n"
@@ -53,7 +55,8 @@ constexpr const char* kUsage =
     "  solves every steering request afresh (for measurements). Samples are uniform in the state\n"
     "  bounds with probability --sampler-full-share, else the non-position coordinates are\n"
     "  uniform in --sampler-rest-fraction of their ranges around rest (defaults: 0.1 and 0.2 for\n"
-    "  the quadrotor, 1 and 1, plain uniform, for the double integrators). --distance-weight\n"
+    "  systems deeper than a double integrator, such as the quadrotor; 1 and 1, plain uniform,\n"
+    "  otherwise). --distance-weight\n"
     "  scales the non-position coordinates in the neighbour distance (default 1). After the\n"
     "  output is written the process exits without destroying the planner (its wall time is the\n"
     "  budget plus milliseconds); --teardown destroys it first (for leak checkers such as\n"
@@ -91,6 +94,32 @@ int listParams(const std::string& planner) {
     if (!param.range.empty()) std::cout << "  [" << param.range << "]";
     std::cout << "\n";
   }
+  return 0;
+}
+
+// The built-in models (dynamics::builtinSystems): "name  description" lines, or with --json
+// each one's system object and default state bounds, which dynamics/builtin_systems.json
+// holds for the Python tools (a test keeps the two equal).
+int listSystems(bool asJson) {
+  if (!asJson) {
+    for (const auto& entry : dynamics::builtinSystems()) {
+      std::cout << entry.name << "  " << entry.description << "\n";
+    }
+    return 0;
+  }
+  nlohmann::json systems = nlohmann::json::array();
+  for (const auto& entry : dynamics::builtinSystems()) {
+    const dynamics::LtiSystem system = entry.make();
+    const auto values = [](const Eigen::VectorXd& v) {
+      return std::vector<double>(v.data(), v.data() + v.size());
+    };
+    systems.push_back(
+        {{"name", entry.name},
+         {"description", entry.description},
+         {"system", algorithms::systemToJson(system)},
+         {"state_bounds", {{"lower", values(system.lower)}, {"upper", values(system.upper)}}}});
+  }
+  std::cout << nlohmann::json{{"systems", systems}}.dump(2) << "\n";
   return 0;
 }
 
@@ -294,6 +323,9 @@ int runPlan(const Args& args) {
     if (arg == "--list-planners") {
       for (const auto& name : algorithms::plannerNames()) std::cout << name << "\n";
       return 0;
+    }
+    if (arg == "--list-systems") {
+      return listSystems(std::find(args.begin(), args.end(), "--json") != args.end());
     }
   }
   const PlanOptions options = parsePlanOptions(args);

@@ -1,5 +1,7 @@
 #include "experiments/cli/SolutionWriter.h"
 
+#include "algorithms/SystemJson.h"
+
 namespace btit::cli {
 
 namespace {
@@ -14,6 +16,14 @@ nlohmann::json solutionToJson(const dynamics::Steering& steering,
                               const std::vector<Eigen::VectorXd>& waypoints, int statesPerSegment) {
   nlohmann::json solution;
   solution["system"] = steering.system().name;
+  // The whole model and the bounds it was planned in, so that a reader (worldcheck.py,
+  // render.py) can follow any system, built in or not.
+  solution["system_definition"] = algorithms::systemToJson(steering.system());
+  const auto values = [](const Eigen::VectorXd& v) {
+    return std::vector<double>(v.data(), v.data() + v.size());
+  };
+  solution["state_bounds"] = {{"lower", values(steering.system().lower)},
+                              {"upper", values(steering.system().upper)}};
   nlohmann::json points = nlohmann::json::array();
   nlohmann::json segments = nlohmann::json::array();
   nlohmann::json trajectory = nlohmann::json::array();

@@ -10,8 +10,9 @@
 
 namespace btit::cli {
 
-/// The contract's keys for a solution through waypoints: "system", "cost", "duration",
-/// "waypoints", "segments" [{duration, cost}] and "trajectory" [{t, x}]. Every segment is
+/// The contract's keys for a solution through waypoints: "system" (its name),
+/// "system_definition" (its system object), "state_bounds", "cost", "duration", "waypoints",
+/// "segments" [{duration, cost}] and "trajectory" [{t, x}]. Every segment is
 /// re-steered with steering (costs are not taken from the planner) and sampled at
 /// statesPerSegment + 1 states including both ends (the join appears once). The caller adds
 /// "planner" and any extra keys.

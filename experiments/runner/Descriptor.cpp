@@ -9,6 +9,7 @@
 
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/Problem.h"
+#include "algorithms/SystemJson.h"
 #include "algorithms/kinodynamic/SteeringModel.h"
 #include "common/Error.h"
 #include "common/JsonFile.h"
@@ -176,6 +177,12 @@ json inlineProblem(const json& problem, const fs::path& descriptorDirectory,
   if (inlined.is_object() && inlined.contains("world") && inlined.at("world").is_string()) {
     const fs::path world = baseDirectory / inlined.at("world").get<std::string>();
     inlined["world"] = readJsonFile(world.lexically_normal().string(), "world");
+  }
+  // A system file is inlined too (a built-in name stays a name: the model is in the binary).
+  if (inlined.is_object() && inlined.contains("system") && inlined.at("system").is_string() &&
+      algorithms::namesSystemFile(inlined.at("system").get<std::string>())) {
+    const fs::path system = baseDirectory / inlined.at("system").get<std::string>();
+    inlined["system"] = readJsonFile(system.lexically_normal().string(), "system file");
   }
   // The problem loader reports every other mistake, naming the problem's own file.
   algorithms::parseProblem(inlined, problemSource, baseDirectory.string());

@@ -8,7 +8,9 @@
 #include <string>
 
 #include "algorithms/Problem.h"
+#include "algorithms/SystemJson.h"
 #include "common/Error.h"
+#include "dynamics/Steering.h"
 #include "tests/algorithms/TestSupport.h"
 
 namespace btit::algorithms {
@@ -83,6 +85,50 @@ TEST(ProblemLoader, MissingWorldFileNamesTheField) {
     EXPECT_NE(message.find("missing_world.problem.json: world"), std::string::npos) << message;
     EXPECT_NE(message.find("no_such_world.json"), std::string::npos) << message;
   }
+}
+
+// The good descriptor with a damped double integrator written inline, and state bounds.
+void inlineDrag(nlohmann::json& j) {
+  j["system"] = nlohmann::json::parse(R"({
+    "name": "drag",
+    "A": [[0, 0, 1, 0], [0, 0, 0, 1], [0, 0, -0.5, 0], [0, 0, 0, -0.5]],
+    "B": [[0, 0], [0, 0], [1, 0], [0, 1]],
+    "R": [[1, 0], [0, 1]],
+    "state_names": ["px", "py", "vx", "vy"],
+    "position_dimension": 2})");
+  j["state_bounds"] = {{"lower", {0, 0, -2, -2}}, {"upper", {10, 10, 2, 2}}};
+}
+
+TEST(ProblemLoader, InlineSystemObjectWithDefaults) {
+  nlohmann::json descriptor = goodDescriptor();
+  inlineDrag(descriptor);
+  descriptor["system"].erase("state_names");
+  const Problem problem = parseProblem(descriptor, "case.json", dataPath(""));
+  EXPECT_EQ(problem.system.name, "drag");
+  EXPECT_EQ(problem.system.A(2, 2), -0.5);
+  EXPECT_EQ(problem.system.c, Eigen::VectorXd::Zero(4));  // c defaults to zero
+  EXPECT_EQ(problem.system.stateNames, (std::vector<std::string>{"x1", "x2", "x3", "x4"}));
+  EXPECT_DOUBLE_EQ(problem.system.upper(2), 2.0);
+  EXPECT_FALSE(dynamics::Steering(problem.system).graded());
+}
+
+TEST(ProblemLoader, SystemFileIsResolvedAgainstTheProblemsFolder) {
+  nlohmann::json descriptor = goodDescriptor();
+  inlineDrag(descriptor);
+  descriptor["system"] = "drag.system.json";  // tests/algorithms/data/drag.system.json
+  const Problem problem = parseProblem(descriptor, "case.json", dataPath(""));
+  EXPECT_EQ(problem.system.name, "drag_from_file");
+  EXPECT_EQ(problem.system.A(3, 3), -0.5);
+}
+
+TEST(ProblemLoader, ABuiltInModelWrittenOutIsThatModel) {
+  // A resolved descriptor or a copied solution file may spell a built-in model out in full.
+  nlohmann::json descriptor = goodDescriptor();
+  descriptor["system"] = systemToJson(dynamics::makeSystem("double_integrator_2d"));
+  descriptor["state_bounds"] = {{"lower", {0, 0, -2, -2}}, {"upper", {10, 10, 2, 2}}};
+  const Problem problem = parseProblem(descriptor, "case.json", dataPath(""));
+  EXPECT_EQ(problem.system.name, "double_integrator_2d");
+  EXPECT_TRUE(dynamics::Steering(problem.system).graded());
 }
 
 struct BadCase {
@@ -170,6 +216,110 @@ INSTANTIATE_TEST_SUITE_P(
                   j["state_bounds"] = {{"lower", {0, 0, 1, -1}}, {"upper", {10, 10, -1, 1}}};
                 },
                 "state_bounds|vx"},
+        BadCase{"InlineUnknownKey",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["D"] = 1;
+                },
+                "system.D|unknown key"},
+        BadCase{"InlineMissingMatrix",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"].erase("B");
+                },
+                "system.B|is missing"},
+        BadCase{"InlineANotSquare",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["A"] = {{0, 1, 0}, {0, 0, 1}, {0, 0, 0}, {0, 0, 0}};
+                },
+                "system.A|square|4 rows of 3"},
+        BadCase{"InlineRaggedRow",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["A"][2] = {0, 0, -0.5};
+                },
+                "system.A[2]|row of 4 numbers"},
+        BadCase{"InlineBWrongRows",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["B"] = {{0, 0}, {1, 0}, {0, 1}};
+                },
+                "system.B|4 rows|got 3"},
+        BadCase{"InlineRWrongShape",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["R"] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+                },
+                "system.R|2 rows|2 x 2"},
+        BadCase{"InlineEntryNotANumber",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["A"][1][2] = "x";
+                },
+                "system.A[1][2]|must be a number|\"x\""},
+        BadCase{"InlineEntryNotFinite",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["B"][2][0] = std::numeric_limits<double>::infinity();
+                },
+                "system.B[2][0]|must be finite"},
+        BadCase{"InlineRNotSymmetric",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["R"] = {{1, 0.5}, {0, 1}};
+                },
+                "system|R: must be symmetric"},
+        BadCase{"InlineRNotPositiveDefinite",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["R"] = {{1, 0}, {0, -2}};
+                },
+                "system|R: must be positive definite"},
+        BadCase{"InlineNotControllable",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["B"] = {{0, 0}, {0, 0}, {1, 0}, {0, 0}};
+                },
+                "system|(A, B)|not controllable|eigenvalue"},
+        BadCase{"InlinePositionDimensionNotTheWorlds",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["position_dimension"] = 3;
+                },
+                "world|dimension 2|system 'drag' has 3 position"},
+        BadCase{"InlinePositionDimensionOutOfRange",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["position_dimension"] = 5;
+                },
+                "system.position_dimension|[1, 4]|5"},
+        BadCase{"InlineStateNamesWrongLength",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["state_names"] = {"px", "py"};
+                },
+                "system.state_names|4 names"},
+        BadCase{"InlineOffsetWrongLength",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["c"] = {0, -9.81};
+                },
+                "system.c|4 numbers"},
+        BadCase{"InlineWithoutStateBounds",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j.erase("state_bounds");
+                },
+                "state_bounds|is required|'drag'|not built in"},
+        BadCase{"InlineBuiltInNameOnOtherMatrices",
+                [](nlohmann::json& j) {
+                  inlineDrag(j);
+                  j["system"]["name"] = "double_integrator_2d";
+                },
+                "system.name|built-in model's name|not its matrices"},
+        BadCase{"SystemFileNotFound", [](nlohmann::json& j) { j["system"] = "nope.system.json"; },
+                "system|\"nope.system.json\" not found"},
         BadCase{"StartOutsideExplicitBounds",
                 [](nlohmann::json& j) {
                   j["state_bounds"] = {{"lower", {0, 0, -1, -1}}, {"upper", {10, 10, 1, 1}}};

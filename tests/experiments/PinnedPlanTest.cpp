@@ -8,7 +8,8 @@
 // binaries). To pin a new plan: run it with --out, drop those fields, commit the file. A
 // parameter added later goes into the files with its default (BTIT*'s `radius`: prm-star); a
 // default changed later is given with its old value (the batch size of 100, since btit's
-// default became the paper's 200, issue 28).
+// default became the paper's 200, issue 28); a field added later is copied from a run (issue
+// 27's `system_definition` and `state_bounds`).
 // The two BTIT* files' steering counters were updated once since, with no decision changed:
 // BTIT*'s arc costs stopped going through the graph's edge records (RandomGeometricGraph::
 // edgeCost), so an edge costed by two arc lists asks the steering model twice (its cache

@@ -55,6 +55,24 @@ TEST(Descriptor, DefaultsFillWhatTheDescriptorLeavesOut) {
   EXPECT_TRUE(experiment.problem["world"].is_object()) << "the world is inlined";
 }
 
+TEST(Descriptor, ASystemFileIsInlinedAndAResultsDirectoryCanRebuildTheExperiment) {
+  json descriptor = minimal();
+  descriptor["problem"] =
+      std::string(BTIT_SOURCE_DIR) + "/environments/systems/triple_integrator_2d.problem.json";
+  ScratchDirectory scratch;
+  const std::string path = scratch / "descriptor.json";
+  testing::writeText(path, descriptor.dump());
+  const Experiment experiment = resolveDescriptor(path);
+  const json& system = experiment.problem.at("system");
+  ASSERT_TRUE(system.is_object()) << "the system file is inlined: " << system.dump();
+  EXPECT_EQ(system.at("name"), "triple_integrator_2d");
+  EXPECT_EQ(system.at("A").size(), 6u);
+  // What a results directory keeps is self-contained: rebuilt from it alone, it is the same.
+  const Experiment rebuilt = experimentFromResolved(experiment.resolved, "descriptor.json");
+  EXPECT_TRUE(sameExperiment(rebuilt.resolved, experiment.resolved));
+  validateExperiment(rebuilt, "descriptor.json");
+}
+
 TEST(Descriptor, InlineProblemAndAdapterPatchesApplyInOrder) {
   const Experiment experiment = resolveDescriptor(testing::dataFile("inline.json"));
   const PlannerConfig& config = experiment.configs.at(0);
