@@ -49,7 +49,9 @@ void SamplingDistribution::validate() const {
 }
 
 SamplingDistribution defaultSampling(const dynamics::LtiSystem& system) {
-  if (system.name == "linearized_quadrotor") {
+  // By structure, not by name, so that a system from a problem file gets the same choice as a
+  // built-in model of its kind: deeper than a double integrator (the quadrotor: 4) -> mixture.
+  if (dynamics::controllabilityIndex(system) > 2) {
     return SamplingDistribution{};
   }
   return SamplingDistribution{1.0, 1.0};

@@ -38,9 +38,11 @@ struct SamplingDistribution {
 };
 
 /// The distribution a system samples from unless told otherwise: the rest-biased mixture for
-/// the linearized quadrotor (uniform draws almost never give edges inside its state bounds),
-/// plain uniform for the double integrators (where uniform works and the paper's DI
-/// experiment is reproduced as it was). algorithms/README.md has the measurements.
+/// systems whose chains of integrators are deeper than a double integrator's (controllability
+/// index above 2: the linearized quadrotor, where uniform draws almost never give edges inside
+/// its state bounds, or a triple integrator), plain uniform otherwise (the double integrators,
+/// where uniform works and the paper's DI experiment is reproduced as it was).
+/// algorithms/README.md has the measurements.
 SamplingDistribution defaultSampling(const dynamics::LtiSystem& system);
 
 /// R^n with the problem's state bounds. interpolate(from, to, t) is the state of the optimal
