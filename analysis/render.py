@@ -2,8 +2,11 @@
 """Render a btit world (from a problem descriptor) and, optionally, a solution.
 
 Usage:
-    /usr/bin/python3 analysis/render.py PROBLEM.json [SOLUTION.json] -o OUT.png [-o OUT.svg]
-        [--views xy,xz[,yz]] [--slice z=1.5 ...] [--title TEXT] [--dpi N]
+    /usr/bin/python3 analysis/render.py PROBLEM.json [--solution SOLUTION.json] -o OUT.png
+        [-o OUT.svg] [--views xy,xz[,yz]] [--slice z=1.5 ...] [--title TEXT] [--dpi N]
+
+The same way to pass a problem and a solution as worldcheck.py: the problem first, the solution
+with --solution (the old `render.py PROBLEM SOLUTION` still works and warns).
 
 2D worlds: top view, every box (rotated ones exactly), the robot's disc at the start (green)
 and the goal (red). 3D worlds: top (x-y) and side (x-z) views side by side (add yz for a front
@@ -248,7 +251,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(
         description="Render a btit world and optionally a solution trajectory.")
     ap.add_argument("problem", help="problem descriptor (JSON)")
-    ap.add_argument("solution", nargs="?", help="solution file (JSON), optional")
+    ap.add_argument("--solution", help="solution file (JSON) to draw too (as worldcheck.py)")
+    ap.add_argument("old_solution", nargs="?", metavar="SOLUTION",
+                    help=argparse.SUPPRESS)
     ap.add_argument("-o", "--out", action="append", required=True,
                     help="output file (.png, .svg, .pdf); repeat for several formats")
     ap.add_argument("--views", default="xy,xz",
@@ -260,6 +265,16 @@ def main(argv=None):
     ap.add_argument("--label-obstacles", action="store_true",
                     help="write each obstacle's index (obstacles[i]) on it")
     args = ap.parse_args(argv)
+    if args.old_solution is not None:
+        # The old form, `render.py PROBLEM SOLUTION`: still accepted, with a warning, so that
+        # existing scripts keep working while they move to the one convention.
+        if args.solution is not None:
+            print("render.py: error: give the solution once, with --solution FILE",
+                  file=sys.stderr)
+            return 2
+        print("render.py: warning: a solution as second argument is deprecated; use "
+              "--solution %s (the form worldcheck.py takes)" % args.old_solution, file=sys.stderr)
+        args.solution = args.old_solution
 
     outs = []
     for o in args.out:

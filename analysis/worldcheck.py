@@ -4,6 +4,10 @@
 Usage:
     /usr/bin/python3 analysis/worldcheck.py PROBLEM.json [--solution SOLUTION.json] [--quiet]
 
+The problem's system may be a built-in model (its names, dimensions and default bounds are read
+from dynamics/builtin_systems.json, which btit prints from its one table of models), a system
+file or an inline system object: names, dimensions and bounds come from the problem file.
+
 Reports, for the start and the goal, whether the robot (a disc in 2D, a sphere in 3D) lies
 fully inside the world bounds and is free of every obstacle, and its clearance (distance from
 the robot's surface to the nearest obstacle and to the bounds). With --solution it also checks
@@ -26,20 +30,22 @@ import math
 import os
 import sys
 
-# state dimension and position dimension of each system (docs/ARCHITECTURE.md "Systems")
-SYSTEMS = {
-    "double_integrator_2d": (4, 2),
-    "double_integrator_3d": (6, 3),
-    "linearized_quadrotor": (10, 3),
-}
+# The built-in models, as `btit plan --list-systems --json` prints them from the one table in
+# dynamics/Models.cpp (a test keeps the file equal to that output): names, dimensions, state
+# names and default bounds come from there or from the problem's own system object.
+BUILTIN_SYSTEMS_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir,
+                                    "dynamics", "builtin_systems.json")
+SYSTEM_KEYS = {"name", "description", "A", "B", "c", "R", "state_names", "position_dimension"}
+_builtin_cache = None
 
-# default bounds of the non-position coordinates (docs/ARCHITECTURE.md "Problem descriptor")
-SYSTEM_DEFAULT_BOUNDS = {
-    "double_integrator_2d": ([-2.0, -2.0], [2.0, 2.0]),
-    "double_integrator_3d": ([-2.0, -2.0, -2.0], [2.0, 2.0, 2.0]),
-    "linearized_quadrotor": ([-2.5, -2.5, -2.5, -1.5, -1.5, -4.0, -4.0],
-                             [2.5, 2.5, 2.5, 1.5, 1.5, 4.0, 4.0]),
-}
+
+def builtin_systems():
+    """{name: {"system": system object, "state_bounds": {"lower", "upper"}}} of the models."""
+    global _builtin_cache
+    if _builtin_cache is None:
+        data = load_json(BUILTIN_SYSTEMS_FILE, "built-in systems file")
+        _builtin_cache = {e["name"]: e for e in data["systems"]}
+    return _builtin_cache
 
 WORLD_KEYS = {"name", "dimension", "bounds", "robot", "obstacles"}
 BOX_KEYS = {"type", "center", "size", "yaw", "rpy"}
@@ -158,6 +164,73 @@ def validate_world(path, w, prefix=""):
             "radius": float(r["radius"]), "boxes": boxes}
 
 
+def _matrix(path, obj, key, rows, cols, field):
+    """A rows x cols list of lists of finite numbers (rows/cols None: any, at least 1)."""
+    if key not in obj:
+        raise InputError(path, field, "missing")
+    m = obj[key]
+    if not isinstance(m, list) or not m or not all(isinstance(r, list) for r in m):
+        raise InputError(path, field, "expected a matrix (a list of rows)")
+    if rows is not None and len(m) != rows:
+        raise InputError(path, field, "expected %d rows, got %d" % (rows, len(m)))
+    cols = len(m[0]) if cols is None else cols
+    for i, r in enumerate(m):
+        if len(r) != cols or not all(_is_number(x) for x in r) or not r:
+            raise InputError(path, "%s[%d]" % (field, i), "expected a row of %d numbers" % cols)
+    return [[float(x) for x in r] for r in m]
+
+
+def validate_system(path, obj, prefix="system."):
+    """Checks a system object's keys and shapes (docs/ARCHITECTURE.md "System object"); btit
+    itself checks R and controllability. Returns {name, A, B, c, R, state_names, pos_dim}."""
+    if not isinstance(obj, dict):
+        raise InputError(path, prefix.rstrip(".") or None, "expected a system object")
+    for k in obj:
+        if k not in SYSTEM_KEYS:
+            raise InputError(path, prefix + k, "unknown key")
+    if not isinstance(obj.get("name"), str) or not obj["name"]:
+        raise InputError(path, prefix + "name", "expected a non-empty string")
+    A = _matrix(path, obj, "A", None, None, prefix + "A")
+    n = len(A)
+    if len(A[0]) != n:
+        raise InputError(path, prefix + "A", "expected a square matrix, got %d rows of %d"
+                         % (n, len(A[0])))
+    B = _matrix(path, obj, "B", n, None, prefix + "B")
+    m = len(B[0])
+    R = _matrix(path, obj, "R", m, m, prefix + "R")
+    c = _vector(path, obj, "c", n, prefix + "c") if "c" in obj else [0.0] * n
+    names = obj.get("state_names", ["x%d" % (i + 1) for i in range(n)])
+    if (not isinstance(names, list) or len(names) != n
+            or not all(isinstance(x, str) and x for x in names)):
+        raise InputError(path, prefix + "state_names", "expected %d names" % n)
+    d = obj.get("position_dimension")
+    if not isinstance(d, int) or isinstance(d, bool) or not 1 <= d <= n:
+        raise InputError(path, prefix + "position_dimension", "expected an integer in [1, %d]" % n)
+    return {"name": obj["name"], "A": A, "B": B, "c": c, "R": R, "state_names": list(names),
+            "pos_dim": d}
+
+
+def resolve_system(path, ref):
+    """A problem's "system": a built-in name, a system file (.json, relative to the problem)
+    or an inline object. Returns (system, default bounds or None)."""
+    if isinstance(ref, dict):
+        return validate_system(path, ref), None
+    if not isinstance(ref, str):
+        raise InputError(path, "system", "expected a built-in name, a system file or an object")
+    if ref.endswith(".json"):
+        spath = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), ref))
+        if not os.path.isfile(spath):
+            raise InputError(path, "system", "system file %s not found" % spath)
+        return validate_system(spath, load_json(spath, "system file"), ""), None
+    known = builtin_systems()
+    if ref not in known:
+        raise InputError(path, "system", "unknown system %r (built in: %s; or a system file or "
+                         "object)" % (ref, ", ".join(sorted(known))))
+    entry = known[ref]
+    return (validate_system(BUILTIN_SYSTEMS_FILE, entry["system"], ref + "."),
+            entry["state_bounds"])
+
+
 def load_problem(path):
     """Loads and validates a problem descriptor; resolves its world (path or inline)."""
     prob = load_json(path, "problem file")
@@ -166,11 +239,8 @@ def load_problem(path):
     for k in ("system", "world", "start", "goal"):
         if k not in prob:
             raise InputError(path, k, "missing")
-    system = prob["system"]
-    if system not in SYSTEMS:
-        raise InputError(path, "system", "unknown system %r (expected one of %s)"
-                         % (system, ", ".join(sorted(SYSTEMS))))
-    n, d = SYSTEMS[system]
+    system, defaults = resolve_system(path, prob["system"])
+    n, d = len(system["A"]), system["pos_dim"]
     wref = prob["world"]
     if isinstance(wref, str):
         wpath = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), wref))
@@ -183,18 +253,23 @@ def load_problem(path):
         raise InputError(path, "world", "expected a path (string) or an inline world object")
     if world["dimension"] != d:
         raise InputError(path, "world", "system %s needs a %dD world, got %dD"
-                         % (system, d, world["dimension"]))
+                         % (system["name"], d, world["dimension"]))
     start = _vector(path, prob, "start", n)
     goal = _vector(path, prob, "goal", n)
-    slo = list(world["lower"]) + SYSTEM_DEFAULT_BOUNDS[system][0]
-    shi = list(world["upper"]) + SYSTEM_DEFAULT_BOUNDS[system][1]
     if "state_bounds" in prob:
         sb = prob["state_bounds"]
         if not isinstance(sb, dict):
             raise InputError(path, "state_bounds", "expected an object with 'lower' and 'upper'")
         slo = _vector(path, sb, "lower", n, "state_bounds.lower")
         shi = _vector(path, sb, "upper", n, "state_bounds.upper")
-    return {"path": path, "system": system, "state_dim": n, "pos_dim": d, "world": world,
+    elif defaults is not None:
+        slo = list(world["lower"]) + [float(x) for x in defaults["lower"][d:]]
+        shi = list(world["upper"]) + [float(x) for x in defaults["upper"][d:]]
+    else:
+        raise InputError(path, "state_bounds", "required with system %s, which is not built in"
+                         % system["name"])
+    return {"path": path, "system": system["name"], "system_definition": system,
+            "state_names": system["state_names"], "state_dim": n, "pos_dim": d, "world": world,
             "start": start, "goal": goal, "state_lower": slo, "state_upper": shi}
 
 
@@ -207,6 +282,11 @@ def load_solution(path, problem=None):
     if "system" in sol and problem and sol["system"] != problem["system"]:
         raise InputError(path, "system", "solution is for %r, problem is %r"
                          % (sol["system"], problem["system"]))
+    if "system_definition" in sol:
+        system = validate_system(path, sol["system_definition"], "system_definition.")
+        if problem and len(system["A"]) != n:
+            raise InputError(path, "system_definition", "has %d states, the problem's system %d"
+                             % (len(system["A"]), n))
     for k in ("planner", "cost", "duration", "waypoints", "trajectory"):
         if k not in sol:
             raise InputError(path, k, "missing")

@@ -26,7 +26,7 @@ for planner in $("$btit" plan --list-planners); do
   status=0
   "$btit" plan "$problem" --planner "$planner" --time 2 --seed 1 --out "$out/lab_dir_$planner.json" || status=$?
   if [ "$status" -eq 0 ]; then
-    /usr/bin/python3 analysis/render.py "$problem" "$out/lab_dir_$planner.json" -o "$out/lab_dir_$planner.png"
+    /usr/bin/python3 analysis/render.py "$problem" --solution "$out/lab_dir_$planner.json" -o "$out/lab_dir_$planner.png"
     echo "   rendered $out/lab_dir_$planner.png"
   else
     echo "   no solution (exit $status)"

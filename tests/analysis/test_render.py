@@ -44,7 +44,8 @@ def synthetic_solution(problem_path, n=60):
         u = k / n
         a, b, v = (s, mid, 2 * u) if u <= 0.5 else (mid, g, 2 * u - 1)
         traj.append({"t": 0.1 * k, "x": [x + v * (y - x) for x, y in zip(a, b)]})
-    return {"system": prob["system"], "planner": "synthetic", "cost": 12.5, "duration": 6.0,
+    return {"system": wc.load_problem(problem_path)["system"], "planner": "synthetic",
+            "cost": 12.5, "duration": 6.0,
             "waypoints": [s, mid, g],
             "segments": [{"duration": 3.0, "cost": 6.0}, {"duration": 3.0, "cost": 6.5}],
             "trajectory": traj}
@@ -301,7 +302,7 @@ class TestRender(unittest.TestCase):
             name = os.path.basename(path).replace(".problem.json", "")
             sol = self.write(name + ".sol.json", synthetic_solution(path))
             out = os.path.join(self.tmp, name + ".png")
-            rc, stdout, err = run(RENDER, path, sol, "-o", out)
+            rc, stdout, err = run(RENDER, path, "--solution", sol, "-o", out)
             self.assertEqual(rc, 0, err)
             self.assertTrue(os.path.isfile(out))
             self.assertGreater(os.path.getsize(out), 10000)
@@ -382,16 +383,16 @@ class TestRender(unittest.TestCase):
         sol = synthetic_solution(good)
         del sol["trajectory"]
         sf = self.write("sol.json", sol)
-        self.assertBadInput([good, sf, "-o", out], sf, "'trajectory'", "missing")
+        self.assertBadInput([good, "--solution", sf, "-o", out], sf, "'trajectory'", "missing")
         sol = synthetic_solution(good)
         sol["trajectory"][3]["x"] = [1, 2]
         sf = self.write("sol2.json", sol)
-        self.assertBadInput([good, sf, "-o", out], sf, "trajectory[3].x")
+        self.assertBadInput([good, "--solution", sf, "-o", out], sf, "trajectory[3].x")
         sol = synthetic_solution(good)
         sol["system"] = "linearized_quadrotor"
         sf = self.write("sol3.json", sol)
-        self.assertBadInput([good, sf, "-o", out], sf, "'system'")
-        self.assertBadInput([good, os.path.join(self.tmp, "nosol.json"), "-o", out],
+        self.assertBadInput([good, "--solution", sf, "-o", out], sf, "'system'")
+        self.assertBadInput([good, "--solution", os.path.join(self.tmp, "nosol.json"), "-o", out],
                             "nosol.json", "not found")
         self.assertBadInput([good, "-o", os.path.join(self.tmp, "x.jpg2")], "extension")
         self.assertFalse(os.path.exists(out))
