@@ -7,7 +7,8 @@ add_executable(test_algorithms
   PlannerTest.cpp
   ParameterCheckTest.cpp
   SteeringModelTest.cpp
-  BlockEdgeCheckTest.cpp)
-target_link_libraries(test_algorithms PRIVATE btit_algorithms btit_benchedges GTest::gtest_main)
+  BlockEdgeCheckTest.cpp
+  ExampleSystemsTest.cpp)
+target_link_libraries(test_algorithms PRIVATE btit_algorithms btit_benchedges btit_steering_verifier GTest::gtest_main)
 target_compile_definitions(test_algorithms PRIVATE ${BTIT_TEST_DEFINITIONS})
 gtest_discover_tests(test_algorithms)

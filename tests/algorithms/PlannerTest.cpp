@@ -123,6 +123,11 @@ const ProblemCase kProblems[] = {
     {"tests/algorithms/data/wall_gap_di_detour.problem.json", 5000, 500000},
     {"environments/worlds/lab_dir.problem.json", 10000, 1000000, 11},
     {"environments/worlds/wall_gap_lq.problem.json", 3000, 300000},
+    // Systems from problem files (environments/systems): a triple integrator (6D, graded), a
+    // double integrator with drag (the general method) and the paper's DI with R = 0.1 I.
+    {"environments/systems/triple_integrator_2d.problem.json", 3000, 300000},
+    {"environments/systems/drag_2d.problem.json", 3000, 300000},
+    {"environments/systems/double_integrator_r01.problem.json", 3000, 300000},
 };
 
 INSTANTIATE_TEST_SUITE_P(Registry, RegisteredPlanner,
