@@ -36,3 +36,10 @@ target_link_libraries(bench_search PRIVATE btit_benchgraph nlohmann_json::nlohma
                       benchmark::benchmark)
 target_compile_definitions(bench_search PRIVATE BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Systems from problem files: inline copies of the built-in models against the models, and the
+# general method on systems that are not graded.
+add_executable(bench_systems bench_systems.cpp)
+target_link_libraries(bench_systems PRIVATE btit_problem benchmark::benchmark)
+target_compile_definitions(bench_systems PRIVATE BTIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_systems PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
