@@ -162,8 +162,8 @@ dynamics::LtiSystem parseSystemObject(const json& object, const std::string& sou
   } catch (const InputError& error) {
     fail(source, field, error.what());
   }
-  for (const auto& builtin : dynamics::builtinSystems()) {
-    if (system.name == builtin.name && !sameModel(system, builtin.make())) {
+  if (const dynamics::SystemEntry* registered = dynamics::systems().lookup(system.name)) {
+    if (!sameModel(system, registered->create())) {
       fail(source, prefix + "name",
            "'" + system.name +
                "' is a built-in model's name, but these are not its matrices: choose another name");

@@ -30,7 +30,7 @@ import math
 import os
 import sys
 
-# The built-in models, as `btit plan --list-systems --json` prints them from the one table in
+# The built-in models, as `btit list systems --json` prints them from the one table in
 # dynamics/Models.cpp (a test keeps the file equal to that output): names, dimensions, state
 # names and default bounds come from there or from the problem's own system object.
 BUILTIN_SYSTEMS_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir,

@@ -2,8 +2,11 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "common/Registry.h"
 
 namespace btit::dynamics {
 
@@ -42,21 +45,29 @@ int controllabilityIndex(const LtiSystem& system);
 /// value of [A - lambda I, B] is at most this times the largest singular value of [A, B].
 inline constexpr double kControllabilityTolerance = 1e-9;
 
-/// One built-in model: the entry of the table every list of systems derives from (makeSystem,
-/// `btit plan --list-systems`, dynamics/builtin_systems.json, the docs' table, the tests).
-struct BuiltinSystem {
-  const char* name;         ///< The name a problem file gives as "system".
-  const char* description;  ///< One line: what it models and where it comes from.
-  LtiSystem (*make)();      ///< Builds it, with the paper's state bounds.
+/// One registered system: the single place a model is made known by name (docs/EXTENDING.md,
+/// "A system"). makeSystem, a problem file's `"system": NAME`, `btit list systems`,
+/// dynamics/builtin_systems.json (scripts/sync-components.py), the docs' table and the steering
+/// tests over every model (`AllModels/*`) all read the registry.
+struct SystemEntry {
+  std::string name;     ///< The name a problem file gives as "system", e.g. "double_integrator_2d".
+  std::string summary;  ///< One line for listings: what it models and where it comes from.
+  std::function<LtiSystem()> create;  ///< Builds it with its default state bounds; named name.
 };
 
-/// The built-in models (dynamics/Models.cpp), in a stable order.
-const std::vector<BuiltinSystem>& builtinSystems();
+/// The registry: the built-in models (dynamics/Models.cpp), then those a program added with
+/// registerSystem, in listing order.
+const Registry<SystemEntry>& systems();
 
-/// The built-in model of that name. Throws InputError for an unknown name, listing the known.
+/// Adds a model to the registry; a program that extends btit calls it before it reads any
+/// problem file. Throws InputError when the name is taken or not one word, or when create()
+/// does not build a valid system (LtiSystem::validate) of that name.
+void registerSystem(SystemEntry entry);
+
+/// The registered model of that name. Throws InputError for an unknown name, listing the known.
 LtiSystem makeSystem(const std::string& name);
 
-/// Names of the built-in models, in the table's order.
+/// Names of the registered models, in listing order.
 std::vector<std::string> systemNames();
 
 }  // namespace btit::dynamics

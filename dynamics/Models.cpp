@@ -1,5 +1,6 @@
 // The built-in models of docs/ARCHITECTURE.md ("Systems"), with the paper's state bounds.
 #include "common/Error.h"
+#include "common/Text.h"
 #include "dynamics/LtiSystem.h"
 
 namespace btit::dynamics {
@@ -74,38 +75,60 @@ LtiSystem doubleIntegrator3d() {
   return doubleIntegrator(3);
 }
 
+// The registry, built-in models first. Adding a built-in model is its factory above and one
+// entry here (docs/EXTENDING.md, "A system").
+Registry<SystemEntry>& registry() {
+  static Registry<SystemEntry> models(
+      "system", "system",
+      {
+          {"double_integrator_2d",
+           "planar double integrator [px, py, vx, vy], acceleration input, R = I (the paper's DI)",
+           doubleIntegrator2d},
+          {"double_integrator_3d",
+           "spatial double integrator [p(3), v(3)], acceleration input, R = I", doubleIntegrator3d},
+          {"linearized_quadrotor",
+           "quadrotor linearized about hover [p(3), v(3), r(2), w(2)], thrust and two torques, "
+           "R = diag(10, 20, 20) (Webb and van den Berg; the paper's LQ)",
+           linearizedQuadrotor},
+      });
+  return models;
+}
+
 }  // namespace
 
-const std::vector<BuiltinSystem>& builtinSystems() {
-  static const std::vector<BuiltinSystem> table = {
-      {"double_integrator_2d",
-       "planar double integrator [px, py, vx, vy], acceleration input, R = I (the paper's DI)",
-       doubleIntegrator2d},
-      {"double_integrator_3d", "spatial double integrator [p(3), v(3)], acceleration input, R = I",
-       doubleIntegrator3d},
-      {"linearized_quadrotor",
-       "quadrotor linearized about hover [p(3), v(3), r(2), w(2)], thrust and two torques, "
-       "R = diag(10, 20, 20) (Webb and van den Berg; the paper's LQ)",
-       linearizedQuadrotor},
-  };
-  return table;
+const Registry<SystemEntry>& systems() {
+  return registry();
+}
+
+void registerSystem(SystemEntry entry) {
+  registry().checkName(entry);
+  if (!entry.create) {
+    throw InputError(
+        describeInput("system", "", "cannot register system '" + entry.name + "': no create()"));
+  }
+  const LtiSystem sample = entry.create();
+  if (sample.name != entry.name) {
+    throw InputError(describeInput("system", "",
+                                   "cannot register system '" + entry.name +
+                                       "': its create() must build a system named '" + entry.name +
+                                       "', got '" + sample.name + "'"));
+  }
+  try {
+    sample.validate();
+  } catch (const InputError& error) {
+    throw InputError(describeInput("system", "",
+                                   "cannot register system '" + entry.name + "': " + error.what()));
+  }
+  registry().add(std::move(entry));
 }
 
 LtiSystem makeSystem(const std::string& name) {
-  for (const BuiltinSystem& entry : builtinSystems()) {
-    if (name == entry.name) return entry.make();
-  }
-  std::string known;
-  for (const BuiltinSystem& entry : builtinSystems()) {
-    known += (known.empty() ? "" : ", ") + std::string(entry.name);
-  }
-  throw InputError("unknown system '" + name + "' (known: " + known + ")");
+  if (const SystemEntry* entry = systems().lookup(name)) return entry->create();
+  throw InputError("unknown system '" + name + "' (known: " + joined(systemNames()) + ")");
 }
 
 std::vector<std::string> systemNames() {
-  std::vector<std::string> names;
-  for (const BuiltinSystem& entry : builtinSystems()) names.emplace_back(entry.name);
-  return names;
+  return systems().names();
 }
 
 }  // namespace btit::dynamics

@@ -1,8 +1,8 @@
 #!/usr/bin/env -S /usr/bin/python3
 """Brings what is derived from btit's component registries up to date, or checks that it is.
 
-The registries (termination policies, planners, sampling and connection strategies) are read
-from `btit list --json`. Two kinds of files derive from them:
+The registries (termination policies, planners, sampling and connection strategies, systems)
+are read from `btit list --json`. Three kinds of files derive from them:
 
 - Documentation tables: in any Markdown file of the repository, the lines between
   `<!-- btit list KIND -->` and `<!-- end btit list -->` are the output of
@@ -14,6 +14,9 @@ from `btit list --json`. Two kinds of files derive from them:
   first. Configurations already there keep their place; a missing value is appended with a
   label in the descriptor's pattern ("BTIT* termination=VALUE"); a value no longer allowed is
   dropped.
+- Derived JSON files: dynamics/builtin_systems.json is `btit list systems --json`, each
+  registered model's system object and default state bounds, which the Python tools read
+  (analysis/worldcheck.py).
 
 usage: scripts/sync-components.py [--check] [--btit build/bin/btit]
   Without --check it rewrites what is out of date and says which files; with --check it
@@ -30,6 +33,7 @@ import sys
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 BLOCK = re.compile(r"(<!-- btit list ([a-z]+) -->\n)(.*?)(<!-- end btit list -->)", re.DOTALL)
 ABLATIONS = os.path.join("experiments", "ablations")
+DERIVED = {os.path.join("dynamics", "builtin_systems.json"): ("list", "systems", "--json")}
 
 
 class SyncError(Exception):
@@ -175,6 +179,19 @@ def main(argv=None):
                 if not args.check:
                     with open(os.path.join(ROOT, rel), "w", encoding="utf-8") as f:
                         f.write(new)
+        for rel, command in DERIVED.items():
+            path = os.path.join(ROOT, rel)
+            new = run_btit(args.btit, *command)
+            try:
+                with open(path, encoding="utf-8") as f:
+                    old = f.read()
+            except FileNotFoundError:
+                old = None
+            if new != old:
+                stale.append(rel)
+                if not args.check:
+                    with open(path, "w", encoding="utf-8") as f:
+                        f.write(new)
     except SyncError as e:
         print(f"sync-components: error: {e}", file=sys.stderr)
         return 2
@@ -188,8 +205,9 @@ def main(argv=None):
         print("sync-components: run scripts/sync-components.py to bring these up to date "
               "(docs/EXTENDING.md)")
         return 1
-    print(f"sync-components: {blocks} tables and {ablations} ablation descriptors "
-          f"{'checked' if args.check else 'in sync'} against {args.btit}")
+    print(f"sync-components: {blocks} tables, {ablations} ablation descriptors and "
+          f"{len(DERIVED)} derived files {'checked' if args.check else 'in sync'} against "
+          f"{args.btit}")
     if any(rel.startswith(ABLATIONS) for rel in stale):
         # The committed study and the sizing of the experiments derive from the descriptors too.
         print("ablation descriptors changed; bring what derives from them up to date "

@@ -8,10 +8,12 @@
 #include <vector>
 
 #include "algorithms/PlannerRegistry.h"
+#include "algorithms/SystemJson.h"
 #include "algorithms/btitstar/TerminationPolicy.h"
 #include "algorithms/planners/GraphStrategies.h"
 #include "common/Error.h"
 #include "common/Text.h"
+#include "dynamics/LtiSystem.h"
 #include "experiments/cli/Commands.h"
 
 namespace btit::cli {
@@ -22,10 +24,12 @@ constexpr const char* kUsage =
     "usage: btit list [KIND...] [--markdown | --json]\n"
     "  Lists the registered components of each KIND (default: all of them): planners,\n"
     "  termination (BTIT*'s termination policies), sampling and connection (the sampling and\n"
-    "  connection strategies of BTIT*'s graph), each with a one-line description; BTIT*'s\n"
-    "  default is marked. --markdown prints the tables the documentation embeds (checked by\n"
-    "  the test repository.components); --json prints every registry with each planner's\n"
-    "  declared parameters (defaults and ranges), for scripts/sync-components.py.\n";
+    "  connection strategies of BTIT*'s graph), systems (the built-in models; any other system\n"
+    "  goes in the problem file), each with a one-line description; BTIT*'s default is marked.\n"
+    "  --markdown prints the tables the documentation embeds (checked by the test\n"
+    "  repository.components); --json prints the registries of the KINDs (default: all) with\n"
+    "  each planner's declared parameters (defaults and ranges), for scripts/sync-components.py,\n"
+    "  and each system's object and default state bounds (dynamics/builtin_systems.json).\n";
 
 // A table of one kind of component: a heading, column names, the column that describes an
 // entry, and one row of cells per entry.
@@ -102,9 +106,25 @@ Table strategies(const std::string& kind, const std::string& parameter, const Re
   return table;
 }
 
+Table systems(bool markdown) {
+  Table table{"systems",
+              "systems by name (a problem's `system`; any other system is a system object)",
+              {"system", "what it is", "states", "inputs", "position"},
+              1,
+              {}};
+  for (const auto& entry : dynamics::systems().entries()) {
+    const dynamics::LtiSystem system = entry.create();
+    table.rows.push_back({markdown ? code(entry.name) : entry.name, entry.summary,
+                          std::to_string(system.stateDimension()),
+                          std::to_string(system.inputDimension()),
+                          std::to_string(system.positionDimension)});
+  }
+  return table;
+}
+
 const std::vector<std::string>& kinds() {
   static const std::vector<std::string> names = {"planners", "termination", "sampling",
-                                                 "connection"};
+                                                 "connection", "systems"};
   return names;
 }
 
@@ -114,6 +134,7 @@ Table tableOf(const std::string& kind, bool markdown) {
   if (kind == "sampling") {
     return strategies("sampling", "sampling", planners::samplingStrategies(), markdown);
   }
+  if (kind == "systems") return systems(markdown);
   return strategies("connection", "connection", planners::connectionStrategies(), markdown);
 }
 
@@ -143,29 +164,55 @@ void printMarkdown(const Table& table) {
   for (const auto& row : table.rows) std::cout << "| " << joined(row, " | ") << " |\n";
 }
 
-nlohmann::json json() {
+nlohmann::json json(const std::vector<std::string>& chosen) {
+  const auto wanted = [&](const char* kind) {
+    return chosen.empty() || std::find(chosen.begin(), chosen.end(), kind) != chosen.end();
+  };
   nlohmann::json out;
-  for (const auto& entry : algorithms::plannerEntries()) {
-    nlohmann::json parameters = nlohmann::json::object();
-    for (const auto& param : algorithms::declaredParameters(entry.name)) {
-      parameters[param.name] = {{"default", param.value}, {"range", param.range}};
+  if (wanted("planners")) {
+    for (const auto& entry : algorithms::plannerEntries()) {
+      nlohmann::json parameters = nlohmann::json::object();
+      for (const auto& param : algorithms::declaredParameters(entry.name)) {
+        parameters[param.name] = {{"default", param.value}, {"range", param.range}};
+      }
+      out["planners"].push_back({{"name", entry.name},
+                                 {"summary", entry.summary},
+                                 {"heuristic", algorithms::kinodynamic::toString(entry.heuristic)},
+                                 {"defaults", entry.defaults},
+                                 {"required", entry.required},
+                                 {"parameters", parameters}});
     }
-    out["planners"].push_back({{"name", entry.name},
-                               {"summary", entry.summary},
-                               {"heuristic", algorithms::kinodynamic::toString(entry.heuristic)},
-                               {"defaults", entry.defaults},
-                               {"required", entry.required},
-                               {"parameters", parameters}});
   }
-  for (const auto& entry : btitstar::terminationPolicies().entries()) {
-    out["termination"].push_back(
-        {{"name", entry.name}, {"summary", entry.summary}, {"sound", entry.create()->isSound()}});
+  if (wanted("termination")) {
+    for (const auto& entry : btitstar::terminationPolicies().entries()) {
+      out["termination"].push_back(
+          {{"name", entry.name}, {"summary", entry.summary}, {"sound", entry.create()->isSound()}});
+    }
   }
-  for (const auto& entry : planners::samplingStrategies().entries()) {
-    out["sampling"].push_back({{"name", entry.name}, {"summary", entry.summary}});
+  if (wanted("sampling")) {
+    for (const auto& entry : planners::samplingStrategies().entries()) {
+      out["sampling"].push_back({{"name", entry.name}, {"summary", entry.summary}});
+    }
   }
-  for (const auto& entry : planners::connectionStrategies().entries()) {
-    out["connection"].push_back({{"name", entry.name}, {"summary", entry.summary}});
+  if (wanted("connection")) {
+    for (const auto& entry : planners::connectionStrategies().entries()) {
+      out["connection"].push_back({{"name", entry.name}, {"summary", entry.summary}});
+    }
+  }
+  if (wanted("systems")) {
+    // Each model's system object and default bounds: what the Python tools read from
+    // dynamics/builtin_systems.json (a test keeps that file equal to `btit list systems --json`).
+    const auto values = [](const Eigen::VectorXd& v) {
+      return std::vector<double>(v.data(), v.data() + v.size());
+    };
+    for (const auto& entry : dynamics::systems().entries()) {
+      const dynamics::LtiSystem system = entry.create();
+      out["systems"].push_back(
+          {{"name", entry.name},
+           {"summary", entry.summary},
+           {"system", algorithms::systemToJson(system)},
+           {"state_bounds", {{"lower", values(system.lower)}, {"upper", values(system.upper)}}}});
+    }
   }
   return out;
 }
@@ -195,10 +242,7 @@ int runList(const Args& args) {
     throw InputError(describeInput("--json", "", "cannot be combined with --markdown"));
   }
   if (asJson) {
-    if (!chosen.empty()) {
-      throw InputError(describeInput("--json", "", "lists every kind; leave out " + chosen[0]));
-    }
-    std::cout << json().dump(1) << "\n";
+    std::cout << json(chosen).dump(1) << "\n";
     return 0;
   }
   if (chosen.empty()) chosen = kinds();

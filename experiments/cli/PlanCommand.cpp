@@ -18,7 +18,6 @@
 #include "algorithms/PlannerRegistry.h"
 #include "algorithms/PlanningRun.h"
 #include "algorithms/Problem.h"
-#include "algorithms/SystemJson.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "algorithms/planners/BTITstar.h"
 #include "algorithms/planners/EITstar.h"
@@ -44,7 +43,6 @@ constexpr const char* kUsage =
     "                 [--distance-weight W] [--record FILE] [--teardown] [--verbose]\n"
     "       btit plan --planner NAME --list-params\n"
     "       btit plan --list-planners\n"
-    "       btit plan --list-systems [--json]\n"
     "  Runs one planner on a problem descriptor for at most --time seconds (default 2) and\n"
     "  prints the first and final solution cost and time. --out writes the solution file\n"
     "  (docs/ARCHITECTURE.md) with the seed and every planner parameter. --record writes a\n"
@@ -94,32 +92,6 @@ int listParams(const std::string& planner) {
     if (!param.range.empty()) std::cout << "  [" << param.range << "]";
     std::cout << "\n";
   }
-  return 0;
-}
-
-// The built-in models (dynamics::builtinSystems): "name  description" lines, or with --json
-// each one's system object and default state bounds, which dynamics/builtin_systems.json
-// holds for the Python tools (a test keeps the two equal).
-int listSystems(bool asJson) {
-  if (!asJson) {
-    for (const auto& entry : dynamics::builtinSystems()) {
-      std::cout << entry.name << "  " << entry.description << "\n";
-    }
-    return 0;
-  }
-  nlohmann::json systems = nlohmann::json::array();
-  for (const auto& entry : dynamics::builtinSystems()) {
-    const dynamics::LtiSystem system = entry.make();
-    const auto values = [](const Eigen::VectorXd& v) {
-      return std::vector<double>(v.data(), v.data() + v.size());
-    };
-    systems.push_back(
-        {{"name", entry.name},
-         {"description", entry.description},
-         {"system", algorithms::systemToJson(system)},
-         {"state_bounds", {{"lower", values(system.lower)}, {"upper", values(system.upper)}}}});
-  }
-  std::cout << nlohmann::json{{"systems", systems}}.dump(2) << "\n";
   return 0;
 }
 
@@ -323,9 +295,6 @@ int runPlan(const Args& args) {
     if (arg == "--list-planners") {
       for (const auto& name : algorithms::plannerNames()) std::cout << name << "\n";
       return 0;
-    }
-    if (arg == "--list-systems") {
-      return listSystems(std::find(args.begin(), args.end(), "--json") != args.end());
     }
   }
   const PlanOptions options = parsePlanOptions(args);

@@ -20,10 +20,10 @@ constexpr const char* kSteerUsage =
     "       btit steer --problem PROBLEM.json [--from X0] [--to X1] [--at T]\n"
     "  prints {\"tau\": tau*, \"cost\": c*} of the optimal fixed-final-state,\n"
     "  free-final-time trajectory; --at T adds \"t\", \"state\" and \"control\".\n"
-    "  X0, X1: comma-separated states. --system takes a built-in name (btit plan\n"
-    "  --list-systems) or a file holding a system object (docs/ARCHITECTURE.md, \"System\n"
-    "  object\"); --problem takes a problem file's system, and its start and goal unless\n"
-    "  --from and --to are given.\n";
+    "  X0, X1: comma-separated states. --system takes a built-in name (btit list systems)\n"
+    "  or a file holding a system object (docs/ARCHITECTURE.md, \"System object\");\n"
+    "  --problem takes a problem file's system, and its start and goal unless --from and\n"
+    "  --to are given.\n";
 
 }  // namespace
 

@@ -131,6 +131,52 @@ TEST(ProblemLoader, ABuiltInModelWrittenOutIsThatModel) {
   EXPECT_TRUE(dynamics::Steering(problem.system).graded());
 }
 
+TEST(ProblemLoader, ARegisteredSystemIsANameInProblemFiles) {
+  // A program that extends btit registers a model once; problem files then name it.
+  const auto dragModel = [] {
+    dynamics::LtiSystem s = dynamics::makeSystem("double_integrator_2d");
+    s.name = "registered_drag_2d";
+    s.A(2, 2) = s.A(3, 3) = -0.5;
+    return s;
+  };
+  dynamics::registerSystem({"registered_drag_2d", "a drag model registered by a test", dragModel});
+  EXPECT_EQ(dynamics::systemNames().back(), "registered_drag_2d");
+  nlohmann::json descriptor = goodDescriptor();
+  descriptor["system"] = "registered_drag_2d";
+  const Problem problem = parseProblem(descriptor, "case.json", dataPath(""));
+  EXPECT_EQ(problem.system.A(3, 3), -0.5);
+  EXPECT_FALSE(dynamics::Steering(problem.system).graded());
+  // The same name on other matrices is refused, as for the built-in models.
+  descriptor["system"] = systemToJson(dynamics::makeSystem("double_integrator_2d"));
+  descriptor["system"]["name"] = "registered_drag_2d";
+  descriptor["state_bounds"] = {{"lower", {0, 0, -2, -2}}, {"upper", {10, 10, 2, 2}}};
+  const std::string refused = errorOf(descriptor);
+  EXPECT_NE(refused.find("system.name"), std::string::npos) << refused;
+
+  const auto messageOf = [](dynamics::SystemEntry entry) -> std::string {
+    try {
+      dynamics::registerSystem(std::move(entry));
+    } catch (const InputError& error) {
+      return error.what();
+    }
+    return "";
+  };
+  EXPECT_NE(messageOf({"registered_drag_2d", "again", dragModel}).find("the name is taken"),
+            std::string::npos);
+  EXPECT_NE(messageOf({"other_name", "misnamed", dragModel}).find("got 'registered_drag_2d'"),
+            std::string::npos);
+  const auto uncontrollable = [] {
+    dynamics::LtiSystem s = dynamics::makeSystem("double_integrator_2d");
+    s.name = "stuck_2d";
+    s.B.setZero();
+    return s;
+  };
+  EXPECT_NE(messageOf({"stuck_2d", "no input reaches it", uncontrollable}).find("controllable"),
+            std::string::npos);
+  EXPECT_NE(messageOf({"two words", "bad name", dragModel}).find("one word"), std::string::npos);
+  EXPECT_EQ(dynamics::systemNames().back(), "registered_drag_2d");
+}
+
 struct BadCase {
   const char* name;
   std::function<void(nlohmann::json&)> edit;

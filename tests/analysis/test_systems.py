@@ -33,7 +33,7 @@ class TestBuiltinSystemsFile(unittest.TestCase):
         for name, entry in systems.items():
             s = wc.validate_system(wc.BUILTIN_SYSTEMS_FILE, entry["system"], name + ".")
             self.assertEqual(len(entry["state_bounds"]["lower"]), len(s["A"]), name)
-            self.assertTrue(entry["description"], name)
+            self.assertTrue(entry["summary"], name)
         lq = systems["linearized_quadrotor"]
         self.assertEqual(len(lq["system"]["A"]), 10)
         self.assertEqual(lq["system"]["position_dimension"], 3)

@@ -1,7 +1,7 @@
 // Systems from problem files through the command line: `btit plan` solves every example of
 // environments/systems (batch-limited, fixed seed) and worldcheck.py accepts the solution
 // file; `btit steer` answers for any system (--system FILE, --problem FILE) with costs that a
-// brute-force reference confirms; `btit plan --list-systems` and its JSON, which the Python
+// brute-force reference confirms; `btit list systems` and its JSON, which the Python
 // tools read as dynamics/builtin_systems.json, come from the one table of models.
 #include <gtest/gtest.h>
 
@@ -134,20 +134,22 @@ TEST(SystemsCommand, SteerRefusalsNameTheOption) {
 }
 
 TEST(SystemsCommand, ListSystemsComesFromTheTableAndItsJsonIsTheCommittedFile) {
-  const CommandResult text = runBtit("plan --list-systems");
+  const CommandResult text = runBtit("list systems");
   ASSERT_EQ(text.status, 0) << text.err;
-  for (const auto& entry : dynamics::builtinSystems()) {
-    EXPECT_NE(text.out.find(std::string(entry.name) + "  " + entry.description), std::string::npos)
-        << entry.name;
+  for (const auto& entry : dynamics::systems().entries()) {
+    const auto line = text.out.find("  " + std::string(entry.name) + " ");
+    ASSERT_NE(line, std::string::npos) << entry.name << " not listed:\n" << text.out;
+    const std::string rest = text.out.substr(line, text.out.find('\n', line) - line);
+    EXPECT_NE(rest.find(entry.summary), std::string::npos) << rest;
   }
-  const CommandResult listed = runBtit("plan --list-systems --json");
+  const CommandResult listed = runBtit("list systems --json");
   ASSERT_EQ(listed.status, 0) << listed.err;
   std::ifstream file(std::string(BTIT_SOURCE_DIR) + "/dynamics/builtin_systems.json");
   const json committed = json::parse(file);
   EXPECT_EQ(json::parse(listed.out), committed)
       << "dynamics/builtin_systems.json is stale: regenerate it with "
-         "`build/bin/btit plan --list-systems --json > dynamics/builtin_systems.json`";
-  ASSERT_EQ(committed.at("systems").size(), dynamics::builtinSystems().size());
+         "`build/bin/btit list systems --json > dynamics/builtin_systems.json`";
+  ASSERT_EQ(committed.at("systems").size(), dynamics::systems().entries().size());
   for (const auto& entry : committed.at("systems")) {
     const auto system = algorithms::parseSystemObject(entry.at("system"), "builtin_systems.json");
     EXPECT_EQ(system.A, dynamics::makeSystem(entry.at("name")).A);
