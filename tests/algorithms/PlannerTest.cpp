@@ -125,7 +125,9 @@ const ProblemCase kProblems[] = {
     {"environments/worlds/wall_gap_lq.problem.json", 3000, 300000},
     // Systems from problem files (environments/systems): a triple integrator (6D, graded), a
     // double integrator with drag (the general method) and the paper's DI with R = 0.1 I.
-    {"environments/systems/triple_integrator_2d.problem.json", 3000, 300000},
+    // aitstar-position-bound has no position bound for a triple integrator (0, uninformed) and
+    // solves it last, after 3441 motion checks with seed 1.
+    {"environments/systems/triple_integrator_2d.problem.json", 5000, 500000},
     {"environments/systems/drag_2d.problem.json", 3000, 300000},
     {"environments/systems/double_integrator_r01.problem.json", 3000, 300000},
 };
