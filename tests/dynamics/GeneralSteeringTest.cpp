@@ -3,9 +3,11 @@
 // properties of its trajectories.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "SteeringTestUtil.h"
 #include "dynamics/GeneralSteering.h"
@@ -173,6 +175,65 @@ TEST(GeneralSteering, OneTrajectoryObjectServesBothMethodsAlike) {
       ASSERT_EQ(reused.control(t), fresh.control(t)) << "trial " << trial << " t " << t;
     }
   }
+}
+
+TEST(GeneralSteering, BlockQueriesOfPiecewiseTrajectoriesAgreeWithState) {
+  // The edge checks' block queries (Trajectory::states, staysWithin, bounds) on trajectories of
+  // several pieces: states() gives state()'s values bit for bit, staysWithin() proves only
+  // what holds at every sample, bounds() declines (the validator then checks the states).
+  std::mt19937_64 rng(61);
+  std::uniform_real_distribution<double> slack(-0.05, 0.3);
+  int multiPiece = 0;
+  int proven = 0;
+  int refused = 0;
+  for (const LtiSystem& system : ungradedSystems()) {
+    const Steering steering(system);
+    const int n = system.stateDimension();
+    std::vector<int> coordinates(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) coordinates[static_cast<std::size_t>(i)] = i;
+    for (int trial = 0; trial < 40; ++trial) {
+      const Eigen::VectorXd x0 = randomState(system, rng);
+      const Eigen::VectorXd x1 = randomState(system, rng);
+      const Trajectory trajectory = steering.trajectory(x0, x1);
+      if (trajectory.pieces() < 2) continue;
+      ++multiPiece;
+      constexpr int kTimes = 301;
+      std::vector<double> times(kTimes);
+      for (int k = 0; k < kTimes; ++k) times[k] = trajectory.duration() * k / (kTimes - 1.0);
+      times[7] = -1.0;  // clamped to 0, as state() clamps
+      std::vector<double> block(static_cast<std::size_t>(n) * kTimes);
+      trajectory.states(times.data(), kTimes, coordinates.data(), n, block.data(), kTimes);
+      std::vector<double> x(static_cast<std::size_t>(n));
+      std::vector<double> lowest(static_cast<std::size_t>(n), INFINITY);
+      std::vector<double> highest(static_cast<std::size_t>(n), -INFINITY);
+      for (int k = 0; k < kTimes; ++k) {
+        trajectory.state(times[k], x.data());
+        for (int i = 0; i < n; ++i) {
+          ASSERT_EQ(block[static_cast<std::size_t>(i) * kTimes + k], x[i])
+              << system.name << " trial " << trial << " coordinate " << i << " t " << times[k];
+          lowest[i] = std::min(lowest[i], x[i]);
+          highest[i] = std::max(highest[i], x[i]);
+        }
+      }
+      std::vector<double> lower(kTimes), upper(kTimes);
+      EXPECT_FALSE(trajectory.bounds(0, times.data() + 8, kTimes - 8, lower.data(), upper.data()));
+      for (int i = 0; i < n; ++i) {
+        const double width = highest[i] - lowest[i] + 1e-3;
+        const double low = lowest[i] - slack(rng) * width;
+        const double high = highest[i] + slack(rng) * width;
+        if (!trajectory.staysWithin(i, low, high)) {
+          ++refused;
+          continue;
+        }
+        ++proven;
+        EXPECT_GE(lowest[i], low) << system.name << " trial " << trial << " coordinate " << i;
+        EXPECT_LE(highest[i], high) << system.name << " trial " << trial << " coordinate " << i;
+      }
+    }
+  }
+  EXPECT_GT(multiPiece, 10);
+  EXPECT_GT(proven, 10);
+  EXPECT_GT(refused, 10);
 }
 
 TEST(GeneralSteering, CoincidentStatesCostNothing) {
