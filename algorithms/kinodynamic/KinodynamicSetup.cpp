@@ -28,8 +28,8 @@ KinodynamicSetup::KinodynamicSetup(const Problem& problem, const AdapterOptions&
                                                                  options.checkStateBounds);
   // OMPL takes non-const pointers; the checkers are immutable apart from atomic counters.
   si_->setStateValidityChecker(std::const_pointer_cast<KinodynamicValidityChecker>(validity_));
-  motionValidator_ = std::make_shared<const TrajectoryMotionValidator>(si_, model_, validity_,
-                                                                       options.statesPerEdge);
+  motionValidator_ = std::make_shared<const TrajectoryMotionValidator>(
+      si_, model_, validity_, options.statesPerEdge, options.blockEdgeChecks);
   si_->setMotionValidator(std::const_pointer_cast<TrajectoryMotionValidator>(motionValidator_));
   si_->setup();
 

@@ -32,6 +32,9 @@ struct AdapterOptions {
   double distanceWeight = 1.0;
   /// Slots of the directed-edge steering cache (0 disables it); see SteeringModel.
   std::size_t steeringCacheSize = std::size_t{1} << 16;
+  /// Check an edge's states in blocks with bounds proofs (false: one at a time, the reference
+  /// the tests compare it with; the same decisions either way, issue 31).
+  bool blockEdgeChecks = true;
 };
 
 /// Everything a planner needs for one problem, wired together: the state space with

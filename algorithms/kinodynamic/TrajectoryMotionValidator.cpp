@@ -161,11 +161,12 @@ std::vector<int> bisectionOrder(int n) {
 
 TrajectoryMotionValidator::TrajectoryMotionValidator(
     const ompl::base::SpaceInformationPtr& si, std::shared_ptr<const SteeringModel> model,
-    std::shared_ptr<const KinodynamicValidityChecker> validity, int statesPerEdge)
+    std::shared_ptr<const KinodynamicValidityChecker> validity, int statesPerEdge, bool blockChecks)
     : ompl::base::MotionValidator(si),
       model_(std::move(model)),
       validity_(std::move(validity)),
       statesPerEdge_(statesPerEdge),
+      blockChecks_(blockChecks),
       order_(bisectionOrder(statesPerEdge)) {
   if (statesPerEdge < 1) {
     throw InputError(
@@ -199,7 +200,9 @@ int TrajectoryMotionValidator::checkRanks(const ompl::base::State* s1, const omp
   if (begin == 0 && observer_) {
     observer_(x0, x1);
   }
-  return checkTrajectory(x0, x1, model_->solve(x0, x1), begin, end, order);
+  const auto result = model_->solve(x0, x1);
+  return blockChecks_ ? checkTrajectory(x0, x1, result, begin, end, order)
+                      : checkTrajectoryOneByOne(x0, x1, result, begin, end, order);
 }
 
 int TrajectoryMotionValidator::checkTrajectory(const double* x0, const double* x1,

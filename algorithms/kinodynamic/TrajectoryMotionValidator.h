@@ -23,11 +23,13 @@ namespace btit::algorithms::kinodynamic {
 /// answer, the first invalid rank and every counter are those of checking them one by one.
 class TrajectoryMotionValidator : public ompl::base::MotionValidator {
  public:
-  /// A validator checking statesPerEdge states per edge with validity.
+  /// A validator checking statesPerEdge states per edge with validity; blockChecks false
+  /// makes checkRanks and checkMotion check one state at a time (checkTrajectoryOneByOne), the
+  /// reference the block check must equal in every decision.
   TrajectoryMotionValidator(const ompl::base::SpaceInformationPtr& si,
                             std::shared_ptr<const SteeringModel> model,
                             std::shared_ptr<const KinodynamicValidityChecker> validity,
-                            int statesPerEdge);
+                            int statesPerEdge, bool blockChecks = true);
 
   /// True when the optimal trajectory from s1 to s2 is valid at all N checked states.
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
@@ -91,6 +93,7 @@ class TrajectoryMotionValidator : public ompl::base::MotionValidator {
   std::shared_ptr<const SteeringModel> model_;
   std::shared_ptr<const KinodynamicValidityChecker> validity_;
   int statesPerEdge_;
+  bool blockChecks_;
   std::vector<int> order_;
   mutable std::function<void(const double*, const double*)> observer_;
   mutable std::atomic<std::uint64_t> motionChecks_{0};

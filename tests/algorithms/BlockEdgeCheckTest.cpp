@@ -1,16 +1,20 @@
 // The motion validator's block check (TrajectoryMotionValidator::checkTrajectory) against the
-// same check one state at a time: on edges of the paper's labs, short and long, valid and
-// invalid, whole and in nested rank ranges, with and without state bounds, for several numbers
-// of states per edge, the first invalid rank and every counter (states checked, motions,
-// collision checks) are the same; and the recorded edges of real runs keep their answers.
+// same check one state at a time: whole seeded plans make the same decisions; on edges of the
+// paper's labs, short and long, valid and invalid, whole and in nested rank ranges, with and
+// without state bounds, for several numbers of states per edge, the first invalid rank and every
+// counter (states checked, motions, collision checks) are the same; and the recorded edges of real
+// runs keep their answers.
 #include <gtest/gtest.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include <algorithm>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "algorithms/PlannerRegistry.h"
+#include "algorithms/PlanningRun.h"
 #include "algorithms/kinodynamic/KinodynamicSetup.h"
 #include "experiments/bench/EdgeRecords.h"
 #include "tests/algorithms/TestSupport.h"
@@ -171,6 +175,70 @@ TEST(BlockEdgeCheck, RecordedEdgesKeepTheirAnswers) {
     EXPECT_GT(valid, 10) << lab;
     EXPECT_GT(static_cast<int>(records.size()) - valid, 500) << lab;
   }
+}
+
+// Whole seeded plans: BTIT* and EIT* (their samples drawn from the sampler's own seed, so two
+// runs in one process are the same run) plan on both labs with block checks and again one
+// state at a time, to the same budget of motion checks (or of steering solves, should a
+// converged run stop checking motions). The decisions must be the same: the
+// same solution states bit for bit, the same improvements at the same motion checks, the same
+// counts of motions, states, collision checks and steering solves.
+TEST(BlockEdgeCheck, SeededPlansAreThoseOfTheOneByOneCheck) {
+  struct Case {
+    const char* lab;
+    std::uint64_t motionBudget;
+    std::uint32_t seed;
+  };
+  int solved = 0;
+  int improvements = 0;
+  for (const Case& c : {Case{"lab_dir", 12000, 11}, Case{"lab_lq", 12000, 1}}) {
+    for (const char* name : {"btitstar", "eitstar"}) {
+      const Problem problem = loadProblem(
+          testing::sourcePath(std::string("environments/worlds/") + c.lab + ".problem.json"));
+      RunOutcome outcomes[2];
+      for (const bool block : {true, false}) {
+        AdapterOptions options;
+        options.heuristic = findPlanner(name).heuristic;
+        options.sampler.seed = c.seed;
+        options.blockEdgeChecks = block;
+        KinodynamicSetup setup(problem, options);
+        const auto planner = makePlanner(name, setup.spaceInformation(), {});
+        const auto validator = setup.motionValidator();
+        const auto model = setup.model();
+        const ompl::base::PlannerTerminationCondition limit([&] {
+          return validator->motionChecks() >= c.motionBudget ||
+                 model->steeringSolves() >= 100 * c.motionBudget;
+        });
+        outcomes[block ? 0 : 1] = runPlanner(setup, planner, limit);
+      }
+      const RunOutcome& b = outcomes[0];
+      const RunOutcome& o = outcomes[1];
+      const std::string what = std::string(name) + " on " + c.lab;
+      EXPECT_EQ(b.solved, o.solved) << what;
+      EXPECT_EQ(b.motionChecks, o.motionChecks) << what;
+      EXPECT_EQ(b.stateChecks, o.stateChecks) << what;
+      EXPECT_EQ(b.collisionChecks, o.collisionChecks) << what;
+      EXPECT_EQ(b.steeringSolves, o.steeringSolves) << what;
+      ASSERT_EQ(b.improvements.size(), o.improvements.size()) << what;
+      for (std::size_t i = 0; i < b.improvements.size(); ++i) {
+        EXPECT_EQ(b.improvements[i].cost, o.improvements[i].cost) << what << " improvement " << i;
+        EXPECT_EQ(b.improvements[i].motionChecks, o.improvements[i].motionChecks)
+            << what << " improvement " << i;
+      }
+      ASSERT_EQ(b.waypoints.size(), o.waypoints.size()) << what;
+      for (std::size_t i = 0; i < b.waypoints.size(); ++i) {
+        EXPECT_TRUE(b.waypoints[i] == o.waypoints[i]) << what << " waypoint " << i;
+      }
+      std::cout << what << ": solved " << b.solved << ", " << b.improvements.size()
+                << " improvements, " << b.motionChecks << " motion checks\n";
+      solved += b.solved;
+      improvements += static_cast<int>(b.improvements.size());
+    }
+  }
+  // Not vacuous: on lab_dir both planners find and improve solutions (on lab_lq neither finds
+  // one within the budget: there the counters of 12000 motion checks are what is compared).
+  EXPECT_GE(solved, 2);
+  EXPECT_GE(improvements, 10);
 }
 
 }  // namespace
