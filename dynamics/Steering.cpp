@@ -606,6 +606,13 @@ int Steering::costPolynomial(const double* x0, const double* x1, Poly& p) const 
   return degree;
 }
 
+int Steering::costPolynomial(const double* x0, const double* x1, double* p) const {
+  Poly poly;
+  const int degree = costPolynomial(x0, x1, poly);
+  std::copy(poly.begin(), poly.begin() + degree + 1, p);
+  return degree;
+}
+
 SteerResult Steering::solve(const double* x0, const double* x1) const {
   double sum = 0.0;
   bool equal = true;

@@ -110,6 +110,12 @@ class Steering {
   /// specialised quartic solver used for double-integrator-like systems; for tests and
   /// benchmarks.
   SteerResult solveByRootIsolation(const double* x0, const double* x1) const;
+  /// The cost as a polynomial in s = 1 / tau, cost(tau) = P(s) / s = sum_k p[k] tau^(1 - k)
+  /// (p[0] = 1), written lowest degree first into p, which holds kMaxCostCoefficients values;
+  /// returns its degree. solve() minimises it; for the benchmark of the authors' method.
+  int costPolynomial(const double* x0, const double* x1, double* p) const;
+  /// Room costPolynomial needs.
+  static constexpr int kMaxCostCoefficients = 24;
   /// Cost of the optimal trajectory with a prescribed duration tau > 0.
   double costAt(const double* x0, const double* x1, double tau) const;
   /// Optimal trajectory from x0 to x1.
@@ -137,7 +143,7 @@ class Steering {
   using CostKernel = void (*)(double value, const double* ui, const double* uj, double* p);
 
  private:
-  static constexpr int kMaxCoeffs = 24;  // enough for weights up to 11
+  static constexpr int kMaxCoeffs = kMaxCostCoefficients;  // enough for weights up to 11
   // The kernel for weights (wi, wj) without (lowest 1) or with (0) an offset; null when a
   // weight exceeds 4.
   static CostKernel costKernel(int lowest, int wi, int wj);

@@ -1,8 +1,15 @@
 // Steering microbenchmarks: cost and tau* per state pair, and one trajectory state, for each
-// model over random pairs within the paper's bounds. Run: build/bin/bench_steering
+// model over random pairs within the paper's bounds; and the authors' method on the same pairs
+// (SteerAuthorsMethod/: the stationarity polynomial's roots as the eigenvalues of its companion
+// matrix, through Eigen's polynomial solver, and the smallest non-negative real one taken as
+// tau*; docs/BTIT_REFERENCE.md). Run: build/bin/bench_steering
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <random>
+#include <unsupported/Eigen/Polynomials>
 #include <vector>
 
 #include "dynamics/Steering.h"
@@ -62,6 +69,56 @@ void BM_SteerByRootIsolation(benchmark::State& state, const char* name) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// The authors' steering: cost'(tau) tau^D = sum_k (1 - k) p_k tau^(D - k) (p from the same
+// cost polynomial btit minimises), its roots from the companion matrix's eigenvalues (Eigen's
+// PolynomialSolver), the smallest real non-negative one as tau* (the first stationary point, not
+// always the minimiser: docs/ARCHITECTURE.md, "Optimal steering"), and the cost there.
+btit::dynamics::SteerResult authorsSteering(const Steering& steering, const double* x0,
+                                            const double* x1,
+                                            Eigen::PolynomialSolver<double, Eigen::Dynamic>& solver,
+                                            Eigen::VectorXd& coefficients) {
+  double p[Steering::kMaxCostCoefficients];
+  int degree = steering.costPolynomial(x0, x1, p);
+  while (degree > 1 && p[degree] == 0.0) --degree;
+  coefficients.resize(degree + 1);
+  for (int k = 0; k <= degree; ++k) coefficients[degree - k] = (1.0 - k) * p[k];
+  solver.compute(coefficients);
+  double tau = std::numeric_limits<double>::infinity();
+  for (const auto& root : solver.roots()) {
+    if (std::abs(root.imag()) <= 1e-9 * std::abs(root) && root.real() >= 0.0) {
+      tau = std::min(tau, root.real());
+    }
+  }
+  double cost = 0.0;
+  for (int k = degree; k >= 0; --k) cost = cost / tau + p[k];
+  return {tau, cost * tau};
+}
+
+void BM_SteerAuthorsMethod(benchmark::State& state, const char* name) {
+  const Steering steering(btit::dynamics::makeSystem(name));
+  const Pairs pairs = makePairs(steering.system(), 4096);
+  Eigen::PolynomialSolver<double, Eigen::Dynamic> solver;
+  Eigen::VectorXd coefficients;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto result = authorsSteering(steering, &pairs.from[k * pairs.n], &pairs.to[k * pairs.n],
+                                        solver, coefficients);
+    benchmark::DoNotOptimize(result);
+    k = (k + 1) % pairs.count;
+  }
+  state.SetItemsProcessed(state.iterations());
+  // How often the first stationary point is not btit's optimum on these pairs (cost 1e-9
+  // relative above it), as a check that the method is the one described.
+  int worse = 0;
+  for (std::size_t j = 0; j < pairs.count; ++j) {
+    const double* x0 = &pairs.from[j * pairs.n];
+    const double* x1 = &pairs.to[j * pairs.n];
+    worse += authorsSteering(steering, x0, x1, solver, coefficients).cost >
+             steering.solve(x0, x1).cost * (1.0 + 1e-9);
+  }
+  state.counters["share_not_optimal"] = static_cast<double>(worse) / pairs.count;
+}
+
 void BM_TrajectoryState(benchmark::State& state, const char* name) {
   // One trajectory state at a known tau*: builds the trajectory polynomials and evaluates x(t).
   const Steering steering(btit::dynamics::makeSystem(name));
@@ -104,6 +161,9 @@ BENCHMARK_CAPTURE(BM_SteerCostAndTau, double_integrator_2d, "double_integrator_2
 BENCHMARK_CAPTURE(BM_SteerCostAndTau, double_integrator_3d, "double_integrator_3d");
 BENCHMARK_CAPTURE(BM_SteerCostAndTau, linearized_quadrotor, "linearized_quadrotor");
 BENCHMARK_CAPTURE(BM_SteerByRootIsolation, double_integrator_2d, "double_integrator_2d");
+BENCHMARK_CAPTURE(BM_SteerAuthorsMethod, double_integrator_2d, "double_integrator_2d");
+BENCHMARK_CAPTURE(BM_SteerAuthorsMethod, double_integrator_3d, "double_integrator_3d");
+BENCHMARK_CAPTURE(BM_SteerAuthorsMethod, linearized_quadrotor, "linearized_quadrotor");
 BENCHMARK_CAPTURE(BM_TrajectoryState, double_integrator_2d, "double_integrator_2d");
 BENCHMARK_CAPTURE(BM_TrajectoryState, linearized_quadrotor, "linearized_quadrotor");
 BENCHMARK_CAPTURE(BM_TrajectoryStateEvaluation, double_integrator_2d, "double_integrator_2d");
