@@ -113,13 +113,23 @@ TEST(ExportOmpl, OmplBenchmarkStatisticsReadsTheLogIntoADatabase) {
       "BIT*,ABIT*");
   // 0.2 s at cost_resolution 0.05: four grid points per run.
   EXPECT_EQ(query("SELECT count(*) FROM progress"), "16");
-  EXPECT_EQ(query("SELECT count(*) FROM runs WHERE solved = 1 AND best_cost > 0"), "4");
-  EXPECT_EQ(query("SELECT count(*) FROM progress WHERE time = 0.2 AND best_cost IS NOT NULL"), "4");
+  // Which runs are solved is what the trial records say (a 0.2 s budget on a loaded machine may
+  // leave one unsolved): the database must agree with the records, run for run.
+  long solved = 0;
+  for (const auto& record : testing::trialRecords(out)) {
+    if (record.contains("first_solution") && !record["first_solution"].is_null()) ++solved;
+  }
+  ASSERT_GE(solved, 1) << "no run solved: the solved rows below would not be exercised";
+  const std::string solvedText = std::to_string(solved);
+  EXPECT_EQ(query("SELECT count(*) FROM runs WHERE solved = 1 AND best_cost > 0"), solvedText);
+  EXPECT_EQ(query("SELECT count(*) FROM runs WHERE solved = 0"), std::to_string(4 - solved));
+  EXPECT_EQ(query("SELECT count(*) FROM progress WHERE time = 0.2 AND best_cost IS NOT NULL"),
+            solvedText);
   EXPECT_EQ(query("SELECT DISTINCT timelimit FROM experiments"), "0.2");
   // Final grid cost equals the run's final cost.
   EXPECT_EQ(query("SELECT count(*) FROM runs r JOIN progress p ON p.runid = r.id WHERE p.time = "
                   "0.2 AND abs(p.best_cost - r.best_cost) < 1e-9"),
-            "4");
+            solvedText);
 }
 
 }  // namespace
