@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(btit VERSION 0.2.0 DESCRIPTION "Bidirectional Tight Informed Trees and baselines for kinodynamic planning" LANGUAGES CXX)
+project(btit VERSION 0.3.0 DESCRIPTION "Bidirectional Tight Informed Trees and baselines for kinodynamic planning" LANGUAGES CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -116,7 +116,7 @@ install(FILES include/btit/btit.h DESTINATION ${BTIT_INSTALL_INCLUDEDIR})
 install(EXPORT btitTargets NAMESPACE btit:: DESTINATION ${BTIT_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/btitConfig.cmake.in ${PROJECT_BINARY_DIR}/btitConfig.cmake
                               INSTALL_DESTINATION ${BTIT_INSTALL_CMAKEDIR})
-# 0.x: a new minor version may change the interface, so only 0.2.* satisfies find_package(btit 0.2).
+# 0.x: a new minor version may change the interface, so only 0.3.* satisfies find_package(btit 0.3).
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/btitConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/btitConfig.cmake ${PROJECT_BINARY_DIR}/btitConfigVersion.cmake

@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-find_package(btit 0.2 CONFIG REQUIRED)
+find_package(btit 0.3 CONFIG REQUIRED)
 
 # btit's command line with the policy registered: btit::btit_cli holds every subcommand.
 add_executable(custom_btit main.cpp)

@@ -7,7 +7,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-find_package(btit 0.2 CONFIG REQUIRED)
+find_package(btit 0.3 CONFIG REQUIRED)
 
 add_executable(ompl_program main.cpp)
 target_link_libraries(ompl_program PRIVATE btit::btit)

@@ -21,7 +21,7 @@
 namespace btit {
 
 /// The package's version, as find_package(btit) checks it.
-inline constexpr const char* kPackageVersion = "0.2.0";
+inline constexpr const char* kPackageVersion = "0.3.0";
 
 /// Reads the btit problem file at path (algorithms::loadProblem: system, world, start, goal) and
 /// builds OMPL's SpaceInformation and ProblemDefinition for it: steering interpolation, the

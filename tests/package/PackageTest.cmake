@@ -1,4 +1,4 @@
-# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DVERSION=0.2.0 -DGENERATOR=...
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DVERSION=0.3.0 -DGENERATOR=...
 #       [-DLAUNCHER=ccache] -DSTATISTICS=/usr/bin/ompl_benchmark_statistics -P PackageTest.cmake
 # Fails (FATAL_ERROR) at the first step that does not do what the package promises.
 
@@ -51,16 +51,22 @@ file(WRITE ${probe}/CMakeLists.txt
      "find_package(btit \${REQUESTED} CONFIG REQUIRED)\n"
      "if(NOT TARGET btit::btit)\n  message(FATAL_ERROR \"no btit::btit\")\nendif()\n"
      "message(STATUS \"found btit \${btit_VERSION}\")\n")
-run("find_package(btit 0.2)" ${CMAKE_COMMAND} -S ${probe} -B ${probe}/ok ${configure_args}
-    -DREQUESTED=0.2)
+# The installed major.minor is found; the next minor version is refused (0.x: a minor version may
+# change the interface).
+string(REGEX MATCH "^([0-9]+)\\.([0-9]+)" _ "${VERSION}")
+set(same "${CMAKE_MATCH_1}.${CMAKE_MATCH_2}")
+math(EXPR next_minor "${CMAKE_MATCH_2} + 1")
+set(newer "${CMAKE_MATCH_1}.${next_minor}")
+run("find_package(btit ${same})" ${CMAKE_COMMAND} -S ${probe} -B ${probe}/ok ${configure_args}
+    -DREQUESTED=${same})
 if(NOT output MATCHES "found btit ${VERSION}")
-  message(FATAL_ERROR "find_package(btit 0.2) did not report ${VERSION}:\n${output}")
+  message(FATAL_ERROR "find_package(btit ${same}) did not report ${VERSION}:\n${output}")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${probe} -B ${probe}/newer ${configure_args}
-                -DREQUESTED=0.3
+                -DREQUESTED=${newer}
                 RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(status EQUAL 0 OR NOT err MATCHES "compatible[ \t\r\n]+with requested version \"0.3\"")
-  message(FATAL_ERROR "find_package(btit 0.3) was not refused cleanly (${status}):\n${out}\n${err}")
+if(status EQUAL 0 OR NOT err MATCHES "compatible[ \t\r\n]+with requested version \"${newer}\"")
+  message(FATAL_ERROR "find_package(btit ${newer}) was not refused cleanly (${status}):\n${out}\n${err}")
 endif()
 
 # 3. The example, against the prefix only.
