@@ -196,6 +196,12 @@ TEST(FaultInjection, FifosAndDevicesAreRefusedWithoutBeingOpened) {
 }
 
 TEST(FaultInjection, TooFewFileDescriptorsNeverBecomeAResult) {
+#if defined(__SANITIZE_ADDRESS__)
+  // The sanitize build (ASan + UBSan) cannot run this: UBSan's vptr check probes memory through a
+  // pipe, and with no descriptor free it reports a false "invalid vptr" (measured: ulimit -n 8
+  // with one inherited descriptor). The plain build runs it.
+  GTEST_SKIP() << "UBSan's vptr check needs free file descriptors of its own (a pipe)";
+#endif
   ScratchDirectory scratch;
   std::size_t stopped = 0;
   for (int limit = 8; limit <= 16; limit += 2) {
