@@ -195,7 +195,8 @@ case "$work/" in "$out/"*) die "--work must not lie inside --out (the report rea
 # Recorded array and merge jobs of an experiment that are still pending or running.
 active_jobs() {
   local ids
-  ids="$( [ ! -f "$1/jobs" ] || tr "\n" , < "$1/jobs" | sed "s/,\$//")"
+  # Only Slurm's numeric ids: one unknown id makes squeue answer nothing for all of them.
+  ids="$( [ ! -f "$1/jobs" ] || grep -E '^[0-9]+$' "$1/jobs" | tr "\n" , | sed "s/,\$//")"
   [ -n "$ids" ] || return 0
   squeue -h -r -j "$ids" -o '%i %T' 2> /dev/null || true
 }
@@ -286,6 +287,10 @@ submit_job() {  # sbatch ARGS... SCRIPT; sets job_id
   job_id="${job_id%%;*}"
 }
 
+record_job() {  # ID: the line a jobs file keeps for it (none for a dry run's made-up ids)
+  [ "$dry_run" = 1 ] || echo "$1"
+}
+
 job_script() {  # PATH BODY: a job script that runs the setup line first
   { echo "#!/usr/bin/env bash"; echo "# Written by scripts/slurm.sh; submitted as a Slurm batch job."
     echo "set -e"; [ -z "$setup" ] || echo "$setup"; echo "$2"; } > "$1.tmp"
@@ -373,7 +378,7 @@ print(d["name"], system if isinstance(system, str) and " " not in system else "?
       --mem "${task_mem}M" --time "$task_minutes_limit" --output "$wdir/logs/%A_%a.out" \
       "${sbatch_common[@]}" "$wdir/task.sh"
     array="$job_id"
-    echo "$array" >> "$wdir/jobs"
+    record_job "$array" >> "$wdir/jobs"
     all_jobs+=("$array")
     after+=("$array")
     echo "$name: shards ${list} of $n submitted as job $array (${task_mem} MiB, $task_minutes_limit min per task)" >&2
@@ -389,7 +394,7 @@ print(d["name"], system if isinstance(system, str) and " " not in system else "?
     --ntasks 1 --cpus-per-task 1 --mem 1024M --time 30 --output "$wdir/logs/merge-%j.out" \
     "${sbatch_common[@]}" "$wdir/merge.sh"
   merge="$job_id"
-  echo "$merge" >> "$wdir/jobs"
+  record_job "$merge" >> "$wdir/jobs"
   merges+=("$merge")
   all_jobs+=("$merge")
 done
@@ -411,7 +416,7 @@ if [ "$command" = study ]; then
     submit_job --job-name btit:theorem1 --ntasks 1 --cpus-per-task 1 --mem 1024M --time 120 \
       --output "$work/theorem1-%j.out" "${sbatch_common[@]}" "$work/theorem1.sh"
     theorem="$job_id"
-    echo "$theorem" > "$work/jobs"
+    record_job "$theorem" > "$work/jobs"
     echo "theorem1: job $theorem -> $out/theorem1.json" >&2
     last+=("$theorem")
     all_jobs+=("$theorem")

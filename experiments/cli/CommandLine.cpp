@@ -25,7 +25,7 @@ const std::map<std::string, Command>& commands() {
   static const std::map<std::string, Command> table = {
       {"list",
        {btit::cli::runList,
-        "list [planners|termination|sampling|connection] [--markdown|--json]   registered "
+        "list [planners|termination|sampling|connection|systems] [--markdown|--json]   registered "
         "components"}},
       {"export-ompl",
        {btit::cli::runExportOmpl,

@@ -114,11 +114,16 @@ grep -q "slurm-array" "$scratch/out/README.md" && grep -q "Ran on" "$scratch/out
 "$btit" status "$merged" > /dev/null || fail "btit status: the merged directory is incomplete"
 
 step "2. cancel task 2 mid-run, resubmit"
+# A dry run first: it prints what it would submit and records no job, so the real submission and
+# its resubmission below see only Slurm's ids (a recorded made-up id once hid every queued job).
+"$slurm" submit "$descriptor" --out "$scratch/out2" --shards 4 --no-report --dry-run \
+  > "$scratch/dry.log" 2>&1 || fail "slurm.sh submit --dry-run failed: $(cat "$scratch/dry.log")"
 # EIT* trial 4 (ordinal 13: shard 2's fourth trial) hangs until its deadline, 6 s after it starts.
 BTIT_RUNNER_FAULT='hang:EIT*:4' "$slurm" submit "$descriptor" --out "$scratch/out2" --shards 4 \
   --no-report > "$scratch/submit2.log" 2>&1 || fail "slurm.sh submit failed: $(cat "$scratch/submit2.log")"
 work="$scratch/out2.slurm/slurm-array"
 array="$(head -n 1 "$work/jobs")"
+[[ "$array" =~ ^[0-9]+$ ]] || fail "the jobs file's first line is not a Slurm job id: $(cat "$work/jobs")"
 shard2="$work/shard-2/trials.jsonl"
 for ((i = 0; i < 600; i++)); do
   [ "$(cat "$shard2" 2> /dev/null | wc -l)" -ge 3 ] && break
