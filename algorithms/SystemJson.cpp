@@ -196,9 +196,13 @@ ResolvedSystem resolveSystem(const json& field, const std::string& source,
   if (namesSystemFile(text)) {
     std::filesystem::path path = text;
     if (path.is_relative()) path = std::filesystem::path(baseDirectory) / path;
-    if (!std::filesystem::is_regular_file(path)) {
+    // The overload with an error code: a name the file system refuses (longer than NAME_MAX,
+    // found by the cli fuzz target) is an answer, not an exception.
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error)) {
       fail(source, "system",
-           "system file " + shown(field) + " not found (looked at " + path.string() + ")");
+           "system file " + shown(field) + " not found (looked at " + path.string() +
+               (error ? ": " + error.message() : "") + ")");
     }
     resolved.system = loadSystemFile(path.string());
     return resolved;

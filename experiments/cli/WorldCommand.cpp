@@ -76,8 +76,10 @@ int runWorld(const Args& args) {
   // Both files are checked writable before anything is drawn, and neither is left half-written.
   for (const std::string& path : {options.out, problemPath}) {
     const fs::path parent = fs::path(path).parent_path();
-    if (!parent.empty() && !fs::is_directory(parent)) {
-      throw InputError(describeInput(path, "", "its directory does not exist"));
+    std::error_code error;
+    if (!parent.empty() && !fs::is_directory(parent, error)) {
+      throw InputError(describeInput(
+          path, "", "its directory does not exist" + (error ? " (" + error.message() + ")" : "")));
     }
   }
   const environments::FamilyWorld generated = environments::generateFamilyWorld(

@@ -30,7 +30,8 @@ std::string shardText(const std::vector<Shard>& shards) {
 
 std::string trialsPathOf(const std::string& directory) {
   const fs::path plain = fs::path(directory) / "trials.jsonl";
-  if (!fs::exists(plain) && fs::exists(plain.string() + ".gz")) {
+  std::error_code error;  // a path the file system refuses is not packed: the read names it
+  if (!fs::exists(plain, error) && fs::exists(plain.string() + ".gz", error)) {
     throw InputError(describeInput(plain.string() + ".gz", "",
                                    "packed: unpack it first (gzip -dk), btit reads trials.jsonl"));
   }

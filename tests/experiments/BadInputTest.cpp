@@ -181,6 +181,14 @@ std::vector<BadInput> catalogue() {
        "2.9840565810449142e-315,0,1.791358289993493e-307,2.7516420536594796e-135,0,"
        "1.4754501984055409e-314,0,0 --to 0,6.3659873728958169e-314,0,0,0,0,0,0,0,0 --at 0",
        {"outside what steering resolves"}},
+      // Fuzz finding (tests/fuzz/regressions/cli/crash-93e7c14a-reconstructed): a system file name
+      // longer
+      // than the file system's NAME_MAX made the existence check throw filesystem_error, so
+      // btit ended in "internal error" instead of naming the option.
+      {"SteerSystemFileNameTooLong",
+       {},
+       "steer --system " + std::string(300, '0') + ".json --from 0 --to 1",
+       {"system file", "not found", "File name too long"}},
       // Experiment descriptors (`btit validate`, the same checks as `btit run`).
       {"DescriptorMissing", {}, "validate {S}/none.json", {"none.json"}},
       {"DescriptorIsADirectory", {}, "validate {S}", {"is a directory"}},
