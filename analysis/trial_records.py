@@ -363,10 +363,48 @@ def check_record(record, experiment, source):
         if world != expected:
             _fail(source, "world", f"trial {trial} is on world {shown(expected, limit=None)}, got "
                   f"{shown(world)}")
+    # A record at another place or with another seed ran as another trial (btit refuses it too).
+    ordinal, seed = trial_place(experiment, label, trial)
+    if record["ordinal"] != ordinal:
+        _fail(source, "ordinal", f"{trial_text((label, trial))} runs at ordinal {ordinal}, got "
+              f"{shown(record['ordinal'])}")
+    if record["seed"] != seed:
+        _fail(source, "seed", f"{trial_text((label, trial))} runs with seed {seed}, got "
+              f"{shown(record['seed'])}")
     if record["time_limit"] != experiment.time:
         _fail(source, "time_limit", f"the experiment's time per trial is "
               f"{shown(experiment.time)}, got {shown(record['time_limit'])}")
     return label, trial
+
+
+def _fnv1a(value, data):
+    for byte in data:
+        value = ((value ^ byte) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return value
+
+
+def derive_seed(base, label, trial):
+    """The seed btit gives trial `trial` of configuration `label` of an experiment with seed
+    `base` (experiments/runner/Seeds.cpp, deriveSeed: FNV-1a over the little-endian base, the
+    label's length and bytes and the trial index, then splitmix64, mod 2^31 - 1, plus 1)."""
+    value = _fnv1a(14695981039346656037, base.to_bytes(4, "little"))
+    encoded = label.encode("utf-8")
+    value = _fnv1a(value, len(encoded).to_bytes(8, "little"))
+    value = _fnv1a(value, encoded)
+    value = _fnv1a(value, (trial & 0xFFFFFFFFFFFFFFFF).to_bytes(8, "little"))
+    mask = 0xFFFFFFFFFFFFFFFF
+    value = (value + 0x9E3779B97F4A7C15) & mask
+    value = ((value ^ (value >> 30)) * 0xBF58476D1CE4E5B9) & mask
+    value = ((value ^ (value >> 27)) * 0x94D049BB133111EB) & mask
+    value ^= value >> 31
+    return value % 2147483647 + 1
+
+
+def trial_place(experiment, label, trial):
+    """(ordinal, seed) of a trial: trials interleave configurations, ordinal = trial x
+    configurations + configuration (experiments/runner/TrialRecord.h, trialPlace)."""
+    return (trial * len(experiment.configs) + experiment.index[label],
+            derive_seed(experiment.seed, label, trial))
 
 
 def trial_text(key):

@@ -183,6 +183,20 @@ TrialKey checkTrialRecord(const json& record, const Experiment& experiment,
                               ", got " + shown(record.at("world")));
     }
   }
+  // The trial's place and seed are functions of the experiment, its label and its index: a
+  // record that disagrees was run as another trial (or in another experiment) and would stand
+  // in for a trial that was never run with this one's seed.
+  const TrialPlace place =
+      trialPlace(experiment, static_cast<std::size_t>(config - experiment.configs.begin()), trial);
+  if (record.at("ordinal").get<double>() != static_cast<double>(place.ordinal)) {
+    check.fail("ordinal", trialText({label, trial}) + " runs at ordinal " +
+                              std::to_string(place.ordinal) + ", got " +
+                              shown(record.at("ordinal")));
+  }
+  if (record.at("seed").get<double>() != static_cast<double>(place.seed)) {
+    check.fail("seed", trialText({label, trial}) + " runs with seed " + std::to_string(place.seed) +
+                           ", got " + shown(record.at("seed")));
+  }
   if (record.at("time_limit").get<double>() != experiment.time) {
     check.fail("time_limit", "the experiment's time per trial is " + shown(json(experiment.time)) +
                                  ", got " + shown(record.at("time_limit")));

@@ -38,9 +38,10 @@ inline constexpr std::size_t kMaxRecordBytes = std::size_t{64} << 20;
 
 /// Where trial `trial` of configuration `config` stands: trials interleave configurations
 /// (ordinal = trial x configurations + config), so that any prefix or shard of a run covers
-/// every configuration alike; and its seed (Seeds.h). (Records are not refused for another
-/// ordinal or seed: hand-made records, such as the analysis tests' studies, place their trials
-/// otherwise.)
+/// every configuration alike; and its seed (Seeds.h). checkTrialRecord refuses a record whose
+/// ordinal or seed is not its trial's. (analysis/trial_records.py does not check them: the
+/// analysis tests' hand-made studies place their trials otherwise, and what it reads was
+/// written and merged by btit.)
 struct TrialPlace {
   long ordinal = 0;
   std::uint32_t seed = 0;

@@ -12,6 +12,10 @@ import copy
 import gzip
 import json
 import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "analysis"))
+import trial_records  # noqa: E402
 
 SEED = 7
 
@@ -123,7 +127,8 @@ def complete(records, descriptor=None):
             record.setdefault("planner", descriptor["planners"][index[label]]["planner"])
             if isinstance(record["trial"], int):
                 record.setdefault("ordinal", record["trial"] * len(index) + index[label])
-                record.setdefault("seed", record["trial"] + 1)
+                record.setdefault("seed", trial_records.derive_seed(descriptor["seed"], label,
+                                                                    record["trial"]))
         record.setdefault("time_limit", descriptor["time"])
         if record["status"] == "solved" and not record["improvements"] and \
                 record.get("first_solution"):

@@ -38,8 +38,8 @@ def study(root, build, jobs, abit_factor=3.6, btit_scale=1.0, n=40, quick=None):
             if label == "ABIT*":
                 time *= abit_factor / 3.6 * btit_scale
             t = record(label, planner, k, time, final + rng.random())
-            t.update(seed=rng.randrange(1 << 32), btit_version=f"0.2.0 (git {build})", jobs=jobs,
-                     ordinal=k * len(LABELS))
+            # The seed and ordinal btit gives the trial (the fixture's): the same in every study.
+            t.update(btit_version=f"0.2.0 (git {build})", jobs=jobs)
             trials.append(t)
     write_experiment(root, "paper-dir", trials)
     if quick is not None:
@@ -89,13 +89,23 @@ class Replication(unittest.TestCase):
     def test_different_seeds_are_not_paired_and_a_quick_study_is_exploratory(self):
         study(self.old, "aaaaaaa", 1)
         study(self.new, "bbbbbbb", 2, n=2, quick=True)
-        # Reseed the new study: no pair shares its seed any more.
+        # Reseed the new study (another base seed, so every trial's seed is another): no pair
+        # shares its seed any more.
         path = os.path.join(self.new, "paper-dir", "trials.jsonl.gz")
+        descriptor_path = os.path.join(self.new, "paper-dir", "descriptor.json")
         import gzip
+        import trial_records
+        with open(descriptor_path) as stream:
+            descriptor = json.load(stream)
+        descriptor["seed"] += 1
+        with open(descriptor_path, "w") as stream:
+            json.dump(descriptor, stream)
         with gzip.open(path, "rt") as stream:
             trials = [json.loads(l) for l in stream]
         for t in trials:
-            t["seed"] += 1
+            old_seed = t["seed"]
+            t["seed"] = trial_records.derive_seed(descriptor["seed"], t["label"], t["trial"])
+            self.assertNotEqual(t["seed"], old_seed)
         with gzip.open(path, "wt") as stream:
             stream.write("".join(json.dumps(t) + "\n" for t in trials))
         text = replicate.replication(self.new, self.old, 0.95)

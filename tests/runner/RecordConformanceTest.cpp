@@ -74,6 +74,10 @@ std::vector<BadRecords> cases(const runner::Experiment& experiment) {
   with("trial a fraction", "trial", 1.5);
   with("seed beyond 32 bits", "seed", 4294967296LL);
   with("time limit not the experiment's", "time_limit", 9.0);
+  // A trial's place and seed follow from the experiment, its label and its index.
+  with("seed not the trial's", "seed", good.at("seed").get<std::uint32_t>() + 1);
+  with("seed of another trial", "seed", runner::trialPlace(experiment, 1, 0).seed);
+  with("ordinal not the trial's", "ordinal", good.at("ordinal").get<long>() + 1);
   with("status unknown", "status", "done");
   with("an unknown field", "colour", "blue");
   with("a negative wall time", "wall_time", -0.5);
