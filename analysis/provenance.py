@@ -8,7 +8,8 @@ Each trial record names the build that produced it (`btit_version`, "0.2.0 (git 
 `git describe --always --dirty --tags` when the btit binary was built, e.g. `bf64d9b`,
 `v0.3.0`, `v0.3.0-2-g1a2b3c4-dirty`; a resumed experiment can hold trials of several builds;
 records without it fall back to version.json's `git_describe_build`). The study has a
-reference commit: RESULTS_ROOT/study.json's `commit` (written by scripts/reproduce.sh), or
+reference commit: RESULTS_ROOT/study.json's `commit` (written by scripts/reproduce.sh), its
+`reference` when the results are assembled from several studies (analysis/commit_study.py), or
 --against REV. An experiment is
 
 - *current* when its build is the reference's, or its commit differs from the reference's only
@@ -128,8 +129,13 @@ def reference_of(root, against):
         commit = data.get("commit") if isinstance(data, dict) else None
         if isinstance(commit, str) and commit:
             return commit, f"{study}: commit"
-        raise InputError(f"{study}: field 'commit': no single commit (got {commit!r}); "
-                         "name the reference with --against REV")
+        # An assembled study (analysis/commit_study.py) has no single commit but names the
+        # build of the study it adopted last, against which the kept experiments are marked.
+        reference = data.get("reference") if isinstance(data, dict) else None
+        if isinstance(reference, str) and reference:
+            return reference, f"{study}: reference"
+        raise InputError(f"{study}: field 'commit': no single commit (got {commit!r}) and no "
+                         "'reference'; name the reference with --against REV")
     raise InputError(f"{root}: no study.json; name the reference with --against REV")
 
 

@@ -231,26 +231,15 @@ if [ "$commit_results" = 1 ]; then
   previous="$(mktemp -d)"
   trap 'rm -rf "$previous"' EXIT
   cp -a paper/results "$previous/committed"
-  for dir in "$out"/*/; do
-    name="$(basename "$dir")"
-    if [ "$name" = figures ] || [ ! -f "$dir/descriptor.json" ]; then continue; fi
-    rm -rf "paper/results/$name"
-    mkdir -p "paper/results/$name"
-    for file in descriptor.json version.json machine.json trials.jsonl.gz; do
-      if [ -f "$dir/$file" ]; then cp "$dir/$file" "paper/results/$name/"; fi
-    done
-    # Trials gathered some other way (a merge of shards) may still be plain: packed as above.
-    if [ -f "$dir/trials.jsonl" ]; then
-      gzip -9nc "$dir/trials.jsonl" > "paper/results/$name/trials.jsonl.gz"
-    fi
-  done
-  cp "$out/study.json" paper/results/study.json
+  # The experiments and study.json (an assembled one when paper/results keeps experiments the
+  # study does not hold), problem_source relative to the data directory it was read from.
+  "$py" analysis/commit_study.py "$out" --into paper/results
   if [ -f "$out/theorem1.json" ]; then cp "$out/theorem1.json" paper/results/theorem1.json; fi
   "$py" analysis/conformance.py paper/results --btit "$btit/btit" >/dev/null
   if ! "$py" analysis/provenance.py paper/results >/dev/null; then
-    fail "paper/results/study.json names no single build: provenance.py needs --against REV"
+    fail "paper/results/study.json names no single build and no reference: provenance.py needs --against REV"
   fi
-  "$py" analysis/replicate.py paper/results --against "$previous/committed" \
+  "$py" analysis/replicate.py "$out" --against "$previous/committed" \
     --against-name "paper/results at $(git -C "$root" rev-parse --short HEAD)" \
     -o paper/replication.md >/dev/null
   commit_report
