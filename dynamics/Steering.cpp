@@ -38,7 +38,9 @@ const double* Trajectory::pieceAt(double t, const std::vector<double>& coefficie
   local = tau_ > 0.0 ? std::clamp(t / tau_, 0.0, 1.0) : 0.0;
   if (pieces_ == 1) return coefficients.data();
   const double scaled = local * pieces_;
-  const int piece = std::min(static_cast<int>(scaled), pieces_ - 1);
+  // A NaN time stays NaN (as in one piece: every coordinate NaN), in the first piece: converting
+  // NaN to int is undefined.
+  const int piece = scaled >= 0.0 ? std::min(static_cast<int>(scaled), pieces_ - 1) : 0;
   local = scaled - piece;
   return coefficients.data() + static_cast<std::size_t>(piece) * rows * stride;
 }

@@ -236,6 +236,36 @@ TEST(GeneralSteering, BlockQueriesOfPiecewiseTrajectoriesAgreeWithState) {
   EXPECT_GT(refused, 10);
 }
 
+TEST(GeneralSteering, NaNTimeOnSeveralPiecesGivesNaNStates) {
+  // Trajectory::pieceAt chose the piece of a NaN time by converting NaN to int (undefined
+  // behaviour); state() and states() now answer NaN for every coordinate, as on one piece.
+  std::mt19937_64 rng(67);
+  int multiPiece = 0;
+  for (const LtiSystem& system : ungradedSystems()) {
+    const Steering steering(system);
+    const int n = system.stateDimension();
+    std::vector<int> coordinates(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) coordinates[static_cast<std::size_t>(i)] = i;
+    for (int trial = 0; trial < 20; ++trial) {
+      const Trajectory trajectory =
+          steering.trajectory(randomState(system, rng), randomState(system, rng));
+      if (trajectory.pieces() < 2) continue;
+      ++multiPiece;
+      const double times[2] = {std::nan(""), 0.5 * trajectory.duration()};
+      std::vector<double> block(static_cast<std::size_t>(n) * 2);
+      trajectory.states(times, 2, coordinates.data(), n, block.data(), 2);
+      std::vector<double> x(static_cast<std::size_t>(n));
+      trajectory.state(times[0], x.data());
+      for (int i = 0; i < n; ++i) {
+        EXPECT_TRUE(std::isnan(x[i])) << system.name << " coordinate " << i;
+        EXPECT_TRUE(std::isnan(block[static_cast<std::size_t>(i) * 2])) << system.name;
+        EXPECT_TRUE(std::isfinite(block[static_cast<std::size_t>(i) * 2 + 1])) << system.name;
+      }
+    }
+  }
+  EXPECT_GT(multiPiece, 5);
+}
+
 TEST(GeneralSteering, CoincidentStatesCostNothing) {
   const Steering steering(ungradedSystems().front());
   const Eigen::Vector4d x(3, 4, 1, -1);
