@@ -18,6 +18,8 @@ Two things are made right on the way in:
   directory of one machine. A path under a btit data directory (a checkout or PREFIX/share/btit:
   the directory holding `environments/` and `experiments/`) is recorded relative to it
   (`environments/worlds/lab_lq.problem.json`); any other absolute path is refused, naming it.
+- theorem1.json (btit_theorem1's table), when STUDY has one, replaces INTO's, the paths in its
+  `command` made relative the same way.
 - INTO/study.json says how INTO came to be. When STUDY replaces every experiment of INTO, it is
   STUDY's study.json. When INTO keeps experiments STUDY does not hold, INTO is assembled: its
   study.json has `commit` null (no single build), `reference` the build of STUDY (what
@@ -66,6 +68,20 @@ def relative_source(source, where):
     raise InputError(f"{where}: field 'problem_source': {source!r} is an absolute path outside "
                      "any btit data directory (no environments/ or experiments/ in it); "
                      "committed results name problems relative to the repository")
+
+
+def relative_command(command, where):
+    """A command line with each absolute path under a btit data directory made relative to it
+    ("btit_theorem1 --worlds /opt/btit/share/btit/environments/worlds" -> "... --worlds
+    environments/worlds"); other words unchanged."""
+    if not isinstance(command, str):
+        raise InputError(f"{where}: field 'command': expected a string, got {command!r}")
+    words = []
+    for word in command.split(" "):
+        if os.path.isabs(word) and any(part in DATA_FOLDERS for part in word.split(os.sep)[1:]):
+            word = relative_source(word, where)
+        words.append(word)
+    return " ".join(words)
 
 
 def experiment_names(root):
@@ -151,6 +167,12 @@ def commit_study(study_root, into):
     if not os.path.exists(study_path):
         raise InputError(f"{study_path}: missing (scripts/reproduce.sh writes it)")
     study = assembled_study(read_json(study_path), sorted(adopted), kept, study_path)
+    theorem1 = None
+    theorem1_path = os.path.join(study_root, "theorem1.json")
+    if os.path.exists(theorem1_path):
+        theorem1 = read_json(theorem1_path)
+        if isinstance(theorem1, dict) and "command" in theorem1:
+            theorem1["command"] = relative_command(theorem1["command"], theorem1_path)
     # Everything is staged first: a refused input leaves INTO as it was.
     os.makedirs(into, exist_ok=True)
     staging = tempfile.mkdtemp(prefix=".commit-", dir=into)
@@ -165,6 +187,8 @@ def commit_study(study_root, into):
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     write_json(os.path.join(into, "study.json"), study)
+    if theorem1 is not None:
+        write_json(os.path.join(into, "theorem1.json"), theorem1)
     return sorted(adopted), kept
 
 

@@ -71,6 +71,8 @@ report_args=(--bench experiments/bench/README.md --setup paper/setup.md --descri
 commit_report() {
   local replication=()
   if [ -f paper/replication.md ]; then replication=(--replication paper/replication.md); fi
+  # The paired effect of two trials at once against one (analysis/concurrency.py).
+  if [ -f paper/concurrency.md ]; then replication+=(--concurrency paper/concurrency.md); fi
   "$py" analysis/report.py paper/results -o paper/README.md --figures paper/figures \
     --theorem1 paper/results/theorem1.json "${report_args[@]}" "${replication[@]}"
 }
@@ -231,10 +233,10 @@ if [ "$commit_results" = 1 ]; then
   previous="$(mktemp -d)"
   trap 'rm -rf "$previous"' EXIT
   cp -a paper/results "$previous/committed"
-  # The experiments and study.json (an assembled one when paper/results keeps experiments the
-  # study does not hold), problem_source relative to the data directory it was read from.
+  # The experiments, theorem1.json and study.json (an assembled one when paper/results keeps
+  # experiments the study does not hold), paths relative to the data directory they were read
+  # from.
   "$py" analysis/commit_study.py "$out" --into paper/results
-  if [ -f "$out/theorem1.json" ]; then cp "$out/theorem1.json" paper/results/theorem1.json; fi
   "$py" analysis/conformance.py paper/results --btit "$btit/btit" >/dev/null
   if ! "$py" analysis/provenance.py paper/results >/dev/null; then
     fail "paper/results/study.json names no single build and no reference: provenance.py needs --against REV"

@@ -112,6 +112,19 @@ class Adoption(unittest.TestCase):
         self.assertEqual({r["btit_version"] for r in records}, {"0.3.0 (git v0.3.0)"})
         self.assertFalse(os.path.exists(os.path.join(self.into, "a", "trials.jsonl")))
 
+    def test_theorem1_command_paths_become_relative(self):
+        experiment(self.study, "a", "v0.3.0", self.install)
+        study_json(self.study, "v0.3.0")
+        with open(os.path.join(self.study, "theorem1.json"), "w") as stream:
+            json.dump({"command": "btit_theorem1 --worlds /opt/x/share/btit/environments/worlds"
+                                  " --instances 1000", "systems": [1]}, stream)
+        result = self.run_tool()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        theorem1 = read(os.path.join(self.into, "theorem1.json"))
+        self.assertEqual(theorem1["command"],
+                         "btit_theorem1 --worlds environments/worlds --instances 1000")
+        self.assertEqual(theorem1["systems"], [1])
+
     def test_partial_study_makes_an_assembled_study_json(self):
         experiment(self.into, "a", "old1", "environments/worlds/x.problem.json", packed=True)
         experiment(self.into, "b", "old2", "environments/worlds/x.problem.json", packed=True)
