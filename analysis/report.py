@@ -4,7 +4,7 @@
 Usage:
     /usr/bin/python3 analysis/report.py RESULTS_ROOT -o REPORT.md [--figures DIR]
         [--theorem1 FILE.json] [--bench FILE.md] [--setup FILE.md] [--descriptors DIR]
-        [--replication FILE.md] [--confidence 0.95]
+        [--replication FILE.md] [--concurrency FILE.md] [--confidence 0.95]
 
 RESULTS_ROOT holds one directory per experiment, as `btit run` writes them (descriptor.json,
 trials.jsonl or trials.jsonl.gz, version.json) plus an optional machine.json ({"cpu": ...,
@@ -46,7 +46,8 @@ section "## Summary", or else "## Targets", is quoted). --setup inserts a hand-w
 (how the setup differs from the paper's; prose only) after the provenance; --descriptors lists
 every experiment descriptor under DIR whose results are not under RESULTS_ROOT, so the report
 says what it does not cover; --replication quotes a comparison of this study with another
-(analysis/replicate.py). Exit status 2 on bad input, naming the file and the field; the output
+(analysis/replicate.py), --concurrency the paired effect of two trials at once against one
+(analysis/concurrency.py). Exit status 2 on bad input, naming the file and the field; the output
 is written only when everything was read.
 """
 
@@ -947,12 +948,12 @@ def bench_lines(path):
     return [f"From `{path}`:", ""] + quoted_section(path, ("## Summary", "## Targets"))
 
 
-def replication_lines(path):
-    """The replication section analysis/replicate.py wrote (its heading included)."""
+def replication_lines(path, writer="analysis/replicate.py", heading="## "):
+    """The section analysis/replicate.py (or writer) wrote, its heading included."""
     text = read_text(path)
-    if not text.startswith("## "):
-        raise InputError(f"{path}: expected a section written by analysis/replicate.py "
-                         "(starting with '## ')")
+    if not text.startswith(heading):
+        raise InputError(f"{path}: expected a section written by {writer} "
+                         f"(starting with '{heading}')")
     return text.splitlines() + ["", f"(Quoted from `{path}`.)"]
 
 
@@ -1362,7 +1363,7 @@ def command_line(argv):
 
 
 def report(root, figures, relative, theorem1, bench, confidence, setup=None, descriptors=None,
-           replication=None, argv=None):
+           replication=None, argv=None, concurrency=None):
     experiments = read_results(root, figures)
     study, provenance, conformance = read_study(root)
     if setup:
@@ -1414,6 +1415,9 @@ def report(root, figures, relative, theorem1, bench, confidence, setup=None, des
                                              median_ratio_interval))
     if replication:
         out += with_blank(replication_lines(replication))
+    if concurrency:
+        out += with_blank(replication_lines(concurrency, "analysis/concurrency.py",
+                                            "## Two trials at once against one"))
     others = [n for n in experiments
               if n not in CLAIMS and not family_studies.is_family(experiments[n][1])]
     if others:
@@ -1453,6 +1457,8 @@ def main(argv=None):
                         "no results")
     parser.add_argument("--replication", help="a replication section (analysis/replicate.py) "
                         "to include")
+    parser.add_argument("--concurrency", help="the paired effect of two trials at once against "
+                        "one (analysis/concurrency.py) to include")
     parser.add_argument("--confidence", type=float, default=0.95, help="interval level (0.95)")
     args = parser.parse_args(argv)
     if not 0.0 < args.confidence < 1.0:
@@ -1464,13 +1470,14 @@ def main(argv=None):
         relative = os.path.relpath(args.figures, os.path.dirname(os.path.abspath(args.out)))
     try:
         text = report(args.results, args.figures, relative, args.theorem1, args.bench,
-                      args.confidence, args.setup, args.descriptors, args.replication, argv)
+                      args.confidence, args.setup, args.descriptors, args.replication, argv,
+                      args.concurrency)
         # Every input the report read: no output may replace one of them.
         inputs = [args.results] + [os.path.join(args.results, name)
                                    for name in sorted(os.listdir(args.results))
                                    if os.path.isdir(os.path.join(args.results, name))]
-        inputs += [path for path in (args.theorem1, args.bench, args.setup, args.replication)
-                   if path]
+        inputs += [path for path in (args.theorem1, args.bench, args.setup, args.replication,
+                                     args.concurrency) if path]
         write_output(args.out, text, inputs)
     except (InputError, plot_results.InputError, family_studies.FamilyError) as error:
         print(f"{PROG}: error: {error}", file=sys.stderr)
