@@ -138,7 +138,7 @@ def staged_experiment(directory, name, staging):
         descriptor["problem_source"] = relative_source(descriptor["problem_source"],
                                                        descriptor_path)
     with open(os.path.join(target, "descriptor.json"), "w") as stream:
-        json.dump(descriptor, stream, indent=1, sort_keys=True)
+        json.dump(descriptor, stream, indent=2, sort_keys=True)
         stream.write("\n")
     for file in COPIED[1:]:
         if os.path.exists(os.path.join(directory, file)):

@@ -214,7 +214,14 @@ def main(argv=None):
     try:
         if args.check:
             committed = read_json(out)
-            against = args.against or committed.get("reference", {}).get("build")
+            against = args.against
+            if against is None:
+                # As the file was written: from study.json when it names the reference, else
+                # from the build the committed file names.
+                try:
+                    reference_of(args.results, None)
+                except InputError:
+                    against = committed.get("reference", {}).get("build")
             document = provenance(args.results, against)
         else:
             document = provenance(args.results, args.against)

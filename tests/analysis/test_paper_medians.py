@@ -70,7 +70,12 @@ class CommittedMedians(unittest.TestCase):
             path = os.path.join(RESULTS, entry, "descriptor.json")
             if os.path.exists(path):
                 with open(path) as stream:
-                    name_to_dir[json.load(stream)["name"]] = os.path.join(RESULTS, entry)
+                    descriptor = json.load(stream)
+                # A world-family sweep has median tables per value instead
+                # (test_paper_family_medians.py checks them).
+                if isinstance(descriptor.get("problem"), dict) and "family" in descriptor["problem"]:
+                    continue
+                name_to_dir[descriptor["name"]] = os.path.join(RESULTS, entry)
         with open(README, encoding="utf-8") as stream:
             rows = configuration_rows(stream.read())
         cache = {}
