@@ -82,9 +82,11 @@ def measured(results):
         descriptor = read_json(os.path.join(directory, "descriptor.json"))
         problem = descriptor.get("problem")
         system = problem.get("system") if isinstance(problem, dict) else None
+        if isinstance(system, dict):  # a system object (a system file is inlined): its name
+            system = system.get("name")
         if not isinstance(system, str):
             raise InputError(f"{directory}/descriptor.json: field 'problem.system': expected a "
-                             "string (a resolved descriptor)")
+                             "name or a system object with a name (a resolved descriptor)")
         try:
             records = [record for _, record in trial_records.read_trials(directory)]
         except trial_records.TrialsError as error:

@@ -65,7 +65,18 @@ int runWorld(const Args& args) {
     }
     return 0;
   }
-  const int dimension = runner::systemPositionDimension(options.system, "--system", "");
+  const runner::FamilySystem system =
+      runner::resolveFamilySystem(json(options.system), "--system", "", ".");
+  if (!system.builtin) {
+    // Its problem would need state_bounds, which only the user can give: a family descriptor
+    // takes them beside the system (experiments/README.md, "World families").
+    throw InputError(describeInput(
+        "--system", "",
+        options.system + " is not a built-in system: btit world writes problems for built-in " +
+            "systems (the world file is the same for any system of its dimension; a family " +
+            "descriptor takes a system file or object with its state_bounds)"));
+  }
+  const int dimension = system.system.positionDimension;
   if (dimension != options.dimension) {
     throw InputError(describeInput("--system", "",
                                    options.system + " moves in " + std::to_string(dimension) +

@@ -334,7 +334,7 @@ Experiment resolveDescriptor(const std::string& path, const Overrides& overrides
   if (isFamilyProblem(problem)) {
     // A family sweep records its worlds by digest (they are code, not files): a resumed run
     // whose generator draws other worlds is another experiment.
-    const FamilySpec spec = parseFamilySpec(problem, path, "problem", false);
+    const FamilySpec spec = parseFamilySpec(problem, path, "problem", false, directory.string());
     units = generateFamilyUnits(spec, path, "problem");
     resolved["problem"] = familySpecToJson(spec);
     resolved["problem"]["generated"] = unitsToJson(units);
@@ -514,7 +514,7 @@ json trialProblem(const Experiment& experiment, long trial) {
             std::to_string(unit->seed) + " is now drawn with digest " + digest + ", not " +
             unit->digest + " as recorded: this btit generates other worlds"));
   }
-  return familyProblem(generated, spec.system, where);
+  return familyProblem(generated, spec.system, where, spec.stateBounds);
 }
 
 void validateExperiment(const Experiment& experiment, const std::string& source) {

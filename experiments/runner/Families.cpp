@@ -2,8 +2,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <set>
 
+#include "algorithms/SystemJson.h"
 #include "common/Error.h"
 #include "common/JsonFile.h"
 #include "common/Text.h"
@@ -15,8 +17,8 @@ using nlohmann::json;
 
 namespace {
 
-const std::set<std::string> kFamilyKeys = {"family",     "system",    "parameters", "worlds",
-                                           "first_seed", "dimension", "generated"};
+const std::set<std::string> kFamilyKeys = {"family", "system",     "state_bounds", "parameters",
+                                           "worlds", "first_seed", "dimension",    "generated"};
 constexpr long kMaxWorldsPerValue = 1000;
 
 std::string joinField(const std::string& field, const std::string& key) {
@@ -41,20 +43,57 @@ bool isFamilyProblem(const json& problem) {
   return problem.is_object() && problem.contains("family");
 }
 
-int systemPositionDimension(const json& system, const std::string& source,
-                            const std::string& field) {
+FamilySystem resolveFamilySystem(const json& system, const std::string& source,
+                                 const std::string& field, const std::string& baseDirectory) {
+  FamilySystem resolved;
+  if (system.is_object()) {
+    resolved.system = algorithms::parseSystemObject(system, source, field);
+    resolved.json = system;
+    return resolved;
+  }
   if (!system.is_string()) {
-    throw InputError(describeInput(source, field, "must be a system name, got " + shown(system)));
+    throw InputError(describeInput(
+        source, field,
+        "must be a built-in name, a system file (.json) or a system object, got " + shown(system)));
+  }
+  const std::string text = system.get<std::string>();
+  if (algorithms::namesSystemFile(text)) {
+    std::filesystem::path path = text;
+    if (path.is_relative() && !baseDirectory.empty())
+      path = std::filesystem::path(baseDirectory) / path;
+    std::error_code error;  // a name the file system refuses is an answer, not an exception
+    if (!std::filesystem::is_regular_file(path, error)) {
+      throw InputError(describeInput(source, field,
+                                     "system file " + shown(system) + " not found (looked at " +
+                                         path.string() +
+                                         (error ? ": " + error.message() : std::string()) + ")"));
+    }
+    // Its own errors name the system file and its field. The file is inlined: every world's
+    // problem, and the resolved descriptor a resumed run compares, then hold the system
+    // itself, not a path that may point elsewhere tomorrow.
+    resolved.system = algorithms::loadSystemFile(path.string());
+    resolved.json = algorithms::systemToJson(resolved.system);
+    return resolved;
   }
   try {
-    return dynamics::makeSystem(system.get<std::string>()).positionDimension;
+    resolved.system = dynamics::makeSystem(text);
   } catch (const InputError& error) {
-    throw InputError(describeInput(source, field, error.what()));
+    throw InputError(describeInput(
+        source, field,
+        std::string(error.what()) + "; or give a system file (.json) or a system object"));
   }
+  resolved.builtin = true;
+  resolved.json = system;
+  return resolved;
+}
+
+int systemPositionDimension(const json& system, const std::string& source,
+                            const std::string& field) {
+  return resolveFamilySystem(system, source, field, ".").system.positionDimension;
 }
 
 FamilySpec parseFamilySpec(const json& problem, const std::string& source, const std::string& field,
-                           bool resolved) {
+                           bool resolved, const std::string& baseDirectory) {
   if (!problem.is_object()) {
     throw InputError(describeInput(source, field, "must be an object, got " + shown(problem)));
   }
@@ -84,8 +123,20 @@ FamilySpec parseFamilySpec(const json& problem, const std::string& source, const
   spec.family = family.get<std::string>();
   const environments::FamilyInfo& info =
       environments::findFamily(spec.family, at(source, joinField(field, "family")));
-  spec.system = required("system");
-  spec.dimension = systemPositionDimension(spec.system, source, joinField(field, "system"));
+  const FamilySystem system =
+      resolveFamilySystem(required("system"), source, joinField(field, "system"), baseDirectory);
+  spec.system = system.json;
+  spec.dimension = system.system.positionDimension;
+  if (problem.contains("state_bounds")) {
+    // Checked against the system with every world's problem (validateExperiment); as in a
+    // problem file, explicit bounds give every coordinate, positions included.
+    spec.stateBounds = problem.at("state_bounds");
+  } else if (!system.builtin) {
+    throw InputError(describeInput(source, joinField(field, "state_bounds"),
+                                   "is required with system '" + system.system.name +
+                                       "', which is not built in: its coordinates have no "
+                                       "default bounds"));
+  }
   if (spec.dimension != 2 && spec.dimension != 3) {
     throw InputError(describeInput(source, joinField(field, "system"),
                                    "families are 2D or 3D; the system's positions have " +
@@ -155,13 +206,17 @@ FamilySpec parseFamilySpec(const json& problem, const std::string& source, const
 }
 
 json familySpecToJson(const FamilySpec& spec) {
-  return {{"family", spec.family},         {"system", spec.system}, {"dimension", spec.dimension},
-          {"parameters", spec.parameters}, {"worlds", spec.worlds}, {"first_seed", spec.firstSeed}};
+  json out = {{"family", spec.family},       {"system", spec.system},
+              {"dimension", spec.dimension}, {"parameters", spec.parameters},
+              {"worlds", spec.worlds},       {"first_seed", spec.firstSeed}};
+  if (!spec.stateBounds.is_null()) out["state_bounds"] = spec.stateBounds;
+  return out;
 }
 
 json familyProblem(const environments::FamilyWorld& generated, const json& system,
-                   const std::string& source) {
-  const dynamics::LtiSystem model = dynamics::makeSystem(system.get<std::string>());
+                   const std::string& source, const json& stateBounds) {
+  const FamilySystem resolved = resolveFamilySystem(system, source, "system", ".");
+  const dynamics::LtiSystem& model = resolved.system;
   if (model.positionDimension != generated.dimension) {
     throw InputError(
         describeInput(source, "system",
@@ -175,10 +230,12 @@ json familyProblem(const environments::FamilyWorld& generated, const json& syste
     }
     return state;
   };
-  return {{"system", system},
-          {"world", environments::worldToJson(generated.world)},
-          {"start", atRest(generated.start)},
-          {"goal", atRest(generated.goal)}};
+  json problem = {{"system", resolved.json},
+                  {"world", environments::worldToJson(generated.world)},
+                  {"start", atRest(generated.start)},
+                  {"goal", atRest(generated.goal)}};
+  if (!stateBounds.is_null()) problem["state_bounds"] = stateBounds;
+  return problem;
 }
 
 std::vector<FamilyUnit> generateFamilyUnits(const FamilySpec& spec, const std::string& source,
@@ -197,7 +254,7 @@ std::vector<FamilyUnit> generateFamilyUnits(const FamilySpec& spec, const std::s
       unit.seed = seed;
       unit.discarded = generated.discarded;
       unit.digest = environments::familyWorldDigest(generated);
-      unit.problem = familyProblem(generated, spec.system, source);
+      unit.problem = familyProblem(generated, spec.system, source, spec.stateBounds);
       units.push_back(std::move(unit));
     }
   }

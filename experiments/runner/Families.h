@@ -8,17 +8,21 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/LtiSystem.h"
 #include "environments/WorldFamilies.h"
 
 namespace btit::runner {
 
-/// The "problem" of a family sweep, checked: {"family", "system", "parameters", "worlds",
-/// "first_seed"}.
+/// The "problem" of a family sweep, checked: {"family", "system", "state_bounds", "parameters",
+/// "worlds", "first_seed"}.
 struct FamilySpec {
   /// Family name (environments::worldFamilies()).
   std::string family;
-  /// The problem's system, as a problem descriptor gives it.
+  /// The problem's system as every world's problem gives it: a built-in name or a system
+  /// object (a system file is read and inlined).
   nlohmann::json system;
+  /// The problem's "state_bounds" (null: the system's defaults; required for a system object).
+  nlohmann::json stateBounds;
   /// The world's dimension: the system's position dimension.
   int dimension = 2;
   /// The parameter values, in the descriptor's order.
@@ -56,7 +60,8 @@ bool isFamilyProblem(const nlohmann::json& problem);
 /// outside [1, 1000], more than kMaxFamilyUnits worlds, seeds beyond kMaxFamilySeed. Only a
 /// resolved descriptor (resolved) may hold the list of generated worlds, "generated".
 FamilySpec parseFamilySpec(const nlohmann::json& problem, const std::string& source,
-                           const std::string& field, bool resolved);
+                           const std::string& field, bool resolved,
+                           const std::string& baseDirectory = ".");
 
 /// The spec as the resolved descriptor writes it (dimension included).
 nlohmann::json familySpecToJson(const FamilySpec& spec);
@@ -78,9 +83,23 @@ std::vector<FamilyUnit> unitsFromJson(const nlohmann::json& list, const FamilySp
 /// at rest (the generated positions, every other state coordinate 0). Throws InputError naming
 /// source when the system's positions do not have the world's dimension.
 nlohmann::json familyProblem(const environments::FamilyWorld& generated,
-                             const nlohmann::json& system, const std::string& source);
+                             const nlohmann::json& system, const std::string& source,
+                             const nlohmann::json& stateBounds = nullptr);
 
-/// The position dimension of a problem's system value; throws InputError naming source.
+/// A family's system value resolved: a built-in name, a system file (relative to
+/// baseDirectory; read and given back inlined as its object) or a system object.
+struct FamilySystem {
+  dynamics::LtiSystem system;
+  /// What the sweep's problems hold: the name of a built-in, else the system object.
+  nlohmann::json json;
+  bool builtin = false;
+};
+/// Throws InputError naming source and field (the message of the system's own check).
+FamilySystem resolveFamilySystem(const nlohmann::json& system, const std::string& source,
+                                 const std::string& field, const std::string& baseDirectory);
+
+/// The position dimension of a problem's system value (a name, a system file relative to the
+/// working directory, or an object); throws InputError naming source and field.
 int systemPositionDimension(const nlohmann::json& system, const std::string& source,
                             const std::string& field);
 

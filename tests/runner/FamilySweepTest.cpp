@@ -2,11 +2,14 @@
 // own that records its world, resumable, shardable, refused when the generator has changed.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <functional>
 #include <set>
 #include <tuple>
 
 #include "RunnerTestSupport.h"
+#include "algorithms/Problem.h"
+#include "algorithms/SystemJson.h"
 #include "common/Error.h"
 #include "environments/WorldFamilies.h"
 #include "experiments/runner/Descriptor.h"
@@ -141,6 +144,79 @@ TEST(FamilySweep, BadSweepsAreRefusedByFieldAndValue) {
   EXPECT_EQ(refusal([](json& p) { p["first_seed"] = 0; }), "");
 }
 
+TEST(FamilySweep, ASystemOfOnesOwnSweepsFromAFileOrInlineWithItsStateBounds) {
+  ScratchDirectory scratch;
+  const std::string systemFile =
+      std::string(BTIT_SOURCE_DIR) + "/environments/systems/triple_integrator_2d.system.json";
+  testing::writeText(scratch / "jerk.system.json", testing::readText(systemFile));
+  const environments::FamilyWorld first =
+      environments::generateFamilyWorld("passages", 2, 2.0, 5, "t");
+  const json bounds = {
+      {"lower", {first.world.lower[0], first.world.lower[1], -2.0, -2.0, -3.0, -3.0}},
+      {"upper", {first.world.upper[0], first.world.upper[1], 2.0, 2.0, 3.0, 3.0}}};
+  json descriptor = sweep();
+  descriptor["problem"]["system"] = "jerk.system.json";  // relative to the descriptor
+  descriptor["problem"]["parameters"] = {2.0};
+  descriptor["problem"]["state_bounds"] = bounds;
+  descriptor["planners"] = {{{"planner", "btitstar"}, {"label", "BTIT*"}}};
+  const Experiment experiment = resolveDescriptor(written(scratch, descriptor));
+  const json object = algorithms::systemToJson(algorithms::loadSystemFile(systemFile));
+  EXPECT_EQ(experiment.resolved["problem"]["system"], object) << "the system file is inlined";
+  EXPECT_EQ(experiment.resolved["problem"]["state_bounds"], bounds);
+  ASSERT_EQ(experiment.units.size(), 2u);
+  for (const FamilyUnit& unit : experiment.units) {
+    EXPECT_EQ(unit.problem["system"], object);
+    EXPECT_EQ(unit.problem["state_bounds"], bounds);
+    EXPECT_EQ(unit.problem["start"].size(), 6u) << "at rest in the system's 6 coordinates";
+  }
+  validateExperiment(experiment, "sweep.json");
+
+  // The resolved descriptor stands alone: read back with the file gone, the same problems.
+  std::filesystem::remove(scratch / "jerk.system.json");
+  const Experiment read = experimentFromResolved(experiment.resolved, "descriptor.json");
+  EXPECT_EQ(trialProblem(read, 1), experiment.units[1].problem);
+  const algorithms::Problem problem = algorithms::parseProblem(trialProblem(read, 1), "t", ".");
+  EXPECT_EQ(problem.system.name, "triple_integrator_2d");
+  EXPECT_EQ(problem.system.upper[5], 3.0) << "the sweep's state bounds";
+  EXPECT_EQ(problem.system.upper[0], first.world.upper[0]);
+
+  // The same system inline runs: a trial per world, each recording its world.
+  descriptor["problem"]["system"] = object;
+  const std::string path = written(scratch, descriptor);
+  const auto run = shell(btit("run '" + path + "' --out '" + (scratch / "run") + "' --jobs 1"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto records = testing::trialRecords(scratch / "run");
+  ASSERT_EQ(records.size(), 2u);
+  std::set<std::uint64_t> seeds;
+  for (const auto& record : records) {
+    EXPECT_EQ(record["world"]["family"], "passages");
+    EXPECT_NE(record["status"], "crashed") << record.dump();
+    seeds.insert(record["world"]["seed"].get<std::uint64_t>());
+  }
+  EXPECT_EQ(seeds, (std::set<std::uint64_t>{5, 6}));
+
+  // Refused by field: no state bounds for a system that has none of its own; a bad object.
+  const auto refusal = [&](const std::function<void(json&)>& edit) {
+    json bad = descriptor;
+    edit(bad["problem"]);
+    try {
+      validateExperiment(resolveDescriptor(written(scratch, bad)), "sweep.json");
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  const auto refuses = [&](const std::function<void(json&)>& edit, const std::string& part) {
+    const std::string message = refusal(edit);
+    EXPECT_NE(message.find(part), std::string::npos) << "wanted: " << part << "\ngot: " << message;
+  };
+  refuses([](json& p) { p.erase("state_bounds"); }, "problem.state_bounds: is required");
+  refuses([](json& p) { p["system"]["R"] = {{1, 0}, {0, -1}}; }, "problem.system");
+  refuses([](json& p) { p["system"] = "missing.system.json"; }, "problem.system: ");
+  refuses([](json& p) { p["state_bounds"]["upper"] = {1.0}; }, "state_bounds.upper");
+  EXPECT_EQ(refusal([](json&) {}), "");
+}
+
 // What identifies a trial, whichever process, shard or run recorded it.
 std::set<std::tuple<std::string, long, std::uint32_t, std::string>> trialSet(
     const std::vector<json>& records) {
@@ -222,6 +298,15 @@ TEST(FamilySweep, TheWorldCommandWritesTheProblemATrialPlansOn) {
   EXPECT_EQ(problem["world"], "w.json");
   problem["world"] = json::parse(testing::readText(scratch / "w.json"));
   EXPECT_EQ(problem, unit.problem);
+  // A system of one's own has no default bounds for the problem it would write: refused, and
+  // nothing written.
+  const auto own = shell(btit("world --family passages --parameter 2 --seed 6 --system '" +
+                              std::string(BTIT_SOURCE_DIR) +
+                              "/environments/systems/triple_integrator_2d.system.json' -o '" +
+                              (scratch / "own.json") + "'"));
+  EXPECT_EQ(own.status, 2) << own.err;
+  EXPECT_NE(own.err.find("is not a built-in system"), std::string::npos) << own.err;
+  EXPECT_FALSE(std::filesystem::exists(scratch / "own.json"));
 }
 
 }  // namespace
