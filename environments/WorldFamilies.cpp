@@ -148,11 +148,7 @@ Corners randomBox(FamilyRandom& random, const World& world, double smallest, dou
   return box;
 }
 
-struct Draw {
-  World world;
-  Eigen::VectorXd start;
-  Eigen::VectorXd goal;
-};
+using Draw = FamilyDraw;
 
 // doors: a room around the start in the lower corner of the bounds and one around the goal in
 // the opposite corner, each with one door of width w (2D: a gap in one of its two inner walls;
@@ -353,18 +349,24 @@ const std::vector<FamilyInfo>& worldFamilies() {
        {0.4, 0.5},
        {2.0, 2.5},
        "a room around the start and one around the goal, each with one door of this width "
-       "(3D: a square opening), random islands between them"},
+       "(3D: a square opening), random islands between them",
+       &drawDoors,
+       {{0.6, 1.0, 2.0}, {0.8, 1.5, 2.5}}},
       {"clutter",
        "clutter density (summed obstacle area or volume over the workspace's)",
        {0.0, 0.0},
        {0.4, 0.4},
-       "random axis-aligned boxes up to this density, start and goal near opposite corners"},
+       "random axis-aligned boxes up to this density, start and goal near opposite corners",
+       &drawClutter,
+       {{0.0, 0.1, 0.2, 0.3}, {0.0, 0.1, 0.2, 0.3}}},
       {"passages",
        "passage width (m)",
        {0.4, 0.5},
        {4.0, 5.0},
        "three thick walls across the workspace, each with one passage of this width (3D: a "
-       "square opening)"},
+       "square opening)",
+       &drawPassages,
+       {{0.6, 1.2, 4.0}, {0.8, 1.6, 5.0}}},
   };
   return families;
 }
@@ -421,13 +423,7 @@ FamilyWorld drawUnchecked(const std::string& family, int dimension, double param
   }
   draw.world.name = family + "_" + std::to_string(dimension) + "d_" + formatNumber(parameter) +
                     "_s" + std::to_string(seed);
-  if (family == "doors") {
-    drawDoors(random, parameter, draw);
-  } else if (family == "clutter") {
-    drawClutter(random, parameter, draw);
-  } else {
-    drawPassages(random, parameter, draw);
-  }
+  findFamily(family, "").draw(random, parameter, draw);
   FamilyWorld generated;
   generated.family = family;
   generated.dimension = dimension;

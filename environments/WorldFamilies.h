@@ -38,7 +38,26 @@ class FamilyRandom {
 /// Every generated coordinate is a multiple of this (1 micrometre), see FamilyRandom::uniform.
 inline constexpr double kFamilyQuantum = 1e-6;
 
-/// A family: its name, what its parameter is, and the values the parameter may take.
+/// What a family's draw function fills in: an empty world of the dimension (bounds and robot
+/// radius set, no boxes) to add the family's boxes to, and the start and goal positions its
+/// rule places (dimension values each).
+struct FamilyDraw {
+  /// The world, bounds and robot radius given, boxes to add.
+  World world;
+  /// Start position, at which the robot is at rest.
+  Eigen::VectorXd start;
+  /// Goal position.
+  Eigen::VectorXd goal;
+};
+
+/// A family's generator: one draw at parameter from the stream random (the only source of
+/// randomness, so that a draw is the same on every machine). It may produce a world without a
+/// path; generateFamilyWorld certifies each draw and discards those.
+using FamilyDrawFunction = void (*)(FamilyRandom& random, double parameter, FamilyDraw& draw);
+
+/// A family: its name, what its parameter is, the values the parameter may take, and its
+/// generator. worldFamilies() holds one per family: adding a family is adding an entry there
+/// (docs/EXTENDING.md, "A world family").
 struct FamilyInfo {
   /// Name used by descriptors, trial records and `btit world` ("doors", "clutter", "passages").
   std::string name;
@@ -50,6 +69,11 @@ struct FamilyInfo {
   double highest[2];
   /// One line on what a world of the family holds.
   std::string summary;
+  /// Draws one world (2D or 3D, as draw.world's dimension says).
+  FamilyDrawFunction draw = nullptr;
+  /// A few parameter values per dimension (2D, 3D), from the tightest to the widest, each with a
+  /// certified world for the first seeds: the values the family's tests draw at.
+  std::vector<double> examples[2];
 };
 
 /// One generated world: the world, the start and goal positions its rule places, and how many
@@ -73,7 +97,7 @@ struct FamilyWorld {
   int discarded = 0;
 };
 
-/// The families, in a stable order.
+/// The families, in a stable order: the one table of them (names, ranges, generators).
 const std::vector<FamilyInfo>& worldFamilies();
 
 /// The family called name; throws InputError prefixed by where (the file and field, or the

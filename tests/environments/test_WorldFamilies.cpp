@@ -15,15 +15,12 @@
 namespace btit::environments {
 namespace {
 
-// A few values of each family's range per dimension, from the tightest to the widest.
+// A few values of each family's range per dimension, from the tightest to the widest: the
+// examples of its entry in worldFamilies(), so a family added there is tested here too.
 std::vector<double> valuesOf(const std::string& family, int dimension) {
-  if (family == "clutter") {
-    return {0.0, 0.1, 0.2, 0.3};
-  }
-  if (family == "doors") {
-    return dimension == 2 ? std::vector<double>{0.6, 1.0, 2.0} : std::vector<double>{0.8, 1.5, 2.5};
-  }
-  return dimension == 2 ? std::vector<double>{0.6, 1.2, 4.0} : std::vector<double>{0.8, 1.6, 5.0};
+  const FamilyInfo& info = findFamily(family, "t");
+  EXPECT_FALSE(info.examples[dimension - 2].empty()) << family << " has no example values";
+  return info.examples[dimension - 2];
 }
 
 TEST(FamilyRandom, UsesTheStandardsMersenneTwister) {
@@ -80,6 +77,27 @@ TEST(WorldFamilies, FixedWorldsHaveFixedDigests) {
   }
 }
 
+// The one table of families (what docs/EXTENDING.md has a new family add): each entry has a
+// generator and example values inside its own range, from the tightest to the widest.
+TEST(WorldFamilies, EveryEntryOfTheTableIsComplete) {
+  std::set<std::string> names;
+  for (const FamilyInfo& family : worldFamilies()) {
+    EXPECT_TRUE(names.insert(family.name).second) << family.name << " twice";
+    EXPECT_NE(family.draw, nullptr) << family.name;
+    EXPECT_FALSE(family.parameter.empty() || family.summary.empty()) << family.name;
+    for (const int index : {0, 1}) {
+      const std::vector<double>& examples = family.examples[index];
+      EXPECT_GE(examples.size(), 2u) << family.name << " " << index + 2 << "D";
+      EXPECT_TRUE(std::is_sorted(examples.begin(), examples.end())) << family.name;
+      for (const double value : examples) {
+        EXPECT_GE(value, family.lowest[index]) << family.name;
+        EXPECT_LE(value, family.highest[index]) << family.name;
+      }
+    }
+  }
+  EXPECT_GE(names.size(), 3u);
+}
+
 TEST(WorldFamilies, TheSameInputsGiveTheSameWorldAndItsFileReadsBackExactly) {
   for (const FamilyInfo& family : worldFamilies()) {
     for (const int dimension : {2, 3}) {
@@ -100,9 +118,11 @@ TEST(WorldFamilies, TheSameInputsGiveTheSameWorldAndItsFileReadsBackExactly) {
 
 TEST(WorldFamilies, StartAndGoalAreFreeAndJoinedInEveryWorld) {
   int worlds = 0;
+  int expected = 0;
   for (const FamilyInfo& family : worldFamilies()) {
     for (const int dimension : {2, 3}) {
       for (const double parameter : valuesOf(family.name, dimension)) {
+        expected += dimension == 2 ? 4 : 2;
         // 3D worlds take about 30 ms each: fewer of them keep the test quick.
         for (std::uint64_t seed = 1; seed <= (dimension == 2 ? 4U : 2U); ++seed) {
           const FamilyWorld w = generateFamilyWorld(family.name, dimension, parameter, seed, "t");
@@ -119,7 +139,8 @@ TEST(WorldFamilies, StartAndGoalAreFreeAndJoinedInEveryWorld) {
       }
     }
   }
-  EXPECT_EQ(worlds, (3 + 3 + 4) * (4 + 2));
+  EXPECT_EQ(worlds, expected);
+  EXPECT_GE(worlds, 3 * (3 * 4 + 3 * 2)) << "every family's examples drawn, in 2D and 3D";
 }
 
 // A robot slightly wider than the doors cannot leave its room; one slightly narrower can: the
