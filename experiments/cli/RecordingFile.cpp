@@ -2,11 +2,9 @@
 
 #include <zlib.h>
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
+#include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 #include "common/Error.h"
 #include "common/Files.h"
@@ -18,6 +16,9 @@ namespace {
 // zlib's windowBits for a gzip wrapper (15 + 16), and for inflate, gzip or zlib (15 + 32).
 constexpr int kGzipWindow = 15 + 16;
 constexpr int kAutoWindow = 15 + 32;
+
+// Largest recording file read (compressed or not): a 2 s lab_dir recording is 2-3 MB.
+constexpr std::size_t kMaxRecordingFileBytes = std::size_t{2} << 30;
 
 }  // namespace
 
@@ -58,16 +59,19 @@ void writeGzipFile(const std::string& path, const std::vector<std::uint8_t>& byt
   writeFileAtomically(path, std::string(compressed.begin(), compressed.end()), "recording");
 }
 
+std::vector<std::uint8_t> readRecordingFile(const std::string& path) {
+  // InputFile checks the type on the open descriptor too (opened without blocking): a FIFO
+  // put in the file's place after a check by name would otherwise hang the read.
+  InputFile file(path, "cannot read the recording");
+  const std::string text = file.readAll(kMaxRecordingFileBytes);
+  return std::vector<std::uint8_t>(text.begin(), text.end());
+}
+
 std::vector<std::uint8_t> readMaybeGzipFile(const std::string& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    throw InputError(describeInput(
-        path, "", std::filesystem::exists(path, error) ? "not a regular file" : "no such file"));
-  }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(describeInput(path, "", "cannot read the file"));
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)),
-                                  std::istreambuf_iterator<char>());
+  return inflateIfGzip(readRecordingFile(path), path);
+}
+
+std::vector<std::uint8_t> inflateIfGzip(std::vector<std::uint8_t> bytes, const std::string& path) {
   if (!isGzip(bytes)) return bytes;
   z_stream z{};
   if (inflateInit2(&z, kAutoWindow) != Z_OK) throw std::runtime_error("zlib: inflateInit2 failed");

@@ -16,6 +16,14 @@ void writeGzipFile(const std::string& path, const std::vector<std::uint8_t>& byt
 /// path when it cannot be read or its gzip stream is damaged or cut short.
 std::vector<std::uint8_t> readMaybeGzipFile(const std::string& path);
 
+/// The bytes of path as they are on disk, read once from a descriptor checked to be a regular
+/// file (a FIFO or a directory is an InputError naming path, never a read that blocks).
+std::vector<std::uint8_t> readRecordingFile(const std::string& path);
+
+/// bytes gunzipped when they are a gzip stream (as they are otherwise); InputError naming path
+/// when the stream is damaged or cut short.
+std::vector<std::uint8_t> inflateIfGzip(std::vector<std::uint8_t> bytes, const std::string& path);
+
 /// bytes as a gzip stream at zlib's level (1 fastest .. 9 smallest).
 std::vector<std::uint8_t> gzipBytes(const std::vector<std::uint8_t>& bytes, int level = 6);
 

@@ -2,7 +2,6 @@
 // (docs/RECORDING.md).
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <string_view>
@@ -126,15 +125,12 @@ int runView(const Args& args) {
   std::string data;
   std::string names;
   for (const std::string& path : options.recordings) {
-    std::vector<std::uint8_t> bytes = readMaybeGzipFile(path);
+    // Read once: the page embeds the very bytes that were checked.
+    const std::vector<std::uint8_t> file = readRecordingFile(path);
+    const std::vector<std::uint8_t> bytes = inflateIfGzip(file, path);
     {
       const recording::Recording recording(bytes, path);
       recording.validate();
-    }
-    std::vector<std::uint8_t> file;
-    {
-      std::ifstream in(path, std::ios::binary);
-      file.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }
     const std::vector<std::uint8_t>& embedded = isGzip(file) ? file : gzipBytes(bytes);
     const std::string name = std::filesystem::path(path).filename().string();

@@ -2,6 +2,7 @@
 // records, recording changes no plan, every planner can be recorded, and bad recordings are
 // refused naming the file.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
@@ -197,9 +198,16 @@ TEST(View, BadRecordingsAreRefusedNamingTheFileAndNoPageIsWritten) {
     std::string args, expected;
   };
   const std::string page = scratch.path() + "/page.html";
+  // A FIFO is refused, not read forever (nothing ever writes to it).
+  const std::string fifo = scratch.path() + "/fifo.btitrec";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const std::vector<Case> cases = {
       {"view '" + scratch.path() + "/missing.btitrec' -o '" + page + "'",
-       "missing.btitrec: no such file"},
+       "missing.btitrec: cannot read the recording: No such file or directory"},
+      {"view '" + scratch.path() + "' -o '" + page + "'",
+       "cannot read the recording: it is a directory, not a regular file"},
+      {"view '" + fifo + "' -o '" + page + "'",
+       "fifo.btitrec: cannot read the recording: it is a FIFO, not a regular file"},
       {"view '" + write("text.json", {text.begin(), text.end()}) + "' -o '" + page + "'",
        "text.json: not a btit recording"},
       {"view '" + write("cut.btitrec", cli::gzipBytes(cut)) + "' -o '" + page + "'",
