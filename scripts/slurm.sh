@@ -10,6 +10,12 @@
 #                                                   failed tasks with their logs; the trials,
 #                                                   core-hours and wall time so far
 #   scripts/slurm.sh cancel --out ROOT [--work DIR] scancel every job submitted for ROOT
+#   scripts/slurm.sh hold --out ROOT [--work DIR]   hold every pending job submitted for ROOT
+#                                                   (running tasks finish: the machine is freed
+#                                                   for other work without losing a trial)
+#   scripts/slurm.sh release --out ROOT [--work DIR] release them again, one by one in the order
+#                                                   they were submitted (a released job gets the
+#                                                   next priority, so the study's order is kept)
 #
 # ROOT/NAME/ receives each experiment's merged results (descriptor.json, trials.jsonl,
 # version.json, machine.json naming the machines), ROOT/README.md and ROOT/figures/ the report.
@@ -49,7 +55,7 @@ data="$(cd "$(dirname "$self")/.." && pwd)"
 prog="slurm.sh"
 
 die() { echo "$prog: error: $*" >&2; exit 2; }
-usage() { sed -n '2,45p' "$self" | sed 's/^# \{0,1\}//'; }
+usage() { awk 'NR > 1 && !/^#/ {exit} NR > 1 {sub(/^# ?/, ""); print}' "$self"; }
 q() { printf '%q' "$1"; }
 
 default_program() {
@@ -72,9 +78,9 @@ json_python() {
 command="${1:-}"
 [ $# -gt 0 ] && shift
 case "$command" in
-  submit|study|status|cancel|collect|report) ;;
+  submit|study|status|cancel|hold|release|collect|report) ;;
   -h|--help|help) usage; exit 0 ;;
-  *) die "expected submit, study, status or cancel, got '$command' (see --help)" ;;
+  *) die "expected submit, study, status, cancel, hold or release, got '$command' (see --help)" ;;
 esac
 descriptors=()
 out="" work="" partition="" account="" qos="" mem="" time_limit="" shards="" trials="" budget=""
@@ -201,6 +207,40 @@ active_jobs() {
   squeue -h -r -j "$ids" -o '%i %T' 2> /dev/null || true
 }
 
+if [ "$command" = hold ] || [ "$command" = release ]; then
+  # The recorded jobs (every experiment's arrays and merges, theorem1's) that are pending, and
+  # for release only those held; in submission order (Slurm's ids grow with it).
+  ls "$work"/*/experiment.env > /dev/null 2>&1 || die "$work: no experiments submitted from here"
+  pending=()
+  for jobs in "$work/jobs" "$work"/*/jobs; do
+    [ -f "$jobs" ] || continue
+    list="$(grep -E '^[0-9]+$' "$jobs" | tr "\n" , | sed "s/,\$//")"
+    [ -n "$list" ] || continue
+    while read -r id state reason; do
+      [ "$state" = PENDING ] || continue
+      case "$reason" in JobHeld*) held=1 ;; *) held=0 ;; esac
+      if { [ "$command" = hold ] && [ "$held" = 0 ]; } \
+         || { [ "$command" = release ] && [ "$held" = 1 ]; }; then
+        pending+=("$id")
+      fi
+    done < <(squeue -h -r -j "$list" -o '%i %T %r' 2> /dev/null || true)
+  done
+  if [ "${#pending[@]}" = 0 ]; then
+    echo "$command: no job to $command"
+    exit 0
+  fi
+  # Array tasks one by one (ID_TASK): the array's id alone also names its finished tasks,
+  # which scontrol refuses to release.
+  mapfile -t pending < <(printf '%s\n' "${pending[@]}" | sort -t_ -k1,1n -k2,2n -u)
+  if [ "$command" = hold ]; then
+    scontrol hold "$(IFS=,; echo "${pending[*]}")"
+  else
+    for id in "${pending[@]}"; do scontrol release "$id"; done
+  fi
+  echo "$command: ${#pending[@]} jobs and array tasks (${pending[*]})"
+  exit
+fi
+
 if [ "$command" = status ] || [ "$command" = cancel ]; then
   found=0 complete=1
   for wdir in "$work"/*/; do
@@ -298,6 +338,13 @@ job_script() {  # PATH BODY: a job script that runs the setup line first
   mv "$1.tmp" "$1"
 }
 
+# The experiment's last merge job found every shard complete, its results are there, and no
+# shard's file is newer than that merge's status (the directory lock aside, which readers take).
+merged_current() {  # WDIR RESULTS
+  [ -f "$1/collect.status" ] && [ "$(tail -n 1 "$1/collect.status")" = complete ] && [ -d "$2" ] \
+    && [ -z "$(find "$1" -path "$1/shard-*" -type f ! -name .btit-lock -newer "$1/collect.status" -print -quit)" ]
+}
+
 merges=()
 all_jobs=()
 for descriptor in "${descriptors[@]}"; do
@@ -327,7 +374,10 @@ print(d["name"], system if isinstance(system, str) and " " not in system else "?
   if [ -f "$wdir/experiment.env" ]; then
     # A resubmission: the same experiment, split the same way.
     recorded_descriptor="$( . "$wdir/experiment.env"; echo "$descriptor")"
-    recorded_overrides="$( . "$wdir/experiment.env"; echo "$overrides")"
+    # experiment.env holds the overrides as one string; unset first, so a file without them
+    # reads as none rather than as the first of this submission's.
+    # shellcheck disable=SC2128
+    recorded_overrides="$( unset overrides; . "$wdir/experiment.env"; echo "${overrides-}")"
     recorded_shards="$( . "$wdir/experiment.env"; echo "$shards")"
     [ "$recorded_descriptor" = "$descriptor" ] \
       || die "$wdir holds $recorded_descriptor, not $descriptor: use another --work"
@@ -384,6 +434,12 @@ print(d["name"], system if isinstance(system, str) and " " not in system else "?
     echo "$name: shards ${list} of $n submitted as job $array (${task_mem} MiB, $task_minutes_limit min per task)" >&2
   else
     echo "$name: no shard to submit (${n} complete or queued)" >&2
+    # Merged complete and no shard written since: merging again would only rewrite the results
+    # (and, were it queued, start the moment a cancel frees a CPU), so no merge job.
+    if [ -z "$waiting_on" ] && merged_current "$wdir" "$results"; then
+      echo "$name: merged into $results; no shard changed since, not merged again" >&2
+      continue
+    fi
   fi
   [ -z "$waiting_on" ] || after+=("$waiting_on")
   dependency=()
@@ -428,7 +484,10 @@ if [ "$report" = 1 ]; then
   { echo "results=$(q "$out")"; echo "python=$(q "$python")"; echo "study=$study"; } > "$work/report.env"
   rm -f "$work/report.done"
   job_script "$work/report.sh" "$(q "$self") report $(q "$work") && touch $(q "$work/report.done")"
-  submit_job --job-name btit:report --dependency "afterok:$(IFS=:; echo "${last[*]}")" \
+  # After every merge and theorem1 job submitted now (none when all were merged already).
+  dependency=()
+  [ "${#last[@]}" = 0 ] || dependency=(--dependency "afterok:$(IFS=:; echo "${last[*]}")")
+  submit_job --job-name btit:report "${dependency[@]}" \
     --kill-on-invalid-dep yes --ntasks 1 --cpus-per-task 1 --mem 2048M --time 60 \
     --output "$work/report-%j.out" "${sbatch_common[@]}" "$work/report.sh"
   reportjob="$job_id"
@@ -438,7 +497,7 @@ fi
 [ "$dry_run" = 0 ] || exit 0
 if [ "$wait" = 1 ]; then
   ids="$(IFS=,; echo "${all_jobs[*]}")"
-  while [ -n "$(squeue -h -j "$ids" -o %i 2> /dev/null)" ]; do sleep 1; done
+  while [ -n "$ids" ] && [ -n "$(squeue -h -j "$ids" -o %i 2> /dev/null)" ]; do sleep 1; done
   status=0
   "$self" status --out "$out" --work "$work" || status=1
   if [ "$report" = 1 ] && [ ! -f "$work/report.done" ]; then

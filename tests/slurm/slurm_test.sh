@@ -10,8 +10,11 @@
 #   2. submits it again into another root, cancels task 2 while its fourth trial runs (the
 #      runner's fault hook holds that trial), checks that shard 2 is listed as failed and that
 #      the cut-off trial was not recorded, resubmits, and checks that only shard 2 ran again and
-#      the set is complete without duplicates;
-#   3. stops the daemons by their recorded PIDs and checks that they are gone.
+#      the set is complete without duplicates; a further submission of the complete experiment
+#      submits no job and leaves its results alone, and one after a shard changed merges again;
+#   3. holds the pending jobs of a third submission, checks that none starts when the machine
+#      goes idle, releases them and checks they keep their submission order and complete;
+#   4. stops the daemons by their recorded PIDs and checks that they are gone.
 # Fails, with the reason, when Slurm cannot start. An EXIT trap (and the cluster's watchdog, if
 # this script is killed outright) stops the daemons.
 #
@@ -151,8 +154,70 @@ grep -q "shards 2 of 4 submitted" "$scratch/resubmit.log" \
 same_trials "$scratch/out2/slurm-array" "$scratch/serial" \
   || fail "after the resubmission the trial set differs from the serial run's"
 grep -q "^complete" "$work/collect.status" || fail "collect.status: $(cat "$work/collect.status")"
+# Submitting the complete, merged experiment again submits nothing and leaves its results alone
+# (a merge job queued for it would rewrite them, and start the moment a cancel frees a CPU).
+jobs_before="$(cat "$work/jobs")"
+version_before="$(stat -c %Y.%i "$scratch/out2/slurm-array/version.json")"
+"$slurm" submit "$descriptor" --out "$scratch/out2" --no-report --wait > "$scratch/again.log" 2>&1 \
+  || fail "submitting the complete experiment again failed: $(cat "$scratch/again.log")"
+grep -q "not merged again" "$scratch/again.log" && ! grep -q "submitted" "$scratch/again.log" \
+  || fail "a complete, merged experiment was submitted again: $(cat "$scratch/again.log")"
+[ "$(cat "$work/jobs")" = "$jobs_before" ] || fail "the jobs file grew: $(cat "$work/jobs")"
+[ "$(stat -c %Y.%i "$scratch/out2/slurm-array/version.json")" = "$version_before" ] \
+  || fail "the merged results were rewritten by a submission that had nothing to do"
+# A shard written after the merge (here: touched) is merged again.
+touch "$work/shard-1/trials.jsonl"
+"$slurm" submit "$descriptor" --out "$scratch/out2" --no-report --wait > "$scratch/remerge.log" 2>&1 \
+  || fail "the re-merge failed: $(cat "$scratch/remerge.log")"
+[ "$(wc -l < "$work/jobs")" = "$(($(wc -l <<< "$jobs_before") + 1))" ] \
+  || fail "a shard newer than the merge did not get a merge job: $(cat "$scratch/remerge.log")"
+same_trials "$scratch/out2/slurm-array" "$scratch/serial" || fail "the re-merged trial set differs"
 
-step "3. stop the daemons by their PIDs"
+step "3. hold the pending jobs, let the machine go idle, release them in submission order"
+# Shard 1's second and shard 2's first trial hang until their deadline (6 s), so tasks 3 and 4
+# (and the merge, waiting on the array) are still pending when the hold comes.
+BTIT_RUNNER_FAULT='hang:EIT*:0,hang:EIT*:1' "$slurm" submit "$descriptor" --out "$scratch/out3" \
+  --shards 4 --no-report > "$scratch/submit3.log" 2>&1 || fail "slurm.sh submit failed: $(cat "$scratch/submit3.log")"
+for ((i = 0; i < 300; i++)); do  # the scheduler starts tasks 1 and 2 within a second or so
+  [ "$(squeue -h -t R -o %i | wc -l)" = 2 ] && break
+  sleep 0.1
+done
+[ "$(squeue -h -t R -o %i | wc -l)" = 2 ] || fail "tasks 1 and 2 did not start: $(squeue)"
+"$slurm" hold --out "$scratch/out3" > "$scratch/hold.log" 2>&1 \
+  || fail "slurm.sh hold failed: $(cat "$scratch/hold.log")"
+work3="$scratch/out3.slurm/slurm-array"
+array3="$(sed -n 1p "$work3/jobs")"
+merge3="$(sed -n 2p "$work3/jobs")"
+grep -qx "hold: 3 jobs and array tasks (${array3}_3 ${array3}_4 $merge3)" "$scratch/hold.log" \
+  || fail "hold did not take tasks 3, 4 of $array3 and its merge $merge3: $(cat "$scratch/hold.log")"
+for ((i = 0; i < 300; i++)); do
+  [ -z "$(squeue -h -t R -o %i)" ] && break
+  sleep 0.1
+done
+[ -z "$(squeue -h -t R -o %i)" ] || fail "tasks 1 and 2 still run 30 s after the hold: $(squeue)"
+sleep 2  # the CPUs are free: a job that was not held would start now
+[ ! -e "$work3/shard-3" ] && [ ! -e "$work3/shard-4" ] || fail "a held task ran"
+[ "$(squeue -h -r -o %r | grep -c '^JobHeld')" = 3 ] \
+  || fail "tasks 3 and 4 and the merge are not all held: $(squeue -r -o '%i %T %r')"
+"$slurm" release --out "$scratch/out3" > "$scratch/release.log" 2>&1 \
+  || fail "slurm.sh release failed: $(cat "$scratch/release.log")"
+grep -qx "release: 3 jobs and array tasks (${array3}_3 ${array3}_4 $merge3)" "$scratch/release.log" \
+  || fail "release: $(cat "$scratch/release.log")"
+# One by one in submission order: each released job gets the next (lower) priority, so the
+# array's tasks keep a higher priority than the merge submitted after them.
+priority() { scontrol -o show job "$1" | grep -o 'Priority=[0-9]*' | head -n 1 | cut -d= -f2; }
+task_priority="$(priority "${array3}_3")"
+merge_priority="$(priority "$merge3")"
+[ -n "$task_priority" ] && [ -n "$merge_priority" ] && [ "$task_priority" -gt "$merge_priority" ] \
+  || fail "after release task 3 has priority '$task_priority', its merge '$merge_priority'"
+for ((i = 0; i < 600; i++)); do
+  [ -z "$(squeue -h -o %i)" ] && break
+  sleep 0.1
+done
+"$slurm" status --out "$scratch/out3" > "$scratch/status3.log" 2>&1 \
+  || fail "the released study did not complete: $(cat "$scratch/status3.log")"
+
+step "4. stop the daemons by their PIDs"
 pids="$(awk '{print $2}' "$cluster/pids")"
 [ "$(echo "$pids" | wc -w)" = 4 ] || fail "expected munged, slurmctld, slurmd and the watchdog in $cluster/pids: $pids"
 "$local_sh" stop --dir "$cluster"
