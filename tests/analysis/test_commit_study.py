@@ -125,6 +125,19 @@ class Adoption(unittest.TestCase):
                          "btit_theorem1 --worlds environments/worlds --instances 1000")
         self.assertEqual(theorem1["systems"], [1])
 
+    def test_theorem1_command_that_is_not_a_string_is_refused(self):
+        experiment(self.into, "a", "old1", "environments/worlds/x.problem.json", packed=True)
+        before = trial_lines(os.path.join(self.into, "a"))
+        experiment(self.study, "a", "v0.3.0", self.install)
+        study_json(self.study, "v0.3.0")
+        with open(os.path.join(self.study, "theorem1.json"), "w") as stream:
+            json.dump({"command": ["btit_theorem1", "--worlds", "x"]}, stream)
+        result = self.run_tool()
+        self.assertEqual(result.returncode, 2, result.stdout)
+        self.assertIn("theorem1.json: field 'command': expected a string", result.stderr)
+        self.assertEqual(trial_lines(os.path.join(self.into, "a")), before)
+        self.assertFalse(os.path.exists(os.path.join(self.into, "theorem1.json")))
+
     def test_partial_study_makes_an_assembled_study_json(self):
         experiment(self.into, "a", "old1", "environments/worlds/x.problem.json", packed=True)
         experiment(self.into, "b", "old2", "environments/worlds/x.problem.json", packed=True)
