@@ -241,7 +241,9 @@ if [ "$commit_results" = 1 ]; then
   if ! "$py" analysis/provenance.py paper/results >/dev/null; then
     fail "paper/results/study.json names no single build and no reference: provenance.py needs --against REV"
   fi
+  # Named, not by path: a committed file cites no path outside the repository.
   "$py" analysis/replicate.py "$out" --against "$previous/committed" \
+    --name "the new study ($(basename "$out"))" \
     --against-name "paper/results at $(git -C "$root" rev-parse --short HEAD)" \
     -o paper/replication.md >/dev/null
   commit_report

@@ -120,11 +120,15 @@ class Replication(unittest.TestCase):
         study(self.new, "aaaaaaa", 1)
         out = os.path.join(self.tmp.name, "REPLICATION.md")
         result = subprocess.run([sys.executable, TOOL, self.new, "--against", self.old, "-o", out,
-                                 "--against-name", "the old one"], capture_output=True, text=True)
+                                 "--against-name", "the old one", "--name", "the new one"],
+                                capture_output=True, text=True)
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(out) as stream:
             text = stream.read()
-        self.assertIn("against `the old one`", text)
+        self.assertIn("## Replication: `the new one` against `the old one`", text)
+        # Named, neither study's path appears (a committed section cites no outside path).
+        self.assertNotIn(self.new, text)
+        self.assertNotIn(self.old, text)
         self.assertIn("| 1.00x [1.00x, 1.00x] (40) |", text)  # the same trials: ratio 1
         self.assertIn("3 have a verdict in both studies: 3 held, 0 changed", text)
         missing = subprocess.run([sys.executable, TOOL, self.new, "--against",
