@@ -212,7 +212,7 @@ if [ "$command" = hold ] || [ "$command" = release ]; then
   # for release only those held; in submission order (Slurm's ids grow with it).
   ls "$work"/*/experiment.env > /dev/null 2>&1 || die "$work: no experiments submitted from here"
   pending=()
-  for jobs in "$work/jobs" "$work"/*/jobs; do
+  for jobs in "$work/jobs" "$work/.report/jobs" "$work"/*/jobs; do
     [ -f "$jobs" ] || continue
     list="$(grep -E '^[0-9]+$' "$jobs" | tr "\n" , | sed "s/,\$//")"
     [ -n "$list" ] || continue
@@ -273,6 +273,14 @@ if [ "$command" = status ] || [ "$command" = cancel ]; then
     ) || complete=0
   done
   [ "$found" = 1 ] || die "$work: no experiments submitted from here"
+  if [ "$command" = cancel ]; then
+    # theorem1's job ($work/jobs) and the report's ($work/.report/jobs).
+    for wdir in "$work" "$work/.report"; do
+      ids="$(active_jobs "$wdir" | awk '{print $1}' | sort -u | tr '\n' ' ')"
+      # shellcheck disable=SC2086
+      if [ -n "${ids// /}" ]; then scancel $ids; echo "cancelled $(basename "$wdir"): $ids"; fi
+    done
+  fi
   if [ "$command" = status ]; then
     "$pyj" "$data/analysis/sizing.py" --spent "$out" 2> /dev/null || true
   fi
@@ -491,6 +499,8 @@ if [ "$report" = 1 ]; then
     --kill-on-invalid-dep yes --ntasks 1 --cpus-per-task 1 --mem 2048M --time 60 \
     --output "$work/report-%j.out" "${sbatch_common[@]}" "$work/report.sh"
   reportjob="$job_id"
+  mkdir -p "$work/.report"
+  record_job "$reportjob" > "$work/.report/jobs"  # for hold, release and cancel
   all_jobs+=("$reportjob")
   echo "report: job $reportjob -> $out/README.md" >&2
 fi

@@ -177,7 +177,7 @@ step "3. hold the pending jobs, let the machine go idle, release them in submiss
 # Shard 1's second and shard 2's first trial hang until their deadline (6 s), so tasks 3 and 4
 # (and the merge, waiting on the array) are still pending when the hold comes.
 BTIT_RUNNER_FAULT='hang:EIT*:0,hang:EIT*:1' "$slurm" submit "$descriptor" --out "$scratch/out3" \
-  --shards 4 --no-report > "$scratch/submit3.log" 2>&1 || fail "slurm.sh submit failed: $(cat "$scratch/submit3.log")"
+  --shards 4 > "$scratch/submit3.log" 2>&1 || fail "slurm.sh submit failed: $(cat "$scratch/submit3.log")"
 for ((i = 0; i < 300; i++)); do  # the scheduler starts tasks 1 and 2 within a second or so
   [ "$(squeue -h -t R -o %i | wc -l)" = 2 ] && break
   sleep 0.1
@@ -188,8 +188,9 @@ done
 work3="$scratch/out3.slurm/slurm-array"
 array3="$(sed -n 1p "$work3/jobs")"
 merge3="$(sed -n 2p "$work3/jobs")"
-grep -qx "hold: 3 jobs and array tasks (${array3}_3 ${array3}_4 $merge3)" "$scratch/hold.log" \
-  || fail "hold did not take tasks 3, 4 of $array3 and its merge $merge3: $(cat "$scratch/hold.log")"
+report3="$(cat "$scratch/out3.slurm/.report/jobs")"
+grep -qx "hold: 4 jobs and array tasks (${array3}_3 ${array3}_4 $merge3 $report3)" "$scratch/hold.log" \
+  || fail "hold did not take tasks 3, 4 of $array3, its merge $merge3 and the report $report3: $(cat "$scratch/hold.log")"
 for ((i = 0; i < 300; i++)); do
   [ -z "$(squeue -h -t R -o %i)" ] && break
   sleep 0.1
@@ -197,11 +198,11 @@ done
 [ -z "$(squeue -h -t R -o %i)" ] || fail "tasks 1 and 2 still run 30 s after the hold: $(squeue)"
 sleep 2  # the CPUs are free: a job that was not held would start now
 [ ! -e "$work3/shard-3" ] && [ ! -e "$work3/shard-4" ] || fail "a held task ran"
-[ "$(squeue -h -r -o %r | grep -c '^JobHeld')" = 3 ] \
-  || fail "tasks 3 and 4 and the merge are not all held: $(squeue -r -o '%i %T %r')"
+[ "$(squeue -h -r -o %r | grep -c '^JobHeld')" = 4 ] \
+  || fail "tasks 3 and 4, the merge and the report are not all held: $(squeue -r -o '%i %T %r')"
 "$slurm" release --out "$scratch/out3" > "$scratch/release.log" 2>&1 \
   || fail "slurm.sh release failed: $(cat "$scratch/release.log")"
-grep -qx "release: 3 jobs and array tasks (${array3}_3 ${array3}_4 $merge3)" "$scratch/release.log" \
+grep -qx "release: 4 jobs and array tasks (${array3}_3 ${array3}_4 $merge3 $report3)" "$scratch/release.log" \
   || fail "release: $(cat "$scratch/release.log")"
 # One by one in submission order: each released job gets the next (lower) priority, so the
 # array's tasks keep a higher priority than the merge submitted after them.
@@ -215,7 +216,7 @@ for ((i = 0; i < 600; i++)); do
   sleep 0.1
 done
 "$slurm" status --out "$scratch/out3" > "$scratch/status3.log" 2>&1 \
-  || fail "the released study did not complete: $(cat "$scratch/status3.log")"
+  || fail "the released study did not complete (report included): $(cat "$scratch/status3.log")"
 
 step "4. stop the daemons by their PIDs"
 pids="$(awk '{print $2}' "$cluster/pids")"
