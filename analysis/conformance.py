@@ -38,6 +38,9 @@ import trial_records  # noqa: E402
 PROG = "conformance.py"
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 STUDY = report.STUDY
+# Where descriptors of committed results are: the study's folders and the world-family studies
+# (experiments/families/, run beside the study: analysis/families.py declares them).
+FOLDERS = STUDY + ("families",)
 EXIT_DIFFERS = 1
 EXIT_BAD_INPUT = 2
 # Fields of a resolved descriptor that do not change the experiment.
@@ -54,7 +57,7 @@ def study_descriptors(folder):
     if not os.path.isdir(folder):
         raise InputError(f"{folder}: no such descriptors directory")
     found = {}
-    for group in STUDY:
+    for group in FOLDERS:
         directory = os.path.join(folder, group)
         if not os.path.isdir(directory):
             continue
@@ -127,6 +130,11 @@ def record_differences(described, directory):
         counts[r["label"]] = counts.get(r["label"], 0) + 1
     out = []
     trials = described.get("trials")
+    problem = described.get("problem")
+    worlds = problem.get("generated") if isinstance(problem, dict) else None
+    if isinstance(worlds, list) and worlds and isinstance(trials, int):
+        # A world-family sweep: `trials` per configuration and world.
+        trials = trials * len(worlds)
     short_of = sorted({counts.get(label, 0) for label in labels if counts.get(label, 0) != trials})
     if short_of:
         out.append(f"trial records: described {trials} per configuration, recorded "
@@ -154,7 +162,7 @@ def conformance(root, descriptors, btit):
             raise InputError(f"{directory}/descriptor.json: field 'name': expected a string")
         if name not in named:
             experiments[name] = {"descriptor": None, "differences": [
-                f"no descriptor named {name!r} under {descriptors}/{{{','.join(STUDY)}}}"]}
+                f"no descriptor named {name!r} under {descriptors}/{{{','.join(FOLDERS)}}}"]}
             continue
         described = resolve(btit, named[name])
         try:

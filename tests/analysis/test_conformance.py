@@ -98,6 +98,27 @@ class Conformance(unittest.TestCase):
         self.assertEqual(len(found["benchmark"]), 1)
         self.assertIn("no descriptor named 'benchmark'", found["benchmark"][0])
 
+    def test_a_family_sweep_counts_its_trials_per_world(self):
+        os.makedirs(os.path.join(self.descriptors, "families"))
+        sweep = resolved("sweep", trials=2)
+        sweep["problem"] = {"family": "doors", "parameters": [0.8], "worlds": 3,
+                            "generated": [{"parameter": 0.8, "seed": k, "discarded": 0,
+                                           "digest": "%016x" % k} for k in (1, 2, 3)]}
+        with open(os.path.join(self.descriptors, "families", "sweep.json"), "w") as stream:
+            json.dump({"name": "sweep", "planners": [], "resolved": sweep}, stream)
+        def run(per_label):  # trial t is on world t mod 3 (experiments/README.md)
+            results_fixture.write_results(
+                os.path.join(self.results, "sweep"),
+                [{"label": label, "trial": k, "time_limit": 2.0,
+                  "world": {"family": "doors", "parameter": 0.8, "seed": k % 3 + 1}}
+                 for k in range(per_label) for label in ("A", "B")],
+                dict(sweep, problem_source="elsewhere/p.json"), packed=True)
+        run(6)  # 2 trials x 3 worlds
+        self.assertEqual(self.differences()["sweep"], [])
+        run(3)  # the second round over the 3 worlds missing
+        self.assertEqual(self.differences()["sweep"], [
+            "trial records: described 6 per configuration, recorded 3 for 'A', 'B'"])
+
     def test_check_fails_when_an_experiment_changes_either_way(self):
         self.describe("ok")
         self.describe("budget")
