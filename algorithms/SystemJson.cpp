@@ -182,14 +182,14 @@ bool namesSystemFile(const std::string& text) {
 }
 
 ResolvedSystem resolveSystem(const json& field, const std::string& source,
-                             const std::string& baseDirectory) {
+                             const std::string& baseDirectory, const std::string& name) {
   ResolvedSystem resolved;
   if (field.is_object()) {
-    resolved.system = parseSystemObject(field, source, "system");
+    resolved.system = parseSystemObject(field, source, name);
     return resolved;
   }
   if (!field.is_string()) {
-    fail(source, "system",
+    fail(source, name,
          "must be a built-in name, a system file (.json) or a system object, got " + shown(field));
   }
   const std::string text = field.get<std::string>();
@@ -200,7 +200,7 @@ ResolvedSystem resolveSystem(const json& field, const std::string& source,
     // found by the cli fuzz target) is an answer, not an exception.
     std::error_code error;
     if (!std::filesystem::is_regular_file(path, error)) {
-      fail(source, "system",
+      fail(source, name,
            "system file " + shown(field) + " not found (looked at " + path.string() +
                (error ? ": " + error.message() : "") + ")");
     }
@@ -210,7 +210,7 @@ ResolvedSystem resolveSystem(const json& field, const std::string& source,
   try {
     resolved.system = dynamics::makeSystem(text);
   } catch (const InputError& error) {
-    fail(source, "system",
+    fail(source, name,
          std::string(error.what()) + "; or give a system file (.json) or a system object");
   }
   resolved.builtin = true;

@@ -33,9 +33,10 @@ dynamics::LtiSystem loadSystemFile(const std::string& path);
 bool namesSystemFile(const std::string& text);
 
 /// A problem's "system" field: a built-in name, a system file (relative to baseDirectory) or
-/// an inline object. Throws InputError naming source and "system".
+/// an inline object. Throws InputError naming source and name (the field's name in source,
+/// "system" in a problem file, "problem.system" in a world-family sweep).
 ResolvedSystem resolveSystem(const nlohmann::json& field, const std::string& source,
-                             const std::string& baseDirectory);
+                             const std::string& baseDirectory, const std::string& name = "system");
 
 /// The system object of a system (without its bounds): what parseSystemObject reads back.
 nlohmann::json systemToJson(const dynamics::LtiSystem& system);

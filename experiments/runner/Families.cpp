@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <set>
 
 #include "algorithms/SystemJson.h"
@@ -45,45 +44,15 @@ bool isFamilyProblem(const json& problem) {
 
 FamilySystem resolveFamilySystem(const json& system, const std::string& source,
                                  const std::string& field, const std::string& baseDirectory) {
+  const algorithms::ResolvedSystem named =
+      algorithms::resolveSystem(system, source, baseDirectory, field);
   FamilySystem resolved;
-  if (system.is_object()) {
-    resolved.system = algorithms::parseSystemObject(system, source, field);
-    resolved.json = system;
-    return resolved;
-  }
-  if (!system.is_string()) {
-    throw InputError(describeInput(
-        source, field,
-        "must be a built-in name, a system file (.json) or a system object, got " + shown(system)));
-  }
-  const std::string text = system.get<std::string>();
-  if (algorithms::namesSystemFile(text)) {
-    std::filesystem::path path = text;
-    if (path.is_relative() && !baseDirectory.empty())
-      path = std::filesystem::path(baseDirectory) / path;
-    std::error_code error;  // a name the file system refuses is an answer, not an exception
-    if (!std::filesystem::is_regular_file(path, error)) {
-      throw InputError(describeInput(source, field,
-                                     "system file " + shown(system) + " not found (looked at " +
-                                         path.string() +
-                                         (error ? ": " + error.message() : std::string()) + ")"));
-    }
-    // Its own errors name the system file and its field. The file is inlined: every world's
-    // problem, and the resolved descriptor a resumed run compares, then hold the system
-    // itself, not a path that may point elsewhere tomorrow.
-    resolved.system = algorithms::loadSystemFile(path.string());
-    resolved.json = algorithms::systemToJson(resolved.system);
-    return resolved;
-  }
-  try {
-    resolved.system = dynamics::makeSystem(text);
-  } catch (const InputError& error) {
-    throw InputError(describeInput(
-        source, field,
-        std::string(error.what()) + "; or give a system file (.json) or a system object"));
-  }
-  resolved.builtin = true;
-  resolved.json = system;
+  resolved.system = named.system;
+  resolved.builtin = named.builtin;
+  // A system file is inlined: every world's problem, and the resolved descriptor a resumed run
+  // compares, then hold the system itself, not a path that may point elsewhere tomorrow.
+  const bool file = system.is_string() && !named.builtin;
+  resolved.json = file ? algorithms::systemToJson(named.system) : system;
   return resolved;
 }
 

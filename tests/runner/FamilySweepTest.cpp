@@ -45,6 +45,25 @@ std::string written(const ScratchDirectory& scratch, const json& descriptor) {
   return path;
 }
 
+// The message a sweep descriptor, its problem changed by edit, is refused with by resolving
+// and validating it (written into a scratch directory of its own), or "" when it is accepted.
+std::string refusalOf(json descriptor, const std::function<void(json&)>& edit) {
+  ScratchDirectory scratch;
+  edit(descriptor["problem"]);
+  try {
+    validateExperiment(resolveDescriptor(written(scratch, descriptor)), "sweep.json");
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+void expectRefusal(const json& descriptor, const std::function<void(json&)>& edit,
+                   const std::string& part) {
+  const std::string message = refusalOf(descriptor, edit);
+  EXPECT_NE(message.find(part), std::string::npos) << "wanted: " << part << "\ngot: " << message;
+}
+
 TEST(FamilySweep, ResolvesToItsWorldsInParameterMajorOrder) {
   ScratchDirectory scratch;
   const Experiment experiment = resolveDescriptor(written(scratch, sweep()));
@@ -96,19 +115,10 @@ TEST(FamilySweep, AReadBackExperimentRegeneratesItsWorldsAndChecksTheirDigests) 
 
 TEST(FamilySweep, BadSweepsAreRefusedByFieldAndValue) {
   const auto refusal = [](const std::function<void(json&)>& edit) {
-    ScratchDirectory scratch;
-    json descriptor = sweep();
-    edit(descriptor["problem"]);
-    try {
-      validateExperiment(resolveDescriptor(written(scratch, descriptor)), "sweep.json");
-    } catch (const InputError& error) {
-      return std::string(error.what());
-    }
-    return std::string();
+    return refusalOf(sweep(), edit);
   };
-  const auto refuses = [&](const std::function<void(json&)>& edit, const std::string& part) {
-    const std::string message = refusal(edit);
-    EXPECT_NE(message.find(part), std::string::npos) << "wanted: " << part << "\ngot: " << message;
+  const auto refuses = [](const std::function<void(json&)>& edit, const std::string& part) {
+    expectRefusal(sweep(), edit, part);
   };
   refuses([](json& p) { p["world"] = "x.json"; }, "problem.world: unknown key");
   refuses([](json& p) { p["family"] = "maze"; }, "problem.family: unknown family 'maze'");
@@ -196,25 +206,14 @@ TEST(FamilySweep, ASystemOfOnesOwnSweepsFromAFileOrInlineWithItsStateBounds) {
   EXPECT_EQ(seeds, (std::set<std::uint64_t>{5, 6}));
 
   // Refused by field: no state bounds for a system that has none of its own; a bad object.
-  const auto refusal = [&](const std::function<void(json&)>& edit) {
-    json bad = descriptor;
-    edit(bad["problem"]);
-    try {
-      validateExperiment(resolveDescriptor(written(scratch, bad)), "sweep.json");
-    } catch (const InputError& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  };
   const auto refuses = [&](const std::function<void(json&)>& edit, const std::string& part) {
-    const std::string message = refusal(edit);
-    EXPECT_NE(message.find(part), std::string::npos) << "wanted: " << part << "\ngot: " << message;
+    expectRefusal(descriptor, edit, part);
   };
   refuses([](json& p) { p.erase("state_bounds"); }, "problem.state_bounds: is required");
   refuses([](json& p) { p["system"]["R"] = {{1, 0}, {0, -1}}; }, "problem.system");
   refuses([](json& p) { p["system"] = "missing.system.json"; }, "problem.system: ");
   refuses([](json& p) { p["state_bounds"]["upper"] = {1.0}; }, "state_bounds.upper");
-  EXPECT_EQ(refusal([](json&) {}), "");
+  EXPECT_EQ(refusalOf(descriptor, [](json&) {}), "");
 }
 
 // What identifies a trial, whichever process, shard or run recorded it.
