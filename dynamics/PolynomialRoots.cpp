@@ -8,17 +8,38 @@ namespace btit::dynamics {
 // Found by isolating the roots of every derivative in turn (between two consecutive roots of
 // q', q is monotone and has at most one root). Returns how many were written to `minima`.
 int risingRoots(const double* q, int degree, double hi, double* minima) {
+  // The k-th derivative's coefficients are q_k, ..., q_degree times positive factors. From the
+  // lowest k = top at which none of those is negative (q's leading coefficient is positive),
+  // q^(k) has no root in (0, hi] and every derivative above it has none either: isolating
+  // their roots finds nothing (the values at 0 and hi of a polynomial with coefficients >= 0
+  // are >= 0, with no sign change), so the isolation starts at level top - 1 with no critical
+  // points, exactly where the whole cascade would arrive: the same roots, bit for bit, without
+  // the levels above.
+  int top = degree;
+  if (q[degree] > 0.0) {
+    while (top > 1 && q[top - 1] >= 0.0) --top;
+  }
+  const bool skip = top <= degree - 2;
+  const int deepest = skip ? top - 1 : degree - 2;  // the highest derivative used
   // derivatives[level] holds the level-th derivative's coefficients (degree - level).
   double derivatives[kMaxPolynomialCoefficients][kMaxPolynomialCoefficients];
   std::copy(q, q + degree + 1, derivatives[0]);
-  for (int level = 1; level < degree; ++level) {
+  double magnitude = 0.0;  // finite when every coefficient is
+  for (int k = 0; k <= degree; ++k) magnitude += std::abs(q[k]);
+  for (int level = 1; level <= deepest; ++level) {
     const int d = degree - level;
-    for (int k = 0; k <= d; ++k) derivatives[level][k] = derivatives[level - 1][k + 1] * (k + 1);
+    for (int k = 0; k <= d; ++k) {
+      derivatives[level][k] = derivatives[level - 1][k + 1] * (k + 1);
+      magnitude += std::abs(derivatives[level][k]);
+    }
   }
+  // With finite coefficients, Horner's scheme at 0 gives the constant coefficient (up to the
+  // sign of a zero, which no comparison below distinguishes): it is not evaluated.
+  const bool finite = std::isfinite(magnitude);
   // Roots of the quadratic (degree-2) derivative in closed form (the stable formula).
   double critical[kMaxPolynomialCoefficients];
   int count = 0;
-  {
+  if (!skip) {
     // Scaled to a largest coefficient of 1 when a coefficient is extreme: squaring one of 1e306
     // would overflow the discriminant and lose the roots. (Only then, so that the roots of real
     // problems are computed exactly as before.)
@@ -39,14 +60,15 @@ int risingRoots(const double* q, int degree, double hi, double* minima) {
   }
   double points[kMaxPolynomialCoefficients + 2];
   double values[kMaxPolynomialCoefficients + 2];
-  for (int level = degree - 3; level >= 0; --level) {
+  for (int level = skip ? top - 1 : degree - 3; level >= 0; --level) {
     const double* poly = derivatives[level];
     const int d = degree - level;
     int np = 0;
     points[np++] = 0.0;
     for (int i = 0; i < count; ++i) points[np++] = critical[i];
     points[np++] = hi;
-    for (int i = 0; i < np; ++i) values[i] = horner(poly, d, points[i]);
+    values[0] = finite ? poly[0] : horner(poly, d, 0.0);
+    for (int i = 1; i < np; ++i) values[i] = horner(poly, d, points[i]);
     int found = 0;
     for (int i = 0; i + 1 < np; ++i) {
       const bool rising = values[i] < 0.0 && values[i + 1] >= 0.0;

@@ -702,11 +702,19 @@ SteerResult Steering::minimiseByRootIsolation(Poly& p, int degree) const {
   double q[kMaxCoeffs];
   double bound = 0.0;
   double power = 1.0;
+  // (Dividing by -q0 = p0 = 1, as costPolynomial writes it, changes nothing: skipped. The
+  // largest |q_k / q_K| is the largest |q_k| over |q_K|, division being monotone.)
   for (int k = 0; k <= degree; ++k) {
-    q[k] = (k - 1) * p[k] * power / -q0;
+    q[k] = -q0 == 1.0 ? (k - 1) * p[k] * power : (k - 1) * p[k] * power / -q0;
     power *= sigma;
   }
-  for (int k = 0; k < degree; ++k) bound = std::max(bound, std::abs(q[k] / q[degree]));
+  if (std::isfinite(q[degree])) {
+    double largest = 0.0;
+    for (int k = 0; k < degree; ++k) largest = std::max(largest, std::abs(q[k]));
+    bound = largest / std::abs(q[degree]);
+  } else {
+    for (int k = 0; k < degree; ++k) bound = std::max(bound, std::abs(q[k] / q[degree]));
+  }
   bound += 1.0;
 
   double roots[kMaxCoeffs];

@@ -2,8 +2,15 @@
 // bounds, for every built-in model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "SteeringTestUtil.h"
 #include "dynamics/Steering.h"
@@ -212,6 +219,62 @@ TEST(SteeringQuarticPath, DoubleIntegratorSolverAgreesWithRootIsolation) {
       ASSERT_NEAR(fast.tau, generic.tau, 1e-7 * generic.tau) << name << " pair " << trial;
     }
   }
+}
+
+}  // namespace
+}  // namespace btit::dynamics
+
+namespace btit::dynamics {
+namespace {
+
+double hexDouble(const nlohmann::json& value) {
+  return std::strtod(value.get<std::string>().c_str(), nullptr);
+}
+
+std::string hex(double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%a", value);
+  return text;
+}
+
+TEST(SteeringBits, TheResultsOfTheStudysBuildBitForBit) {
+  // tests/dynamics/data/steering_bits.json holds tau* and cost of random pairs as btit v0.3.0
+  // (the build of the committed study) computed them (make_steering_bits.py). Speed-ups of
+  // steering since then skip only work whose outcome is known (derivatives proved to have no
+  // root in risingRoots, a division by 1): every result must stay the same double. Counted from
+  // the pairs' cost polynomials: how many take the shortcut, so that the comparison covers it.
+  std::ifstream file(std::string(BTIT_SOURCE_DIR) + "/tests/dynamics/data/steering_bits.json");
+  ASSERT_TRUE(file) << "steering_bits.json";
+  const auto data = nlohmann::json::parse(file);
+  int levelsSkipped = 0;
+  int compared = 0;
+  for (const auto& [name, pairs] : data.at("systems").items()) {
+    const Steering steering(makeSystem(name));
+    const int n = steering.system().stateDimension();
+    for (const auto& pair : pairs) {
+      std::vector<double> x0(n);
+      std::vector<double> x1(n);
+      for (int i = 0; i < n; ++i) {
+        x0[i] = hexDouble(pair.at("from").at(i));
+        x1[i] = hexDouble(pair.at("to").at(i));
+      }
+      const SteerResult result = steering.solve(x0.data(), x1.data());
+      EXPECT_EQ(hex(result.tau), hex(hexDouble(pair.at("tau")))) << name << " pair " << compared;
+      EXPECT_EQ(hex(result.cost), hex(hexDouble(pair.at("cost")))) << name << " pair " << compared;
+      ++compared;
+      double p[Steering::kMaxCostCoefficients];
+      const int degree = steering.costPolynomial(x0.data(), x1.data(), p);
+      if (degree > 4) {  // (the double integrators take the quartic solver)
+        // No coefficient (k - 1) p_k negative from k = top on, with top <= degree - 2.
+        int top = degree;
+        while (top > 1 && (top - 2) * p[top - 1] >= 0.0) --top;
+        levelsSkipped += top <= degree - 2;
+      }
+    }
+  }
+  std::printf("%d pairs; derivative levels skipped in %d\n", compared, levelsSkipped);
+  EXPECT_GE(compared, 1000);
+  EXPECT_GE(levelsSkipped, 50);
 }
 
 }  // namespace
