@@ -36,8 +36,13 @@ inline void hornerWithDerivative(const double* a, int degree, double x, double& 
 // by half or less for three steps in a row (far from a root of a degree-K polynomial, Newton
 // only shrinks x by about (K - 1) / K), the bracket is bisected instead, geometrically when it
 // spans orders of magnitude, since brackets from Cauchy's bound can be many decades wide.
-inline double bracketedRoot(const double* a, int degree, double lo, double hi, double fLo,
-                            double start = std::numeric_limits<double>::quiet_NaN()) {
+// bracketedRootBy is the same with the polynomial's value and slope at x given by
+// evaluate(x, value, slope), which must compute exactly what hornerWithDerivative(a, degree, ...)
+// computes (a caller that knows some coefficients can skip work on them); a and degree still
+// give the lower root bound of a bracket from 0.
+template <typename Evaluate>
+double bracketedRootBy(const double* a, int degree, Evaluate evaluate, double lo, double hi,
+                       double fLo, double start = std::numeric_limits<double>::quiet_NaN()) {
   const bool increasing = fLo < 0.0;
   if (lo == 0.0) {
     // From 0 neither bisection is geometric, and a root 1e-75 in a bracket of 1e150 (a cost
@@ -64,7 +69,7 @@ inline double bracketedRoot(const double* a, int degree, double lo, double hi, d
   for (int iteration = 0; iteration < 400; ++iteration) {
     double f = 0.0;
     double df = 0.0;
-    hornerWithDerivative(a, degree, x, f, df);
+    evaluate(x, f, df);
     if (f == 0.0) return x;
     if ((f < 0.0) == increasing) {
       lo = x;
@@ -98,6 +103,14 @@ inline double bracketedRoot(const double* a, int degree, double lo, double hi, d
     x = next;
   }
   return x;
+}
+
+inline double bracketedRoot(const double* a, int degree, double lo, double hi, double fLo,
+                            double start = std::numeric_limits<double>::quiet_NaN()) {
+  const auto horner = [a, degree](double x, double& value, double& slope) {
+    hornerWithDerivative(a, degree, x, value, slope);
+  };
+  return bracketedRootBy(a, degree, horner, lo, hi, fLo, start);
 }
 
 /// The roots in (0, hi) at which q (degree 2..kMaxPolynomialCoefficients - 1, q(0) < 0) changes

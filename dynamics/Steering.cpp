@@ -659,6 +659,24 @@ SteerResult Steering::minimiseQuartic(double p2, double p3, double p4) {
   // Every positive root r has r^4 = a r^2 + b r + c <= 3 max(a r^2, |b| r, c), hence:
   const double hi =
       std::max({std::sqrt(3.0 * a), std::cbrt(3.0 * std::abs(b)), std::sqrt(std::sqrt(3.0 * c))});
+  // T's value and slope as hornerWithDerivative(T, 4, ...) computes them, without its first
+  // step on T's known coefficients 1 and 0 (at x > 0 it gives slope 1 and value x exactly; then
+  // slope x + x, which is 2x exactly): the same doubles through a shorter chain of dependent
+  // operations. Every x an iteration takes lies in (0, hi]; an infinite bound (overflowing
+  // coefficients) takes the general evaluation, whose inf and NaN this would not reproduce.
+  const auto quartic = [a, b, c](double x, double& value, double& slope) {
+    double v = x * x + -a;
+    double d = (x + x) * x + v;
+    const double v1 = v * x + -b;
+    d = d * x + v1;
+    value = v1 * x + -c;
+    slope = d;
+  };
+  const bool finiteBound = std::isfinite(hi);
+  const auto rootOfT = [&](double lo, double up, double fLo, double start) {
+    return finiteBound ? bracketedRootBy(T, 4, quartic, lo, up, fLo, start)
+                       : bracketedRoot(T, 4, lo, up, fLo, start);
+  };
   if (b < 0.0) {
     const double ti = std::sqrt(a / 6.0);
     const double slopeAtTi = horner(dT, 3, ti);
@@ -666,12 +684,12 @@ SteerResult Steering::minimiseQuartic(double p2, double p3, double p4) {
       const double ta = bracketedRoot(dT, 3, 0.0, ti, -b);
       const double peak = horner(T, 4, ta);
       if (peak > 0.0) {
-        const double r1 = bracketedRoot(T, 4, 0.0, ta, -c);
+        const double r1 = rootOfT(0.0, ta, -c, std::numeric_limits<double>::quiet_NaN());
         SteerResult best{r1, cost(r1)};
         const double tb = bracketedRoot(dT, 3, ti, hi, slopeAtTi);
         const double trough = horner(T, 4, tb);
         if (trough < 0.0) {
-          const double r3 = bracketedRoot(T, 4, tb, hi, trough, hi);
+          const double r3 = rootOfT(tb, hi, trough, hi);
           const double c3 = cost(r3);
           if (c3 < best.cost) best = {r3, c3};
         }
@@ -680,7 +698,7 @@ SteerResult Steering::minimiseQuartic(double p2, double p3, double p4) {
     }
   }
   // Newton from the bound's side: on the convex part it descends monotonically onto the root.
-  const double r = bracketedRoot(T, 4, 0.0, hi, -c, hi);
+  const double r = rootOfT(0.0, hi, -c, hi);
   return {r, cost(r)};
 }
 
