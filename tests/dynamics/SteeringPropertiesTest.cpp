@@ -241,8 +241,10 @@ TEST(SteeringBits, TheResultsOfTheStudysBuildBitForBit) {
   // tests/dynamics/data/steering_bits.json holds tau* and cost of random pairs as btit v0.3.0
   // (the build of the committed study) computed them (make_steering_bits.py). Speed-ups of
   // steering since then skip only work whose outcome is known (derivatives proved to have no
-  // root in risingRoots, a division by 1): every result must stay the same double. Counted from
-  // the pairs' cost polynomials: how many take the shortcut, so that the comparison covers it.
+  // root in risingRoots, a division by 1, Horner's step on the quartic's coefficients 1 and 0):
+  // every result must stay the same double. Counted from the pairs' cost polynomials: how many
+  // take risingRoots' shortcut, so that the comparison covers it (every DI pair takes the
+  // quartic's).
   std::ifstream file(std::string(BTIT_SOURCE_DIR) + "/tests/dynamics/data/steering_bits.json");
   ASSERT_TRUE(file) << "steering_bits.json";
   const auto data = nlohmann::json::parse(file);
