@@ -213,9 +213,11 @@ def table(experiments, study, model):
 
 def spent(root):
     """What a study that ran used: its trials, core-hours (the sum of the trials' wall times:
-    each trial has a core to itself), and the span from the first run's start to the last run's
-    end in the experiments' machine.json (UTC)."""
-    starts, ends, seconds, count = [], [], 0.0, 0
+    each trial has a core to itself), the span from the first run's start to the last run's
+    end in the experiments' machine.json (UTC), and how much of that span had a run going (the
+    union of the runs' windows: the gaps of a study that stopped and resumed left out). A run
+    cut off by a stop records no end; it is counted and named, not guessed."""
+    starts, ends, seconds, count, windows, cut_off = [], [], 0.0, 0, [], 0
     for entry in sorted(os.listdir(root)):
         directory = os.path.join(root, entry)
         if not os.path.isfile(os.path.join(directory, "descriptor.json")):
@@ -232,15 +234,38 @@ def spent(root):
             if isinstance(run, dict) and run.get("started") and run.get("finished"):
                 starts.append(run["started"])  # ISO 8601 UTC: ordered as text
                 ends.append(run["finished"])
+                windows.append((utc(path, run["started"]), utc(path, run["finished"])))
+            elif isinstance(run, dict) and run.get("started"):
+                cut_off += 1
     if not count:
         raise InputError(f"{root}: no trials recorded")
     text = f"{count} trials, {seconds / 3600:.2f} core-hours (the sum of their wall times)"
     if starts:
-        first = datetime.datetime.strptime(min(starts), "%Y-%m-%dT%H:%M:%SZ")
-        last = datetime.datetime.strptime(max(ends), "%Y-%m-%dT%H:%M:%SZ")
+        first, last = utc("", min(starts)), utc("", max(ends))
+        going, reach = 0.0, None  # the union of the windows, swept in order of their starts
+        for start, end in sorted(windows):
+            if reach is None or start > reach:
+                going += (end - start).total_seconds()
+                reach = end
+            elif end > reach:
+                going += (end - reach).total_seconds()
+                reach = end
         text += (f"; ran from {min(starts)} to {max(ends)}: "
-                 f"{(last - first).total_seconds() / 3600:.2f} h wall")
+                 f"{(last - first).total_seconds() / 3600:.2f} h wall, "
+                 f"{going / 3600:.2f} h of it with a run going")
+        if cut_off:
+            text += (f" ({cut_off} run{'s' if cut_off > 1 else ''} cut off by a stop "
+                     f"{'have' if cut_off > 1 else 'has'} no end and "
+                     f"{'are' if cut_off > 1 else 'is'} not in that figure)")
     return text
+
+
+def utc(path, stamp):
+    try:
+        return datetime.datetime.strptime(stamp, "%Y-%m-%dT%H:%M:%SZ")
+    except (TypeError, ValueError):
+        raise InputError(f"{path}: runs[].started/finished: expected a UTC time like "
+                         f"2026-12-24T10:00:00Z, got {stamp!r}") from None
 
 
 def readme_with(text, lines):

@@ -11,13 +11,17 @@
 #   scripts/slurm-local.sh env    [--dir DIR]     # prints: export SLURM_CONF=DIR/slurm.conf
 #
 # start: munged (as user munge, on DIR's key and socket), slurmctld, slurmd, then waits until
-# the node is idle (at most 30 s) and prints the line to eval (`eval "$(... env)"`). --ports P:
-# slurmctld on P, slurmd on P + 1 (default: two free ports). --owner PID: a watchdog stops the
-# cluster as soon as process PID is gone (a test killed by a timeout leaves no daemons).
-# Exit 1, with the reason and the daemons' log tails, when the cluster does not come up.
+# the node is up (at most 30 s: idle, or already running jobs of a queue found in DIR's state)
+# and prints the line to eval (`eval "$(... env)"`). --ports P: slurmctld on P, slurmd on P + 1
+# (default: DIR's earlier ports when both are free, else two free ports). --owner PID: a
+# watchdog stops the cluster as soon as process PID is gone (a test killed by a timeout leaves
+# no daemons). start never cancels a job: after a machine stop (daemons gone without `stop`) it
+# resumes the queue saved in DIR, and when the cluster does not come up it stops only the
+# daemons it started, so the queue is there for the next start. Exit 1, with the reason and
+# the daemons' log tails, when the cluster does not come up.
 # stop: cancels every job, waits for their processes, then SIGTERM to slurmd, slurmctld and
-# munged by their recorded PIDs (SIGKILL after 10 s), and the watchdog. DIR is kept (a later
-# start resumes its queue); remove it yourself. status: the daemons' PIDs, sinfo and squeue.
+# munged by their recorded PIDs (SIGKILL after 10 s), and the watchdog. DIR is kept; remove it
+# yourself. status: the daemons' PIDs, sinfo and squeue.
 # DIR defaults to $BTIT_SLURM_DIR or /tmp/btit-slurm.
 set -euo pipefail
 
@@ -57,8 +61,8 @@ fail() {
   for log in "$dir/log/munged.log" "$dir/log/slurmctld.log" "$dir/log/slurmd.log"; do
     if [ -s "$log" ]; then echo "--- last lines of $log" >&2; tail -n 8 "$log" >&2; fi
   done
-  # A cluster that did not come up is not left half running.
-  if [ "$starting" = 1 ]; then do_stop; fi
+  # A cluster that did not come up is not left half running; its queue is kept (no scancel).
+  if [ "$starting" = 1 ]; then stop_daemons; fi
   exit 1
 }
 
@@ -120,12 +124,20 @@ job_processes() {
   done | sort -u
 }
 
-do_stop() {
+# The watchdog and the daemons, by their recorded PIDs; jobs and their processes are left alone
+# (slurmctld saves the queue in DIR/state; a later start resumes it).
+stop_daemons() {
   local watchdog
   watchdog="$(live_pid watchdog)"
   if [ -n "$watchdog" ] && [ "$watchdog" != "${BTIT_SLURM_WATCHDOG:-}" ]; then
     kill -TERM "$watchdog" 2>/dev/null || true
   fi
+  stop_daemon slurmd
+  stop_daemon slurmctld
+  stop_daemon munged
+}
+
+do_stop() {
   if [ -n "$(live_pid slurmctld)" ]; then
     # Jobs first: their processes outlive scancel by a few seconds under proctrack/linuxproc.
     local jobs
@@ -147,9 +159,7 @@ do_stop() {
   for pid in $(job_processes); do
     kill -KILL "$pid" 2>/dev/null || true
   done
-  stop_daemon slurmd
-  stop_daemon slurmctld
-  stop_daemon munged
+  stop_daemons
 }
 
 # A daemon's PID from the file it writes once it has forked (at most 10 s later).
@@ -164,11 +174,26 @@ record_pid() {
   echo "$name $pid" >> "$pids"
 }
 
+# Two consecutive free ports, slurmctld's and slurmd's: $1 and $1 + 1 when both are free (the
+# ports of DIR's earlier cluster, so the jobs it left running still reach it), else any two.
 free_ports() {
-  /usr/bin/python3 - <<'EOF'
-import socket
+  /usr/bin/python3 - "${1:-}" <<'EOF'
+import socket, sys
 sockets = []
-# Two consecutive free ports: slurmctld's and slurmd's.
+def free(port):
+    s = socket.socket()
+    # As the daemons bind: a port whose last connections linger in TIME_WAIT is free.
+    s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        s.bind(("127.0.0.1", port))
+    except OSError:
+        return False
+    finally:
+        s.close()
+    return True
+if sys.argv[1] and 1024 <= int(sys.argv[1]) < 65535 and all(free(int(sys.argv[1]) + i) for i in (0, 1)):
+    print(sys.argv[1])
+    sys.exit(0)
 for _ in range(200):
     s = socket.socket()
     s.bind(("127.0.0.1", 0))
@@ -196,7 +221,9 @@ do_start() {
     echo "export SLURM_CONF=$conf"
     return 0
   fi
-  do_stop  # whatever part of an earlier cluster in DIR is left
+  # Whatever daemons of an earlier cluster in DIR are left; not its jobs (a partial cluster's
+  # queue, and the processes of jobs still running under a slurmstepd, are what start resumes).
+  stop_daemons
   : > "$pids"
   rm -f "$dir/run/munged.pid" "$dir/run/slurmctld.pid" "$dir/run/slurmd.pid"
   starting=1
@@ -220,7 +247,7 @@ do_start() {
     || fail "munge credentials do not round-trip through $dir/run/munge.socket"
 
   if [ -z "$ports" ]; then
-    ports="$(free_ports)"
+    ports="$(free_ports "$(sed -n 's/^SlurmctldPort=\([0-9][0-9]*\)$/\1/p' "$conf" 2>/dev/null | head -n 1)")"
     [ -n "$ports" ] || fail "no two consecutive free TCP ports found"
   fi
   local host node memory
@@ -264,13 +291,15 @@ EOF
   record_pid slurmctld "$dir/run/slurmctld.pid"
   slurmd || fail "slurmd did not start"
   record_pid slurmd "$dir/run/slurmd.pid"
-  local tenths=300 state=""
+  # Up: idle, or (a queue recovered from DIR/state starts at once) running jobs. A trailing
+  # '*' (not responding), down, drained or unknown is not up.
+  local tenths=300 state="" up=0
   while [ "$tenths" -gt 0 ]; do
     state="$(sinfo -h -o %T 2>/dev/null || true)"
-    [ "$state" = idle ] && break
+    case "$state" in idle|mixed|allocated|completing) up=1; break ;; esac
     sleep 0.1; tenths=$((tenths - 1))
   done
-  [ "$state" = idle ] || fail "the node did not become idle in 30 s (sinfo: '${state:-no answer}')"
+  [ "$up" = 1 ] || fail "the node did not come up in 30 s (sinfo: '${state:-no answer}')"
   if [ -n "$owner" ]; then
     # The watchdog: stops the cluster once the owner is gone; ends when slurmctld has ended.
     setsid bash -c '

@@ -416,9 +416,10 @@ print(d["name"], system if isinstance(system, str) and " " not in system else "?
     echo "allow_mixed=$allow_mixed"
   } > "$wdir/experiment.env"
 
-  # Shards to run: not complete and not queued.
-  queued="$(active_jobs "$wdir" | awk '$1 ~ /_/ {sub(/.*_/, "", $1); print $1}')"
-  waiting_on="$(active_jobs "$wdir" | awk '{sub(/_.*/, "", $1); print $1}' | sort -u | tr '\n' ':' | sed 's/:$//')"
+  # Shards to run: not complete and not queued. (squeue -r lists an array's tasks as ID_TASK;
+  # an id without a task is a merge job.)
+  active="$(active_jobs "$wdir")"
+  queued="$(awk '$1 ~ /_/ {sub(/.*_/, "", $1); print $1}' <<< "$active")"
   todo=()
   for ((i = 1; i <= n; i++)); do
     if [ -f "$wdir/shard-$i/descriptor.json" ] \
@@ -427,6 +428,21 @@ print(d["name"], system if isinstance(system, str) and " " not in system else "?
     fi
     grep -qx "$i" <<< "$queued" || todo+=("$i")
   done
+  if [ "${#todo[@]}" -gt 0 ]; then
+    # A merge job still pending from an earlier submission runs when its own array ends, before
+    # the shards submitted now are done, and merges an incomplete set (or, held, never runs and
+    # keeps the new merge waiting): it is cancelled, the new merge replaces it.
+    superseded="$(awk '$1 !~ /_/ && $2 == "PENDING" {print $1}' <<< "$active" | tr '\n' ' ' | sed 's/ $//')"
+    if [ -n "$superseded" ]; then
+      if [ "$dry_run" = 0 ]; then
+        # shellcheck disable=SC2086
+        scancel $superseded || die "scancel $superseded failed"
+      fi
+      echo "$name: merge job $superseded of an earlier submission cancelled (superseded by the new merge)" >&2
+      active="$(grep -vxE "($(tr ' ' '|' <<< "$superseded")) .*" <<< "$active" || true)"
+    fi
+  fi
+  waiting_on="$(awk 'NF {sub(/_.*/, "", $1); print $1}' <<< "$active" | sort -u | tr '\n' ':' | sed 's/:$//')"
   job_script "$wdir/task.sh" "exec $(q "$btit") run $(q "$descriptor") --out $(q "$wdir")/shard-\"\$SLURM_ARRAY_TASK_ID\" --jobs 1 --shard \"\$SLURM_ARRAY_TASK_ID/$n\" --progress lines ${overrides[*]}"
   job_script "$wdir/merge.sh" "exec $(q "$self") collect $(q "$wdir")"
   after=()

@@ -13,6 +13,7 @@
 
 #include "common/Error.h"
 #include "experiments/cli/Commands.h"
+#include "experiments/runner/Version.h"
 
 namespace {
 
@@ -61,7 +62,7 @@ const std::map<std::string, Command>& commands() {
 }
 
 void printUsage(std::ostream& out) {
-  out << "usage: btit COMMAND [ARGS]\n\ncommands:\n";
+  out << "usage: btit COMMAND [ARGS]\n       btit --version\n\ncommands:\n";
   for (const auto& [name, command] : commands()) out << "  " << command.summary << "\n";
 }
 
@@ -75,6 +76,15 @@ int btit::cli::main(int argc, char** argv) {
   const std::string name = argv[1];
   if (name == "help" || name == "--help" || name == "-h") {
     printUsage(std::cout);
+    return 0;
+  }
+  if (name == "--version" || name == "version") {
+    // The string trial records carry: the project version and the build's git description.
+    if (argc > 2) {
+      std::cerr << "btit --version: error: takes no arguments, got '" << argv[2] << "'\n";
+      return 2;
+    }
+    std::cout << "btit " << btit::runner::versionString() << "\n";
     return 0;
   }
   const auto found = commands().find(name);

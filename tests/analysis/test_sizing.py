@@ -81,7 +81,27 @@ class Spent(unittest.TestCase):
         os.makedirs(os.path.join(root, "figures"))  # not an experiment
         self.assertEqual(sizing.spent(root),
                          "5 trials, 2.00 core-hours (the sum of their wall times); ran from "
-                         "2026-12-24T10:00:00Z to 2026-12-24T12:30:00Z: 2.50 h wall")
+                         "2026-12-24T10:00:00Z to 2026-12-24T12:30:00Z: 2.50 h wall, "
+                         "2.50 h of it with a run going")
+
+    def test_wall_with_a_run_going_leaves_out_the_gaps_and_counts_cut_off_runs(self):
+        root = tempfile.mkdtemp()
+        write_experiment(root, "a-dir", "double_integrator_2d", 2.0, [(3600.0, 1024)])
+        write_experiment(root, "b-dir", "double_integrator_2d", 2.0, [(3600.0, 1024)])
+        # a: 10:00-11:00 and, overlapping b, 10:30-11:30; a gap to 13:00 (a stop); b: 13:00-14:00
+        # and one run cut off by a stop (no end: not in the windows, but counted).
+        runs = {"a-dir": [{"started": "2026-12-24T10:00:00Z", "finished": "2026-12-24T11:00:00Z"},
+                          {"started": "2026-12-24T13:00:00Z", "finished": "2026-12-24T14:00:00Z"}],
+                "b-dir": [{"started": "2026-12-24T10:30:00Z", "finished": "2026-12-24T11:30:00Z"},
+                          {"started": "2026-12-24T13:30:00Z", "finished": None}]}
+        for name, entries in runs.items():
+            with open(os.path.join(root, name, "machine.json"), "w") as f:
+                json.dump({"runs": entries}, f)
+        self.assertEqual(sizing.spent(root),
+                         "2 trials, 2.00 core-hours (the sum of their wall times); ran from "
+                         "2026-12-24T10:00:00Z to 2026-12-24T14:00:00Z: 4.00 h wall, "
+                         "2.50 h of it with a run going (1 run cut off by a stop has no end "
+                         "and is not in that figure)")
 
 
 class Committed(unittest.TestCase):

@@ -5,6 +5,7 @@
 
 #include "CliTestUtil.h"
 #include "dynamics/Steering.h"
+#include "experiments/runner/Version.h"
 
 namespace btit::testing {
 namespace {
@@ -42,6 +43,18 @@ TEST(SteerCommand, AtPrintsStateAndControlOnTheTrajectory) {
   for (int i = 0; i < 10; ++i) EXPECT_EQ(state[i], trajectory.state(1.25)(i));
   for (int l = 0; l < 3; ++l) EXPECT_EQ(control[l], trajectory.control(1.25)(l));
   EXPECT_EQ(json.at("t").get<double>(), 1.25);
+}
+
+TEST(Version, PrintsTheStringTrialRecordsCarry) {
+  const CommandResult run = runBtit("--version");
+  ASSERT_EQ(run.status, 0) << run.err;
+  // The same text a trial record's btit_version holds ("0.3.0 (git v0.3.0-4-gabc)").
+  EXPECT_EQ(run.out, "btit " + runner::versionString() + "\n");
+  EXPECT_NE(run.out.find(" (git "), std::string::npos) << run.out;
+  EXPECT_TRUE(run.err.empty()) << run.err;
+  const CommandResult extra = runBtit("--version now");
+  EXPECT_EQ(extra.status, 2);
+  EXPECT_NE(extra.err.find("takes no arguments, got 'now'"), std::string::npos) << extra.err;
 }
 
 struct BadInput {

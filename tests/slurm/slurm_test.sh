@@ -14,7 +14,15 @@
 #      submits no job and leaves its results alone, and one after a shard changed merges again;
 #   3. holds the pending jobs of a third submission, checks that none starts when the machine
 #      goes idle, releases them and checks they keep their submission order and complete;
-#   4. stops the daemons by their recorded PIDs and checks that they are gone.
+#   3b. holds a fourth submission, cancels its held task 4 (it leaves the queue) and submits
+#      again: the held merge of the first submission is cancelled (it would merge without shard
+#      4, or stay held and block the new merge), only shard 4 is submitted, and after the
+#      release the set is complete;
+#   4. a machine stop: kills every process of the cluster outright (its daemons and the two
+#      running tasks, SIGKILL, as the end of a session does) and starts the cluster again on the
+#      same directory: the start succeeds although the recovered node is busy, cancels nothing,
+#      the tasks that were pending run, and a resubmission completes the trial set;
+#   5. stops the daemons by their recorded PIDs and checks that they are gone.
 # Fails, with the reason, when Slurm cannot start. An EXIT trap (and the cluster's watchdog, if
 # this script is killed outright) stops the daemons.
 #
@@ -39,7 +47,7 @@ cleanup() {
       [ -s "$log" ] && { echo "--- $log"; tail -n 20 "$log"; }
     done >&2 || true
   fi
-  rm -rf "$scratch"
+  [ -n "${BTIT_KEEP_SCRATCH:-}" ] || rm -rf "$scratch"
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
@@ -66,9 +74,10 @@ step "serial run"
 
 # Compares two results directories' trial sets: (label, trial, seed) of every trial, and the
 # first and final costs of the batch-limited configurations (max_batches set), which stop
-# after the same iterations whatever the process, shard and machine load.
+# after the same iterations whatever the process, shard and machine load. With a third
+# argument `seeds`, the trial sets alone (a run whose faults hung some trials).
 same_trials() {
-  "$py" - "$1" "$2" <<'EOF'
+  "$py" - "$1" "$2" "${3:-costs}" <<'EOF'
 import json, sys
 def read(directory):
     records = [json.loads(line) for line in open(directory + "/trials.jsonl")]
@@ -79,6 +88,11 @@ def read(directory):
 a, b = read(sys.argv[1]), read(sys.argv[2])
 if {k: r["seed"] for k, r in a.items()} != {k: r["seed"] for k, r in b.items()}:
     sys.exit(f"different trials or seeds: {sorted(set(a) ^ set(b))}")
+if sys.argv[3] == "seeds":
+    if len(a) != 24:
+        sys.exit(f"{len(a)} trials, expected 24")
+    print(f"{len(a)} trials, the same labels, trials and seeds")
+    sys.exit(0)
 limited = 0
 for key, record in a.items():
     if int(record["parameters"].get("max_batches") or 0) == 0:
@@ -218,7 +232,127 @@ done
 "$slurm" status --out "$scratch/out3" > "$scratch/status3.log" 2>&1 \
   || fail "the released study did not complete (report included): $(cat "$scratch/status3.log")"
 
-step "4. stop the daemons by their PIDs"
+step "3b. a held task cancelled, submitted again: the held merge is replaced"
+BTIT_RUNNER_FAULT='hang:EIT*:0,hang:EIT*:1' "$slurm" submit "$descriptor" --out "$scratch/out5" \
+  --shards 4 --no-report > "$scratch/submit5.log" 2>&1 || fail "slurm.sh submit failed: $(cat "$scratch/submit5.log")"
+work5="$scratch/out5.slurm/slurm-array"
+array5="$(sed -n 1p "$work5/jobs")"
+merge5="$(sed -n 2p "$work5/jobs")"
+for ((i = 0; i < 300; i++)); do
+  [ "$(squeue -h -t R -o %i | wc -l)" = 2 ] && break
+  sleep 0.1
+done
+[ "$(squeue -h -t R -o %i | wc -l)" = 2 ] || fail "tasks 1 and 2 did not start: $(squeue)"
+"$slurm" hold --out "$scratch/out5" > "$scratch/hold5.log" 2>&1 \
+  || fail "slurm.sh hold failed: $(cat "$scratch/hold5.log")"
+scancel "${array5}_4"
+for ((i = 0; i < 100; i++)); do
+  squeue -h -r -o %i | grep -qx "${array5}_4" || break
+  sleep 0.1
+done
+! squeue -h -r -o %i | grep -qx "${array5}_4" || fail "task 4 is still queued after its scancel: $(squeue -r)"
+"$slurm" submit "$descriptor" --out "$scratch/out5" --no-report > "$scratch/resubmit5.log" 2>&1 \
+  || fail "the resubmission failed: $(cat "$scratch/resubmit5.log")"
+grep -q "merge job $merge5 of an earlier submission cancelled" "$scratch/resubmit5.log" \
+  && grep -q "shards 4 of 4 submitted" "$scratch/resubmit5.log" \
+  || fail "the resubmission did not replace merge $merge5 and submit shard 4 alone: $(cat "$scratch/resubmit5.log")"
+[ "$(squeue -h -t all -j "$merge5" -o %T)" = CANCELLED ] \
+  || fail "the superseded merge $merge5 is '$(squeue -h -t all -j "$merge5" -o %T)', not cancelled"
+"$slurm" release --out "$scratch/out5" > "$scratch/release5.log" 2>&1 \
+  || fail "slurm.sh release failed: $(cat "$scratch/release5.log")"
+for ((i = 0; i < 600; i++)); do
+  [ -z "$(squeue -h -o %i)" ] && break
+  sleep 0.1
+done
+[ -z "$(squeue -h -o %i)" ] || fail "jobs still queued 60 s after the release: $(squeue)"
+grep -q "^complete" "$work5/collect.status" || fail "collect.status: $(cat "$work5/collect.status")"
+# The faults hung two trials (they ran out their deadline unsolved): the trial set, not costs.
+same_trials "$scratch/out5/slurm-array" "$scratch/serial" seeds \
+  || fail "after the replaced merge the trial set differs from the serial run's"
+
+step "4. a machine stop, then start again on the same directory"
+# A 20 s budget (another experiment, hence another root): the hung trials hold tasks 1 and 2
+# for 21 s, long enough for slurmctld to save its state with them running. One minute per
+# task: a task killed with the machine stays "running" in the recovered queue until Slurm
+# gives up on it, at the latest at its time limit.
+BTIT_RUNNER_FAULT='hang:EIT*:0,hang:EIT*:1' "$slurm" submit "$descriptor" --out "$scratch/out4" \
+  --shards 4 --time 20 --time-limit 1 --no-report > "$scratch/submit4.log" 2>&1 \
+  || fail "slurm.sh submit failed: $(cat "$scratch/submit4.log")"
+work4="$scratch/out4.slurm/slurm-array"
+array4="$(sed -n 1p "$work4/jobs")"
+merge4="$(sed -n 2p "$work4/jobs")"
+for ((i = 0; i < 300; i++)); do  # tasks 1 and 2 run (their first trial hangs for 6 s)
+  [ "$(squeue -h -t R -o %i | wc -l)" = 2 ] && break
+  sleep 0.1
+done
+[ "$(squeue -h -t R -o %i | wc -l)" = 2 ] || fail "tasks 1 and 2 did not start: $(squeue)"
+# slurmctld saves its state a few seconds after a change (a submission in the last seconds
+# before a machine stop is lost, and submitting again puts it back): wait for a save made
+# after both tasks were running.
+running_since="$(date +%s.%N)"
+for ((i = 0; i < 150; i++)); do
+  "$py" -c 'import os, sys; sys.exit(os.stat(sys.argv[1]).st_mtime <= float(sys.argv[2]))' \
+    "$cluster/state/job_state" "$running_since" 2> /dev/null && break
+  sleep 0.1
+done
+[ "$(squeue -h -t R -o %i | wc -l)" = 2 ] || fail "tasks 1 and 2 ended before slurmctld saved its state: $(squeue)"
+pending4="$(squeue -h -r -t PD -o %i | sort | tr '\n' ' ')"
+[ "$pending4" = "$(printf '%s\n' "${array4}_3" "${array4}_4" "$merge4" | sort | tr '\n' ' ')" ] \
+  || fail "expected tasks 3, 4 and the merge pending, got '$pending4'"
+# Everything the cluster runs: the jobs' processes (their environment names this cluster), the
+# slurmstepd above each, the daemons and the watchdog.
+victims="$(awk '{print $2}' "$cluster/pids")"
+for pid in $(grep -lzxF "SLURM_CONF=$SLURM_CONF" /proc/[0-9]*/environ 2> /dev/null | cut -d/ -f3); do
+  [ "$pid" != $$ ] && [ "$pid" != "$BASHPID" ] || continue
+  grep -qz '^SLURM_JOB_ID=' "/proc/$pid/environ" 2> /dev/null || continue
+  victims+=" $pid $(awk '{print $4}' "/proc/$pid/stat" 2> /dev/null || true)"
+done
+for pid in $victims; do
+  case "$(cat "/proc/$pid/comm" 2> /dev/null || true)" in
+    munged|slurmctld|slurmd|slurmstepd|bash|btit|slurm-local.sh) kill -KILL "$pid" 2> /dev/null || true ;;
+  esac
+done
+for ((i = 0; i < 100; i++)); do
+  left=""
+  for pid in $victims; do
+    state="$(sed 's/.*) //' "/proc/$pid/stat" 2> /dev/null | cut -d' ' -f1 || true)"
+    [ -z "$state" ] || [ "$state" = Z ] || left+=" $pid"
+  done
+  [ -z "$left" ] && break
+  sleep 0.1
+done
+[ -z "$left" ] || fail "processes$left outlived SIGKILL"
+environment="$("$local_sh" start --dir "$cluster" --owner $$ 2> "$scratch/restart.log")" \
+  || fail "start after a machine stop failed: $(cat "$scratch/restart.log")"
+eval "$environment"
+# Nothing cancelled: the tasks that were pending are queued, running or done, not cancelled.
+for id in ${array4}_3 ${array4}_4 $merge4; do
+  state="$(squeue -h -t all -j "$id" -o %T 2> /dev/null | head -n 1 || true)"
+  case "$state" in
+    PENDING|RUNNING|COMPLETING|COMPLETED|FAILED) ;;  # FAILED: the merge of an incomplete array
+    *) fail "job $id is '${state:-gone}' after the restart: $(cat "$scratch/restart.log")" ;;
+  esac
+done
+for ((i = 0; i < 1800; i++)); do
+  [ -z "$(squeue -h -o %i)" ] && break
+  sleep 0.1
+done
+[ -z "$(squeue -h -o %i)" ] || fail "jobs still queued 180 s after the restart: $(squeue)"
+for i in 3 4; do
+  "$btit" status "$work4/shard-$i" --shard "$i/4" > /dev/null 2>&1 \
+    || fail "shard $i, pending at the machine stop, did not complete after the restart"
+done
+"$slurm" submit "$descriptor" --out "$scratch/out4" --time 20 --no-report --wait > "$scratch/resubmit4.log" 2>&1 \
+  || fail "the resubmission after the restart failed: $(cat "$scratch/resubmit4.log")"
+# Shards 3 and 4 are complete: only the killed ones may run again (Slurm may have requeued
+# them itself after the restart, then none).
+! grep -qE "shards [0-9,]*[34][0-9,]* of 4 submitted" "$scratch/resubmit4.log" \
+  || fail "the resubmission ran a complete shard again: $(cat "$scratch/resubmit4.log")"
+# A task Slurm requeued itself runs with its faults again: the trial set, not the costs.
+same_trials "$scratch/out4/slurm-array" "$scratch/serial" seeds \
+  || fail "after the machine stop and the resubmission the trial set differs from the serial run's"
+
+step "5. stop the daemons by their PIDs"
 pids="$(awk '{print $2}' "$cluster/pids")"
 [ "$(echo "$pids" | wc -w)" = 4 ] || fail "expected munged, slurmctld, slurmd and the watchdog in $cluster/pids: $pids"
 "$local_sh" stop --dir "$cluster"
