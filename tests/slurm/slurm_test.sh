@@ -52,6 +52,27 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
+# Waits up to $1 seconds for the queue to empty; fails, naming what came before ($2), if not.
+wait_queue_empty() {
+  local i
+  for ((i = 0; i < $1 * 10; i++)); do
+    [ -z "$(squeue -h -o %i)" ] && return 0
+    sleep 0.1
+  done
+  fail "jobs still queued $1 s after $2: $(squeue)"
+}
+
+# Waits up to 30 s for two tasks to run (tasks 1 and 2 of an array just submitted: the
+# scheduler starts them within a second or so).
+wait_two_running() {
+  local i
+  for ((i = 0; i < 300; i++)); do
+    [ "$(squeue -h -t R -o %i | wc -l)" = 2 ] && return 0
+    sleep 0.1
+  done
+  fail "tasks 1 and 2 did not start: $(squeue)"
+}
+
 step "install into $scratch/prefix"
 cmake --install "$build_dir" --prefix "$scratch/prefix" > "$scratch/install.log" \
   || fail "cmake --install failed: $(tail -n 5 "$scratch/install.log")"
@@ -148,11 +169,7 @@ for ((i = 0; i < 600; i++)); do
 done
 [ "$(wc -l < "$shard2")" = 3 ] || fail "shard 2 did not reach its held trial in 60 s: $(cat "$shard2" 2>&1)"
 scancel "${array}_2"
-for ((i = 0; i < 600; i++)); do
-  [ -z "$(squeue -h -o %i)" ] && break
-  sleep 0.1
-done
-[ -z "$(squeue -h -o %i)" ] || fail "jobs still queued 60 s after the cancel: $(squeue)"
+wait_queue_empty 60 "the cancel"
 [ "$(wc -l < "$shard2")" = 3 ] || fail "the cancelled task recorded its cut-off trial: $(tail -n 1 "$shard2")"
 grep -q "failed task: shard 2/4" "$work/collect.status" \
   || fail "the merge job does not list shard 2 as failed: $(cat "$work/collect.status")"
@@ -192,11 +209,7 @@ step "3. hold the pending jobs, let the machine go idle, release them in submiss
 # (and the merge, waiting on the array) are still pending when the hold comes.
 BTIT_RUNNER_FAULT='hang:EIT*:0,hang:EIT*:1' "$slurm" submit "$descriptor" --out "$scratch/out3" \
   --shards 4 > "$scratch/submit3.log" 2>&1 || fail "slurm.sh submit failed: $(cat "$scratch/submit3.log")"
-for ((i = 0; i < 300; i++)); do  # the scheduler starts tasks 1 and 2 within a second or so
-  [ "$(squeue -h -t R -o %i | wc -l)" = 2 ] && break
-  sleep 0.1
-done
-[ "$(squeue -h -t R -o %i | wc -l)" = 2 ] || fail "tasks 1 and 2 did not start: $(squeue)"
+wait_two_running
 "$slurm" hold --out "$scratch/out3" > "$scratch/hold.log" 2>&1 \
   || fail "slurm.sh hold failed: $(cat "$scratch/hold.log")"
 work3="$scratch/out3.slurm/slurm-array"
@@ -225,10 +238,7 @@ task_priority="$(priority "${array3}_3")"
 merge_priority="$(priority "$merge3")"
 [ -n "$task_priority" ] && [ -n "$merge_priority" ] && [ "$task_priority" -gt "$merge_priority" ] \
   || fail "after release task 3 has priority '$task_priority', its merge '$merge_priority'"
-for ((i = 0; i < 600; i++)); do
-  [ -z "$(squeue -h -o %i)" ] && break
-  sleep 0.1
-done
+wait_queue_empty 60 "the release"
 "$slurm" status --out "$scratch/out3" > "$scratch/status3.log" 2>&1 \
   || fail "the released study did not complete (report included): $(cat "$scratch/status3.log")"
 
@@ -238,11 +248,7 @@ BTIT_RUNNER_FAULT='hang:EIT*:0,hang:EIT*:1' "$slurm" submit "$descriptor" --out 
 work5="$scratch/out5.slurm/slurm-array"
 array5="$(sed -n 1p "$work5/jobs")"
 merge5="$(sed -n 2p "$work5/jobs")"
-for ((i = 0; i < 300; i++)); do
-  [ "$(squeue -h -t R -o %i | wc -l)" = 2 ] && break
-  sleep 0.1
-done
-[ "$(squeue -h -t R -o %i | wc -l)" = 2 ] || fail "tasks 1 and 2 did not start: $(squeue)"
+wait_two_running
 "$slurm" hold --out "$scratch/out5" > "$scratch/hold5.log" 2>&1 \
   || fail "slurm.sh hold failed: $(cat "$scratch/hold5.log")"
 scancel "${array5}_4"
@@ -260,11 +266,7 @@ grep -q "merge job $merge5 of an earlier submission cancelled" "$scratch/resubmi
   || fail "the superseded merge $merge5 is '$(squeue -h -t all -j "$merge5" -o %T)', not cancelled"
 "$slurm" release --out "$scratch/out5" > "$scratch/release5.log" 2>&1 \
   || fail "slurm.sh release failed: $(cat "$scratch/release5.log")"
-for ((i = 0; i < 600; i++)); do
-  [ -z "$(squeue -h -o %i)" ] && break
-  sleep 0.1
-done
-[ -z "$(squeue -h -o %i)" ] || fail "jobs still queued 60 s after the release: $(squeue)"
+wait_queue_empty 60 "the release"
 grep -q "^complete" "$work5/collect.status" || fail "collect.status: $(cat "$work5/collect.status")"
 # The faults hung two trials (they ran out their deadline unsolved): the trial set, not costs.
 same_trials "$scratch/out5/slurm-array" "$scratch/serial" seeds \
@@ -281,11 +283,7 @@ BTIT_RUNNER_FAULT='hang:EIT*:0,hang:EIT*:1' "$slurm" submit "$descriptor" --out 
 work4="$scratch/out4.slurm/slurm-array"
 array4="$(sed -n 1p "$work4/jobs")"
 merge4="$(sed -n 2p "$work4/jobs")"
-for ((i = 0; i < 300; i++)); do  # tasks 1 and 2 run (their first trial hangs for 6 s)
-  [ "$(squeue -h -t R -o %i | wc -l)" = 2 ] && break
-  sleep 0.1
-done
-[ "$(squeue -h -t R -o %i | wc -l)" = 2 ] || fail "tasks 1 and 2 did not start: $(squeue)"
+wait_two_running
 # slurmctld saves its state a few seconds after a change (a submission in the last seconds
 # before a machine stop is lost, and submitting again puts it back): wait for a save made
 # after both tasks were running.
@@ -333,11 +331,7 @@ for id in ${array4}_3 ${array4}_4 $merge4; do
     *) fail "job $id is '${state:-gone}' after the restart: $(cat "$scratch/restart.log")" ;;
   esac
 done
-for ((i = 0; i < 1800; i++)); do
-  [ -z "$(squeue -h -o %i)" ] && break
-  sleep 0.1
-done
-[ -z "$(squeue -h -o %i)" ] || fail "jobs still queued 180 s after the restart: $(squeue)"
+wait_queue_empty 180 "the restart"
 for i in 3 4; do
   "$btit" status "$work4/shard-$i" --shard "$i/4" > /dev/null 2>&1 \
     || fail "shard $i, pending at the machine stop, did not complete after the restart"
