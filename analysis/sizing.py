@@ -217,7 +217,7 @@ def spent(root):
     end in the experiments' machine.json (UTC), and how much of that span had a run going (the
     union of the runs' windows: the gaps of a study that stopped and resumed left out). A run
     cut off by a stop records no end; it is counted and named, not guessed."""
-    starts, ends, seconds, count, windows, cut_off = [], [], 0.0, 0, [], 0
+    seconds, count, windows, cut_off = 0.0, 0, [], 0
     for entry in sorted(os.listdir(root)):
         directory = os.path.join(root, entry)
         if not os.path.isfile(os.path.join(directory, "descriptor.json")):
@@ -232,25 +232,19 @@ def spent(root):
         runs = read_json(path).get("runs", []) if os.path.exists(path) else []
         for run in runs:
             if isinstance(run, dict) and run.get("started") and run.get("finished"):
-                starts.append(run["started"])  # ISO 8601 UTC: ordered as text
-                ends.append(run["finished"])
                 windows.append((utc(path, run["started"]), utc(path, run["finished"])))
             elif isinstance(run, dict) and run.get("started"):
                 cut_off += 1
     if not count:
         raise InputError(f"{root}: no trials recorded")
     text = f"{count} trials, {seconds / 3600:.2f} core-hours (the sum of their wall times)"
-    if starts:
-        first, last = utc("", min(starts)), utc("", max(ends))
-        going, reach = 0.0, None  # the union of the windows, swept in order of their starts
+    if windows:
+        first, last = min(w[0] for w in windows), max(w[1] for w in windows)
+        going, reach = 0.0, first  # the union of the windows, swept in order of their starts
         for start, end in sorted(windows):
-            if reach is None or start > reach:
-                going += (end - start).total_seconds()
-                reach = end
-            elif end > reach:
-                going += (end - reach).total_seconds()
-                reach = end
-        text += (f"; ran from {min(starts)} to {max(ends)}: "
+            going += max(0.0, (end - max(start, reach)).total_seconds())
+            reach = max(reach, end)
+        text += (f"; ran from {first:%Y-%m-%dT%H:%M:%SZ} to {last:%Y-%m-%dT%H:%M:%SZ}: "
                  f"{(last - first).total_seconds() / 3600:.2f} h wall, "
                  f"{going / 3600:.2f} h of it with a run going")
         if cut_off:

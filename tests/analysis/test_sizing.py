@@ -104,6 +104,18 @@ class Spent(unittest.TestCase):
                          "and is not in that figure)")
 
 
+    def test_a_run_time_that_is_not_utc_is_refused_naming_the_file(self):
+        root = tempfile.mkdtemp()
+        write_experiment(root, "a-dir", "double_integrator_2d", 2.0, [(60.0, 1024)])
+        path = os.path.join(root, "a-dir", "machine.json")
+        with open(path, "w") as f:
+            json.dump({"runs": [{"started": "yesterday", "finished": "2026-12-24T11:00:00Z"}]}, f)
+        with self.assertRaises(sizing.InputError) as raised:
+            sizing.spent(root)
+        self.assertIn(path, str(raised.exception))
+        self.assertIn("runs[].started/finished", str(raised.exception))
+        self.assertIn("'yesterday'", str(raised.exception))
+
 class Committed(unittest.TestCase):
     def test_the_model_and_the_readme_table_are_the_committed_results(self):
         run = subprocess.run([sys.executable, SIZING, "--check"], capture_output=True, text=True)
