@@ -10,6 +10,14 @@ its descriptor.json, version.json, machine.json and trials packed as trials.json
 (`gzip -9n`: the same trials give the same bytes). Experiments of INTO that STUDY does not hold
 stay as they are.
 
+An experiment that is not finished is refused: one whose trial records are not what its own
+descriptor.json describes (fewer records of a configuration than its `trials`, a label it does not
+name, a `time_limit` other than its `time`), as a merge of some of its shards leaves it, or a run
+stopped before its end (conformance.record_differences, applied to the experiment's own
+descriptor; conformance.py compares it with the committed descriptor instead). A run with
+--trials 30 records `trials` 30 and is finished at 30; the report then says it is not as its
+committed descriptor describes.
+
 Two things are made right on the way in:
 
 - descriptor.json's `problem_source` is a label of where the problem came from. A run of an
@@ -39,8 +47,10 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import conformance  # noqa: E402
 import provenance  # noqa: E402
 import report  # noqa: E402
+import trial_records  # noqa: E402
 
 PROG = "commit_study.py"
 InputError = report.InputError
@@ -93,6 +103,23 @@ def experiment_names(root):
             raise InputError(f"{directory}/descriptor.json: field 'name': expected a string")
         names[name] = directory
     return names
+
+
+def unfinished(directory):
+    """What makes the experiment in directory unfinished: the differences between its trial
+    records and its own descriptor.json (an empty list when it is finished)."""
+    path = os.path.join(directory, "descriptor.json")
+    descriptor = read_json(path)
+    if not isinstance(descriptor, dict):
+        raise InputError(f"{path}: expected an object")
+    for field, kind, what in (("trials", int, "an integer"), ("planners", list, "a list")):
+        value = descriptor.get(field)
+        if not isinstance(value, kind) or isinstance(value, bool):
+            raise InputError(f"{path}: field '{field}': expected {what}, got {value!r}")
+    try:
+        return conformance.record_differences(descriptor, directory)
+    except trial_records.TrialsError as error:
+        raise InputError(str(error)) from None
 
 
 def assembled_study(study, adopted, kept, where):
@@ -161,6 +188,13 @@ def commit_study(study_root, into):
     adopted = experiment_names(study_root)
     if not adopted:
         raise InputError(f"{study_root}: no experiment directories")
+    for name, directory in sorted(adopted.items()):
+        found = unfinished(directory)
+        if found:
+            raise InputError(f"{directory}: experiment {name!r} is not finished ("
+                             + "; ".join(found) + "): run it to its end (resume it, or "
+                             "scripts/slurm.sh submit again and let its merge run), or move it "
+                             "out of the study; nothing was committed")
     existing = experiment_names(into) if os.path.isdir(into) else {}
     kept = sorted(set(existing) - set(adopted))
     study_path = os.path.join(study_root, "study.json")

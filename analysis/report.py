@@ -1347,7 +1347,10 @@ def scoreboard_lines(claims, families):
         board.setdefault(verdict_class(result.verdict()), []).append(result.text)
     for claim, name, result in families:
         verdict = result["verdict"] if result else "not measured"
-        board.setdefault(verdict_class(verdict), []).append(claim["text"])
+        # One claim is tested on each family study that holds its family (doors on the DI and
+        # on the quadrotor): the experiment tells the entries apart.
+        board.setdefault(verdict_class(verdict), []).append(
+            claim["text"] + (f" (`{name}`)" if name else ""))
     total = sum(len(v) for v in board.values())
     lines = ["## Scoreboard", "",
              f"{total} claims, by verdict (the rules: \"Verdicts\" below; the claims with their "

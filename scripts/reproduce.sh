@@ -137,10 +137,26 @@ if commit and not commit.endswith("-dirty"):
     result = subprocess.run(["git", "describe", "--tags", "--exact-match",
                              provenance.parse_describe(commit)[0]], capture_output=True, text=True)
     tag = result.stdout.strip() or None
+def adopted_how():
+    """How trials run some other way were run, from the runs each machine.json records."""
+    total, slurm, jobs = 0, 0, set()
+    for directory in report.experiment_directories(out):
+        machine = os.path.join(directory, "machine.json")
+        if not os.path.exists(machine):
+            continue
+        for run in json.load(open(machine)).get("runs") or []:
+            if isinstance(run, dict):
+                total += 1
+                slurm += 1 if run.get("slurm") else 0
+                jobs.add(run.get("jobs"))
+    shown = ", ".join(f"--jobs {j}" for j in sorted(jobs, key=str))
+    return (f"trials run outside scripts/reproduce.sh: {total} runs of btit run"
+            + (f" ({shown})" if shown else "")
+            + (f", {slurm} of them Slurm array tasks (scripts/slurm.sh, one CPU per task)"
+               if slurm else "")
+            + "; each experiment's machine.json records its runs")
 how = "; ".join(f"{r['command']} (--jobs {r['jobs']}, {r['started']} to {r.get('finished', '?')})"
-                for r in runs) or study.get("how") or (
-    "trials run outside scripts/reproduce.sh (e.g. shards on a cluster, joined with btit "
-    "merge); each experiment's machine.json records its runs")
+                for r in runs) or (adopted_how() if phase == "adopt" else study.get("how"))
 # The machine: the top-level facts `btit run` wrote into each experiment's machine.json.
 machines = []
 for directory in report.experiment_directories(out):
@@ -200,7 +216,9 @@ if [ "$report_only" = 0 ]; then
     "$btit/btit_theorem1" --json "$out/theorem1.json" > "$out/theorem1.md"
   fi
   study_json finish
-elif [ ! -f "$out/study.json" ]; then
+elif [ ! -f "$out/study.json" ] || "$py" -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(bool(s.get("runs") or s.get("assembled")))' "$out/study.json"; then
+  # Trials run some other way (shards on a cluster): study.json is made again from what the
+  # results hold now (their builds, their runs), not kept from when the first one was adopted.
   study_json adopt
 fi
 

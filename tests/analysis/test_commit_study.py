@@ -175,6 +175,47 @@ class Adoption(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(self.into, "study.json")))
         self.assertEqual(sorted(os.listdir(self.into)), ["a", "b"])
 
+    def test_unfinished_experiment_is_refused_and_nothing_changes(self):
+        # A merge of one shard of three (headline-enclosure-110 was committed so once, 5 of its
+        # 300 trials): the descriptor describes 4 trials of A and B, the records hold 4 of A
+        # and 1 of B.
+        experiment(self.into, "a", "old1", "environments/worlds/x.problem.json", packed=True)
+        before = trial_lines(os.path.join(self.into, "a"))
+        directory = os.path.join(self.study, "a")
+        results_fixture.write_results(
+            directory, [{"label": label, "trial": k} for label, n in (("A", 4), ("B", 1))
+                        for k in range(n)],
+            {"name": "a", "problem_source": self.install, "trials": 4})
+        experiment(self.study, "b", "v0.3.0", self.install, trials=3)  # finished
+        study_json(self.study, "v0.3.0")
+        result = self.run_tool()
+        self.assertEqual(result.returncode, 2, result.stdout)
+        self.assertIn(f"{directory}: experiment 'a' is not finished", result.stderr)
+        self.assertIn("described 4 per configuration, recorded 1 for 'B'", result.stderr)
+        self.assertEqual(trial_lines(os.path.join(self.into, "a")), before)
+        self.assertEqual(sorted(os.listdir(self.into)), ["a"])
+        # Finished, the same study is adopted.
+        results_fixture.write_results(
+            directory, [{"label": label, "trial": k} for label in ("A", "B") for k in range(4)],
+            {"name": "a", "problem_source": self.install, "trials": 4})
+        result = self.run_tool()
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertEqual(len(trial_lines(os.path.join(self.into, "a"))), 8)
+        self.assertEqual(len(trial_lines(os.path.join(self.into, "b"))), 3)
+
+    def test_descriptor_without_trials_is_refused(self):
+        directory = experiment(self.study, "a", "v0.3.0", self.install)
+        descriptor = read(os.path.join(directory, "descriptor.json"))
+        del descriptor["trials"]
+        with open(os.path.join(directory, "descriptor.json"), "w") as stream:
+            json.dump(descriptor, stream)
+        study_json(self.study, "v0.3.0")
+        result = self.run_tool()
+        self.assertEqual(result.returncode, 2, result.stdout)
+        self.assertIn("descriptor.json: field 'trials': expected an integer, got None",
+                      result.stderr)
+        self.assertFalse(os.path.exists(self.into) and os.listdir(self.into))
+
     def test_partial_study_without_one_build_is_refused(self):
         experiment(self.into, "a", "old1", "environments/worlds/x.problem.json", packed=True)
         experiment(self.into, "b", "old1", "environments/worlds/x.problem.json", packed=True)

@@ -123,11 +123,26 @@ class CommittedProvenance(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(os.path.join(ROOT, "paper", "results", "provenance.json")) as stream:
             committed = json.load(stream)
-        # Not vacuous: the committed study is a mix, some of it stale.
         statuses = [e["status"] for e in committed["experiments"].values()]
-        self.assertIn("stale", statuses)
         self.assertEqual(len(statuses), len([d for d in os.listdir(os.path.join(
             ROOT, "paper", "results")) if os.path.isdir(os.path.join(ROOT, "paper", "results", d))]))
+        # Not vacuous: the committed study is one build, every experiment current against it;
+        # against a build whose planning code differs (ecb12df, which produced the old
+        # ablations) the same experiments must come out stale, every one.
+        with tempfile.TemporaryDirectory() as scratch:
+            out = os.path.join(scratch, "provenance.json")
+            result = subprocess.run([sys.executable, TOOL, os.path.join("paper", "results"),
+                                     "--against", "ecb12df", "-o", out], cwd=ROOT,
+                                    capture_output=True, text=True)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            with open(out) as stream:
+                against_old = json.load(stream)
+        old_statuses = [e["status"] for e in against_old["experiments"].values()]
+        if "unknown" in old_statuses:
+            self.skipTest("ecb12df is not in this clone (shallow): nothing to compare against")
+        self.assertEqual(len(old_statuses), len(statuses))
+        self.assertEqual(set(old_statuses), {"stale"}, against_old["experiments"])
+        self.assertEqual(set(statuses) - {"current"}, set(), committed["experiments"])
 
 
 if __name__ == "__main__":

@@ -158,6 +158,23 @@ class Verdicts(unittest.TestCase):
         self.assertEqual(rp.gap_verdict(0.5, 1.4, 3.6), "no measurable difference")
 
 
+class Scoreboard(unittest.TestCase):
+    def test_a_family_claim_tested_on_two_studies_names_each(self):
+        # The doors claim is tested on the DI and on the quadrotor family study: two entries,
+        # which only the experiment tells apart.
+        claim = rp.family_claims.DOORS
+        lines = rp.scoreboard_lines([], [
+            (claim, "families-doors-di", {"verdict": "undecided"}),
+            (claim, "families-doors-lq", {"verdict": "too few worlds or trials"}),
+            (claim, None, None)])
+        board = "\n".join(lines)
+        self.assertIn("3 claims", board)
+        self.assertIn(f"| undecided | 1 | {claim['text']} (`families-doors-di`) |", board)
+        self.assertIn(f"| too few worlds or trials | 1 | {claim['text']} (`families-doors-lq`) |",
+                      board)
+        self.assertIn(f"| not measured | 1 | {claim['text']} |", board)
+
+
 class Report(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
