@@ -109,74 +109,13 @@ if [ -z "${BTIT_BUILD_DIR:-}" ] && [ "$report_only" = 0 ]; then
 fi
 btit="${BTIT_BUILD_DIR:-$root/build}/bin"
 
-# study.json: how the study was run. `commit` is the one build every trial record names (null
-# when the records name several: a study resumed with another build), `tag` the tag at it.
-# Phases: start and finish of a run, or adopt (--report-only on trials run some other way).
+# study.json: how the study was run (analysis/study_record.py: the phases start and finish of
+# a run, adopt and refresh for trials run some other way).
 study_json() {
-  "$py" - "$out" "$command_line" "$jobs" "$quick" "$1" <<'EOF'
-import datetime, json, os, subprocess, sys
-sys.path.insert(0, "analysis")
-import provenance
-import report
-out, command, jobs, quick, phase = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1", sys.argv[5]
-path = os.path.join(out, "study.json")
-study = json.load(open(path)) if os.path.exists(path) else {}
-now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
-runs = study.get("runs", [])
-if phase == "start":
-    runs.append({"command": command, "jobs": jobs, "started": now})
-elif phase == "finish":
-    runs[-1]["finished"] = now
-builds = {}
-for counts in provenance.experiment_builds(out).values():
-    for build, n in counts.items():
-        builds[build] = builds.get(build, 0) + (n or 0)
-commit = next(iter(builds)) if len(builds) == 1 else None
-tag = None
-if commit and not commit.endswith("-dirty"):
-    result = subprocess.run(["git", "describe", "--tags", "--exact-match",
-                             provenance.parse_describe(commit)[0]], capture_output=True, text=True)
-    tag = result.stdout.strip() or None
-def adopted_how():
-    """How trials run some other way were run, from the runs each machine.json records."""
-    total, slurm, jobs = 0, 0, set()
-    for directory in report.experiment_directories(out):
-        machine = os.path.join(directory, "machine.json")
-        if not os.path.exists(machine):
-            continue
-        for run in json.load(open(machine)).get("runs") or []:
-            if isinstance(run, dict):
-                total += 1
-                slurm += 1 if run.get("slurm") else 0
-                jobs.add(run.get("jobs"))
-    shown = ", ".join(f"--jobs {j}" for j in sorted(jobs, key=str))
-    return (f"trials run outside scripts/reproduce.sh: {total} runs of btit run"
-            + (f" ({shown})" if shown else "")
-            + (f", {slurm} of them Slurm array tasks (scripts/slurm.sh, one CPU per task)"
-               if slurm else "")
-            + "; each experiment's machine.json records its runs")
-how = "; ".join(f"{r['command']} (--jobs {r['jobs']}, {r['started']} to {r.get('finished', '?')})"
-                for r in runs) or (adopted_how() if phase == "adopt" else study.get("how"))
-# The machine: the top-level facts `btit run` wrote into each experiment's machine.json.
-machines = []
-for directory in report.experiment_directories(out):
-    machine = os.path.join(directory, "machine.json")
-    if os.path.exists(machine):
-        facts = {k: v for k, v in json.load(open(machine)).items()
-                 if k in ("host", "cpu", "cores", "memory", "system")}
-        if facts and facts not in machines:
-            machines.append(facts)
-study.update({"commit": commit, "tag": tag, "builds": builds, "quick": quick, "runs": runs,
-              "how": how, "machine": machines[0] if len(machines) == 1 else None,
-              "machines": machines})
-if runs:
-    study.setdefault("started", runs[0]["started"])
-    study["finished"] = runs[-1].get("finished")
-with open(path + ".tmp", "w") as stream:
-    json.dump(study, stream, indent=1, sort_keys=True)
-    stream.write("\n")
-os.replace(path + ".tmp", path)
-EOF
+  local quick_flag=()
+  [ "$quick" = 1 ] && quick_flag=(--quick)
+  "$py" analysis/study_record.py "$out" --phase "$1" --command "$command_line" --jobs "$jobs" \
+    "${quick_flag[@]}"
 }
 
 # The study's folders of experiments/, as analysis/report.py lists them (report.STUDY).
@@ -216,10 +155,10 @@ if [ "$report_only" = 0 ]; then
     "$btit/btit_theorem1" --json "$out/theorem1.json" > "$out/theorem1.md"
   fi
   study_json finish
-elif [ ! -f "$out/study.json" ] || "$py" -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(bool(s.get("runs") or s.get("assembled")))' "$out/study.json"; then
-  # Trials run some other way (shards on a cluster): study.json is made again from what the
-  # results hold now (their builds, their runs), not kept from when the first one was adopted.
-  study_json adopt
+else
+  # Trials run some other way (shards on a cluster): study.json says what the results hold now
+  # (a study of its own runs, or an assembled one, is left as it is).
+  study_json refresh
 fi
 
 # Which experiments are what their descriptors describe, and which are stale against the
