@@ -109,9 +109,7 @@ def unfinished(directory):
     """What makes the experiment in directory unfinished: the differences between its trial
     records and its own descriptor.json (an empty list when it is finished)."""
     path = os.path.join(directory, "descriptor.json")
-    descriptor = read_json(path)
-    if not isinstance(descriptor, dict):
-        raise InputError(f"{path}: expected an object")
+    descriptor = read_json(path)  # an object: experiment_names read its name
     for field, kind, what in (("trials", int, "an integer"), ("planners", list, "a list")):
         value = descriptor.get(field)
         if not isinstance(value, kind) or isinstance(value, bool):

@@ -113,7 +113,7 @@ btit="${BTIT_BUILD_DIR:-$root/build}/bin"
 # a run, adopt and refresh for trials run some other way).
 study_json() {
   local quick_flag=()
-  [ "$quick" = 1 ] && quick_flag=(--quick)
+  if [ "$quick" = 1 ]; then quick_flag=(--quick); fi
   "$py" analysis/study_record.py "$out" --phase "$1" --command "$command_line" --jobs "$jobs" \
     "${quick_flag[@]}"
 }

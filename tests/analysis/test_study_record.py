@@ -116,6 +116,28 @@ class Adopted(unittest.TestCase):
         self.assertIn("--phase: expected start, finish, adopt or refresh, got 'begin'",
                       result.stderr)
 
+    def test_each_malformed_field_is_refused_and_nothing_is_written(self):
+        directory = experiment(self.out, "a", "v0.3.0", 2, [])
+        machine = os.path.join(directory, "machine.json")
+        study = os.path.join(self.out, "study.json")
+        cases = [
+            (machine, ["vm"], "adopt", f"{machine}: expected an object"),
+            (machine, dict(MACHINE, runs=[3]), "adopt",
+             f"{machine}: field 'runs': expected objects, got 3"),
+            (study, {"runs": "none"}, "refresh", f"{study}: field 'runs': expected a list"),
+            (study, {"runs": []}, "finish", f"{study}: field 'runs': no run to finish"),
+        ]
+        for path, document, phase, message in cases:
+            with open(path, "w") as stream:
+                json.dump(document, stream)
+            before = open(study).read() if os.path.exists(study) else None
+            with self.assertRaises(sr.InputError) as caught:
+                sr.update(self.out, phase, tag_of=tags)
+            self.assertIn(message, str(caught.exception))
+            self.assertEqual(open(study).read() if os.path.exists(study) else None, before)
+            with open(machine, "w") as stream:
+                json.dump(dict(MACHINE, runs=[]), stream)
+
 
 if __name__ == "__main__":
     unittest.main()
